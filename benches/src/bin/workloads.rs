@@ -1,0 +1,166 @@
+//! Runs the anchor workloads of `../shared/anchors/WORKLOADS.md` that knotwork implements
+//! and prints one JSON line each, in the form of `../shared/anchors/occ/run.sh`.
+//!
+//! Usage: `workloads [reps] [--check]`: best of `reps` runs (default 5, at least 3);
+//! `--check` exits 1 when a checksum differs from OCCT's.
+
+use knotwork::math::{DVec3, DVec4};
+use knotwork::Direction;
+use knotwork_benches::{unit_params, workload_curve, workload_surface};
+use std::hint::black_box;
+use std::time::Instant;
+
+fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
+    (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// OCCT's checksums for the same workloads, as `../shared/anchors/occ/run.sh` printed
+/// them (OCCT 7.6, Debian): `--check` fails when a checksum leaves 1e-9 relative of these.
+const OCCT_CHECKSUMS: &[(&str, f64)] = &[
+    ("curve_eval", 1143183.6105823456),
+    ("curve_d2", 166255407.86635625),
+    ("knot_refine", 21578.213528906686),
+    ("surface_eval", 10000134.334102843),
+    ("surface_normals", 819345.5263385056),
+    ("degree_elevate", 89100.26822587021),
+];
+
+static FAILED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+fn emit(workload: &str, seconds: f64, checksum: f64, extra: &str) {
+    if let Some((_, want)) = OCCT_CHECKSUMS.iter().find(|(w, _)| *w == workload) {
+        if (checksum - want).abs() > 1e-9 * want.abs().max(1.0) {
+            eprintln!("{workload}: checksum {checksum:.17e} differs from OCCT's {want:.17e}");
+            FAILED.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+    println!(
+        "{{\"workload\":\"{workload}\",\"impl\":\"knotwork\",\"seconds\":{seconds:.6e},\"checksum\":{checksum:.17e}{extra}}}"
+    );
+}
+
+fn cartesian_sum(h: &DVec4) -> f64 {
+    (h.x + h.y + h.z) / h.w + h.w
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let check = args.iter().any(|a| a == "--check");
+    let reps = args
+        .iter()
+        .find_map(|s| s.parse().ok())
+        .unwrap_or(5usize)
+        .max(3);
+    let curve = workload_curve();
+    let n = 1_000_000;
+    let inv = 1.0 / (n - 1) as f64;
+
+    let mut sum = 0.0;
+    // Parameters are generated and evaluated in chunks, as an application streaming
+    // them would; each chunk goes through the batch evaluator.
+    const CHUNK: usize = 512;
+    let mut us = [0.0; CHUNK];
+    let mut pts = [DVec3::ZERO; CHUNK];
+    let s = best_of(reps, || {
+        let mut ev = curve.evaluator();
+        sum = 0.0;
+        for start in (0..n).step_by(CHUNK) {
+            let m = CHUNK.min(n - start);
+            for (i, u) in us[..m].iter_mut().enumerate() {
+                *u = (start + i) as f64 * inv;
+            }
+            ev.points_into(&us[..m], &mut pts[..m]);
+            for p in &pts[..m] {
+                sum += p.x + p.y + p.z;
+            }
+        }
+        black_box(sum);
+    });
+    emit("curve_eval", s, sum, "");
+
+    let mut ders = [[DVec3::ZERO; 3]; CHUNK];
+    let s = best_of(reps, || {
+        let mut ev = curve.evaluator();
+        sum = 0.0;
+        for start in (0..n).step_by(CHUNK) {
+            let m = CHUNK.min(n - start);
+            for (i, u) in us[..m].iter_mut().enumerate() {
+                *u = (start + i) as f64 * inv;
+            }
+            ev.d2_into(&us[..m], &mut ders[..m]);
+            for [_, d1, d2] in &ders[..m] {
+                sum += d1.x + d1.y + d1.z + d2.x + d2.y + d2.z;
+            }
+        }
+        black_box(sum);
+    });
+    emit("curve_d2", s, sum, "");
+
+    let ins: Vec<f64> = (0..10_000).map(|k| (k as f64 + 0.5) / 10_000.0).collect();
+    let mut refined = curve.clone();
+    let s = best_of(reps, || {
+        refined = curve
+            .refine_knots(&ins)
+            .expect("workload knots lie in the domain");
+    });
+    let sum: f64 = refined.homogeneous_points().iter().map(cartesian_sum).sum();
+    emit(
+        "knot_refine",
+        s,
+        sum,
+        &format!(",\"control_points\":{}", refined.homogeneous_points().len()),
+    );
+
+    let surface = workload_surface();
+    let grid = unit_params(1000);
+    let mut sum = 0.0;
+    let s = best_of(reps, || {
+        sum = 0.0;
+        surface
+            .for_each_grid_point(&grid, &grid, |_, _, p| sum += p.x + p.y + p.z)
+            .expect("grid lies in the domain");
+        black_box(sum);
+    });
+    emit("surface_eval", s, sum, "");
+
+    let s = best_of(reps, || {
+        sum = 0.0;
+        surface
+            .for_each_grid_normal(&grid, &grid, |_, _, _, nrm| sum += nrm.x + nrm.y + nrm.z)
+            .expect("grid lies in the domain");
+        black_box(sum);
+    });
+    emit("surface_normals", s, sum, "");
+
+    let mut elevated = surface.clone();
+    let s = best_of(reps, || {
+        elevated = surface
+            .elevate_degree(Direction::U, 2)
+            .and_then(|e| e.elevate_degree(Direction::V, 2))
+            .expect("the workload surface is clamped");
+    });
+    let sum: f64 = elevated
+        .homogeneous_points()
+        .iter()
+        .map(cartesian_sum)
+        .sum();
+    emit(
+        "degree_elevate",
+        s,
+        sum,
+        &format!(
+            ",\"control_points\":\"{}x{}\"",
+            elevated.count_u(),
+            elevated.count_v()
+        ),
+    );
+    if check && FAILED.load(std::sync::atomic::Ordering::Relaxed) {
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,50 @@
+//! `knotwork`: the command-line tool of the knotwork kernel. One file per subcommand.
+
+mod eval;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "knotwork",
+    version,
+    about = "knotwork: a B-rep CAD kernel with trimmed NURBS"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate a curve or surface file (or the embedded examples) at parameters.
+    Eval(eval::EvalArgs),
+}
+
+/// How a command failed: bad input (exit 2) or a failed check (exit 1).
+pub enum Failure {
+    Input(String),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let r = match cli.command {
+        Command::Eval(a) => eval::run(a),
+    };
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}

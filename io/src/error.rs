@@ -1,0 +1,46 @@
+//! Errors of reading and writing files, each naming the place: file, line, field.
+
+use thiserror::Error;
+
+/// A file could not be read, parsed or written.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum IoError {
+    /// The text is not valid JSON, or does not have the expected shape.
+    #[error("{path}: line {line}, column {column}: {message}")]
+    Json {
+        path: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    /// A field has a value the kernel rejects.
+    #[error("{path}: field `{field}`: {source}")]
+    Field {
+        path: String,
+        field: String,
+        #[source]
+        source: knotwork::Error,
+    },
+    /// A field has the wrong shape (e.g. a point with 4 coordinates).
+    #[error("{path}: field `{field}`: {message}")]
+    Shape {
+        path: String,
+        field: String,
+        message: String,
+    },
+    /// The `type` of a document is not one this reader knows.
+    #[error("{path}: unknown type `{found}` (expected one of: {expected})")]
+    UnknownType {
+        path: String,
+        found: String,
+        expected: &'static str,
+    },
+    /// The operating system refused a read or write.
+    #[error("{path}: {source}")]
+    Os {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+}

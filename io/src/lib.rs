@@ -1,0 +1,11 @@
+//! File formats for knotwork. This crate reads and writes files; the kernel knows
+//! nothing of them.
+//!
+//! - [`json`]: the JSON forms of curves and surfaces (`docs/format.md`).
+//! - [`atomic`]: writing a file so that readers never see a half-written one.
+
+pub mod atomic;
+mod error;
+pub mod json;
+
+pub use error::IoError;

@@ -1,0 +1,151 @@
+//! The kernel's error type: one variant per validation check, each carrying the
+//! context (index, value, parameter) a caller needs to act on it.
+
+use thiserror::Error;
+
+/// Which parametric direction of a surface an error refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// The curve itself, or the u direction of a surface.
+    U,
+    /// The v direction of a surface.
+    V,
+}
+
+impl std::fmt::Display for Direction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Direction::U => "u",
+            Direction::V => "v",
+        })
+    }
+}
+
+/// Every fallible kernel operation returns this error.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum Error {
+    #[error("degree must be at least 1, got 0")]
+    DegreeZero,
+    #[error("degree {degree} is above the supported maximum {max}")]
+    DegreeTooHigh { degree: usize, max: usize },
+    #[error("degree {degree} needs at least {} control points, got {count}", degree + 1)]
+    TooFewControlPoints { degree: usize, count: usize },
+    #[error(
+        "knot vector has {found} knots but {count} control points of degree {degree} need {expected} (control points + degree + 1)"
+    )]
+    KnotCountMismatch {
+        expected: usize,
+        found: usize,
+        count: usize,
+        degree: usize,
+    },
+    #[error(
+        "knot vector has {found} knots, two short of the {expected} needed: this looks like the openNURBS convention without the end knots; add one knot at each end"
+    )]
+    KnotVectorTwoShort { expected: usize, found: usize },
+    #[error("knot {index} is not finite ({value})")]
+    KnotNotFinite { index: usize, value: f64 },
+    #[error("knots decrease at index {index}: {previous} then {value}")]
+    KnotsDecreasing {
+        index: usize,
+        previous: f64,
+        value: f64,
+    },
+    #[error("knot {value} at index {index} has multiplicity {multiplicity}, more than degree + 1 = {max}")]
+    KnotMultiplicityTooHigh {
+        index: usize,
+        value: f64,
+        multiplicity: usize,
+        max: usize,
+    },
+    #[error("the parameter domain [{start}, {end}] is empty")]
+    EmptyDomain { start: f64, end: f64 },
+    #[error("weight {index} is {weight}; weights must be finite and positive")]
+    InvalidWeight { index: usize, weight: f64 },
+    #[error("control point {index} has a non-finite coordinate")]
+    ControlPointNotFinite { index: usize },
+    #[error("{what} has {found} entries, expected {expected}")]
+    LengthMismatch {
+        what: &'static str,
+        expected: usize,
+        found: usize,
+    },
+    #[error("parameter {value} is outside the domain [{start}, {end}]")]
+    ParameterOutOfDomain { value: f64, start: f64, end: f64 },
+    #[error("parameter {value} is not finite")]
+    ParameterNotFinite { value: f64 },
+    #[error("parameters must be sorted ascending: {previous} then {value} at index {index}")]
+    ParametersNotSorted {
+        index: usize,
+        previous: f64,
+        value: f64,
+    },
+    #[error("inserting knot {value} would raise its multiplicity to {multiplicity}, more than the degree {degree}")]
+    InsertionExceedsDegree {
+        value: f64,
+        multiplicity: usize,
+        degree: usize,
+    },
+    #[error("knot {value} cannot be removed {requested} time(s) within tolerance {tolerance} (removed {removed})")]
+    KnotRemovalFailed {
+        value: f64,
+        requested: usize,
+        removed: usize,
+        tolerance: f64,
+    },
+    #[error("knot {value} is not an interior knot of the curve")]
+    NotAnInteriorKnot { value: f64 },
+    #[error("target degree {target} is below the current degree {current}")]
+    DegreeNotRaised { current: usize, target: usize },
+    #[error("tolerance must be finite and positive, got {value}")]
+    InvalidTolerance { value: f64 },
+    #[error("{what} needs at least {min} points, got {count}")]
+    TooFewPoints {
+        what: &'static str,
+        min: usize,
+        count: usize,
+    },
+    #[error("point {index} has a non-finite coordinate")]
+    PointNotFinite { index: usize },
+    #[error("points {first} and {second} coincide, so the parametrization is degenerate")]
+    CoincidentPoints { first: usize, second: usize },
+    #[error("the linear system of {what} is singular")]
+    SingularSystem { what: &'static str },
+    #[error("{what} is degenerate: {why}")]
+    Degenerate {
+        what: &'static str,
+        why: &'static str,
+    },
+    #[error("arc sweep {sweep} rad must be finite, non-zero and at most 2*pi")]
+    InvalidSweep { sweep: f64 },
+    #[error("radius {value} must be finite and positive")]
+    InvalidRadius { value: f64 },
+    #[error("{what} is not finite")]
+    NotFinite { what: &'static str },
+    #[error("surface control net row {row} has {found} points, expected {expected}")]
+    RaggedControlNet {
+        row: usize,
+        expected: usize,
+        found: usize,
+    },
+    #[error("{direction} direction: {source}")]
+    InDirection {
+        direction: Direction,
+        #[source]
+        source: Box<Error>,
+    },
+}
+
+impl Error {
+    /// Wraps an error so it names the surface direction it came from.
+    pub fn in_direction(self, direction: Direction) -> Error {
+        Error::InDirection {
+            direction,
+            source: Box::new(self),
+        }
+    }
+}
+
+/// Shorthand for kernel results.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

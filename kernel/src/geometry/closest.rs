@@ -1,0 +1,580 @@
+//! Closest points on curves and surfaces (point inversion, The NURBS Book, sec. 6.1).
+//!
+//! Robust search by branch and bound: the curve (surface) is cut into Bezier pieces, and
+//! pieces are subdivided (de Casteljau) nearest first, the distance to the bounding box
+//! of a piece's control points being a lower bound (a piece lies in their convex hull).
+//! Pieces whose bound exceeds the best distance found are dropped; pieces flat enough
+//! that the distance has a single minimum on them get a damped Newton iteration on the
+//! exact geometry, clamped to the piece.
+
+use crate::math::{ControlPoint, DVec3, DVec4, Homogeneous};
+use crate::nurbs::{NurbsCurve, NurbsSurface3};
+use crate::{Error, Result};
+
+/// A piece is flat when its control points are within this fraction of its chord of
+/// the straight (bilinear) interpolation of its ends (corners).
+const FLATNESS: f64 = 0.02;
+/// A flat patch's net edges lie within 15 degrees of their direction's mean edge, so
+/// its parametrization is close to affine and the distance has one minimum on it.
+const EDGE_COSINE: f64 = 0.966;
+/// The net quads of a flat patch are at least this far (sine of the corner angle) from
+/// degenerate.
+const QUAD_SINE: f64 = 0.1;
+/// Pieces are subdivided at most this many times.
+const MAX_DEPTH: usize = 24;
+/// Newton stops when the cosine between the derivative and the offset falls below this.
+const ZERO_COSINE: f64 = 1e-14;
+/// Newton stops when a step moves the parameter less than this fraction of the piece.
+const PARAMETER_STEP: f64 = 1e-15;
+const MAX_NEWTON: usize = 64;
+const MAX_HALVINGS: usize = 30;
+
+/// The result of projecting a point onto a curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveProjection<P> {
+    /// Parameter of the closest point.
+    pub parameter: f64,
+    /// The closest point on the curve.
+    pub point: P,
+    /// Its distance from the query point.
+    pub distance: f64,
+}
+
+/// The result of projecting a point onto a surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceProjection {
+    /// Parameters of the closest point.
+    pub u: f64,
+    pub v: f64,
+    /// The closest point on the surface.
+    pub point: DVec3,
+    /// Its distance from the query point.
+    pub distance: f64,
+}
+
+/// Distance from `p` to the axis-aligned box of the Cartesian control points (0 inside).
+fn bound<H: Homogeneous>(p: &H::Point, pts: &[H]) -> f64 {
+    let dim = <H::Point as ControlPoint>::DIM;
+    let mut lo = [f64::INFINITY; 4];
+    let mut hi = [f64::NEG_INFINITY; 4];
+    for h in pts {
+        let q = h.project();
+        for d in 0..dim {
+            lo[d] = lo[d].min(q.coord(d));
+            hi[d] = hi[d].max(q.coord(d));
+        }
+    }
+    let mut s = 0.0;
+    for d in 0..dim {
+        let x = p.coord(d);
+        let e = (lo[d] - x).max(0.0).max(x - hi[d]);
+        s += e * e;
+    }
+    s.sqrt()
+}
+
+/// Index of the entry with the smallest key.
+fn nearest<T>(v: &[T], key: impl Fn(&T) -> f64) -> Option<usize> {
+    (0..v.len()).min_by(|&a, &b| key(&v[a]).total_cmp(&key(&v[b])))
+}
+
+/// The two halves of a Bezier curve at t = 1/2 (de Casteljau).
+fn de_casteljau_halves<P: ControlPoint>(pts: &[P]) -> (Vec<P>, Vec<P>) {
+    let n = pts.len();
+    let mut work = pts.to_vec();
+    let mut left = Vec::with_capacity(n);
+    let mut right = Vec::with_capacity(n);
+    left.push(work[0]);
+    right.push(work[n - 1]);
+    for r in 1..n {
+        for i in 0..n - r {
+            work[i] = (work[i] + work[i + 1]) * 0.5;
+        }
+        left.push(work[0]);
+        right.push(work[n - 1 - r]);
+    }
+    right.reverse();
+    (left, right)
+}
+
+/// Control points within FLATNESS x chord of the evenly spaced chord points.
+fn curve_is_flat<H: Homogeneous>(pts: &[H]) -> bool {
+    let n = pts.len() - 1;
+    let (a, b) = (pts[0].project(), pts[n].project());
+    let chord = (b - a).norm();
+    let w0 = pts[0].weight();
+    pts.iter().enumerate().all(|(i, h)| {
+        let on = a + (b - a) * (i as f64 / n as f64);
+        // Weights far from uniform distort the parametrization: not flat yet.
+        (h.project() - on).norm() <= FLATNESS * chord && (h.weight() / w0 - 1.0).abs() <= 0.5
+    })
+}
+
+/// The best of a flat piece's ends and middle as a Newton seed.
+fn flat_seed<H: Homogeneous>(pts: &[H], p: &H::Point, t0: f64, t1: f64) -> f64 {
+    let (a, b) = (pts[0].project(), pts[pts.len() - 1].project());
+    let ab = b - a;
+    let l2 = ab.dot(&ab);
+    if l2 == 0.0 {
+        return 0.5 * (t0 + t1);
+    }
+    let s = ((*p - a).dot(&ab) / l2).clamp(0.0, 1.0);
+    t0 + (t1 - t0) * s
+}
+
+struct Patch {
+    bound: f64,
+    depth: usize,
+    u: (f64, f64),
+    v: (f64, f64),
+    spans: (usize, usize),
+    net: Vec<DVec4>,
+}
+
+/// Sizes of a Bezier net along u and v (longest row / column chord).
+fn net_extent(net: &[DVec4], pu: usize, pv: usize) -> (f64, f64) {
+    let at = |i: usize, j: usize| net[i * (pv + 1) + j].project();
+    let mut lu: f64 = 0.0;
+    let mut lv: f64 = 0.0;
+    for j in 0..=pv {
+        lu = lu.max((at(pu, j) - at(0, j)).length());
+    }
+    for i in 0..=pu {
+        lv = lv.max((at(i, pv) - at(i, 0)).length());
+    }
+    (lu, lv)
+}
+
+/// Net within FLATNESS x its size of a plane and of the bilinear interpolation of its
+/// corners, and not folded: every net edge runs with the mean edge of its direction, and the two mean
+/// directions are far from parallel (a folded bilinear patch is "flat" but has several
+/// local minima of the distance).
+fn patch_is_flat(net: &[DVec4], pu: usize, pv: usize) -> bool {
+    let at = |i: usize, j: usize| net[i * (pv + 1) + j].project();
+    let eu = (at(pu, 0) - at(0, 0)) + (at(pu, pv) - at(0, pv));
+    let ev = (at(0, pv) - at(0, 0)) + (at(pu, pv) - at(pu, 0));
+    let n = eu.cross(ev);
+    if n.length() < 0.05 * eu.length() * ev.length() {
+        return false;
+    }
+    // Near-planar too: a twisted bilinear patch can hold several distance minima.
+    let n = n.normalize();
+    let size = eu.length().max(ev.length());
+    let base = at(0, 0);
+    for i in 0..=pu {
+        for j in 0..=pv {
+            if (at(i, j) - base).dot(n).abs() > FLATNESS * size {
+                return false;
+            }
+        }
+    }
+    // Every quad of the net turns the same way as the piece, well away from degenerate:
+    // the Jacobian cannot vanish inside, so the piece does not fold over itself.
+    for i in 0..pu {
+        for j in 0..pv {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
+            for (e1, e2) in [
+                (b - a, c - a),
+                (d - c, d - b),
+                (d - b, a - b),
+                (a - c, d - c),
+            ] {
+                let (l1, l2) = (e1.length(), e2.length());
+                if l1 > 0.0 && l2 > 0.0 && e1.cross(e2).dot(n) < QUAD_SINE * l1 * l2 {
+                    return false;
+                }
+            }
+        }
+    }
+    let along = |e: DVec3, m: DVec3| e.dot(m) >= EDGE_COSINE * e.length() * m.length();
+    for i in 0..=pu {
+        for j in 0..=pv {
+            if i < pu && !along(at(i + 1, j) - at(i, j), eu) {
+                return false;
+            }
+            if j < pv && !along(at(i, j + 1) - at(i, j), ev) {
+                return false;
+            }
+        }
+    }
+    bilinear_close(net, pu, pv)
+}
+
+fn bilinear_close(net: &[DVec4], pu: usize, pv: usize) -> bool {
+    let at = |i: usize, j: usize| net[i * (pv + 1) + j];
+    let (c00, c10, c01, c11) = (
+        at(0, 0).project(),
+        at(pu, 0).project(),
+        at(0, pv).project(),
+        at(pu, pv).project(),
+    );
+    let (lu, lv) = net_extent(net, pu, pv);
+    let size = lu.max(lv);
+    let w0 = at(0, 0).w;
+    (0..=pu).all(|i| {
+        (0..=pv).all(|j| {
+            let (s, t) = (i as f64 / pu as f64, j as f64 / pv as f64);
+            let bl = c00 * ((1.0 - s) * (1.0 - t))
+                + c10 * (s * (1.0 - t))
+                + c01 * ((1.0 - s) * t)
+                + c11 * (s * t);
+            let h = at(i, j);
+            (h.project() - bl).length() <= FLATNESS * size && (h.w / w0 - 1.0).abs() <= 0.5
+        })
+    })
+}
+
+/// A Bezier net with its u and v intervals.
+type HalfPatch = (Vec<DVec4>, (f64, f64), (f64, f64));
+
+/// The two halves of a patch, split at the middle of u (`along_u`) or of v.
+fn split_patch(pa: &Patch, pu: usize, pv: usize, along_u: bool) -> [HalfPatch; 2] {
+    let (nu, nv) = (pu + 1, pv + 1);
+    let mut a = vec![DVec4::ZERO; nu * nv];
+    let mut b = vec![DVec4::ZERO; nu * nv];
+    if along_u {
+        for j in 0..nv {
+            let col: Vec<DVec4> = (0..nu).map(|i| pa.net[i * nv + j]).collect();
+            let (l, r) = de_casteljau_halves(&col);
+            for i in 0..nu {
+                a[i * nv + j] = l[i];
+                b[i * nv + j] = r[i];
+            }
+        }
+        let um = 0.5 * (pa.u.0 + pa.u.1);
+        [(a, (pa.u.0, um), pa.v), (b, (um, pa.u.1), pa.v)]
+    } else {
+        for i in 0..nu {
+            let (l, r) = de_casteljau_halves(&pa.net[i * nv..(i + 1) * nv]);
+            a[i * nv..(i + 1) * nv].copy_from_slice(&l);
+            b[i * nv..(i + 1) * nv].copy_from_slice(&r);
+        }
+        let vm = 0.5 * (pa.v.0 + pa.v.1);
+        [(a, pa.u, (pa.v.0, vm)), (b, pa.u, (vm, pa.v.1))]
+    }
+}
+
+impl<H: Homogeneous> NurbsCurve<H> {
+    /// The point of the curve closest to `p`, its parameter and distance.
+    ///
+    /// ```
+    /// use knotwork::geometry::{circle, Frame};
+    /// use knotwork::math::DVec3;
+    /// let c = circle(&Frame::WORLD, 2.0).unwrap();
+    /// let pr = c.closest_point(DVec3::new(3.0, 3.0, 1.0)).unwrap();
+    /// assert!((pr.point - DVec3::new(2f64.sqrt(), 2f64.sqrt(), 0.0)).length() < 1e-12);
+    /// ```
+    pub fn closest_point(&self, p: H::Point) -> Result<CurveProjection<H::Point>> {
+        if !p.is_finite() {
+            return Err(Error::NotFinite {
+                what: "query point",
+            });
+        }
+        let (a, b) = self.domain();
+        let mut best = CurveProjection {
+            parameter: a,
+            point: self.homogeneous_point(a).project(),
+            distance: f64::INFINITY,
+        };
+        best.distance = (best.point - p).norm();
+        let end = self.homogeneous_point(b).project();
+        if (end - p).norm() < best.distance {
+            best = CurveProjection {
+                parameter: b,
+                point: end,
+                distance: (end - p).norm(),
+            };
+        }
+        // (bound, depth, t0, t1, span, Bezier points)
+        let mut open: Vec<(f64, usize, f64, f64, usize, Vec<H>)> = Vec::new();
+        for seg in self.bezier_segments()? {
+            let (t0, t1) = seg.domain();
+            let span = self.knots().find_span(0.5 * (t0 + t1));
+            let pts = seg.homogeneous_points().to_vec();
+            open.push((bound(&p, &pts), 0, t0, t1, span, pts));
+        }
+        while let Some(i) = nearest(&open, |x| x.0) {
+            let (lb, depth, t0, t1, span, pts) = open.swap_remove(i);
+            if lb >= best.distance {
+                break; // every other piece is farther still
+            }
+            if depth >= MAX_DEPTH || curve_is_flat(&pts) {
+                let seed = flat_seed(&pts, &p, t0, t1);
+                let u = self.newton(p, seed, (t0, t1));
+                let q = self.homogeneous_point(u).project();
+                let d = (q - p).norm();
+                if d < best.distance {
+                    best = CurveProjection {
+                        parameter: u,
+                        point: q,
+                        distance: d,
+                    };
+                }
+                // A minimum at an inner end of the piece: look closer unless at full depth.
+                let inner = (u == t0 && t0 > a) || (u == t1 && t1 < b);
+                if !inner || d == 0.0 || depth >= MAX_DEPTH {
+                    continue;
+                }
+            }
+            let (l, r) = de_casteljau_halves(&pts);
+            let tm = 0.5 * (t0 + t1);
+            open.push((bound(&p, &l), depth + 1, t0, tm, span, l));
+            open.push((bound(&p, &r), depth + 1, tm, t1, span, r));
+        }
+        Ok(best)
+    }
+
+    /// Damped Newton on `f(u) = C'(u) . (C(u) - p)` from `u`, kept in the piece
+    /// `[lo, hi]`; every accepted step brings the curve closer to `p`.
+    fn newton(&self, p: H::Point, mut u: f64, (lo, hi): (f64, f64)) -> f64 {
+        for _ in 0..MAX_NEWTON {
+            let span = self.knots().find_span(u);
+            let d = self.derivatives_in_span(u, 2, span);
+            let r = d[0] - p;
+            let f = d[1].dot(&r);
+            let (dl, rl) = (d[1].norm(), r.norm());
+            if rl == 0.0 || dl == 0.0 || f.abs() <= ZERO_COSINE * dl * rl {
+                return u;
+            }
+            let mut df = d[2].dot(&r) + d[1].dot(&d[1]);
+            if df <= 0.0 || !df.is_finite() {
+                // Not convex here (strong curvature): a Gauss-Newton step instead.
+                df = d[1].dot(&d[1]);
+            }
+            let mut step = -f / df;
+            let mut next = u;
+            for _ in 0..MAX_HALVINGS {
+                next = (u + step).clamp(lo, hi);
+                if (self.homogeneous_point(next).project() - p).norm() <= rl {
+                    break;
+                }
+                step *= 0.5;
+            }
+            if (next - u).abs() <= PARAMETER_STEP * (hi - lo) {
+                return next;
+            }
+            u = next;
+        }
+        u
+    }
+}
+
+impl NurbsSurface3 {
+    /// The point of the surface closest to `p`, its parameters and distance.
+    pub fn closest_point(&self, p: DVec3) -> Result<SurfaceProjection> {
+        if !p.is_finite() {
+            return Err(Error::NotFinite {
+                what: "query point",
+            });
+        }
+        let ((u0, u1), (v0, v1)) = self.domain();
+        let mut best = SurfaceProjection {
+            u: u0,
+            v: v0,
+            point: DVec3::ZERO,
+            distance: f64::INFINITY,
+        };
+        for (u, v) in [(u0, v0), (u1, v0), (u0, v1), (u1, v1)] {
+            let q = self.homogeneous_point(u, v).project();
+            if (q - p).length() < best.distance {
+                best = SurfaceProjection {
+                    u,
+                    v,
+                    point: q,
+                    distance: (q - p).length(),
+                };
+            }
+        }
+        // A good first answer makes the bound prune well: Newton from the best of a
+        // coarse sample (four per knot span).
+        let sample = |k: &crate::nurbs::KnotVector| -> Vec<f64> {
+            let (a, b) = k.domain();
+            let mut out = vec![a];
+            for w in k.distinct().windows(2) {
+                let (lo, hi) = (w[0].0.max(a), w[1].0.min(b));
+                if hi > lo {
+                    out.extend((1..=4).map(|i| lo + (hi - lo) * i as f64 / 4.0));
+                }
+            }
+            out
+        };
+        let (us, vs) = (sample(self.knots_u()), sample(self.knots_v()));
+        let mut first = (f64::INFINITY, u0, v0);
+        self.for_each_grid_point(&us, &vs, |a, b, q| {
+            let d = (q - p).length();
+            if d < first.0 {
+                first = (d, us[a], vs[b]);
+            }
+        })?;
+        let (u, v) = self.newton(p, (first.1, first.2), (u0, u1), (v0, v1));
+        let q = self.homogeneous_point(u, v).project();
+        if (q - p).length() < best.distance {
+            best = SurfaceProjection {
+                u,
+                v,
+                point: q,
+                distance: (q - p).length(),
+            };
+        }
+        let (pu, pv) = (self.degree_u(), self.degree_v());
+        let mut open: Vec<Patch> = Vec::new();
+        for patch in self.bezier_patches()? {
+            let ((a0, a1), (b0, b1)) = patch.domain();
+            let spans = (
+                self.knots_u().find_span(0.5 * (a0 + a1)),
+                self.knots_v().find_span(0.5 * (b0 + b1)),
+            );
+            let net = patch.homogeneous_points().to_vec();
+            open.push(Patch {
+                bound: bound(&p, &net),
+                depth: 0,
+                u: (a0, a1),
+                v: (b0, b1),
+                spans,
+                net,
+            });
+        }
+        while let Some(i) = nearest(&open, |x| x.bound) {
+            let pa = open.swap_remove(i);
+            if pa.bound >= best.distance {
+                break;
+            }
+            if pa.depth >= MAX_DEPTH || patch_is_flat(&pa.net, pu, pv) {
+                // Seed at the best of a 3 x 3 sample of the piece: on a long thin piece the
+                // centre can lie in another basin than a point close to an edge.
+                let mut seed = (pa.u.0, pa.v.0);
+                let mut sd = f64::INFINITY;
+                for a in 0..3 {
+                    for b in 0..3 {
+                        let u = pa.u.0 + (pa.u.1 - pa.u.0) * a as f64 * 0.5;
+                        let v = pa.v.0 + (pa.v.1 - pa.v.0) * b as f64 * 0.5;
+                        let d = (self.homogeneous_point(u, v).project() - p).length();
+                        if d < sd {
+                            (seed, sd) = ((u, v), d);
+                        }
+                    }
+                }
+                let (u, v) = self.newton(p, seed, pa.u, pa.v);
+                let q = self.homogeneous_point(u, v).project();
+                let d = (q - p).length();
+                if d < best.distance {
+                    best = SurfaceProjection {
+                        u,
+                        v,
+                        point: q,
+                        distance: d,
+                    };
+                }
+                // A minimum on the piece's inner boundary may be a corner artefact of the
+                // piece's twist, not of the surface: look closer unless at full depth.
+                let inner = |t: f64, (lo, hi): (f64, f64), (a, b): (f64, f64)| {
+                    (t == lo && lo > a) || (t == hi && hi < b)
+                };
+                let ((du0, du1), (dv0, dv1)) = self.domain();
+                let on_inner = inner(u, pa.u, (du0, du1)) || inner(v, pa.v, (dv0, dv1));
+                if !on_inner || d == 0.0 || pa.depth >= MAX_DEPTH {
+                    continue;
+                }
+            }
+            // Split across the longer direction of the net.
+            let (lu, lv) = net_extent(&pa.net, pu, pv);
+            for (net, u, v) in split_patch(&pa, pu, pv, lu >= lv) {
+                open.push(Patch {
+                    bound: bound(&p, &net),
+                    depth: pa.depth + 1,
+                    u,
+                    v,
+                    spans: pa.spans,
+                    net,
+                });
+            }
+        }
+        Ok(best)
+    }
+
+    /// Damped, projected Newton on `(S_u . r, S_v . r) = 0` (eq. 6.6) from a seed, kept
+    /// in the piece `[ulo, uhi] x [vlo, vhi]`; every accepted step brings the surface
+    /// closer to `p`. A minimum on the piece's boundary is the neighbour piece's to refine.
+    fn newton(
+        &self,
+        p: DVec3,
+        (mut u, mut v): (f64, f64),
+        (ulo, uhi): (f64, f64),
+        (vlo, vhi): (f64, f64),
+    ) -> (f64, f64) {
+        for _ in 0..MAX_NEWTON {
+            let sp = (self.knots_u().find_span(u), self.knots_v().find_span(v));
+            let d = self.derivatives_in_spans(u, v, 2, sp);
+            let r = d[0][0] - p;
+            let (su, sv) = (d[1][0], d[0][1]);
+            let (f, g) = (su.dot(r), sv.dot(r));
+            let rl = r.length();
+            if rl == 0.0
+                || (f.abs() <= ZERO_COSINE * su.length() * rl
+                    && g.abs() <= ZERO_COSINE * sv.length() * rl)
+            {
+                break;
+            }
+            let j00 = su.dot(su) + r.dot(d[2][0]);
+            let j01 = su.dot(sv) + r.dot(d[1][1]);
+            let j11 = sv.dot(sv) + r.dot(d[0][2]);
+            let det = j00 * j11 - j01 * j01;
+            // Newton where the Hessian is positive definite, Gauss-Newton elsewhere.
+            let (mut du, mut dv) = if det > 0.0 && j00 > 0.0 && det.is_finite() {
+                ((-f * j11 + g * j01) / det, (-g * j00 + f * j01) / det)
+            } else {
+                let (a, b, c) = (su.dot(su), su.dot(sv), sv.dot(sv));
+                let det = a * c - b * b;
+                if det > 0.0 {
+                    ((-f * c + g * b) / det, (-g * a + f * b) / det)
+                } else {
+                    let s = 1.0 / (a + c).max(f64::MIN_POSITIVE);
+                    (-f * s, -g * s)
+                }
+            };
+            // At a piece boundary with the step pointing out, hold that parameter and
+            // take the one-dimensional step in the other (projected Newton).
+            let (a, c) = (su.dot(su), sv.dot(sv));
+            // A bound is active where the descent direction (-f, -g) points out of the piece.
+            let out_u = (u <= ulo && f > 0.0) || (u >= uhi && f < 0.0);
+            let out_v = (v <= vlo && g > 0.0) || (v >= vhi && g < 0.0);
+            if out_u && !out_v {
+                du = 0.0;
+                dv = -g
+                    / if j11 > 0.0 {
+                        j11
+                    } else {
+                        c.max(f64::MIN_POSITIVE)
+                    };
+            } else if out_v && !out_u {
+                dv = 0.0;
+                du = -f
+                    / if j00 > 0.0 {
+                        j00
+                    } else {
+                        a.max(f64::MIN_POSITIVE)
+                    };
+            } else if out_u && out_v {
+                break; // both bounds active: a constrained minimum (KKT point)
+            }
+            let (mut nu, mut nv) = (u, v);
+            for _ in 0..MAX_HALVINGS {
+                nu = (u + du).clamp(ulo, uhi);
+                nv = (v + dv).clamp(vlo, vhi);
+                if (self.homogeneous_point(nu, nv).project() - p).length() <= rl {
+                    break;
+                }
+                du *= 0.5;
+                dv *= 0.5;
+            }
+            let done = (nu - u).abs() <= PARAMETER_STEP * (uhi - ulo)
+                && (nv - v).abs() <= PARAMETER_STEP * (vhi - vlo);
+            u = nu;
+            v = nv;
+            if done {
+                break;
+            }
+        }
+        (u, v)
+    }
+}

@@ -1,0 +1,14 @@
+//! Layer 3: the curves and surfaces a B-rep uses, and the geometry computed on them:
+//! frames, exact conics, closest points, differential geometry.
+
+mod closest;
+mod conic;
+mod continuity;
+mod differential;
+mod frame;
+
+pub use closest::{CurveProjection, SurfaceProjection};
+pub use conic::{circle, circular_arc, ellipse, ellipse_arc, line_segment};
+pub use continuity::{classify_joint, Continuity};
+pub use differential::{CurveFrame, SurfaceCurvature};
+pub use frame::Frame;

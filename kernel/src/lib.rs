@@ -1,0 +1,13 @@
+//! knotwork: a boundary-representation CAD kernel with trimmed NURBS.
+//!
+//! Layers (lower never imports higher): [`math`] (tolerances, control-point spaces,
+//! solves), [`nurbs`] (knot vectors, basis functions, curves and surfaces over
+//! homogeneous points), [`geometry`] (conics, closest points, differential geometry).
+//! The kernel does no I/O.
+
+pub mod error;
+pub mod geometry;
+pub mod math;
+pub mod nurbs;
+
+pub use error::{Direction, Error, Result};

@@ -1,0 +1,13 @@
+//! Layer 1: validated tolerances, control-point vector spaces, small dense solves.
+
+mod binomial;
+mod control_point;
+mod solve;
+mod tolerance;
+
+pub use binomial::binomial;
+pub use control_point::{ControlPoint, Homogeneous};
+pub use solve::solve_dense;
+pub use tolerance::Tolerance;
+
+pub use glam::{DVec2, DVec3, DVec4};

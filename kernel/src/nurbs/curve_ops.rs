@@ -1,0 +1,215 @@
+//! Knot and degree operations on curves: insertion, refinement, removal, elevation,
+//! clamping, splitting, Bezier decomposition, reversal, reparametrization.
+
+use super::blocks::{Blocks, One};
+use super::clamp::clamp;
+use super::curve::NurbsCurve;
+use super::elevate::elevate_degree;
+use super::insert::{insert_knot, span_and_multiplicity};
+use super::knots::KnotVector;
+use super::refine::refine_knots;
+use super::remove::{homogeneous_tolerance, remove_knot};
+use crate::math::{Homogeneous, Tolerance};
+use crate::{Error, Result};
+
+impl<H: Homogeneous> NurbsCurve<H> {
+    fn blocks(&self) -> Blocks<H, One> {
+        Blocks::from_vec(self.points.clone(), One)
+    }
+
+    fn with(knots: Vec<f64>, degree: usize, pts: Blocks<H, One>) -> Result<Self> {
+        Ok(NurbsCurve::from_parts(
+            KnotVector::new(knots, degree)?,
+            pts.data,
+        ))
+    }
+
+    /// Inserts `u` `times` times (The NURBS Book, A5.1). The geometry is unchanged.
+    pub fn insert_knot(&self, u: f64, times: usize) -> Result<Self> {
+        let p = self.degree();
+        let (k, q) = insert_knot(p, self.knots.as_slice(), &self.blocks(), u, times)?;
+        Self::with(k, p, q)
+    }
+
+    /// Inserts all of the sorted knots `x` at once (A5.4). The geometry is unchanged.
+    pub fn refine_knots(&self, x: &[f64]) -> Result<Self> {
+        let (k, q) = refine_knots(self.degree(), self.knots.as_slice(), &self.blocks(), x)?;
+        Ok(NurbsCurve::from_parts(k, q.data))
+    }
+
+    /// Removes the interior knot `u` up to `times` times while the curve moves by no more
+    /// than `tolerance` (A5.8, with the homogeneous bound of eq. 5.30). Returns the curve
+    /// and the number of removals made; [`Error::KnotRemovalFailed`] when none was possible.
+    pub fn remove_knot(&self, u: f64, times: usize, tolerance: Tolerance) -> Result<(Self, usize)> {
+        let p = self.degree();
+        let k = self.knots.as_slice();
+        let (a, b) = self.domain();
+        if !(u > a && u < b) {
+            return Err(Error::NotAnInteriorKnot { value: u });
+        }
+        let (r, s) = span_and_multiplicity(k, u);
+        if s == 0 {
+            return Err(Error::NotAnInteriorKnot { value: u });
+        }
+        let tol = homogeneous_tolerance(&self.points, tolerance.get());
+        let (t, knots, pts) = remove_knot(p, k, &self.blocks(), u, r, s, times.min(s), tol);
+        if t == 0 {
+            return Err(Error::KnotRemovalFailed {
+                value: u,
+                requested: times,
+                removed: 0,
+                tolerance: tolerance.get(),
+            });
+        }
+        Ok((Self::with(knots, p, pts)?, t))
+    }
+
+    /// The same curve with both ends clamped (end knots of multiplicity `p + 1`), the
+    /// domain and geometry unchanged.
+    pub fn clamped(&self) -> Result<Self> {
+        if self.knots.is_clamped() {
+            return Ok(self.clone());
+        }
+        let (k, q) = clamp(self.degree(), self.knots.as_slice(), &self.blocks())?;
+        Self::with(k, self.degree(), q)
+    }
+
+    /// Raises the degree by `by` (A5.9). Unclamped curves are clamped first.
+    pub fn elevate_degree(&self, by: usize) -> Result<Self> {
+        let p = self.degree();
+        super::curve::check_degree(p + by)?;
+        let c = self.clamped()?;
+        let (k, q) = elevate_degree(p, c.knots.as_slice(), &c.blocks(), by);
+        Self::with(k, p + by, q)
+    }
+
+    /// Splits at `u` in `[a, b]` into the piece on `[a, u]` and the piece on `[u, b]`;
+    /// a piece whose domain would be empty (at an end) is `None`.
+    fn split_raw(&self, u: f64) -> Result<(Option<Self>, Option<Self>)> {
+        let p = self.degree();
+        let (a, b) = self.domain();
+        let s = self.knots.multiplicity(u);
+        let c = if s < p {
+            self.refine_knots(&vec![u; p - s])?
+        } else {
+            self.clone()
+        };
+        let k = c.knots.as_slice();
+        // u now has multiplicity >= p; the piece on [a, u] keeps the knots below u and
+        // ends with p + 1 copies of u, the piece on [u, b] starts with them.
+        let first_u = k.partition_point(|&x| x < u);
+        let after_u = k.partition_point(|&x| x <= u);
+        let left = if u > a {
+            let mut lk: Vec<f64> = k[..first_u].to_vec();
+            lk.extend(std::iter::repeat_n(u, p + 1));
+            let n = lk.len() - p - 1;
+            Some(NurbsCurve::from_parts(
+                KnotVector::new(lk, p)?,
+                c.points[..n].to_vec(),
+            ))
+        } else {
+            None
+        };
+        let right = if u < b {
+            let mut rk = vec![u; p + 1];
+            rk.extend_from_slice(&k[after_u..]);
+            let n = rk.len() - p - 1;
+            let np = c.points.len();
+            Some(NurbsCurve::from_parts(
+                KnotVector::new(rk, p)?,
+                c.points[np - n..].to_vec(),
+            ))
+        } else {
+            None
+        };
+        Ok((left, right))
+    }
+
+    /// Splits the curve at an interior parameter `u` into two curves that join there.
+    pub fn split(&self, u: f64) -> Result<(Self, Self)> {
+        let (a, b) = self.domain();
+        if !u.is_finite() {
+            return Err(Error::ParameterNotFinite { value: u });
+        }
+        if !(u > a && u < b) {
+            return Err(Error::ParameterOutOfDomain {
+                value: u,
+                start: a,
+                end: b,
+            });
+        }
+        match self.split_raw(u)? {
+            (Some(l), Some(r)) => Ok((l, r)),
+            // u is strictly inside the domain, so both pieces exist
+            _ => Err(Error::ParameterOutOfDomain {
+                value: u,
+                start: a,
+                end: b,
+            }),
+        }
+    }
+
+    /// The Bezier segments of the curve, one per non-empty knot span, in order
+    /// (The NURBS Book, A5.6 by refinement): each has `p + 1` control points.
+    pub fn bezier_segments(&self) -> Result<Vec<Self>> {
+        let p = self.degree();
+        let c = self.clamped()?;
+        let mut x = Vec::new();
+        for (v, m) in c.knots.distinct() {
+            let (a, b) = c.domain();
+            if v > a && v < b && m < p {
+                x.extend(std::iter::repeat_n(v, p - m));
+            }
+        }
+        let c = c.refine_knots(&x)?;
+        let mut out = Vec::new();
+        let k = c.knots.as_slice();
+        let breaks: Vec<f64> = c.knots.distinct().into_iter().map(|(v, _)| v).collect();
+        for (i, w) in breaks.windows(2).enumerate() {
+            let mut kk = vec![w[0]; p + 1];
+            kk.extend(std::iter::repeat_n(w[1], p + 1));
+            let first = i * p;
+            let _ = k;
+            out.push(NurbsCurve::from_parts(
+                KnotVector::new(kk, p)?,
+                c.points[first..first + p + 1].to_vec(),
+            ));
+        }
+        Ok(out)
+    }
+
+    /// The same point set traversed the other way: `C'(u) = C(a + b - u)`.
+    pub fn reversed(&self) -> Self {
+        let (a, b) = self.domain();
+        let k: Vec<f64> = self
+            .knots
+            .as_slice()
+            .iter()
+            .rev()
+            .map(|&u| a + b - u)
+            .collect();
+        let mut pts = self.points.clone();
+        pts.reverse();
+        // Reversal of a valid vector is valid (same gaps, same multiplicities).
+        NurbsCurve::from_parts(KnotVector::from_trusted(k, self.degree()), pts)
+    }
+
+    /// The same curve over the domain `[start, end]` (a linear map of the knots).
+    pub fn reparametrized(&self, start: f64, end: f64) -> Result<Self> {
+        if !(start.is_finite() && end.is_finite()) || end <= start {
+            return Err(Error::EmptyDomain { start, end });
+        }
+        let (a, b) = self.domain();
+        let s = (end - start) / (b - a);
+        let k: Vec<f64> = self
+            .knots
+            .as_slice()
+            .iter()
+            .map(|&u| start + (u - a) * s)
+            .collect();
+        Ok(NurbsCurve::from_parts(
+            KnotVector::new(k, self.degree())?,
+            self.points.clone(),
+        ))
+    }
+}

@@ -1,0 +1,391 @@
+//! Tensor-product NURBS surfaces over homogeneous control nets.
+
+use super::basis::{basis_derivatives, basis_functions, derivative_table, MAX_DEGREE};
+use super::curve::{check_degree, check_homogeneous, to_homogeneous, NurbsCurve};
+use super::knots::KnotVector;
+use crate::math::{binomial, ControlPoint, DVec3, DVec4, Homogeneous};
+use crate::{Direction, Error, Result};
+
+/// A NURBS surface. The control net is stored row-major: `points[i * count_v + j]` is the
+/// control point with u index `i` and v index `j`, in homogeneous form `(w P, w)`.
+///
+/// Invariants: both knot vectors valid for their degree and counts, every weight finite
+/// and positive, every coordinate finite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NurbsSurface<H: Homogeneous> {
+    pub(crate) knots_u: KnotVector,
+    pub(crate) knots_v: KnotVector,
+    pub(crate) points: Vec<H>,
+}
+
+/// A surface in model space.
+pub type NurbsSurface3 = NurbsSurface<DVec4>;
+
+impl<H: Homogeneous> NurbsSurface<H> {
+    /// Builds a surface from a flat row-major net of Cartesian points (`count_u x count_v`)
+    /// and optional weights, validating degrees, knots, coordinates and weights.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        degree_u: usize,
+        degree_v: usize,
+        knots_u: Vec<f64>,
+        knots_v: Vec<f64>,
+        count_u: usize,
+        count_v: usize,
+        points: Vec<H::Point>,
+        weights: Option<Vec<f64>>,
+    ) -> Result<Self> {
+        check_degree(degree_u).map_err(|e| e.in_direction(Direction::U))?;
+        check_degree(degree_v).map_err(|e| e.in_direction(Direction::V))?;
+        let knots_u = KnotVector::for_control_points(knots_u, degree_u, count_u)
+            .map_err(|e| e.in_direction(Direction::U))?;
+        let knots_v = KnotVector::for_control_points(knots_v, degree_v, count_v)
+            .map_err(|e| e.in_direction(Direction::V))?;
+        if points.len() != count_u * count_v {
+            return Err(Error::LengthMismatch {
+                what: "control net",
+                expected: count_u * count_v,
+                found: points.len(),
+            });
+        }
+        let points = to_homogeneous(&points, weights.as_deref())?;
+        Ok(NurbsSurface {
+            knots_u,
+            knots_v,
+            points,
+        })
+    }
+
+    /// Builds a surface from nested rows `net[i][j]` (u index i, v index j).
+    pub fn from_net(
+        degree_u: usize,
+        degree_v: usize,
+        knots_u: Vec<f64>,
+        knots_v: Vec<f64>,
+        net: &[Vec<H::Point>],
+        weights: Option<&[Vec<f64>]>,
+    ) -> Result<Self> {
+        let nu = net.len();
+        let nv = net.first().map_or(0, |r| r.len());
+        let mut flat = Vec::with_capacity(nu * nv);
+        for (row, r) in net.iter().enumerate() {
+            if r.len() != nv {
+                return Err(Error::RaggedControlNet {
+                    row,
+                    expected: nv,
+                    found: r.len(),
+                });
+            }
+            flat.extend_from_slice(r);
+        }
+        let w = match weights {
+            None => None,
+            Some(ws) => {
+                if ws.len() != nu {
+                    return Err(Error::LengthMismatch {
+                        what: "weight rows",
+                        expected: nu,
+                        found: ws.len(),
+                    });
+                }
+                let mut f = Vec::with_capacity(nu * nv);
+                for (row, r) in ws.iter().enumerate() {
+                    if r.len() != nv {
+                        return Err(Error::RaggedControlNet {
+                            row,
+                            expected: nv,
+                            found: r.len(),
+                        });
+                    }
+                    f.extend_from_slice(r);
+                }
+                Some(f)
+            }
+        };
+        Self::new(degree_u, degree_v, knots_u, knots_v, nu, nv, flat, w)
+    }
+
+    /// Builds a surface from a flat homogeneous net.
+    pub fn from_homogeneous(
+        degree_u: usize,
+        degree_v: usize,
+        knots_u: Vec<f64>,
+        knots_v: Vec<f64>,
+        count_u: usize,
+        count_v: usize,
+        points: Vec<H>,
+    ) -> Result<Self> {
+        check_degree(degree_u).map_err(|e| e.in_direction(Direction::U))?;
+        check_degree(degree_v).map_err(|e| e.in_direction(Direction::V))?;
+        let knots_u = KnotVector::for_control_points(knots_u, degree_u, count_u)
+            .map_err(|e| e.in_direction(Direction::U))?;
+        let knots_v = KnotVector::for_control_points(knots_v, degree_v, count_v)
+            .map_err(|e| e.in_direction(Direction::V))?;
+        if points.len() != count_u * count_v {
+            return Err(Error::LengthMismatch {
+                what: "control net",
+                expected: count_u * count_v,
+                found: points.len(),
+            });
+        }
+        check_homogeneous(&points, 0)?;
+        Ok(NurbsSurface {
+            knots_u,
+            knots_v,
+            points,
+        })
+    }
+
+    pub(crate) fn from_parts(knots_u: KnotVector, knots_v: KnotVector, points: Vec<H>) -> Self {
+        debug_assert_eq!(
+            knots_u.control_point_count() * knots_v.control_point_count(),
+            points.len()
+        );
+        NurbsSurface {
+            knots_u,
+            knots_v,
+            points,
+        }
+    }
+
+    /// Degree in u.
+    pub fn degree_u(&self) -> usize {
+        self.knots_u.degree()
+    }
+    /// Degree in v.
+    pub fn degree_v(&self) -> usize {
+        self.knots_v.degree()
+    }
+    /// Knot vector in u.
+    pub fn knots_u(&self) -> &KnotVector {
+        &self.knots_u
+    }
+    /// Knot vector in v.
+    pub fn knots_v(&self) -> &KnotVector {
+        &self.knots_v
+    }
+    /// Number of control points in u.
+    pub fn count_u(&self) -> usize {
+        self.knots_u.control_point_count()
+    }
+    /// Number of control points in v.
+    pub fn count_v(&self) -> usize {
+        self.knots_v.control_point_count()
+    }
+    /// The homogeneous net, row-major.
+    pub fn homogeneous_points(&self) -> &[H] {
+        &self.points
+    }
+    /// The Cartesian control point `(i, j)`.
+    pub fn control_point(&self, i: usize, j: usize) -> H::Point {
+        self.points[i * self.count_v() + j].project()
+    }
+    /// The weight of control point `(i, j)`.
+    pub fn weight(&self, i: usize, j: usize) -> f64 {
+        self.points[i * self.count_v() + j].weight()
+    }
+    /// True when some weight differs from 1.
+    pub fn is_rational(&self) -> bool {
+        self.points.iter().any(|h| h.weight() != 1.0)
+    }
+    /// The parameter domain `((u0, u1), (v0, v1))`.
+    pub fn domain(&self) -> ((f64, f64), (f64, f64)) {
+        (self.knots_u.domain(), self.knots_v.domain())
+    }
+
+    fn check(&self, u: f64, v: f64) -> Result<()> {
+        self.knots_u
+            .check_parameter(u)
+            .map_err(|e| e.in_direction(Direction::U))?;
+        self.knots_v
+            .check_parameter(v)
+            .map_err(|e| e.in_direction(Direction::V))
+    }
+
+    pub(crate) fn homogeneous_point(&self, u: f64, v: f64) -> H {
+        let (p, q) = (self.degree_u(), self.degree_v());
+        let nv = self.count_v();
+        let su = self.knots_u.find_span(u);
+        let sv = self.knots_v.find_span(v);
+        let mut bu = [0.0; MAX_DEGREE + 1];
+        let mut bv = [0.0; MAX_DEGREE + 1];
+        basis_functions(self.knots_u.as_slice(), su, u, p, &mut bu);
+        basis_functions(self.knots_v.as_slice(), sv, v, q, &mut bv);
+        let mut s = H::ZERO;
+        for k in 0..=p {
+            let row = (su - p + k) * nv + sv - q;
+            let mut t = H::ZERO;
+            for l in 0..=q {
+                t = t + self.points[row + l] * bv[l];
+            }
+            s = s + t * bu[k];
+        }
+        s
+    }
+
+    /// The point at `(u, v)` (The NURBS Book, A4.3).
+    pub fn point(&self, u: f64, v: f64) -> Result<H::Point> {
+        self.check(u, v)?;
+        Ok(self.homogeneous_point(u, v).project())
+    }
+
+    /// Homogeneous partial derivatives up to total order `d` (A3.6) of the patch of the
+    /// given knot spans: `out[k][l]` is `d^(k+l) A / du^k dv^l`.
+    pub(crate) fn homogeneous_derivatives_in_spans(
+        &self,
+        u: f64,
+        v: f64,
+        d: usize,
+        (su, sv): (usize, usize),
+    ) -> Vec<Vec<H>> {
+        let (p, q) = (self.degree_u(), self.degree_v());
+        let nv = self.count_v();
+        let du = d.min(p);
+        let dv = d.min(q);
+        let mut nu_d = derivative_table(du);
+        let mut nv_d = derivative_table(dv);
+        basis_derivatives(self.knots_u.as_slice(), su, u, p, du, &mut nu_d);
+        basis_derivatives(self.knots_v.as_slice(), sv, v, q, dv, &mut nv_d);
+        let mut out = vec![vec![H::ZERO; d + 1]; d + 1];
+        let mut temp = vec![H::ZERO; q + 1];
+        for k in 0..=du {
+            for (s, t) in temp.iter_mut().enumerate() {
+                let mut acc = H::ZERO;
+                for r in 0..=p {
+                    acc = acc + self.points[(su - p + r) * nv + sv - q + s] * nu_d[k][r];
+                }
+                *t = acc;
+            }
+            let dd = (d - k).min(dv);
+            for l in 0..=dd {
+                let mut acc = H::ZERO;
+                for (s, t) in temp.iter().enumerate() {
+                    acc = acc + *t * nv_d[l][s];
+                }
+                out[k][l] = acc;
+            }
+        }
+        out
+    }
+
+    /// Partial derivatives up to total order `d` (A3.6 + A4.4): `out[k][l]` is
+    /// `d^(k+l) S / du^k dv^l` for `k + l <= d` (entries beyond are zero).
+    pub fn derivatives(&self, u: f64, v: f64, d: usize) -> Result<Vec<Vec<H::Point>>> {
+        self.check(u, v)?;
+        let spans = (self.knots_u.find_span(u), self.knots_v.find_span(v));
+        Ok(self.derivatives_in_spans(u, v, d, spans))
+    }
+
+    /// Partial derivatives of the patch of knot spans `spans` at `(u, v)` (unchecked).
+    pub(crate) fn derivatives_in_spans(
+        &self,
+        u: f64,
+        v: f64,
+        d: usize,
+        spans: (usize, usize),
+    ) -> Vec<Vec<H::Point>> {
+        let a = self.homogeneous_derivatives_in_spans(u, v, d, spans);
+        let w00 = a[0][0].weight();
+        let mut skl = vec![vec![<H::Point as ControlPoint>::ZERO; d + 1]; d + 1];
+        for k in 0..=d {
+            for l in 0..=d - k {
+                let mut v = a[k][l].weighted_part();
+                for j in 1..=l {
+                    v = v - skl[k][l - j] * (binomial(l, j) * a[0][j].weight());
+                }
+                for i in 1..=k {
+                    v = v - skl[k - i][l] * (binomial(k, i) * a[i][0].weight());
+                    let mut v2 = <H::Point as ControlPoint>::ZERO;
+                    for j in 1..=l {
+                        v2 = v2 + skl[k - i][l - j] * (binomial(l, j) * a[i][j].weight());
+                    }
+                    v = v - v2 * binomial(k, i);
+                }
+                skl[k][l] = v * (1.0 / w00);
+            }
+        }
+        skl
+    }
+
+    /// The iso-parametric curve at fixed `u` (a curve in v) or fixed `v` (a curve in u).
+    pub fn iso_curve(&self, direction: Direction, t: f64) -> Result<NurbsCurve<H>> {
+        let (nu, nv) = (self.count_u(), self.count_v());
+        match direction {
+            Direction::U => {
+                // fixed u: contract the u direction
+                self.knots_u
+                    .check_parameter(t)
+                    .map_err(|e| e.in_direction(Direction::U))?;
+                let p = self.degree_u();
+                let s = self.knots_u.find_span(t);
+                let mut b = [0.0; MAX_DEGREE + 1];
+                basis_functions(self.knots_u.as_slice(), s, t, p, &mut b);
+                let pts = (0..nv)
+                    .map(|j| {
+                        (0..=p).fold(H::ZERO, |acc, k| {
+                            acc + self.points[(s - p + k) * nv + j] * b[k]
+                        })
+                    })
+                    .collect();
+                Ok(NurbsCurve::from_parts(self.knots_v.clone(), pts))
+            }
+            Direction::V => {
+                self.knots_v
+                    .check_parameter(t)
+                    .map_err(|e| e.in_direction(Direction::V))?;
+                let q = self.degree_v();
+                let s = self.knots_v.find_span(t);
+                let mut b = [0.0; MAX_DEGREE + 1];
+                basis_functions(self.knots_v.as_slice(), s, t, q, &mut b);
+                let pts = (0..nu)
+                    .map(|i| {
+                        (0..=q).fold(H::ZERO, |acc, l| {
+                            acc + self.points[i * nv + s - q + l] * b[l]
+                        })
+                    })
+                    .collect();
+                Ok(NurbsCurve::from_parts(self.knots_u.clone(), pts))
+            }
+        }
+    }
+
+    /// Maps every Cartesian control point through `f`, keeping weights (exact for affine maps).
+    pub fn map_points(&self, f: impl Fn(H::Point) -> H::Point) -> Result<Self> {
+        let pts: Vec<H> = self
+            .points
+            .iter()
+            .map(|h| H::weighted(f(h.project()), h.weight()))
+            .collect();
+        check_homogeneous(&pts, 0)?;
+        Ok(NurbsSurface {
+            knots_u: self.knots_u.clone(),
+            knots_v: self.knots_v.clone(),
+            points: pts,
+        })
+    }
+
+    /// Largest control point distance from the origin (a size for relative checks).
+    pub fn size(&self) -> f64 {
+        self.points
+            .iter()
+            .map(|h| h.project().norm())
+            .fold(0.0, f64::max)
+    }
+}
+
+impl NurbsSurface3 {
+    /// The unit normal `S_u x S_v / |S_u x S_v|` at `(u, v)`; [`Error::Degenerate`] where
+    /// the partial derivatives are parallel (a pole or a cusp).
+    pub fn normal(&self, u: f64, v: f64) -> Result<DVec3> {
+        let d = self.derivatives(u, v, 1)?;
+        let n = d[1][0].cross(d[0][1]);
+        let len = n.length();
+        if len <= f64::MIN_POSITIVE || !len.is_finite() {
+            return Err(Error::Degenerate {
+                what: "surface normal",
+                why: "the partial derivatives are parallel",
+            });
+        }
+        Ok(n / len)
+    }
+}
