@@ -59,6 +59,12 @@ pub enum Error {
         multiplicity: usize,
         max: usize,
     },
+    #[error("{what}: {count} is more than the supported {max}")]
+    TooLarge {
+        what: &'static str,
+        count: usize,
+        max: usize,
+    },
     #[error("the parameter domain [{start}, {end}] is empty")]
     EmptyDomain { start: f64, end: f64 },
     #[error("weight {index} is {weight}; weights must be finite and positive")]

@@ -300,19 +300,21 @@ impl<H: Homogeneous> NurbsCurve<H> {
             }
             if depth >= MAX_DEPTH || curve_is_flat(&pts) {
                 let seed = flat_seed(&pts, &p, t0, t1);
-                let u = self.newton(p, seed, (t0, t1));
-                let q = self.homogeneous_point(u).project();
+                let u = self.newton(p, seed, (t0, t1), span);
+                let q = self.derivatives_in_span(u, 0, span)[0];
                 let d = (q - p).norm();
-                if d < best.distance {
+                let improved = d < best.distance;
+                if improved {
                     best = CurveProjection {
                         parameter: u,
                         point: q,
                         distance: d,
                     };
                 }
-                // A minimum at an inner end of the piece: look closer unless at full depth.
+                // A new best at an inner end of the piece may hide a better point inside
+                // it: look closer unless at full depth.
                 let inner = (u == t0 && t0 > a) || (u == t1 && t1 < b);
-                if !inner || d == 0.0 || depth >= MAX_DEPTH {
+                if !(improved && inner) || d == 0.0 || depth >= MAX_DEPTH {
                     continue;
                 }
             }
@@ -326,9 +328,8 @@ impl<H: Homogeneous> NurbsCurve<H> {
 
     /// Damped Newton on `f(u) = C'(u) . (C(u) - p)` from `u`, kept in the piece
     /// `[lo, hi]`; every accepted step brings the curve closer to `p`.
-    fn newton(&self, p: H::Point, mut u: f64, (lo, hi): (f64, f64)) -> f64 {
+    fn newton(&self, p: H::Point, mut u: f64, (lo, hi): (f64, f64), span: usize) -> f64 {
         for _ in 0..MAX_NEWTON {
-            let span = self.knots().find_span(u);
             let d = self.derivatives_in_span(u, 2, span);
             let r = d[0] - p;
             let f = d[1].dot(&r);
@@ -345,7 +346,7 @@ impl<H: Homogeneous> NurbsCurve<H> {
             let mut next = u;
             for _ in 0..MAX_HALVINGS {
                 next = (u + step).clamp(lo, hi);
-                if (self.homogeneous_point(next).project() - p).norm() <= rl {
+                if (self.derivatives_in_span(next, 0, span)[0] - p).norm() <= rl {
                     break;
                 }
                 step *= 0.5;
@@ -406,7 +407,7 @@ impl NurbsSurface3 {
                 first = (d, us[a], vs[b]);
             }
         })?;
-        let (u, v) = self.newton(p, (first.1, first.2), (u0, u1), (v0, v1));
+        let (u, v) = self.newton(p, (first.1, first.2), (u0, u1), (v0, v1), None);
         let q = self.homogeneous_point(u, v).project();
         if (q - p).length() < best.distance {
             best = SurfaceProjection {
@@ -448,16 +449,17 @@ impl NurbsSurface3 {
                     for b in 0..3 {
                         let u = pa.u.0 + (pa.u.1 - pa.u.0) * a as f64 * 0.5;
                         let v = pa.v.0 + (pa.v.1 - pa.v.0) * b as f64 * 0.5;
-                        let d = (self.homogeneous_point(u, v).project() - p).length();
+                        let d = (self.derivatives_in_spans(u, v, 0, pa.spans)[0][0] - p).length();
                         if d < sd {
                             (seed, sd) = ((u, v), d);
                         }
                     }
                 }
-                let (u, v) = self.newton(p, seed, pa.u, pa.v);
-                let q = self.homogeneous_point(u, v).project();
+                let (u, v) = self.newton(p, seed, pa.u, pa.v, Some(pa.spans));
+                let q = self.derivatives_in_spans(u, v, 0, pa.spans)[0][0];
                 let d = (q - p).length();
-                if d < best.distance {
+                let improved = d < best.distance;
+                if improved {
                     best = SurfaceProjection {
                         u,
                         v,
@@ -465,14 +467,14 @@ impl NurbsSurface3 {
                         distance: d,
                     };
                 }
-                // A minimum on the piece's inner boundary may be a corner artefact of the
+                // A new best on the piece's inner boundary may be a corner artefact of the
                 // piece's twist, not of the surface: look closer unless at full depth.
                 let inner = |t: f64, (lo, hi): (f64, f64), (a, b): (f64, f64)| {
                     (t == lo && lo > a) || (t == hi && hi < b)
                 };
                 let ((du0, du1), (dv0, dv1)) = self.domain();
                 let on_inner = inner(u, pa.u, (du0, du1)) || inner(v, pa.v, (dv0, dv1));
-                if !on_inner || d == 0.0 || pa.depth >= MAX_DEPTH {
+                if !(improved && on_inner) || d == 0.0 || pa.depth >= MAX_DEPTH {
                     continue;
                 }
             }
@@ -501,10 +503,15 @@ impl NurbsSurface3 {
         (mut u, mut v): (f64, f64),
         (ulo, uhi): (f64, f64),
         (vlo, vhi): (f64, f64),
+        sp: Option<(usize, usize)>,
     ) -> (f64, f64) {
+        // The piece's own patch, so derivatives on its edges are one-sided from inside
+        // (at a crease the other side's derivatives would point elsewhere).
+        let at = |u: f64, v: f64| {
+            sp.unwrap_or_else(|| (self.knots_u().find_span(u), self.knots_v().find_span(v)))
+        };
         for _ in 0..MAX_NEWTON {
-            let sp = (self.knots_u().find_span(u), self.knots_v().find_span(v));
-            let d = self.derivatives_in_spans(u, v, 2, sp);
+            let d = self.derivatives_in_spans(u, v, 2, at(u, v));
             let r = d[0][0] - p;
             let (su, sv) = (d[1][0], d[0][1]);
             let (f, g) = (su.dot(r), sv.dot(r));
@@ -561,7 +568,7 @@ impl NurbsSurface3 {
             for _ in 0..MAX_HALVINGS {
                 nu = (u + du).clamp(ulo, uhi);
                 nv = (v + dv).clamp(vlo, vhi);
-                if (self.homogeneous_point(nu, nv).project() - p).length() <= rl {
+                if (self.derivatives_in_spans(nu, nv, 0, at(nu, nv))[0][0] - p).length() <= rl {
                     break;
                 }
                 du *= 0.5;

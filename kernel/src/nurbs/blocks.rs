@@ -81,15 +81,6 @@ impl<P: ControlPoint, W: Width> Blocks<P, W> {
         }
     }
 
-    /// Largest point distance between block `i` here and block `j` of `other`.
-    pub fn distance(&self, i: usize, other: &Blocks<P, W>, j: usize) -> f64 {
-        self.block(i)
-            .iter()
-            .zip(other.block(j))
-            .map(|(a, b)| (*a - *b).norm())
-            .fold(0.0, f64::max)
-    }
-
     pub fn truncate(&mut self, count: usize) {
         self.data.truncate(count * self.width.get());
     }

@@ -3,8 +3,61 @@
 use super::blocks::{Blocks, Width};
 use crate::math::{binomial, ControlPoint};
 
-/// Raises the degree of a clamped spline from `p` to `p + t`. Returns new knots and blocks.
+/// Raises the degree of a clamped spline from `p` to `p + t`. Interior knots of
+/// multiplicity `p + 1` (where the spline may jump) split it into pieces that are elevated
+/// one by one (A5.9 assumes multiplicities of at most `p` inside) and joined again with
+/// multiplicity `p + t + 1`. Returns new knots and blocks.
 pub(crate) fn elevate_degree<P: ControlPoint, W: Width>(
+    p: usize,
+    knots: &[f64],
+    pts: &Blocks<P, W>,
+    t: usize,
+) -> (Vec<f64>, Blocks<P, W>) {
+    let m = knots.len() - 1;
+    // index of the first copy of each interior knot of multiplicity p + 1
+    let mut cuts = Vec::new();
+    let mut i = p + 1;
+    while i < m - p {
+        let mut j = i;
+        while j + 1 <= m && knots[j + 1] == knots[i] {
+            j += 1;
+        }
+        if j - i + 1 == p + 1 && j < m - p {
+            cuts.push(i);
+        }
+        i = j + 1;
+    }
+    if cuts.is_empty() {
+        return elevate_piece(p, knots, pts, t);
+    }
+    let w = pts.width.get();
+    let mut out_k: Vec<f64> = Vec::new();
+    let mut out_p: Vec<P> = Vec::new();
+    let mut start = 0; // first knot index of the current piece
+    for end in cuts.into_iter().chain(std::iter::once(m + 1)) {
+        // piece knots: knots[start .. end + p + 1) (clamped at both ends by construction)
+        let stop = if end == m + 1 { m + 1 } else { end + p + 1 };
+        let pk = &knots[start..stop];
+        let first_point = start; // a piece starting at knot index s starts at point s
+        let np = pk.len() - p - 1;
+        let piece = Blocks::from_vec(
+            pts.data[first_point * w..(first_point + np) * w].to_vec(),
+            pts.width,
+        );
+        let (k, q) = elevate_piece(p, pk, &piece, t);
+        if out_k.is_empty() {
+            out_k = k;
+        } else {
+            out_k.extend_from_slice(&k[p + t + 1..]);
+        }
+        out_p.extend_from_slice(&q.data);
+        start = end;
+    }
+    (out_k, Blocks::from_vec(out_p, pts.width))
+}
+
+/// A5.9 on a clamped spline without interior knots of multiplicity `p + 1`.
+fn elevate_piece<P: ControlPoint, W: Width>(
     p: usize,
     knots: &[f64],
     pts: &Blocks<P, W>,

@@ -2,6 +2,10 @@
 
 use crate::{Error, Result};
 
+/// The most knots a constructor generates from a count (100 million, 800 MB): a larger
+/// count is taken as bad input rather than an allocation to attempt.
+pub const MAX_GENERATED_KNOTS: usize = 100_000_000;
+
 /// A validated knot vector for a B-spline of a given degree.
 ///
 /// Invariants (checked by [`KnotVector::new`]): every knot finite, the sequence
@@ -26,6 +30,12 @@ impl KnotVector {
     pub fn new(knots: Vec<f64>, degree: usize) -> Result<Self> {
         if degree == 0 {
             return Err(Error::DegreeZero);
+        }
+        if degree > super::basis::MAX_DEGREE {
+            return Err(Error::DegreeTooHigh {
+                degree,
+                max: super::basis::MAX_DEGREE,
+            });
         }
         for (index, &value) in knots.iter().enumerate() {
             if !value.is_finite() {
@@ -72,10 +82,17 @@ impl KnotVector {
         if degree == 0 {
             return Err(Error::DegreeZero);
         }
+        if degree > super::basis::MAX_DEGREE {
+            return Err(Error::DegreeTooHigh {
+                degree,
+                max: super::basis::MAX_DEGREE,
+            });
+        }
         if count < degree + 1 {
             return Err(Error::TooFewControlPoints { degree, count });
         }
-        let expected = count + degree + 1;
+        // A count near usize::MAX cannot match any knot slice: report the mismatch.
+        let expected = count.saturating_add(degree + 1);
         if knots.len() + 2 == expected {
             return Err(Error::KnotVectorTwoShort {
                 expected,
@@ -96,6 +113,16 @@ impl KnotVector {
     /// Clamped knots on `[0, 1]` with `spans` equal spans: `degree + 1` zeros, `k / spans`
     /// for `k = 1..spans`, `degree + 1` ones.
     pub fn clamped_uniform(degree: usize, spans: usize) -> Result<Self> {
+        if degree == 0 || degree > super::basis::MAX_DEGREE {
+            return Self::new(vec![], degree);
+        }
+        if spans > MAX_GENERATED_KNOTS {
+            return Err(Error::TooLarge {
+                what: "knot spans",
+                count: spans,
+                max: MAX_GENERATED_KNOTS,
+            });
+        }
         let spans = spans.max(1);
         let mut k = vec![0.0; degree + 1];
         k.extend((1..spans).map(|s| s as f64 / spans as f64));
@@ -105,6 +132,16 @@ impl KnotVector {
 
     /// Uniform (unclamped) knots `0, 1, 2, ...` for `count` control points.
     pub fn uniform(degree: usize, count: usize) -> Result<Self> {
+        if degree == 0 || degree > super::basis::MAX_DEGREE || count < degree + 1 {
+            return Self::for_control_points(vec![], degree, count);
+        }
+        if count > MAX_GENERATED_KNOTS {
+            return Err(Error::TooLarge {
+                what: "control points",
+                count,
+                max: MAX_GENERATED_KNOTS,
+            });
+        }
         Self::for_control_points(
             (0..count + degree + 1).map(|i| i as f64).collect(),
             degree,

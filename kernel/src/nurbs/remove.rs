@@ -1,12 +1,21 @@
-//! Knot removal within a tolerance (The NURBS Book, A5.8).
+//! Knot removal within a tolerance (after The NURBS Book, A5.8).
+//!
+//! A5.8 solves the insertion equations from both ends and meets in the middle; each
+//! step divides by a knot ratio, so rounding grows where the removed knot is near
+//! another one. Here each single removal solves the same equations, `P_i = a_i Q_i +
+//! (1 - a_i) Q_{i-1}` over the affected points, as one small least-squares problem (normal equations),
+//! and accepts the removal when every residual is within the tolerance. The curve then
+//! moves by at most the largest residual (the residuals are the control points of the
+//! difference, and the basis is a partition of unity).
 
 use super::blocks::{Blocks, Width};
 use crate::math::{ControlPoint, Homogeneous};
+use nalgebra::DMatrix;
 
-/// Tries to remove the knot `u` (last index `r`, multiplicity `s`) up to `num` times
-/// from a spline of degree `p`. Control points are compared in the space they live in
-/// with tolerance `tol`. Returns how many times it was removed, with the new knots and
-/// blocks.
+/// Removes the knot `u` (last index `r`, multiplicity `s`) up to `num` times from a
+/// spline of degree `p`, each removal only when no control point of the difference
+/// exceeds `tol` (in the space the points live in). Returns how many removals were made,
+/// with the new knots and blocks.
 pub(crate) fn remove_knot<P: ControlPoint, W: Width>(
     p: usize,
     knots: &[f64],
@@ -17,100 +26,123 @@ pub(crate) fn remove_knot<P: ControlPoint, W: Width>(
     num: usize,
     tol: f64,
 ) -> (usize, Vec<f64>, Blocks<P, W>) {
-    let mut uu = knots.to_vec();
-    let mut pw = pts.clone();
-    let n = pts.count() as isize - 1;
-    let m = n + p as isize + 1;
-    let (p, r, s) = (p as isize, r as isize, s as isize);
-    let ord = p + 1;
-    let fout = (2 * r - s - p) / 2;
-    let mut last = r - s;
-    let mut first = r - p;
-    let mut temp = Blocks::zeros((2 * p + 1) as usize, pw.width);
-    let mut t = 0isize;
-    let kn = |i: isize| uu_at(knots, i);
-    while (t as usize) < num {
-        let off = first - 1;
-        if off < 0 || last + 1 > n || (last + 1 - off) as usize >= temp.count() {
-            break;
-        }
-        temp.set(0, pw.block(off as usize));
-        temp.set((last + 1 - off) as usize, pw.block((last + 1) as usize));
-        let (mut i, mut j) = (first, last);
-        let (mut ii, mut jj) = (1isize, last - off);
-        while j - i > t {
-            let alfi = (u - kn(i)) / (kn(i + ord + t) - kn(i));
-            let alfj = (u - kn(j - t)) / (kn(j + ord) - kn(j - t));
-            for c in 0..pw.width.get() {
-                let a = (pw.block(i as usize)[c] - temp.block((ii - 1) as usize)[c] * (1.0 - alfi))
-                    * (1.0 / alfi);
-                temp.data[ii as usize * pw.width.get() + c] = a;
+    let mut k = knots.to_vec();
+    let mut q = pts.clone();
+    let mut r = r;
+    let mut removed = 0;
+    for mult in (1..=s).rev().take(num) {
+        match remove_once(p, &k, &q, u, r, mult, tol) {
+            Some((nk, nq)) => {
+                k = nk;
+                q = nq;
+                r -= 1;
+                removed += 1;
             }
-            for c in 0..pw.width.get() {
-                let b = (pw.block(j as usize)[c] - temp.block((jj + 1) as usize)[c] * alfj)
-                    * (1.0 / (1.0 - alfj));
-                temp.data[jj as usize * pw.width.get() + c] = b;
-            }
-            i += 1;
-            ii += 1;
-            j -= 1;
-            jj -= 1;
-        }
-        let removable = if j - i < t {
-            temp.distance((ii - 1) as usize, &temp, (jj + 1) as usize) <= tol
-        } else {
-            let alfi = (u - kn(i)) / (kn(i + ord + t) - kn(i));
-            let mut d = 0.0f64;
-            for c in 0..pw.width.get() {
-                let blend = temp.block((ii + t + 1) as usize)[c] * alfi
-                    + temp.block((ii - 1) as usize)[c] * (1.0 - alfi);
-                d = d.max((pw.block(i as usize)[c] - blend).norm());
-            }
-            d <= tol
-        };
-        if !removable {
-            break;
-        }
-        let (mut i, mut j) = (first, last);
-        while j - i > t {
-            let bi = temp.block((i - off) as usize).to_vec();
-            pw.set(i as usize, &bi);
-            let bj = temp.block((j - off) as usize).to_vec();
-            pw.set(j as usize, &bj);
-            i += 1;
-            j -= 1;
-        }
-        first -= 1;
-        last += 1;
-        t += 1;
-    }
-    if t == 0 {
-        return (0, uu, pw);
-    }
-    for k in r + 1..=m {
-        uu[(k - t) as usize] = uu[k as usize];
-    }
-    uu.truncate((m + 1 - t) as usize);
-    let mut j = fout;
-    let mut i = j;
-    for k in 1..t {
-        if k % 2 == 1 {
-            i += 1;
-        } else {
-            j -= 1;
+            None => break,
         }
     }
-    for k in i + 1..=n {
-        pw.copy(j as usize, k as usize);
-        j += 1;
-    }
-    pw.truncate((n + 1 - t) as usize);
-    (t as usize, uu, pw)
+    (removed, k, q)
 }
 
-#[inline]
-fn uu_at(knots: &[f64], i: isize) -> f64 {
-    knots[i as usize]
+/// One removal of `u` (last index `r` in `knots`, multiplicity `s`), or `None` when a
+/// residual exceeds `tol` or the knot is not removable (too close to the ends).
+fn remove_once<P: ControlPoint, W: Width>(
+    p: usize,
+    knots: &[f64],
+    pts: &Blocks<P, W>,
+    u: f64,
+    r: usize,
+    s: usize,
+    tol: f64,
+) -> Option<(Vec<f64>, Blocks<P, W>)> {
+    let n = pts.count(); // number of points before removal
+                         // Knots without one copy of u; in them u has multiplicity s - 1 and last index r - 1.
+    let mut ub = knots.to_vec();
+    ub.remove(r);
+    let k = r.checked_sub(1)?;
+    let sm = s - 1;
+    // Affected equations i = k-p+1 ..= k-sm; unknowns Q_i for i = k-p+1 ..= k-sm-1.
+    let lo = (k + 1).checked_sub(p)?; // first equation index
+    let hi = k.checked_sub(sm)?; // last equation index
+    if lo == 0 || hi + 1 >= n || hi < lo {
+        return None; // removal would touch the end points
+    }
+    let rows = hi - lo + 1;
+    let cols = rows - 1;
+    let w = pts.width.get();
+    let dim = P::DIM;
+    let alpha = |i: usize| (u - ub[i]) / (ub[i + p] - ub[i]);
+    // Known: Q_{lo-1} = P_{lo-1}, Q_{hi} = P_{hi+1}.
+    let mut a = DMatrix::<f64>::zeros(rows, cols.max(1));
+    let mut b = DMatrix::<f64>::zeros(rows, w * dim);
+    for e in 0..rows {
+        let i = lo + e;
+        let al = alpha(i);
+        let pi = pts.block(i);
+        for c in 0..w {
+            for d in 0..dim {
+                let mut rhs = pi[c].coord(d);
+                if i == lo {
+                    rhs -= (1.0 - al) * pts.block(lo - 1)[c].coord(d);
+                }
+                if i == hi {
+                    rhs -= al * pts.block(hi + 1)[c].coord(d);
+                }
+                b[(e, c * dim + d)] = rhs;
+            }
+        }
+        if i < hi {
+            a[(e, e)] = al; // Q_i
+        }
+        if i > lo {
+            a[(e, e - 1)] = 1.0 - al; // Q_{i-1}
+        }
+    }
+    let x = if cols == 0 {
+        DMatrix::<f64>::zeros(0, w * dim)
+    } else {
+        // Normal equations: A is lower bidiagonal with one column fewer than rows, its
+        // columns far from dependent, so A^T A is well conditioned.
+        let ata = a.transpose() * &a;
+        let atb = a.transpose() * &b;
+        ata.lu().solve(&atb)?
+    };
+    // Residuals of every equation, as points.
+    let fitted = if cols == 0 {
+        DMatrix::<f64>::zeros(rows, w * dim)
+    } else {
+        &a * &x
+    };
+    let mut coords = [0.0; 4];
+    for e in 0..rows {
+        for c in 0..w {
+            for d in 0..dim {
+                coords[d] = fitted[(e, c * dim + d)] - b[(e, c * dim + d)];
+            }
+            if !(P::from_coords(&coords[..dim]).norm() <= tol) {
+                return None;
+            }
+        }
+    }
+    // Assemble: Q_0..Q_{lo-1} = P, Q_lo..Q_{hi-1} = x, Q_hi.. = P_{hi+1}..
+    let mut out = Blocks::zeros(n - 1, pts.width);
+    for i in 0..lo {
+        out.set(i, pts.block(i));
+    }
+    let mut blk = vec![P::ZERO; w];
+    for j in 0..cols {
+        for (c, bp) in blk.iter_mut().enumerate() {
+            for d in 0..dim {
+                coords[d] = x[(j, c * dim + d)];
+            }
+            *bp = P::from_coords(&coords[..dim]);
+        }
+        out.set(lo + j, &blk);
+    }
+    for i in hi + 1..n {
+        out.set(i - 1, pts.block(i));
+    }
+    Some((ub, out))
 }
 
 /// The homogeneous-space tolerance that bounds the Cartesian deviation by `d`

@@ -41,10 +41,10 @@ impl<H: Homogeneous> NurbsSurface<H> {
             .map_err(|e| e.in_direction(Direction::U))?;
         let knots_v = KnotVector::for_control_points(knots_v, degree_v, count_v)
             .map_err(|e| e.in_direction(Direction::V))?;
-        if points.len() != count_u * count_v {
+        if Some(points.len()) != count_u.checked_mul(count_v) {
             return Err(Error::LengthMismatch {
                 what: "control net",
-                expected: count_u * count_v,
+                expected: count_u.saturating_mul(count_v),
                 found: points.len(),
             });
         }
@@ -121,10 +121,10 @@ impl<H: Homogeneous> NurbsSurface<H> {
             .map_err(|e| e.in_direction(Direction::U))?;
         let knots_v = KnotVector::for_control_points(knots_v, degree_v, count_v)
             .map_err(|e| e.in_direction(Direction::V))?;
-        if points.len() != count_u * count_v {
+        if Some(points.len()) != count_u.checked_mul(count_v) {
             return Err(Error::LengthMismatch {
                 what: "control net",
-                expected: count_u * count_v,
+                expected: count_u.saturating_mul(count_v),
                 found: points.len(),
             });
         }
