@@ -19,7 +19,7 @@ pub(crate) fn elevate_degree<P: ControlPoint, W: Width>(
     let mut i = p + 1;
     while i < m - p {
         let mut j = i;
-        while j + 1 <= m && knots[j + 1] == knots[i] {
+        while j < m && knots[j + 1] == knots[i] {
             j += 1;
         }
         if j - i + 1 == p + 1 && j < m - p {

@@ -119,7 +119,9 @@ fn remove_once<P: ControlPoint, W: Width>(
             for d in 0..dim {
                 coords[d] = fitted[(e, c * dim + d)] - b[(e, c * dim + d)];
             }
-            if !(P::from_coords(&coords[..dim]).norm() <= tol) {
+            // NaN residuals fail too
+            let res = P::from_coords(&coords[..dim]).norm();
+            if res > tol || res.is_nan() {
                 return None;
             }
         }
