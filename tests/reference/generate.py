@@ -169,10 +169,10 @@ def surface_record(s):
 def surfaces():
     Geom, GeomConvert, TColgp, TColStd, gp = occ()
     cases = []
-    for seed in range(30):
+    for seed in range(35):
         rng = random.Random(5000 + seed)
-        p = 1 + seed % 5
-        q = 1 + (seed * 3) % 5
+        p = 1 + seed % 7
+        q = 1 + (seed * 3) % 7
         nu = p + 1 + rng.randint(0, 4)
         nv = q + 1 + rng.randint(0, 4)
         clamped = seed % 4 != 3

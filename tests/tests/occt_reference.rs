@@ -89,7 +89,7 @@ fn assert_same_curve(ours: &NurbsCurve3, occt: &Value, what: &str) {
         .zip(o.control_points())
         .enumerate()
     {
-        assert_close(*a, b, scale, &format!("{what}: control point {i}"));
+        assert_close(*a, *b, scale, &format!("{what}: control point {i}"));
     }
     for (a, b) in ours.weights().iter().zip(o.weights()) {
         assert!(

@@ -61,14 +61,19 @@ impl<P: ControlPoint, W: Width> Blocks<P, W> {
     #[inline]
     pub fn set(&mut self, dst: usize, src: &[P]) {
         let w = self.width.get();
-        self.data[dst * w..(dst + 1) * w].copy_from_slice(src);
+        for (d, s) in self.data[dst * w..(dst + 1) * w].iter_mut().zip(src) {
+            *d = *s;
+        }
     }
 
     /// `self[dst] = self[src]`.
     #[inline]
     pub fn copy(&mut self, dst: usize, src: usize) {
         let w = self.width.get();
-        self.data.copy_within(src * w..(src + 1) * w, dst * w);
+        // element by element: for one-point blocks this is a single move, not a memmove call
+        for c in 0..w {
+            self.data[dst * w + c] = self.data[src * w + c];
+        }
     }
 
     /// `self[dst] = a self[i] + b self[j]` (any of the three may coincide).

@@ -4,6 +4,7 @@ use super::basis::{basis_derivatives, basis_functions, derivative_table, MAX_DEG
 use super::knots::KnotVector;
 use crate::math::{binomial, ControlPoint, DVec3, DVec4, Homogeneous};
 use crate::{Error, Result};
+use std::sync::OnceLock;
 
 /// A NURBS curve: degree `p`, knot vector, homogeneous control points `(w P, w)`.
 ///
@@ -22,10 +23,27 @@ use crate::{Error, Result};
 /// let p = c.point(0.5).unwrap();
 /// assert!((p.length() - 1.0).abs() < 1e-15); // a quarter circle
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct NurbsCurve<H: Homogeneous> {
     pub(crate) knots: KnotVector,
     pub(crate) points: Vec<H>,
+    /// The Cartesian control points as given (curves built from Cartesian input keep
+    /// them, so reading and writing a document is bit-exact); otherwise the projection of
+    /// `points`, computed on first use.
+    cartesian: OnceLock<Vec<H::Point>>,
+}
+
+/// Curves are equal when their knots, Cartesian control points and weights are.
+impl<H: Homogeneous> PartialEq for NurbsCurve<H> {
+    fn eq(&self, other: &Self) -> bool {
+        self.knots == other.knots
+            && self.control_points() == other.control_points()
+            && self
+                .points
+                .iter()
+                .map(|h| h.weight())
+                .eq(other.points.iter().map(|h| h.weight()))
+    }
 }
 
 /// A curve in model space.
@@ -119,8 +137,12 @@ impl<H: Homogeneous> NurbsCurve<H> {
     ) -> Result<Self> {
         check_degree(degree)?;
         let knots = KnotVector::for_control_points(knots, degree, points.len())?;
-        let points = to_homogeneous(&points, weights.as_deref())?;
-        Ok(NurbsCurve { knots, points })
+        let homogeneous = to_homogeneous(&points, weights.as_deref())?;
+        Ok(NurbsCurve {
+            knots,
+            points: homogeneous,
+            cartesian: OnceLock::from(points),
+        })
     }
 
     /// Builds a curve from homogeneous control points `(w P, w)`.
@@ -128,14 +150,18 @@ impl<H: Homogeneous> NurbsCurve<H> {
         check_degree(degree)?;
         let knots = KnotVector::for_control_points(knots, degree, points.len())?;
         check_homogeneous(&points, 0)?;
-        Ok(NurbsCurve { knots, points })
+        Ok(NurbsCurve::from_parts(knots, points))
     }
 
     /// From a validated knot vector and homogeneous points produced by an algorithm that
     /// keeps the invariants (positive weights stay positive under convex combinations).
     pub(crate) fn from_parts(knots: KnotVector, points: Vec<H>) -> Self {
         debug_assert_eq!(knots.control_point_count(), points.len());
-        NurbsCurve { knots, points }
+        NurbsCurve {
+            knots,
+            points,
+            cartesian: OnceLock::new(),
+        }
     }
 
     /// The degree `p`.
@@ -157,8 +183,9 @@ impl<H: Homogeneous> NurbsCurve<H> {
     }
 
     /// The Cartesian control points.
-    pub fn control_points(&self) -> Vec<H::Point> {
-        self.points.iter().map(|h| h.project()).collect()
+    pub fn control_points(&self) -> &[H::Point] {
+        self.cartesian
+            .get_or_init(|| self.points.iter().map(|h| h.project()).collect())
     }
 
     /// The weights.
@@ -252,15 +279,13 @@ impl<H: Homogeneous> NurbsCurve<H> {
     /// Maps every control point (Cartesian) through `f`, keeping weights: an affine map
     /// applied this way transforms the curve exactly.
     pub fn map_points(&self, f: impl Fn(H::Point) -> H::Point) -> Result<Self> {
-        let pts: Vec<H> = self
-            .points
-            .iter()
-            .map(|h| H::weighted(f(h.project()), h.weight()))
-            .collect();
-        check_homogeneous(&pts, 0)?;
+        let cart: Vec<H::Point> = self.control_points().iter().map(|&p| f(p)).collect();
+        let w: Vec<f64> = self.points.iter().map(|h| h.weight()).collect();
+        let pts = to_homogeneous(&cart, Some(&w))?;
         Ok(NurbsCurve {
             knots: self.knots.clone(),
             points: pts,
+            cartesian: OnceLock::from(cart),
         })
     }
 

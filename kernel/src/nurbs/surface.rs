@@ -5,17 +5,35 @@ use super::curve::{check_degree, check_homogeneous, to_homogeneous, NurbsCurve};
 use super::knots::KnotVector;
 use crate::math::{binomial, ControlPoint, DVec3, DVec4, Homogeneous};
 use crate::{Direction, Error, Result};
+use std::sync::OnceLock;
 
 /// A NURBS surface. The control net is stored row-major: `points[i * count_v + j]` is the
 /// control point with u index `i` and v index `j`, in homogeneous form `(w P, w)`.
 ///
 /// Invariants: both knot vectors valid for their degree and counts, every weight finite
 /// and positive, every coordinate finite.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct NurbsSurface<H: Homogeneous> {
     pub(crate) knots_u: KnotVector,
     pub(crate) knots_v: KnotVector,
     pub(crate) points: Vec<H>,
+    /// The Cartesian net as given, or the projection of `points` on first use (see
+    /// [`NurbsCurve`](super::NurbsCurve)).
+    cartesian: OnceLock<Vec<H::Point>>,
+}
+
+/// Surfaces are equal when their knots, Cartesian control points and weights are.
+impl<H: Homogeneous> PartialEq for NurbsSurface<H> {
+    fn eq(&self, other: &Self) -> bool {
+        self.knots_u == other.knots_u
+            && self.knots_v == other.knots_v
+            && self.cartesian_net() == other.cartesian_net()
+            && self
+                .points
+                .iter()
+                .map(|h| h.weight())
+                .eq(other.points.iter().map(|h| h.weight()))
+    }
 }
 
 /// A surface in model space.
@@ -48,11 +66,12 @@ impl<H: Homogeneous> NurbsSurface<H> {
                 found: points.len(),
             });
         }
-        let points = to_homogeneous(&points, weights.as_deref())?;
+        let homogeneous = to_homogeneous(&points, weights.as_deref())?;
         Ok(NurbsSurface {
             knots_u,
             knots_v,
-            points,
+            points: homogeneous,
+            cartesian: OnceLock::from(points),
         })
     }
 
@@ -129,11 +148,7 @@ impl<H: Homogeneous> NurbsSurface<H> {
             });
         }
         check_homogeneous(&points, 0)?;
-        Ok(NurbsSurface {
-            knots_u,
-            knots_v,
-            points,
-        })
+        Ok(NurbsSurface::from_parts(knots_u, knots_v, points))
     }
 
     pub(crate) fn from_parts(knots_u: KnotVector, knots_v: KnotVector, points: Vec<H>) -> Self {
@@ -145,7 +160,14 @@ impl<H: Homogeneous> NurbsSurface<H> {
             knots_u,
             knots_v,
             points,
+            cartesian: OnceLock::new(),
         }
+    }
+
+    /// The Cartesian net, row-major.
+    pub fn cartesian_net(&self) -> &[H::Point] {
+        self.cartesian
+            .get_or_init(|| self.points.iter().map(|h| h.project()).collect())
     }
 
     /// Degree in u.
@@ -178,7 +200,7 @@ impl<H: Homogeneous> NurbsSurface<H> {
     }
     /// The Cartesian control point `(i, j)`.
     pub fn control_point(&self, i: usize, j: usize) -> H::Point {
-        self.points[i * self.count_v() + j].project()
+        self.cartesian_net()[i * self.count_v() + j]
     }
     /// The weight of control point `(i, j)`.
     pub fn weight(&self, i: usize, j: usize) -> f64 {
@@ -351,16 +373,14 @@ impl<H: Homogeneous> NurbsSurface<H> {
 
     /// Maps every Cartesian control point through `f`, keeping weights (exact for affine maps).
     pub fn map_points(&self, f: impl Fn(H::Point) -> H::Point) -> Result<Self> {
-        let pts: Vec<H> = self
-            .points
-            .iter()
-            .map(|h| H::weighted(f(h.project()), h.weight()))
-            .collect();
-        check_homogeneous(&pts, 0)?;
+        let cart: Vec<H::Point> = self.cartesian_net().iter().map(|&p| f(p)).collect();
+        let w: Vec<f64> = self.points.iter().map(|h| h.weight()).collect();
+        let pts = to_homogeneous(&cart, Some(&w))?;
         Ok(NurbsSurface {
             knots_u: self.knots_u.clone(),
             knots_v: self.knots_v.clone(),
             points: pts,
+            cartesian: OnceLock::from(cart),
         })
     }
 
