@@ -97,7 +97,7 @@ fn awkward_numbers_survive() {
         5e-324,
         f64::MAX,
         -0.0,
-        123456789.123456789,
+        123456789.12345679,
         2f64.powi(60) + 1.0,
     ] {
         let c = knotwork::nurbs::NurbsCurve3::new(
