@@ -192,11 +192,25 @@ proptest! {
             glam::DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 3.0).normalize(), ang),
             DVec3::new(sh, -sh, 3.0),
         );
-        let d = c.map_points(|p| m.transform_point3(p)).unwrap();
+        let d = c.transformed(&m).unwrap();
         let (a, b) = c.domain();
         let u = a + (b - a) * t;
         let want = m.transform_point3(c.point(u).unwrap());
         prop_assert!((d.point(u).unwrap() - want).length() <= 1e-12 * d.size().max(1.0) * 4.0);
+    }
+
+    #[test]
+    fn surfaces_are_affine_invariant(s in surface_strategy(), tu in 0.0f64..=1.0, tv in 0.0f64..=1.0, ang in 0.0f64..6.0) {
+        let m = glam::DAffine3::from_scale_rotation_translation(
+            DVec3::new(0.5, 3.0, 1.0),
+            glam::DQuat::from_axis_angle(DVec3::new(-1.0, 2.0, 0.5).normalize(), ang),
+            DVec3::new(1.0, -7.0, 3.0),
+        );
+        let t = s.transformed(&m).unwrap();
+        let ((u0, u1), (v0, v1)) = s.domain();
+        let (u, v) = (u0 + (u1 - u0) * tu, v0 + (v1 - v0) * tv);
+        let want = m.transform_point3(s.point(u, v).unwrap());
+        prop_assert!((t.point(u, v).unwrap() - want).length() <= 1e-12 * t.size().max(1.0) * 4.0);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! NURBS curves over homogeneous control points: one type for 2D and 3D, rational or not.
 
 use super::basis::{basis_derivatives, basis_functions, derivative_table, MAX_DEGREE};
+pub(crate) use super::knots::check_degree;
 use super::knots::KnotVector;
 use crate::math::{binomial, ControlPoint, DVec3, DVec4, Homogeneous};
 use crate::{Error, Result};
@@ -50,19 +51,6 @@ impl<H: Homogeneous> PartialEq for NurbsCurve<H> {
 pub type NurbsCurve3 = NurbsCurve<DVec4>;
 /// A curve in a surface's parameter plane (a pcurve or trim curve).
 pub type NurbsCurve2 = NurbsCurve<DVec3>;
-
-pub(crate) fn check_degree(degree: usize) -> Result<()> {
-    if degree == 0 {
-        return Err(Error::DegreeZero);
-    }
-    if degree > MAX_DEGREE {
-        return Err(Error::DegreeTooHigh {
-            degree,
-            max: MAX_DEGREE,
-        });
-    }
-    Ok(())
-}
 
 pub(crate) fn check_homogeneous<H: Homogeneous>(points: &[H], offset: usize) -> Result<()> {
     for (i, h) in points.iter().enumerate() {
@@ -323,4 +311,19 @@ pub(crate) fn check_sorted(params: &[f64]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+impl NurbsCurve3 {
+    /// The curve under the affine map `m` (exact: affine maps commute with the rational
+    /// basis when applied to control points and the weights are kept).
+    pub fn transformed(&self, m: &glam::DAffine3) -> Result<Self> {
+        self.map_points(|p| m.transform_point3(p))
+    }
+}
+
+impl NurbsCurve2 {
+    /// The plane curve under the affine map `m` (exact).
+    pub fn transformed(&self, m: &glam::DAffine2) -> Result<Self> {
+        self.map_points(|p| m.transform_point2(p))
+    }
 }

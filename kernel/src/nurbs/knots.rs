@@ -28,15 +28,7 @@ pub struct KnotVector {
 impl KnotVector {
     /// Validates `knots` for a spline of `degree`.
     pub fn new(knots: Vec<f64>, degree: usize) -> Result<Self> {
-        if degree == 0 {
-            return Err(Error::DegreeZero);
-        }
-        if degree > super::basis::MAX_DEGREE {
-            return Err(Error::DegreeTooHigh {
-                degree,
-                max: super::basis::MAX_DEGREE,
-            });
-        }
+        check_degree(degree)?;
         for (index, &value) in knots.iter().enumerate() {
             if !value.is_finite() {
                 return Err(Error::KnotNotFinite { index, value });
@@ -79,15 +71,7 @@ impl KnotVector {
     /// Validates `knots` for `count` control points of `degree`; a vector two knots short
     /// (the openNURBS convention) gets [`Error::KnotVectorTwoShort`].
     pub fn for_control_points(knots: Vec<f64>, degree: usize, count: usize) -> Result<Self> {
-        if degree == 0 {
-            return Err(Error::DegreeZero);
-        }
-        if degree > super::basis::MAX_DEGREE {
-            return Err(Error::DegreeTooHigh {
-                degree,
-                max: super::basis::MAX_DEGREE,
-            });
-        }
+        check_degree(degree)?;
         if count < degree + 1 {
             return Err(Error::TooFewControlPoints { degree, count });
         }
@@ -264,6 +248,20 @@ impl KnotVector {
         }
         Ok(())
     }
+}
+
+/// A degree the kernel supports: `1..=MAX_DEGREE`.
+pub(crate) fn check_degree(degree: usize) -> Result<()> {
+    if degree == 0 {
+        return Err(Error::DegreeZero);
+    }
+    if degree > super::basis::MAX_DEGREE {
+        return Err(Error::DegreeTooHigh {
+            degree,
+            max: super::basis::MAX_DEGREE,
+        });
+    }
+    Ok(())
 }
 
 /// Span search on a raw knot slice (The NURBS Book, A2.1), binary search.

@@ -1,7 +1,7 @@
 //! Tensor-product NURBS surfaces over homogeneous control nets.
 
 use super::basis::{basis_derivatives, basis_functions, derivative_table, MAX_DEGREE};
-use super::curve::{check_degree, check_homogeneous, to_homogeneous, NurbsCurve};
+use super::curve::{check_homogeneous, to_homogeneous, NurbsCurve};
 use super::knots::KnotVector;
 use crate::math::{binomial, ControlPoint, DVec3, DVec4, Homogeneous};
 use crate::{Direction, Error, Result};
@@ -39,6 +39,26 @@ impl<H: Homogeneous> PartialEq for NurbsSurface<H> {
 /// A surface in model space.
 pub type NurbsSurface3 = NurbsSurface<DVec4>;
 
+/// Validates both directions' degree, knots and count, and the net's length.
+fn layout(
+    (degree_u, knots_u, count_u): (usize, Vec<f64>, usize),
+    (degree_v, knots_v, count_v): (usize, Vec<f64>, usize),
+    len: usize,
+) -> Result<(KnotVector, KnotVector)> {
+    let ku = KnotVector::for_control_points(knots_u, degree_u, count_u)
+        .map_err(|e| e.in_direction(Direction::U))?;
+    let kv = KnotVector::for_control_points(knots_v, degree_v, count_v)
+        .map_err(|e| e.in_direction(Direction::V))?;
+    if Some(len) != count_u.checked_mul(count_v) {
+        return Err(Error::LengthMismatch {
+            what: "control net",
+            expected: count_u.saturating_mul(count_v),
+            found: len,
+        });
+    }
+    Ok((ku, kv))
+}
+
 impl<H: Homogeneous> NurbsSurface<H> {
     /// Builds a surface from a flat row-major net of Cartesian points (`count_u x count_v`)
     /// and optional weights, validating degrees, knots, coordinates and weights.
@@ -53,19 +73,11 @@ impl<H: Homogeneous> NurbsSurface<H> {
         points: Vec<H::Point>,
         weights: Option<Vec<f64>>,
     ) -> Result<Self> {
-        check_degree(degree_u).map_err(|e| e.in_direction(Direction::U))?;
-        check_degree(degree_v).map_err(|e| e.in_direction(Direction::V))?;
-        let knots_u = KnotVector::for_control_points(knots_u, degree_u, count_u)
-            .map_err(|e| e.in_direction(Direction::U))?;
-        let knots_v = KnotVector::for_control_points(knots_v, degree_v, count_v)
-            .map_err(|e| e.in_direction(Direction::V))?;
-        if Some(points.len()) != count_u.checked_mul(count_v) {
-            return Err(Error::LengthMismatch {
-                what: "control net",
-                expected: count_u.saturating_mul(count_v),
-                found: points.len(),
-            });
-        }
+        let (knots_u, knots_v) = layout(
+            (degree_u, knots_u, count_u),
+            (degree_v, knots_v, count_v),
+            points.len(),
+        )?;
         let homogeneous = to_homogeneous(&points, weights.as_deref())?;
         Ok(NurbsSurface {
             knots_u,
@@ -124,6 +136,31 @@ impl<H: Homogeneous> NurbsSurface<H> {
         Self::new(degree_u, degree_v, knots_u, knots_v, nu, nv, flat, w)
     }
 
+    /// A tensor-product Bezier patch on `[0, 1] x [0, 1]` from its net `net[i][j]`
+    /// (degrees `net.len() - 1` and `net[0].len() - 1`) and optional weights.
+    ///
+    /// ```
+    /// use knotwork::nurbs::NurbsSurface3;
+    /// use knotwork::math::DVec3;
+    /// let net = vec![
+    ///     vec![DVec3::ZERO, DVec3::new(0., 1., 0.)],
+    ///     vec![DVec3::new(1., 0., 0.), DVec3::new(1., 1., 1.)],
+    /// ];
+    /// let s = NurbsSurface3::bezier_patch(&net, None).unwrap();
+    /// assert_eq!(s.point(0.5, 0.5).unwrap(), DVec3::new(0.5, 0.5, 0.25));
+    /// ```
+    pub fn bezier_patch(net: &[Vec<H::Point>], weights: Option<&[Vec<f64>]>) -> Result<Self> {
+        let nu = net.len();
+        let nv = net.first().map_or(0, |r| r.len());
+        let (p, q) = (nu.saturating_sub(1), nv.saturating_sub(1));
+        let clamped01 = |d: usize| {
+            let mut k = vec![0.0; d + 1];
+            k.extend(std::iter::repeat_n(1.0, d + 1));
+            k
+        };
+        Self::from_net(p, q, clamped01(p), clamped01(q), net, weights)
+    }
+
     /// Builds a surface from a flat homogeneous net.
     pub fn from_homogeneous(
         degree_u: usize,
@@ -134,19 +171,11 @@ impl<H: Homogeneous> NurbsSurface<H> {
         count_v: usize,
         points: Vec<H>,
     ) -> Result<Self> {
-        check_degree(degree_u).map_err(|e| e.in_direction(Direction::U))?;
-        check_degree(degree_v).map_err(|e| e.in_direction(Direction::V))?;
-        let knots_u = KnotVector::for_control_points(knots_u, degree_u, count_u)
-            .map_err(|e| e.in_direction(Direction::U))?;
-        let knots_v = KnotVector::for_control_points(knots_v, degree_v, count_v)
-            .map_err(|e| e.in_direction(Direction::V))?;
-        if Some(points.len()) != count_u.checked_mul(count_v) {
-            return Err(Error::LengthMismatch {
-                what: "control net",
-                expected: count_u.saturating_mul(count_v),
-                found: points.len(),
-            });
-        }
+        let (knots_u, knots_v) = layout(
+            (degree_u, knots_u, count_u),
+            (degree_v, knots_v, count_v),
+            points.len(),
+        )?;
         check_homogeneous(&points, 0)?;
         Ok(NurbsSurface::from_parts(knots_u, knots_v, points))
     }
@@ -394,6 +423,11 @@ impl<H: Homogeneous> NurbsSurface<H> {
 }
 
 impl NurbsSurface3 {
+    /// The surface under the affine map `m` (exact, as for curves).
+    pub fn transformed(&self, m: &glam::DAffine3) -> Result<Self> {
+        self.map_points(|p| m.transform_point3(p))
+    }
+
     /// The unit normal `S_u x S_v / |S_u x S_v|` at `(u, v)`; [`Error::Degenerate`] where
     /// the partial derivatives are parallel (a pole or a cusp).
     pub fn normal(&self, u: f64, v: f64) -> Result<DVec3> {
