@@ -133,6 +133,15 @@ proptest! {
             let _ = c.split(t);
             let _ = c.remove_knot(0.5, 1, Tolerance::new(1e-3).unwrap());
             let _ = c.closest_point(DVec3::new(1.0, 2.0, 3.0));
+            if let Ok(segs) = c.bezier_segments() {
+                // the pieces cover both sides of the jump exactly
+                for seg in &segs {
+                    let (a, b) = seg.domain();
+                    for u in [a, 0.5 * (a + b)] {
+                        prop_assert!((seg.point(u).unwrap() - c.point(u).unwrap()).length() <= 1e-12 * c.size());
+                    }
+                }
+            }
             if let Ok(e) = c.elevate_degree(1) {
                 // away from the jump, the geometry is the same
                 for u in [0.25, 1.5] {

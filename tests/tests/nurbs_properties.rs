@@ -251,6 +251,18 @@ proptest! {
     }
 
     #[test]
+    fn bezier_patches_cover_the_surface(s in surface_strategy()) {
+        let size = 1e-12 * s.size().max(1.0);
+        for patch in s.bezier_patches().unwrap() {
+            prop_assert_eq!(patch.count_u(), patch.degree_u() + 1);
+            let ((a0, a1), (b0, b1)) = patch.domain();
+            for (u, v) in [(a0, b0), (0.5 * (a0 + a1), 0.3 * b0 + 0.7 * b1), (a1, b1)] {
+                prop_assert!((patch.point(u, v).unwrap() - s.point(u, v).unwrap()).length() <= size);
+            }
+        }
+    }
+
+    #[test]
     fn grid_evaluation_matches_pointwise(s in surface_strategy()) {
         let ((u0, u1), (v0, v1)) = s.domain();
         let us = samples(u0, u1, 13);

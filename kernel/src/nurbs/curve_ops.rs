@@ -162,18 +162,19 @@ impl<H: Homogeneous> NurbsCurve<H> {
             }
         }
         let c = c.refine_knots(&x)?;
-        let mut out = Vec::new();
         let k = c.knots.as_slice();
-        let breaks: Vec<f64> = c.knots.distinct().into_iter().map(|(v, _)| v).collect();
-        for (i, w) in breaks.windows(2).enumerate() {
-            let mut kk = vec![w[0]; p + 1];
-            kk.extend(std::iter::repeat_n(w[1], p + 1));
-            let first = i * p;
-            let _ = k;
-            out.push(NurbsCurve::from_parts(
-                KnotVector::new(kk, p)?,
-                c.points[first..first + p + 1].to_vec(),
-            ));
+        let mut out = Vec::new();
+        // Every interior knot now has multiplicity p or p + 1; the segment on the span
+        // [k_s, k_{s+1}) has the control points s - p ..= s.
+        for s in p..k.len() - p - 1 {
+            if k[s + 1] > k[s] {
+                let mut kk = vec![k[s]; p + 1];
+                kk.extend(std::iter::repeat_n(k[s + 1], p + 1));
+                out.push(NurbsCurve::from_parts(
+                    KnotVector::new(kk, p)?,
+                    c.points[s - p..=s].to_vec(),
+                ));
+            }
         }
         Ok(out)
     }

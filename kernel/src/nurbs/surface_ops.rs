@@ -140,9 +140,8 @@ impl<H: Homogeneous> NurbsSurface<H> {
 
     /// Splits at the interior parameter `t` of direction `dir` into two surfaces.
     pub fn split(&self, dir: Direction, t: f64) -> Result<(Self, Self)> {
-        // Run the curve split on the blocks wrapped as a curve of "wide points": reuse the
-        // curve code by splitting each row curve would duplicate the knot work, so split
-        // the knot vector once and the blocks by index.
+        // As for curves: raise t to multiplicity p, then cut the knots once and the
+        // blocks (rows or columns) by index.
         let kv = self.knots_along(dir);
         let p = kv.degree();
         let (a, b) = kv.domain();
@@ -239,25 +238,26 @@ impl<H: Homogeneous> NurbsSurface<H> {
             s = s.refine_knots(dir, &x)?;
         }
         let (p, q) = (s.degree_u(), s.degree_v());
-        let bu: Vec<f64> = s.knots_u.distinct().into_iter().map(|(v, _)| v).collect();
-        let bv: Vec<f64> = s.knots_v.distinct().into_iter().map(|(v, _)| v).collect();
+        let (ku, kv) = (s.knots_u.as_slice(), s.knots_v.as_slice());
         let nv = s.count_v();
+        // As for curves: the patch on spans (a, b) has control points a-p..=a x b-q..=b.
+        let spans = |k: &[f64], d: usize| -> Vec<usize> {
+            (d..k.len() - d - 1).filter(|&i| k[i + 1] > k[i]).collect()
+        };
         let mut out = Vec::new();
-        for (a, wu) in bu.windows(2).enumerate() {
-            for (b, wv) in bv.windows(2).enumerate() {
+        for a in spans(ku, p) {
+            for b in spans(kv, q) {
                 let mut pts = Vec::with_capacity((p + 1) * (q + 1));
-                for i in 0..=p {
-                    for j in 0..=q {
-                        pts.push(s.points[(a * p + i) * nv + b * q + j]);
-                    }
+                for i in a - p..=a {
+                    pts.extend_from_slice(&s.points[i * nv + b - q..=i * nv + b]);
                 }
-                let mut ku = vec![wu[0]; p + 1];
-                ku.extend(std::iter::repeat_n(wu[1], p + 1));
-                let mut kvv = vec![wv[0]; q + 1];
-                kvv.extend(std::iter::repeat_n(wv[1], q + 1));
+                let mut pk = vec![ku[a]; p + 1];
+                pk.extend(std::iter::repeat_n(ku[a + 1], p + 1));
+                let mut qk = vec![kv[b]; q + 1];
+                qk.extend(std::iter::repeat_n(kv[b + 1], q + 1));
                 out.push(NurbsSurface::from_parts(
-                    KnotVector::new(ku, p)?,
-                    KnotVector::new(kvv, q)?,
+                    KnotVector::new(pk, p)?,
+                    KnotVector::new(qk, q)?,
                     pts,
                 ));
             }
