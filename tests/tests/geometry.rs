@@ -90,6 +90,30 @@ proptest! {
     }
 
     #[test]
+    fn projection_near_a_seed_agrees_locally(s in grid_surface_strategy(), tu in 0.05f64..0.95, tv in 0.05f64..0.95, h in -0.2f64..0.2) {
+        let ((u0, u1), (v0, v1)) = s.domain();
+        let (u, v) = (u0 + (u1 - u0) * tu, v0 + (v1 - v0) * tv);
+        let n = match s.normal(u, v) { Ok(n) => n, Err(_) => return Ok(()) };
+        let q = s.point(u, v).unwrap() + n * (0.01 * h);
+        // from a seed at the foot point, the local search returns it (or closer)
+        let near = s.closest_point_near(q, (u, v)).unwrap();
+        prop_assert!(near.distance <= (0.01 * h).abs() + 1e-12);
+        let global = s.closest_point(q).unwrap();
+        prop_assert!(global.distance <= near.distance + 1e-12);
+    }
+
+    #[test]
+    fn curve_projection_near_a_seed(spec in curve_spec(), t in 0.0f64..=1.0) {
+        let c = random_curve(&spec);
+        let (a, b) = c.domain();
+        let u = a + (b - a) * t;
+        let p = c.point(u).unwrap();
+        let near = c.closest_point_near(p, u).unwrap();
+        prop_assert!(near.distance <= 1e-12 * c.size().max(1.0));
+        prop_assert!(c.closest_point_near(p, f64::NAN).is_err());
+    }
+
+    #[test]
     fn surface_projection_is_a_local_minimum_on_any_net(s in surface_strategy(), tu in 0.0f64..=1.0, tv in 0.0f64..=1.0) {
         // Arbitrary nets fold over themselves; the projection must still be no farther
         // than the nearest corner and be stationary (or on the boundary).

@@ -8,8 +8,9 @@
 //! exact geometry, clamped to the piece.
 
 use crate::math::{ControlPoint, DVec3, DVec4, Homogeneous};
-use crate::nurbs::{NurbsCurve, NurbsSurface3};
+use crate::nurbs::{KnotVector, NurbsCurve, NurbsSurface3};
 use crate::{Error, Result};
+use std::collections::BinaryHeap;
 
 /// A piece is flat when its control points are within this fraction of its chord of
 /// the straight (bilinear) interpolation of its ends (corners).
@@ -73,9 +74,24 @@ fn bound<H: Homogeneous>(p: &H::Point, pts: &[H]) -> f64 {
     s.sqrt()
 }
 
-/// Index of the entry with the smallest key.
-fn nearest<T>(v: &[T], key: impl Fn(&T) -> f64) -> Option<usize> {
-    (0..v.len()).min_by(|&a, &b| key(&v[a]).total_cmp(&key(&v[b])))
+/// A piece in the search queue, ordered so that `BinaryHeap` pops the smallest bound.
+struct Queued<T>(f64, T);
+
+impl<T> PartialEq for Queued<T> {
+    fn eq(&self, o: &Self) -> bool {
+        self.0.total_cmp(&o.0).is_eq()
+    }
+}
+impl<T> Eq for Queued<T> {}
+impl<T> PartialOrd for Queued<T> {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl<T> Ord for Queued<T> {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        o.0.total_cmp(&self.0)
+    }
 }
 
 /// The two halves of a Bezier curve at t = 1/2 (de Casteljau).
@@ -123,12 +139,22 @@ fn flat_seed<H: Homogeneous>(pts: &[H], p: &H::Point, t0: f64, t1: f64) -> f64 {
 }
 
 struct Patch {
-    bound: f64,
     depth: usize,
     u: (f64, f64),
     v: (f64, f64),
     spans: (usize, usize),
+    /// False while `net` is still the knot span's B-spline sub-net.
+    bezier: bool,
     net: Vec<DVec4>,
+}
+
+struct CurvePiece<H> {
+    depth: usize,
+    t: (f64, f64),
+    span: usize,
+    /// False while `pts` are still the knot span's B-spline control points.
+    bezier: bool,
+    pts: Vec<H>,
 }
 
 /// Sizes of a Bezier net along u and v (longest row / column chord).
@@ -285,18 +311,55 @@ impl<H: Homogeneous> NurbsCurve<H> {
                 distance: (end - p).norm(),
             };
         }
-        // (bound, depth, t0, t1, span, Bezier points)
-        let mut open: Vec<(f64, usize, f64, f64, usize, Vec<H>)> = Vec::new();
-        for seg in self.bezier_segments()? {
-            let (t0, t1) = seg.domain();
-            let span = self.knots().find_span(0.5 * (t0 + t1));
-            let pts = seg.homogeneous_points().to_vec();
-            open.push((bound(&p, &pts), 0, t0, t1, span, pts));
+        // Pieces start as knot spans with their p + 1 control points (a valid hull
+        // bound); a span's Bezier form is extracted only when it is popped.
+        let deg = self.degree();
+        let k = self.knots().as_slice();
+        let mut open: BinaryHeap<Queued<CurvePiece<H>>> = BinaryHeap::new();
+        for s in deg..k.len() - deg - 1 {
+            if k[s + 1] > k[s] {
+                let pts = self.homogeneous_points()[s - deg..=s].to_vec();
+                let piece = CurvePiece {
+                    depth: 0,
+                    t: (k[s], k[s + 1]),
+                    span: s,
+                    bezier: false,
+                    pts,
+                };
+                open.push(Queued(bound(&p, &piece.pts), piece));
+            }
         }
-        while let Some(i) = nearest(&open, |x| x.0) {
-            let (lb, depth, t0, t1, span, pts) = open.swap_remove(i);
+        while let Some(Queued(lb, piece)) = open.pop() {
             if lb >= best.distance {
                 break; // every other piece is farther still
+            }
+            let CurvePiece {
+                depth,
+                t: (t0, t1),
+                span,
+                bezier,
+                pts,
+            } = piece;
+            if !bezier {
+                let local = NurbsCurve::<H>::from_parts(
+                    KnotVector::from_trusted(k[span - deg..=span + deg + 1].to_vec(), deg),
+                    pts,
+                );
+                // one span, so exactly one Bezier segment
+                let pts = local
+                    .bezier_segments()?
+                    .swap_remove(0)
+                    .homogeneous_points()
+                    .to_vec();
+                let piece = CurvePiece {
+                    depth,
+                    t: (t0, t1),
+                    span,
+                    bezier: true,
+                    pts,
+                };
+                open.push(Queued(bound(&p, &piece.pts), piece));
+                continue;
             }
             if depth >= MAX_DEPTH || curve_is_flat(&pts) {
                 let seed = flat_seed(&pts, &p, t0, t1);
@@ -320,10 +383,61 @@ impl<H: Homogeneous> NurbsCurve<H> {
             }
             let (l, r) = de_casteljau_halves(&pts);
             let tm = 0.5 * (t0 + t1);
-            open.push((bound(&p, &l), depth + 1, t0, tm, span, l));
-            open.push((bound(&p, &r), depth + 1, tm, t1, span, r));
+            for (t, pts) in [((t0, tm), l), ((tm, t1), r)] {
+                let piece = CurvePiece {
+                    depth: depth + 1,
+                    t,
+                    span,
+                    bezier: true,
+                    pts,
+                };
+                open.push(Queued(bound(&p, &piece.pts), piece));
+            }
         }
         Ok(best)
+    }
+
+    /// The local minimum of the distance to `p` reached from the parameter `seed` by
+    /// damped Newton iteration: cheap, for marching along a curve where the previous
+    /// answer is a good seed. [`Self::closest_point`] is the global answer.
+    pub fn closest_point_near(&self, p: H::Point, seed: f64) -> Result<CurveProjection<H::Point>> {
+        if !p.is_finite() {
+            return Err(Error::NotFinite {
+                what: "query point",
+            });
+        }
+        self.knots().check_parameter(seed)?;
+        let dom = self.domain();
+        let k = self.knots().as_slice();
+        let deg = self.degree();
+        let last = k.len() - deg - 2; // last span index
+        let mut u = seed;
+        let mut span = self.knots().find_span(u);
+        let mut visited = Vec::new();
+        // Newton within one knot span at a time (one-sided at its ends); a minimum on an
+        // inner span end moves the search across it, each span visited once.
+        loop {
+            visited.push(span);
+            let piece = (k[span], k[span + 1]);
+            u = self.newton(p, u, piece, span);
+            let step = if u == piece.1 && piece.1 < dom.1 {
+                (span + 1..=last).find(|&s| k[s + 1] > k[s])
+            } else if u == piece.0 && piece.0 > dom.0 {
+                (deg..span).rev().find(|&s| k[s + 1] > k[s])
+            } else {
+                None
+            };
+            match step {
+                Some(s) if !visited.contains(&s) => span = s,
+                _ => break,
+            }
+        }
+        let q = self.homogeneous_point(u).project();
+        Ok(CurveProjection {
+            parameter: u,
+            point: q,
+            distance: (q - p).norm(),
+        })
     }
 
     /// Damped Newton on `f(u) = C'(u) . (C(u) - p)` from `u`, kept in the piece
@@ -386,20 +500,18 @@ impl NurbsSurface3 {
                 };
             }
         }
-        // A good first answer makes the bound prune well: Newton from the best of a
-        // coarse sample (four per knot span).
-        let sample = |k: &crate::nurbs::KnotVector| -> Vec<f64> {
-            let (a, b) = k.domain();
-            let mut out = vec![a];
-            for w in k.distinct().windows(2) {
-                let (lo, hi) = (w[0].0.max(a), w[1].0.min(b));
-                if hi > lo {
-                    out.extend((1..=4).map(|i| lo + (hi - lo) * i as f64 / 4.0));
-                }
-            }
-            out
+        let (pu, pv) = (self.degree_u(), self.degree_v());
+        let (ku, kv) = (self.knots_u().as_slice(), self.knots_v().as_slice());
+        let spans = |k: &[f64], d: usize| -> Vec<usize> {
+            (d..k.len() - d - 1).filter(|&i| k[i + 1] > k[i]).collect()
         };
-        let (us, vs) = (sample(self.knots_u()), sample(self.knots_v()));
+        let (su, sv) = (spans(ku, pu), spans(kv, pv));
+        // A good first answer makes the bound prune well: Newton from the best of the
+        // patch centres.
+        let mid = |k: &[f64], s: &[usize]| -> Vec<f64> {
+            s.iter().map(|&i| 0.5 * (k[i] + k[i + 1])).collect()
+        };
+        let (us, vs) = (mid(ku, &su), mid(kv, &sv));
         let mut first = (f64::INFINITY, u0, v0);
         self.for_each_grid_point(&us, &vs, |a, b, q| {
             let d = (q - p).length();
@@ -417,28 +529,52 @@ impl NurbsSurface3 {
                 distance: (q - p).length(),
             };
         }
-        let (pu, pv) = (self.degree_u(), self.degree_v());
-        let mut open: Vec<Patch> = Vec::new();
-        for patch in self.bezier_patches()? {
-            let ((a0, a1), (b0, b1)) = patch.domain();
-            let spans = (
-                self.knots_u().find_span(0.5 * (a0 + a1)),
-                self.knots_v().find_span(0.5 * (b0 + b1)),
-            );
-            let net = patch.homogeneous_points().to_vec();
-            open.push(Patch {
-                bound: bound(&p, &net),
-                depth: 0,
-                u: (a0, a1),
-                v: (b0, b1),
-                spans,
-                net,
-            });
+        // Pieces start as knot-span patches with their (p + 1)(q + 1) control points; the
+        // Bezier net of a patch is extracted only when it is popped.
+        let nv = self.count_v();
+        let hp = self.homogeneous_points();
+        let mut open: BinaryHeap<Queued<Patch>> = BinaryHeap::new();
+        for &a in &su {
+            for &b in &sv {
+                let mut net = Vec::with_capacity((pu + 1) * (pv + 1));
+                for i in a - pu..=a {
+                    net.extend_from_slice(&hp[i * nv + b - pv..=i * nv + b]);
+                }
+                let pa = Patch {
+                    depth: 0,
+                    u: (ku[a], ku[a + 1]),
+                    v: (kv[b], kv[b + 1]),
+                    spans: (a, b),
+                    bezier: false,
+                    net,
+                };
+                open.push(Queued(bound(&p, &pa.net), pa));
+            }
         }
-        while let Some(i) = nearest(&open, |x| x.bound) {
-            let pa = open.swap_remove(i);
-            if pa.bound >= best.distance {
+        while let Some(Queued(lb, pa)) = open.pop() {
+            if lb >= best.distance {
                 break;
+            }
+            if !pa.bezier {
+                let (a, b) = pa.spans;
+                let local = NurbsSurface3::from_parts(
+                    KnotVector::from_trusted(ku[a - pu..=a + pu + 1].to_vec(), pu),
+                    KnotVector::from_trusted(kv[b - pv..=b + pv + 1].to_vec(), pv),
+                    pa.net,
+                );
+                // one span in each direction, so exactly one patch
+                let net = local
+                    .bezier_patches()?
+                    .swap_remove(0)
+                    .homogeneous_points()
+                    .to_vec();
+                let pa = Patch {
+                    bezier: true,
+                    net,
+                    ..pa
+                };
+                open.push(Queued(bound(&p, &pa.net), pa));
+                continue;
             }
             if pa.depth >= MAX_DEPTH || patch_is_flat(&pa.net, pu, pv) {
                 // Seed at the best of a 3 x 3 sample of the piece: on a long thin piece the
@@ -481,17 +617,39 @@ impl NurbsSurface3 {
             // Split across the longer direction of the net.
             let (lu, lv) = net_extent(&pa.net, pu, pv);
             for (net, u, v) in split_patch(&pa, pu, pv, lu >= lv) {
-                open.push(Patch {
-                    bound: bound(&p, &net),
+                let child = Patch {
                     depth: pa.depth + 1,
                     u,
                     v,
                     spans: pa.spans,
+                    bezier: true,
                     net,
-                });
+                };
+                open.push(Queued(bound(&p, &child.net), child));
             }
         }
         Ok(best)
+    }
+
+    /// The local minimum of the distance to `p` reached from `(u, v)` by damped,
+    /// projected Newton iteration over the whole domain: cheap, for marching where the
+    /// previous answer is a good seed. [`Self::closest_point`] is the global answer.
+    pub fn closest_point_near(&self, p: DVec3, seed: (f64, f64)) -> Result<SurfaceProjection> {
+        if !p.is_finite() {
+            return Err(Error::NotFinite {
+                what: "query point",
+            });
+        }
+        self.point(seed.0, seed.1)?;
+        let (du, dv) = self.domain();
+        let (u, v) = self.newton(p, seed, du, dv, None);
+        let q = self.homogeneous_point(u, v).project();
+        Ok(SurfaceProjection {
+            u,
+            v,
+            point: q,
+            distance: (q - p).length(),
+        })
     }
 
     /// Damped, projected Newton on `(S_u . r, S_v . r) = 0` (eq. 6.6) from a seed, kept
