@@ -1,7 +1,8 @@
 //! Runs the anchor workloads of `../shared/anchors/WORKLOADS.md` that knotwork implements
 //! and prints one JSON line each, in the form of `../shared/anchors/occ/run.sh`.
 //!
-//! Usage: `workloads [reps] [--check]`: best of `reps` runs (default 5, at least 3);
+//! Usage: `workloads [reps] [--check]`: best of at least `reps` runs (default 5, at least
+//! 3; short workloads run for about half a second);
 //! `--check` exits 1 when a checksum differs from OCCT's.
 
 use knotwork::math::{DVec3, DVec4};
@@ -10,14 +11,20 @@ use knotwork_benches::{unit_params, workload_curve, workload_surface};
 use std::hint::black_box;
 use std::time::Instant;
 
+/// Best time of at least `reps` runs; short workloads repeat until about half a second
+/// has been spent (at most 500 runs), so one slow moment of a shared machine does not
+/// decide their figure. Every run does the whole work.
 fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
-    (0..reps)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min)
+    let start = Instant::now();
+    let mut best = f64::INFINITY;
+    let mut runs = 0;
+    while runs < reps || (start.elapsed().as_secs_f64() < 0.5 && runs < 500) {
+        let t = Instant::now();
+        f();
+        best = best.min(t.elapsed().as_secs_f64());
+        runs += 1;
+    }
+    best
 }
 
 /// OCCT's checksums for the same workloads, as `../shared/anchors/occ/run.sh` printed
