@@ -135,6 +135,29 @@ pub enum Error {
         expected: usize,
         found: usize,
     },
+    #[error("{what} has zero length")]
+    ZeroLengthVector { what: &'static str },
+    #[error("angle {angle} rad is outside (0, 2*pi]")]
+    AngleOutOfRange { angle: f64 },
+    #[error("the profile lies on the revolution axis: the surface would be a line")]
+    ProfileOnAxis,
+    #[error("the profile crosses the revolution axis (control point {index} is on the other side), so the surface would intersect itself")]
+    ProfileCrossesAxis { index: usize },
+    #[error("the extrusion direction lies in the plane of the planar profile, so the surface would fold onto that plane")]
+    ExtrusionInProfilePlane,
+    #[error("boundary curves do not meet at corner {corner} (gap {gap})")]
+    CornerMismatch { corner: &'static str, gap: f64 },
+    #[error("section {index} is {found} but section 0 is {expected}: sections must be all closed or all open")]
+    IncompatibleSections {
+        index: usize,
+        expected: &'static str,
+        found: &'static str,
+    },
+    #[error("{what} is not supported: {why}")]
+    Unsupported {
+        what: &'static str,
+        why: &'static str,
+    },
     #[error("{direction} direction: {source}")]
     InDirection {
         direction: Direction,

@@ -2,9 +2,11 @@
 //!
 //! Layers (lower never imports higher): [`math`] (tolerances, control-point spaces,
 //! solves), [`nurbs`] (knot vectors, basis functions, curves and surfaces over
-//! homogeneous points), [`geometry`] (conics, closest points, differential geometry).
+//! homogeneous points), [`geometry`] (analytic surfaces, conics, closest points,
+//! differential geometry), [`construct`] (ruled, revolved, extruded, Coons surfaces).
 //! The kernel does no I/O.
 
+pub mod construct;
 pub mod error;
 pub mod geometry;
 pub mod math;

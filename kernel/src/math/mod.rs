@@ -2,11 +2,13 @@
 
 mod binomial;
 mod control_point;
+mod quadrature;
 mod solve;
 mod tolerance;
 
 pub use binomial::binomial;
 pub use control_point::{ControlPoint, Homogeneous};
+pub use quadrature::gauss_legendre;
 pub use solve::solve_dense;
 pub use tolerance::Tolerance;
 

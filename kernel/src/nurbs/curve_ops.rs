@@ -201,12 +201,18 @@ impl<H: Homogeneous> NurbsCurve<H> {
             return Err(Error::EmptyDomain { start, end });
         }
         let (a, b) = self.domain();
-        let s = (end - start) / (b - a);
+        // t = (u - a) / (b - a) is exactly 0 and 1 at the domain ends, and the lerp form
+        // keeps start and end exact there; a running max keeps rounding monotone.
+        let mut prev = f64::NEG_INFINITY;
         let k: Vec<f64> = self
             .knots
             .as_slice()
             .iter()
-            .map(|&u| start + (u - a) * s)
+            .map(|&u| {
+                let t = (u - a) / (b - a);
+                prev = prev.max(start * (1.0 - t) + end * t);
+                prev
+            })
             .collect();
         Ok(NurbsCurve::from_parts(
             KnotVector::new(k, self.degree())?,

@@ -1,0 +1,87 @@
+//! The torus `S(u, v) = O + (R + r cos v)(cos u X + sin u Y) + r sin v Z` (OCCT's
+//! Geom_ToroidalSurface).
+
+use super::{check_range, revolve_generatrix, trig, ParametricSurface};
+use crate::geometry::{circular_arc, Frame};
+use crate::math::{DVec2, DVec3};
+use crate::nurbs::{NurbsCurve2, NurbsSurface3};
+use crate::{Error, Result};
+
+/// A torus about the frame's z axis: major radius `R` (centre of the tube), minor `r`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torus {
+    frame: Frame,
+    major: f64,
+    minor: f64,
+}
+
+impl Torus {
+    /// `major > 0`, `minor > 0` (a self-intersecting spindle torus, `minor >= major`, is
+    /// allowed: it is still a valid parametric surface).
+    pub fn new(frame: Frame, major: f64, minor: f64) -> Result<Self> {
+        for r in [major, minor] {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::InvalidRadius { value: r });
+            }
+        }
+        Ok(Torus {
+            frame,
+            major,
+            minor,
+        })
+    }
+    pub fn frame(&self) -> &Frame {
+        &self.frame
+    }
+    pub fn major_radius(&self) -> f64 {
+        self.major
+    }
+    pub fn minor_radius(&self) -> f64 {
+        self.minor
+    }
+}
+
+impl ParametricSurface for Torus {
+    fn domain(&self) -> ((f64, f64), (f64, f64)) {
+        let t = std::f64::consts::TAU;
+        ((0.0, t), (0.0, t))
+    }
+
+    fn derivatives2(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
+        let (su, cu) = trig(u);
+        let (sv, cv) = trig(v);
+        let (x, y, z) = (self.frame.x(), self.frame.y(), self.frame.z());
+        let (big, r) = (self.major, self.minor);
+        let dir = x * cu + y * su;
+        let ddir = y * cu - x * su;
+        let rho = big + r * cv;
+        [
+            [
+                self.frame.origin() + dir * rho + z * (r * sv),
+                -dir * (r * sv) + z * (r * cv),
+                -dir * (r * cv) - z * (r * sv),
+            ],
+            [ddir * rho, -ddir * (r * sv), DVec3::ZERO],
+            [-dir * rho, DVec3::ZERO, DVec3::ZERO],
+        ]
+    }
+
+    fn to_nurbs(&self, u: (f64, f64), v: (f64, f64)) -> Result<NurbsSurface3> {
+        check_range("torus u range", u)?;
+        check_range("torus v range", v)?;
+        // The tube's cross-section: a circle of radius r centred at (R, 0).
+        let c = circular_arc(
+            &Frame::new(DVec3::new(self.major, 0.0, 0.0), DVec3::Z, DVec3::X)?,
+            self.minor,
+            v.0,
+            v.1 - v.0,
+        )?;
+        let pts: Vec<DVec2> = c
+            .control_points()
+            .iter()
+            .map(|p| DVec2::new(p.x, p.y))
+            .collect();
+        let g = NurbsCurve2::new(2, c.knots().as_slice().to_vec(), pts, Some(c.weights()))?;
+        revolve_generatrix(&self.frame, u, &g)
+    }
+}
