@@ -316,7 +316,7 @@ fn coons_patches_interpolate_their_boundaries() {
         &l(p01, p11),
         &l(p00, p01),
         &l(p10, p11),
-        1e-12,
+        tol(1e-12),
     )
     .unwrap();
     assert!(surface_deviation(&b, &cb, 17) <= 1e-15);
