@@ -163,6 +163,9 @@ fn extrusion_and_its_errors() {
     ));
 }
 
+/// A surface, its u and v ranges, and the area of that part.
+type Case<'a> = (&'a dyn ParametricSurface, (f64, f64), (f64, f64), f64);
+
 #[test]
 fn analytic_surfaces_convert_exactly() {
     let f = tilted();
@@ -171,7 +174,7 @@ fn analytic_surfaces_convert_exactly() {
     let tor = Torus::new(f, 5.0, 1.5).unwrap();
     let cone = Cone::new(f, 1.0, 0.4).unwrap();
     let plane = Plane { frame: f };
-    let cases: Vec<(&dyn ParametricSurface, (f64, f64), (f64, f64), f64)> = vec![
+    let cases: Vec<Case> = vec![
         (&cyl, (0.0, TAU), (-1.0, 2.0), 2.0 * PI * 2.5 * 3.0),
         (&sph, (0.0, TAU), (-FRAC_PI_2, FRAC_PI_2), 4.0 * PI * 9.0),
         (&tor, (0.0, TAU), (0.0, TAU), 4.0 * PI * PI * 5.0 * 1.5),
