@@ -15,7 +15,8 @@ import random
 import sys
 from pathlib import Path
 
-FIXTURES = ["curves.json", "surfaces.json", "conics.json"]
+FIXTURES = ["curves.json", "surfaces.json", "conics.json", "analytic.json", "revolution.json",
+            "ruled.json", "extrusion.json", "coons.json"]
 
 
 def occ():
@@ -260,6 +261,248 @@ def conics():
     return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
 
 
+def ax3(gp, o, n, x):
+    return gp.gp_Ax3(gp.gp_Pnt(*o), gp.gp_Dir(*n), gp.gp_Dir(*x))
+
+
+def frame_record(a):
+    return {"origin": list(a.Location().Coord()), "z": list(a.Direction().Coord()),
+            "x": list(a.XDirection().Coord())}
+
+
+def surface_evals(s, params):
+    from OCP import gp
+    out = []
+    for u, v in params:
+        P = gp.gp_Pnt()
+        du, dv, duu, dvv, duv = (gp.gp_Vec() for _ in range(5))
+        s.D2(u, v, P, du, dv, duu, dvv, duv)
+        out.append({"u": u, "v": v, "point": list(P.Coord()), "du": list(du.Coord()), "dv": list(dv.Coord()),
+                    "duu": list(duu.Coord()), "duv": list(duv.Coord()), "dvv": list(dvv.Coord())})
+    return out
+
+
+def face_area(surface, u0, u1, v0, v1):
+    """BRepGProp area of the face on `surface` over the given bounds (adaptive, asked for
+    1e-12), with the relative error OCCT estimates for it."""
+    from OCP import BRepBuilderAPI, BRepGProp, GProp
+    face = BRepBuilderAPI.BRepBuilderAPI_MakeFace(surface, u0, u1, v0, v1, 1e-7).Face()
+    props = GProp.GProp_GProps()
+    err = BRepGProp.BRepGProp.SurfaceProperties_s(face, props, 1e-12)
+    return props.Mass(), err
+
+
+def gauss_nodes(n):
+    """Gauss-Legendre nodes and weights on [-1, 1] (Golub-Welsch would need numpy; Newton
+    on the Legendre recurrence is enough)."""
+    xs, ws = [], []
+    for i in range(n):
+        z = math.cos(math.pi * (i + 0.75) / (n + 0.5))
+        for _ in range(100):
+            p0, p1 = 1.0, z
+            for k in range(2, n + 1):
+                p0, p1 = p1, ((2 * k - 1) * z * p1 - (k - 1) * p0) / k
+            dp = n * (z * p1 - p0) / (z * z - 1)
+            dz = p1 / dp
+            z -= dz
+            if abs(dz) < 1e-16:
+                break
+        xs.append(z)
+        ws.append(2 / ((1 - z * z) * dp * dp))
+    return xs, ws
+
+
+def span_integral(c, f, n=16, rel=1e-14):
+    """Integral over the curve's domain of f(u, P, C'(u)): adaptive n-point Gauss on every
+    knot span (a cell is halved until its halves agree with it to `rel` of the span's
+    value), so kinks of |f| are resolved."""
+    xs, ws = gauss_nodes(n)
+
+    def rule(lo, hi):
+        s = 0.0
+        for x, w in zip(xs, ws):
+            u = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x
+            P, V = gp_objs()
+            c.D1(u, P, V)
+            s += 0.5 * (hi - lo) * w * f(u, P, V)
+        return s
+
+    def adapt(lo, hi, whole, tol, depth):
+        mid = 0.5 * (lo + hi)
+        a, b = rule(lo, mid), rule(mid, hi)
+        if abs(a + b - whole) <= tol or depth > 40:
+            return a + b
+        return adapt(lo, mid, a, tol / 2, depth + 1) + adapt(mid, hi, b, tol / 2, depth + 1)
+
+    total = 0.0
+    for i in range(1, c.NbKnots()):
+        lo, hi = c.Knot(i), c.Knot(i + 1)
+        whole = rule(lo, hi)
+        total += adapt(lo, hi, whole, rel * abs(whole) + 1e-300, 0)
+    return total
+
+
+def gp_objs():
+    from OCP import gp
+    return gp.gp_Pnt(), gp.gp_Vec()
+
+
+def area_record(area_err):
+    return {"area": area_err[0], "area_error": area_err[1]}
+
+
+def random_bspline(rng, Geom, TColgp, TColStd, gp, degree, count, rational, offset=(0, 0, 0), scale=5.0):
+    count = max(count, degree + 1)
+    vals, mults = random_knots(rng, degree, count, True)
+    pts = [[offset[k] + rng.uniform(-scale, scale) for k in range(3)] for _ in range(count)]
+    ws = [rng.uniform(0.5, 2.0) if rational else 1.0 for _ in range(count)]
+    return make_curve(Geom, TColgp, TColStd, gp, degree, pts, ws, vals, mults)
+
+
+def analytic():
+    """Plane, cylinder, cone, sphere and torus points and derivatives (OCCT's Geom_*)."""
+    Geom, GeomConvert, TColgp, TColStd, gp = occ()
+    cases = []
+    for seed in range(10):
+        rng = random.Random(12000 + seed)
+        o = [rng.uniform(-5, 5) for _ in range(3)]
+        n = [rng.uniform(-1, 1) for _ in range(3)]
+        # any x direction not parallel to n: OCCT keeps its part orthogonal to n
+        x = [rng.uniform(-1, 1) for _ in range(3)]
+        a = ax3(gp, o, n, x)
+        surfs = [
+            ("plane", {}, Geom.Geom_Plane(a)),
+            ("cylinder", {"radius": rng.uniform(0.5, 5)}, None),
+            ("cone", {"radius": rng.uniform(0.5, 5), "semi_angle": rng.uniform(0.1, 1.2)}, None),
+            ("sphere", {"radius": rng.uniform(0.5, 5)}, None),
+            ("torus", {"major": rng.uniform(3, 6), "minor": rng.uniform(0.5, 2.5)}, None),
+        ]
+        for kind, prm, srf in surfs:
+            if kind == "cylinder":
+                srf = Geom.Geom_CylindricalSurface(a, prm["radius"])
+            elif kind == "cone":
+                srf = Geom.Geom_ConicalSurface(a, prm["semi_angle"], prm["radius"])
+            elif kind == "sphere":
+                srf = Geom.Geom_SphericalSurface(a, prm["radius"])
+            elif kind == "torus":
+                srf = Geom.Geom_ToroidalSurface(a, prm["major"], prm["minor"])
+            params = [(rng.uniform(0, 2 * math.pi), rng.uniform(-1.5, 1.5)) for _ in range(6)]
+            cases.append({"seed": 12000 + seed, "kind": kind, "frame": frame_record(srf.Position()),
+                          **prm, "evaluations": surface_evals(srf, params)})
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
+def revolution():
+    """Geom_SurfaceOfRevolution of B-spline profiles: points, and BRepGProp face areas."""
+    Geom, GeomConvert, TColgp, TColStd, gp = occ()
+    cases = []
+    for seed in range(10):
+        rng = random.Random(13000 + seed)
+        degree = 1 + seed % 4
+        # a profile in the xz plane, away from the z axis (x in [1, 6])
+        count = degree + 1 + rng.randint(0, 5)
+        vals, mults = random_knots(rng, degree, count, True)
+        pts = [[rng.uniform(1, 6), 0.0, rng.uniform(-4, 4)] for _ in range(count)]
+        ws = [rng.uniform(0.5, 2.0) if seed % 2 else 1.0 for _ in range(count)]
+        prof = make_curve(Geom, TColgp, TColStd, gp, degree, pts, ws, vals, mults)
+        axis = gp.gp_Ax1(gp.gp_Pnt(0, 0, 0), gp.gp_Dir(0, 0, 1))
+        srf = Geom.Geom_SurfaceOfRevolution(prof, axis)
+        angle = [2 * math.pi, math.pi / 2, 2.0, 4.5][seed % 4]
+        a, b = prof.FirstParameter(), prof.LastParameter()
+        params = [(rng.uniform(0, angle), rng.uniform(a, b)) for _ in range(12)]
+        cases.append({"seed": 13000 + seed, "profile": curve_record(Geom, TColgp, TColStd, gp, prof),
+                      "axis": {"origin": [0.0, 0.0, 0.0], "direction": [0.0, 0.0, 1.0]}, "angle": angle,
+                      "evaluations": surface_evals(srf, params), **area_record(face_area(srf, 0.0, angle, a, b))})
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
+def ruled():
+    """GeomFill::Surface (ruled B-spline surface) between two B-spline curves."""
+    Geom, GeomConvert, TColgp, TColStd, gp = occ()
+    from OCP import GeomFill
+    cases = []
+    for seed in range(10):
+        rng = random.Random(14000 + seed)
+        c1 = random_bspline(rng, Geom, TColgp, TColStd, gp, 1 + seed % 4, 5 + seed % 3, seed % 2 == 1)
+        c2 = random_bspline(rng, Geom, TColgp, TColStd, gp, 1 + (seed * 2) % 5, 4 + seed % 4, seed % 3 == 1,
+                            offset=(0, 0, 6))
+        srf = GeomFill.GeomFill.Surface_s(c1, c2)
+        u0, u1, v0, v1 = srf.Bounds()
+        params = [(rng.uniform(u0, u1), rng.uniform(v0, v1)) for _ in range(12)]
+        cases.append({"seed": 14000 + seed, "c1": curve_record(Geom, TColgp, TColStd, gp, c1),
+                      "c2": curve_record(Geom, TColgp, TColStd, gp, c2), "bounds": [u0, u1, v0, v1],
+                      "evaluations": surface_evals(srf, params)})
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
+def extrusion():
+    """Geom_SurfaceOfLinearExtrusion: v is the distance along the unit direction."""
+    Geom, GeomConvert, TColgp, TColStd, gp = occ()
+    cases = []
+    for seed in range(10):
+        rng = random.Random(15000 + seed)
+        c = random_bspline(rng, Geom, TColgp, TColStd, gp, 1 + seed % 5, 6, seed % 2 == 0)
+        d = [rng.uniform(-1, 1) for _ in range(3)]
+        length = rng.uniform(1, 10)
+        srf = Geom.Geom_SurfaceOfLinearExtrusion(c, gp.gp_Dir(*d))
+        a, b = c.FirstParameter(), c.LastParameter()
+        params = [(rng.uniform(a, b), rng.uniform(0, length)) for _ in range(12)]
+        # BRepGProp reports ~1e-16 error here yet misses the area of C0 (degree 1) curves
+        # by up to 14%; so the reference is also integrated span by span over OCCT's own
+        # derivatives: area = length * sum over knot spans of the integral of |C'(u) x d|.
+        rec = area_record(face_area(srf, a, b, 0.0, length))
+        rec = {"area_brepgprop": rec["area"], "area_brepgprop_error": rec["area_error"],
+               "area_gauss": length * span_integral(c, lambda u, P, V: V.Crossed(gp.gp_Vec(gp.gp_Dir(*d))).Magnitude())}
+        cases.append({"seed": 15000 + seed, "curve": curve_record(Geom, TColgp, TColStd, gp, c),
+                      "direction": list(gp.gp_Dir(*d).Coord()), "length": length,
+                      "evaluations": surface_evals(srf, params), **rec})
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
+def coons():
+    """GeomFill_BSplineCurves in Coons style from four boundary curves."""
+    Geom, GeomConvert, TColgp, TColStd, gp = occ()
+    from OCP import GeomFill
+    cases = []
+    for seed in range(8):
+        rng = random.Random(16000 + seed)
+        corners = [[0, 0, rng.uniform(-1, 1)], [4, 0, rng.uniform(-1, 1)], [4, 3, rng.uniform(-1, 1)],
+                   [0, 3, rng.uniform(-1, 1)]]
+
+        def edge(p, q, k):
+            inner = [[p[i] + (q[i] - p[i]) * t + (rng.uniform(-0.5, 0.5) if i == 2 else 0)
+                      for i in range(3)] for t in (0.3, 0.7)]
+            pts = [p] + inner + [q]
+            deg = 1 + k % 3
+            n = len(pts)
+            if deg >= n:
+                deg = n - 1
+            vals, mults = random_knots(rng, deg, n, True)
+            return make_curve(Geom, TColgp, TColStd, gp, deg, pts, [1.0] * n, vals, mults)
+
+        # OCCT's boundary order: c1 (v=0), c2 (u=1), c3 (v=1, reversed), c4 (u=0, reversed)
+        e = [edge(corners[0], corners[1], seed), edge(corners[1], corners[2], seed + 1),
+             edge(corners[3], corners[2], seed + 2), edge(corners[0], corners[3], seed)]
+        r3 = e[2].Reversed()
+        r4 = e[3].Reversed()
+        fill = GeomFill.GeomFill_BSplineCurves(e[0], e[1], r3, r4, GeomFill.GeomFill_CoonsStyle)
+        srf = fill.Surface()
+        u0, u1, v0, v1 = srf.Bounds()
+        # OCCT's Coons style blends the control nets (GeomFill_Coons on poles), which is
+        # not the bilinearly blended Coons surface inside; both interpolate the boundaries,
+        # so the boundary points are the comparable ones, interior ones are kept for record.
+        ts = [k / 10 for k in range(11)]
+        params = ([(u0 + (u1 - u0) * t, v) for t in ts for v in (v0, v1)]
+                  + [(u, v0 + (v1 - v0) * t) for t in ts for u in (u0, u1)])
+        params += [(rng.uniform(u0, u1), rng.uniform(v0, v1)) for _ in range(6)]
+        cases.append({"seed": 16000 + seed, "v0": curve_record(Geom, TColgp, TColStd, gp, e[0]),
+                      "u1": curve_record(Geom, TColgp, TColStd, gp, e[1]),
+                      "v1": curve_record(Geom, TColgp, TColStd, gp, e[2]),
+                      "u0": curve_record(Geom, TColgp, TColStd, gp, e[3]), "bounds": [u0, u1, v0, v1],
+                      "evaluations": surface_evals(srf, params)})
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
 def occt_version():
     try:
         from OCP.Standard import Standard_Version  # type: ignore
@@ -272,7 +515,9 @@ def occt_version():
 def write(out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    for name, fn in [("curves.json", curves), ("surfaces.json", surfaces), ("conics.json", conics)]:
+    for name, fn in [("curves.json", curves), ("surfaces.json", surfaces), ("conics.json", conics),
+                     ("analytic.json", analytic), ("revolution.json", revolution), ("ruled.json", ruled),
+                     ("extrusion.json", extrusion), ("coons.json", coons)]:
         doc = fn()
         with open(out / name, "w") as f:
             # one case per line: compact, yet a diff still points at the case

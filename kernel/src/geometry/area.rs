@@ -1,60 +1,100 @@
-//! Surface area by Gauss-Legendre quadrature over every knot span.
+//! Surface area by adaptive Gauss-Legendre quadrature over the knot spans.
 
 use crate::math::gauss_legendre;
 use crate::nurbs::NurbsSurface3;
 use crate::Result;
 
+/// Points of the rule used on every cell.
+const ORDER: usize = 8;
+/// Cells are split at most this many times (4^depth pieces of a knot-span patch).
+const MAX_DEPTH: usize = 14;
+
+struct Rule {
+    x: Vec<f64>,
+    w: Vec<f64>,
+}
+
 impl NurbsSurface3 {
-    /// The area `∫∫ |S_u x S_v| du dv` over the whole domain: each knot span split into
-    /// `cells` x `cells` cells, each integrated with the `order`-point rule in u and v.
-    pub fn area_with(&self, order: usize, cells: usize) -> Result<f64> {
-        let (x, w) = gauss_legendre(order);
-        let cells = cells.max(1);
-        let pieces = |k: &crate::nurbs::KnotVector| -> Vec<(f64, f64)> {
-            let (a, b) = k.domain();
-            let mut out = Vec::new();
-            for s in k.distinct().windows(2) {
-                let (lo, hi) = (s[0].0.max(a), s[1].0.min(b));
-                if hi > lo {
-                    for c in 0..cells {
-                        let h = (hi - lo) / cells as f64;
-                        out.push((lo + h * c as f64, lo + h * (c + 1) as f64));
-                    }
-                }
+    fn cell_area(&self, rule: &Rule, (u0, u1): (f64, f64), (v0, v1): (f64, f64)) -> Result<f64> {
+        let (hu, hv) = (0.5 * (u1 - u0), 0.5 * (v1 - v0));
+        let (mu, mv) = (0.5 * (u0 + u1), 0.5 * (v0 + v1));
+        let mut s = 0.0;
+        for (xi, wi) in rule.x.iter().zip(&rule.w) {
+            for (xj, wj) in rule.x.iter().zip(&rule.w) {
+                let d = self.derivatives(mu + hu * xi, mv + hv * xj, 1)?;
+                s += wi * wj * d[1][0].cross(d[0][1]).length();
             }
-            out
-        };
-        let (pu, pv) = (pieces(self.knots_u()), pieces(self.knots_v()));
-        let nodes = |ps: &[(f64, f64)]| -> (Vec<f64>, Vec<f64>) {
-            let mut t = Vec::new();
-            let mut wt = Vec::new();
-            for &(lo, hi) in ps {
-                let (m, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-                for (xi, wi) in x.iter().zip(&w) {
-                    t.push(m + h * xi);
-                    wt.push(h * wi);
-                }
-            }
-            (t, wt)
-        };
-        let ((us, wu), (vs, wv)) = (nodes(&pu), nodes(&pv));
-        let mut area = 0.0;
-        // |S_u x S_v| from the grid normals' unnormalized form is not exposed, so use
-        // derivatives per node (exact partials, no division shortcuts).
-        for (a, &u) in us.iter().enumerate() {
-            let mut row = 0.0;
-            for (b, &v) in vs.iter().enumerate() {
-                let d = self.derivatives(u, v, 1)?;
-                row += wv[b] * d[1][0].cross(d[0][1]).length();
-            }
-            area += wu[a] * row;
         }
-        Ok(area)
+        Ok(s * hu * hv)
     }
 
-    /// The area with a rule accurate to about 1e-12 relative on smooth surfaces
-    /// (12 points, 4 x 4 cells per knot span).
+    /// Splits a cell in four while the children's sum disagrees with the parent's value
+    /// by more than `tol` (an absolute error budget, halved for each child).
+    fn adapt(
+        &self,
+        rule: &Rule,
+        u: (f64, f64),
+        v: (f64, f64),
+        whole: f64,
+        tol: f64,
+        depth: usize,
+    ) -> Result<f64> {
+        let (um, vm) = (0.5 * (u.0 + u.1), 0.5 * (v.0 + v.1));
+        let cells = [
+            ((u.0, um), (v.0, vm)),
+            ((um, u.1), (v.0, vm)),
+            ((u.0, um), (vm, v.1)),
+            ((um, u.1), (vm, v.1)),
+        ];
+        let mut parts = [0.0; 4];
+        for (p, &(cu, cv)) in parts.iter_mut().zip(&cells) {
+            *p = self.cell_area(rule, cu, cv)?;
+        }
+        let sum: f64 = parts.iter().sum();
+        if (sum - whole).abs() <= tol || depth >= MAX_DEPTH {
+            return Ok(sum);
+        }
+        let mut total = 0.0;
+        for (p, &(cu, cv)) in parts.iter().zip(&cells) {
+            total += self.adapt(rule, cu, cv, *p, 0.5 * tol, depth + 1)?;
+        }
+        Ok(total)
+    }
+
+    /// The area `∫∫ |S_u x S_v| du dv` over the whole domain to about `rel_tol` relative:
+    /// each knot-span patch is integrated with an 8 x 8 point Gauss rule and split
+    /// adaptively where the integrand is not smooth at that scale (cusps, poles).
+    pub fn area_to(&self, rel_tol: f64) -> Result<f64> {
+        let (x, w) = gauss_legendre(ORDER);
+        let rule = Rule { x, w };
+        let spans = |k: &crate::nurbs::KnotVector| -> Vec<(f64, f64)> {
+            let (a, b) = k.domain();
+            k.distinct()
+                .windows(2)
+                .map(|s| (s[0].0.max(a), s[1].0.min(b)))
+                .filter(|(lo, hi)| hi > lo)
+                .collect()
+        };
+        let (su, sv) = (spans(self.knots_u()), spans(self.knots_v()));
+        let mut first = Vec::with_capacity(su.len() * sv.len());
+        let mut estimate = 0.0;
+        for &u in &su {
+            for &v in &sv {
+                let a = self.cell_area(&rule, u, v)?;
+                estimate += a;
+                first.push((u, v, a));
+            }
+        }
+        let tol = rel_tol.abs() * estimate / first.len().max(1) as f64;
+        let mut total = 0.0;
+        for (u, v, a) in first {
+            total += self.adapt(&rule, u, v, a, tol, 0)?;
+        }
+        Ok(total)
+    }
+
+    /// The area to about 1e-12 relative (see [`Self::area_to`]).
     pub fn area(&self) -> Result<f64> {
-        self.area_with(12, 4)
+        self.area_to(1e-12)
     }
 }
