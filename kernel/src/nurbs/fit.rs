@@ -3,6 +3,7 @@
 
 use super::convert::clamped;
 use super::curve::NurbsCurve;
+use super::knots::KnotVector;
 use crate::math::{solve_dense, ControlPoint, Homogeneous};
 use crate::{Error, Result};
 
@@ -106,6 +107,60 @@ fn report<H: Homogeneous>(c: &NurbsCurve<H>, pts: &[H::Point], u: &[f64]) -> Fit
         max_error: max,
         rms_error: (sq / pts.len() as f64).sqrt(),
     }
+}
+
+/// Control points of the spline with knot vector `knots` that takes the value `data[k]`
+/// at `params[k]` (the collocation system of A9.1, one dense pivoted solve for all
+/// coordinates). Works in any control-point space, so homogeneous data interpolates
+/// rational sections (skinning).
+pub fn interpolate_points<P: ControlPoint>(
+    data: &[P],
+    params: &[f64],
+    knots: &KnotVector,
+) -> Result<Vec<P>> {
+    let n = knots.control_point_count();
+    if data.len() != n || params.len() != n {
+        return Err(Error::LengthMismatch {
+            what: "interpolation data",
+            expected: n,
+            found: data.len().min(params.len()),
+        });
+    }
+    for &t in params {
+        knots.check_parameter(t)?;
+    }
+    let p = knots.degree();
+    let mut a = Vec::with_capacity(n * n);
+    for &t in params {
+        a.extend(basis_row(knots.as_slice(), p, t, n));
+    }
+    let rhs: Vec<Vec<f64>> = (0..P::DIM)
+        .map(|d| data.iter().map(|q| q.coord(d)).collect())
+        .collect();
+    let x = solve_dense("spline interpolation", n, &a, &rhs)?;
+    Ok((0..n)
+        .map(|i| {
+            let c: Vec<f64> = (0..P::DIM).map(|d| x[d][i]).collect();
+            P::from_coords(&c)
+        })
+        .collect())
+}
+
+/// Knots for interpolation at `params` by averaging (The NURBS Book, eq. 9.8), clamped on
+/// `[params[0], params[n-1]]`.
+pub fn averaged_knots(params: &[f64], degree: usize) -> Result<KnotVector> {
+    let n = params.len();
+    if n < degree + 1 {
+        return Err(Error::TooFewPoints {
+            what: "knot averaging",
+            min: degree + 1,
+            count: n,
+        });
+    }
+    let interior: Vec<f64> = (1..n - degree)
+        .map(|j| params[j..j + degree].iter().sum::<f64>() / degree as f64)
+        .collect();
+    clamped(degree, &interior, params[0], params[n - 1])
 }
 
 /// The degree-`degree` curve through every point (A9.1): parameters by `method`, knots

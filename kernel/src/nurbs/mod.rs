@@ -25,6 +25,9 @@ pub use convert::{
 };
 pub use curve::{NurbsCurve, NurbsCurve2, NurbsCurve3};
 pub use evaluator::CurveEvaluator;
-pub use fit::{fit_least_squares, interpolate, parameters, FitReport, Parametrization};
+pub use fit::{
+    averaged_knots, fit_least_squares, interpolate, interpolate_points, parameters, FitReport,
+    Parametrization,
+};
 pub use knots::KnotVector;
 pub use surface::{NurbsSurface, NurbsSurface3};
