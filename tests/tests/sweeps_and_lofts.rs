@@ -21,8 +21,14 @@ fn hermite_patch_matches_its_corner_data() {
         twist: DVec3::from_array(tw),
     };
     let c = [
-        [mk([0., 0., 0.], [1., 0., 0.5], [0., 1., 0.], [0.2, 0., 0.1]), mk([0., 1., 0.3], [1., 0.2, 0.], [0., 1., -0.5], [0., 0., 0.])],
-        [mk([1., 0., 0.2], [1., 0., -0.3], [0.1, 1., 0.], [0., 0.3, 0.]), mk([1., 1., 1.], [0.8, 0., 0.], [0., 1.2, 0.2], [-0.1, 0., 0.4])],
+        [
+            mk([0., 0., 0.], [1., 0., 0.5], [0., 1., 0.], [0.2, 0., 0.1]),
+            mk([0., 1., 0.3], [1., 0.2, 0.], [0., 1., -0.5], [0., 0., 0.]),
+        ],
+        [
+            mk([1., 0., 0.2], [1., 0., -0.3], [0.1, 1., 0.], [0., 0.3, 0.]),
+            mk([1., 1., 1.], [0.8, 0., 0.], [0., 1.2, 0.2], [-0.1, 0., 0.4]),
+        ],
     ];
     let s = hermite_patch(c).unwrap();
     for i in 0..2 {
@@ -32,7 +38,12 @@ fn hermite_patch_matches_its_corner_data() {
             assert!((d[0][0] - k.point).length() < 1e-14);
             assert!((d[1][0] - k.du).length() < 1e-13);
             assert!((d[0][1] - k.dv).length() < 1e-13);
-            assert!((d[1][1] - k.twist).length() < 1e-12, "{} vs {}", d[1][1], k.twist);
+            assert!(
+                (d[1][1] - k.twist).length() < 1e-12,
+                "{} vs {}",
+                d[1][1],
+                k.twist
+            );
         }
     }
 }
@@ -40,10 +51,30 @@ fn hermite_patch_matches_its_corner_data() {
 #[test]
 fn ferguson_surface_interpolates_with_zero_twists() {
     let (nu, nv) = (4, 3);
-    let pt = |i: usize, j: usize| DVec3::new(i as f64, j as f64, (i as f64 * 0.7).sin() * (j as f64).cos());
-    let points: Vec<Vec<DVec3>> = (0..nu).map(|i| (0..nv).map(|j| pt(i, j)).collect()).collect();
-    let du: Vec<Vec<DVec3>> = (0..nu).map(|i| (0..nv).map(|j| DVec3::new(1.0, 0.0, 0.7 * (i as f64 * 0.7).cos() * (j as f64).cos())).collect()).collect();
-    let dv: Vec<Vec<DVec3>> = (0..nu).map(|i| (0..nv).map(|j| DVec3::new(0.0, 1.0, -(i as f64 * 0.7).sin() * (j as f64).sin())).collect()).collect();
+    let pt = |i: usize, j: usize| {
+        DVec3::new(
+            i as f64,
+            j as f64,
+            (i as f64 * 0.7).sin() * (j as f64).cos(),
+        )
+    };
+    let points: Vec<Vec<DVec3>> = (0..nu)
+        .map(|i| (0..nv).map(|j| pt(i, j)).collect())
+        .collect();
+    let du: Vec<Vec<DVec3>> = (0..nu)
+        .map(|i| {
+            (0..nv)
+                .map(|j| DVec3::new(1.0, 0.0, 0.7 * (i as f64 * 0.7).cos() * (j as f64).cos()))
+                .collect()
+        })
+        .collect();
+    let dv: Vec<Vec<DVec3>> = (0..nu)
+        .map(|i| {
+            (0..nv)
+                .map(|j| DVec3::new(0.0, 1.0, -(i as f64 * 0.7).sin() * (j as f64).sin()))
+                .collect()
+        })
+        .collect();
     let s = ferguson_surface(&points, &du, &dv).unwrap();
     for i in 0..nu {
         for j in 0..nv {
@@ -64,7 +95,11 @@ fn lofts_pass_through_their_sections() {
         .map(|k| {
             let z = k as f64 * 2.0;
             let r = 1.0 + 0.3 * (k as f64).sin();
-            circle(&Frame::new(DVec3::new(0.1 * k as f64, 0.0, z), DVec3::Z, DVec3::X).unwrap(), r).unwrap()
+            circle(
+                &Frame::new(DVec3::new(0.1 * k as f64, 0.0, z), DVec3::Z, DVec3::X).unwrap(),
+                r,
+            )
+            .unwrap()
         })
         .collect();
     let s = loft(&secs, 3, 1e-9).unwrap();
@@ -82,7 +117,10 @@ fn lofts_pass_through_their_sections() {
     let two = loft(&secs[..2], 3, 1e-9).unwrap();
     assert_eq!(two.degree_v(), 1);
     let open = line_segment(DVec3::ZERO, DVec3::X).unwrap();
-    assert!(matches!(loft(&[secs[0].clone(), open], 3, 1e-9), Err(Error::IncompatibleSections { index: 1, .. })));
+    assert!(matches!(
+        loft(&[secs[0].clone(), open], 3, 1e-9),
+        Err(Error::IncompatibleSections { index: 1, .. })
+    ));
     assert!(loft(&secs[..1], 3, 1e-9).is_err());
 }
 
@@ -96,7 +134,11 @@ fn sweeping_a_circle_around_a_circle_gives_a_torus() {
     let (big, r) = (6.0, 1.0);
     let path = circular_arc(&Frame::WORLD, big, 0.0, PI).unwrap();
     // the profile: a circle of radius r in the plane normal to the path at its start
-    let prof = circle(&Frame::new(DVec3::new(big, 0.0, 0.0), DVec3::Y, DVec3::X).unwrap(), r).unwrap();
+    let prof = circle(
+        &Frame::new(DVec3::new(big, 0.0, 0.0), DVec3::Y, DVec3::X).unwrap(),
+        r,
+    )
+    .unwrap();
     let t = 1e-4;
     let (s, rep) = sweep(&prof, &path, FrameRule::RotationMinimizing, tol(t)).unwrap();
     assert!(rep.approximation.max_error <= t, "{rep:?}");
@@ -139,11 +181,29 @@ fn straight_sweeps_are_exact_and_frenet_flips_are_reported() {
 #[test]
 fn parametric_curves_meet_their_tolerance() {
     let curves = [
-        ParametricCurve::Helix { radius: 2.0, pitch: 1.0, turns: 3.0 },
-        ParametricCurve::ArchimedesSpiral { a: 0.5, b: 0.3, turns: 2.0 },
+        ParametricCurve::Helix {
+            radius: 2.0,
+            pitch: 1.0,
+            turns: 3.0,
+        },
+        ParametricCurve::ArchimedesSpiral {
+            a: 0.5,
+            b: 0.3,
+            turns: 2.0,
+        },
         ParametricCurve::Viviani { a: 1.5 },
-        ParametricCurve::Lissajous { amp_x: 3.0, amp_y: 2.0, a: 3.0, b: 2.0, delta: PI / 2.0 },
-        ParametricCurve::Superquadric { a: 2.0, b: 1.0, n: 1.5 },
+        ParametricCurve::Lissajous {
+            amp_x: 3.0,
+            amp_y: 2.0,
+            a: 3.0,
+            b: 2.0,
+            delta: PI / 2.0,
+        },
+        ParametricCurve::Superquadric {
+            a: 2.0,
+            b: 1.0,
+            n: 1.5,
+        },
         ParametricCurve::Butterfly,
     ];
     for c in curves {
@@ -164,6 +224,9 @@ fn parametric_curves_meet_their_tolerance() {
         let x = 0.3 * a + 0.7 * b;
         let h = 1e-6;
         let fd = (c.point(x + h) - c.point(x - h)) / (2.0 * h);
-        assert!((fd - c.derivative(x)).length() <= 1e-5 * fd.length().max(1.0), "{c:?}");
+        assert!(
+            (fd - c.derivative(x)).length() <= 1e-5 * fd.length().max(1.0),
+            "{c:?}"
+        );
     }
 }

@@ -42,7 +42,9 @@ pub fn approximate_curve(
         let pts: Vec<DVec3> = ts.iter().map(|&t| f(t)).collect();
         let tan: Vec<DVec3> = ts.iter().map(|&t| df(t)).collect();
         if let Some(i) = pts.iter().chain(&tan).position(|p| !p.is_finite()) {
-            return Err(Error::PointNotFinite { index: i % (segments + 1) });
+            return Err(Error::PointNotFinite {
+                index: i % (segments + 1),
+            });
         }
         let c = hermite_spline::<DVec4>(&pts, &tan, Some(&ts))?;
         let mut err: f64 = 0.0;
@@ -54,7 +56,13 @@ pub fn approximate_curve(
             }
         }
         if err <= tolerance.get() || segments >= MAX_SEGMENTS {
-            return Ok((c, Approximation { max_error: err, segments }));
+            return Ok((
+                c,
+                Approximation {
+                    max_error: err,
+                    segments,
+                },
+            ));
         }
         segments *= 2;
     }

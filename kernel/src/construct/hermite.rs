@@ -19,7 +19,8 @@ pub struct HermiteCorner {
 pub fn hermite_patch(c: [[HermiteCorner; 2]; 2]) -> Result<NurbsSurface3> {
     for row in &c {
         for k in row {
-            if !(k.point.is_finite() && k.du.is_finite() && k.dv.is_finite() && k.twist.is_finite()) {
+            if !(k.point.is_finite() && k.du.is_finite() && k.dv.is_finite() && k.twist.is_finite())
+            {
                 return Err(Error::NotFinite {
                     what: "Hermite corner data",
                 });
@@ -30,13 +31,20 @@ pub fn hermite_patch(c: [[HermiteCorner; 2]; 2]) -> Result<NurbsSurface3> {
     for (i, row) in c.iter().enumerate() {
         for (j, k) in row.iter().enumerate() {
             // direction signs: +1 moving inward from the 0 end, -1 from the 1 end
-            let (su, sv) = (if i == 0 { 1.0 } else { -1.0 }, if j == 0 { 1.0 } else { -1.0 });
+            let (su, sv) = (
+                if i == 0 { 1.0 } else { -1.0 },
+                if j == 0 { 1.0 } else { -1.0 },
+            );
             let (a, b) = (3 * i, 3 * j);
-            let (ai, bi) = ((a as i64 + su as i64) as usize, (b as i64 + sv as i64) as usize);
+            let (ai, bi) = (
+                (a as i64 + su as i64) as usize,
+                (b as i64 + sv as i64) as usize,
+            );
             net[a][b] = k.point;
             net[ai][b] = k.point + k.du * (su / 3.0);
             net[a][bi] = k.point + k.dv * (sv / 3.0);
-            net[ai][bi] = k.point + k.du * (su / 3.0) + k.dv * (sv / 3.0) + k.twist * (su * sv / 9.0);
+            net[ai][bi] =
+                k.point + k.du * (su / 3.0) + k.dv * (sv / 3.0) + k.twist * (su * sv / 9.0);
         }
     }
     NurbsSurface3::bezier_patch(&net, None)

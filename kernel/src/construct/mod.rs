@@ -14,10 +14,10 @@ mod revolve;
 mod ruled;
 mod sweep;
 
+pub use approximate::{approximate_curve, Approximation};
 pub use bilinear::bilinear;
 pub use compat::make_compatible;
 pub use coons::coons;
-pub use approximate::{approximate_curve, Approximation};
 pub use extrude::extrude;
 pub use hermite::{ferguson_surface, hermite_patch, HermiteCorner};
 pub use loft::loft;

@@ -18,7 +18,13 @@ pub enum ParametricCurve {
     /// `a (1 + cos t, sin t, 2 sin(t/2))`, `t` in `[0, 4pi]`.
     Viviani { a: f64 },
     /// `(A sin(a t + delta), B sin(b t), 0)`, `t` in `[0, 2pi]`.
-    Lissajous { amp_x: f64, amp_y: f64, a: f64, b: f64, delta: f64 },
+    Lissajous {
+        amp_x: f64,
+        amp_y: f64,
+        a: f64,
+        b: f64,
+        delta: f64,
+    },
     /// The superellipse `|x/a|^n + |y/b|^n = 1`:
     /// `(a sgn(cos t)|cos t|^(2/n), b sgn(sin t)|sin t|^(2/n), 0)`, `t` in `[0, 2pi]`.
     Superquadric { a: f64, b: f64, n: f64 },
@@ -31,9 +37,8 @@ impl ParametricCurve {
     /// The parameter range.
     pub fn range(&self) -> (f64, f64) {
         match *self {
-            ParametricCurve::Helix { turns, .. } | ParametricCurve::ArchimedesSpiral { turns, .. } => {
-                (0.0, TAU * turns)
-            }
+            ParametricCurve::Helix { turns, .. }
+            | ParametricCurve::ArchimedesSpiral { turns, .. } => (0.0, TAU * turns),
             ParametricCurve::Viviani { .. } => (0.0, 2.0 * TAU),
             ParametricCurve::Lissajous { .. } | ParametricCurve::Superquadric { .. } => (0.0, TAU),
             ParametricCurve::Butterfly => (0.0, 12.0 * TAU),
@@ -53,13 +58,21 @@ impl ParametricCurve {
             ParametricCurve::Viviani { a } => {
                 DVec3::new(a * (1.0 + t.cos()), a * t.sin(), 2.0 * a * (0.5 * t).sin())
             }
-            ParametricCurve::Lissajous { amp_x, amp_y, a, b, delta } => {
-                DVec3::new(amp_x * (a * t + delta).sin(), amp_y * (b * t).sin(), 0.0)
-            }
+            ParametricCurve::Lissajous {
+                amp_x,
+                amp_y,
+                a,
+                b,
+                delta,
+            } => DVec3::new(amp_x * (a * t + delta).sin(), amp_y * (b * t).sin(), 0.0),
             ParametricCurve::Superquadric { a, b, n } => {
                 let e = 2.0 / n;
                 let (c, s) = (t.cos(), t.sin());
-                DVec3::new(a * c.signum() * c.abs().powf(e), b * s.signum() * s.abs().powf(e), 0.0)
+                DVec3::new(
+                    a * c.signum() * c.abs().powf(e),
+                    b * s.signum() * s.abs().powf(e),
+                    0.0,
+                )
             }
             ParametricCurve::Butterfly => {
                 let r = t.cos().exp() - 2.0 * (4.0 * t).cos() - (t / 12.0).sin().powi(5);
@@ -82,7 +95,13 @@ impl ParametricCurve {
             ParametricCurve::Viviani { a } => {
                 DVec3::new(-a * t.sin(), a * t.cos(), a * (0.5 * t).cos())
             }
-            ParametricCurve::Lissajous { amp_x, amp_y, a, b, delta } => DVec3::new(
+            ParametricCurve::Lissajous {
+                amp_x,
+                amp_y,
+                a,
+                b,
+                delta,
+            } => DVec3::new(
                 amp_x * a * (a * t + delta).cos(),
                 amp_y * b * (b * t).cos(),
                 0.0,
@@ -102,6 +121,11 @@ impl ParametricCurve {
 
     /// The NURBS approximation within `tolerance` (measured), parametrized by `t`.
     pub fn to_nurbs(&self, tolerance: Tolerance) -> Result<(NurbsCurve3, Approximation)> {
-        approximate_curve(|t| self.point(t), |t| self.derivative(t), self.range(), tolerance)
+        approximate_curve(
+            |t| self.point(t),
+            |t| self.derivative(t),
+            self.range(),
+            tolerance,
+        )
     }
 }
