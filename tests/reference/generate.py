@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 FIXTURES = ["curves.json", "surfaces.json", "conics.json", "analytic.json", "revolution.json",
-            "ruled.json", "extrusion.json", "coons.json"]
+            "ruled.json", "extrusion.json", "coons.json", "loft.json", "sweep.json"]
 
 
 def occ():
@@ -503,6 +503,95 @@ def coons():
     return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
 
 
+def shape_area(shape):
+    """BRepGProp area of every face of a shape, with OCCT's error estimate."""
+    from OCP import BRepGProp, GProp
+    props = GProp.GProp_GProps()
+    err = BRepGProp.BRepGProp.SurfaceProperties_s(shape, props, 1e-12)
+    return props.Mass(), err
+
+
+def wire_of(curve):
+    from OCP import BRepBuilderAPI
+    edge = BRepBuilderAPI.BRepBuilderAPI_MakeEdge(curve).Edge()
+    return BRepBuilderAPI.BRepBuilderAPI_MakeWire(edge).Wire()
+
+
+def loft():
+    """BRepOffsetAPI_ThruSections (smooth, not solid) through B-spline sections."""
+    Geom, GeomConvert, TColgp, TColStd, gp = occ()
+    from OCP import BRepOffsetAPI
+    from OCP.Convert import Convert_ParameterisationType
+    cases = []
+    for seed in range(6):
+        rng = random.Random(17000 + seed)
+        kind = ["cone", "general"][seed % 2]
+        sections = []
+        if kind == "cone":
+            # coaxial circles, radius linear in height: a frustum whatever the interpolant
+            for k in range(2 + seed // 2):
+                z = 2.0 * k
+                r = 1.0 + 0.5 * k
+                circ = Geom.Geom_Circle(gp.gp_Ax2(gp.gp_Pnt(0, 0, z), gp.gp_Dir(0, 0, 1)), r)
+                bs = GeomConvert.GeomConvert.CurveToBSplineCurve_s(circ, Convert_ParameterisationType.Convert_QuasiAngular)
+                bs = GeomConvert.GeomConvert.CurveToBSplineCurve_s(circ, Convert_ParameterisationType.Convert_TgtThetaOver2)
+                if bs.IsPeriodic():
+                    bs.SetNotPeriodic()
+                sections.append(bs)
+        else:
+            # compatible sections (one knot vector) varying smoothly from one to the next,
+            # so OCCT's reparametrization does not change which points correspond
+            deg = 2 + seed % 2
+            vals, mults = random_knots(rng, deg, 6, True)
+            phase = rng.uniform(0, 1)
+            for k in range(3 + seed % 3):
+                pts = [[1.5 * i, 0.6 * math.sin(0.7 * k + 0.9 * i + phase), 3.0 * k + 0.3 * math.cos(i + k)]
+                       for i in range(6)]
+                sections.append(make_curve(Geom, TColgp, TColStd, gp, deg, pts, [1.0] * 6, vals, mults))
+        ts = BRepOffsetAPI.BRepOffsetAPI_ThruSections(False, False, 1e-6)
+        for c in sections:
+            ts.AddWire(wire_of(c))
+        try:
+            ts.Build()
+            area, err = shape_area(ts.Shape())
+        except Exception as e:  # OCCT cannot loft some random sections; record that
+            print(f"loft seed {17000 + seed}: OCCT failed ({type(e).__name__})", file=sys.stderr)
+            continue
+        cases.append({"seed": 17000 + seed, "kind": kind,
+                      "sections": [curve_record(Geom, TColgp, TColStd, gp, c) for c in sections],
+                      "area": area, "area_error": err})
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
+def sweep():
+    """BRepOffsetAPI_MakePipe of a circle along a spine: a tube, area 2 pi r L exactly."""
+    Geom, GeomConvert, TColgp, TColStd, gp = occ()
+    from OCP import BRepOffsetAPI
+    from OCP.Convert import Convert_ParameterisationType
+    cases = []
+    for seed in range(4):
+        rng = random.Random(18000 + seed)
+        r = 0.3 + 0.1 * seed
+        # a gentle spine (curvature well below 1/r): interpolating a wavy line
+        pts = [[3.0 * k, rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2)] for k in range(5)]
+        spine = random_knots(rng, 3, 5, True)
+        spine = make_curve(Geom, TColgp, TColStd, gp, 3, pts, [1.0] * 5, *spine)
+        P, V = gp_objs()
+        spine.D1(spine.FirstParameter(), P, V)
+        circ = Geom.Geom_Circle(gp.gp_Ax2(P, gp.gp_Dir(V)), r)
+        prof = GeomConvert.GeomConvert.CurveToBSplineCurve_s(circ, Convert_ParameterisationType.Convert_TgtThetaOver2)
+        if prof.IsPeriodic():
+            prof.SetNotPeriodic()
+        pipe = BRepOffsetAPI.BRepOffsetAPI_MakePipe(wire_of(spine), wire_of(prof))
+        pipe.Build()
+        area, err = shape_area(pipe.Shape())
+        length = span_integral(spine, lambda u, P, V: V.Magnitude())
+        cases.append({"seed": 18000 + seed, "radius": r, "spine": curve_record(Geom, TColgp, TColStd, gp, spine),
+                      "profile": curve_record(Geom, TColgp, TColStd, gp, prof), "spine_length": length,
+                      "area": area, "area_error": err})
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
 def occt_version():
     try:
         from OCP.Standard import Standard_Version  # type: ignore
@@ -517,7 +606,8 @@ def write(out):
     out.mkdir(parents=True, exist_ok=True)
     for name, fn in [("curves.json", curves), ("surfaces.json", surfaces), ("conics.json", conics),
                      ("analytic.json", analytic), ("revolution.json", revolution), ("ruled.json", ruled),
-                     ("extrusion.json", extrusion), ("coons.json", coons)]:
+                     ("extrusion.json", extrusion), ("coons.json", coons), ("loft.json", loft),
+                     ("sweep.json", sweep)]:
         doc = fn()
         with open(out / name, "w") as f:
             # one case per line: compact, yet a diff still points at the case

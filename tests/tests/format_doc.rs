@@ -51,15 +51,42 @@ fn example_files_parse() {
 #[test]
 fn feature_errors_name_the_field() {
     let bad = [
-        (r#"{"type":"revolve","profile":{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[1,0,0],[2,0,1]]},"axis":{"origin":[0,0,0],"direction":[0,0,0]},"angle":1}"#, "`axis`"),
-        (r#"{"type":"revolve","profile":{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[1,0,0],[2,0,1]]},"axis":{"origin":[0,0,0],"direction":[0,0,1]},"angle":0}"#, "`angle`"),
-        (r#"{"type":"extrude","curve":{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[0,0,0],[1,0,0]]},"vector":[0,0,0]}"#, "`vector`"),
-        (r#"{"type":"ruled","curves":[{"type":"nurbs_curve","degree":1,"knots":[0,1,1],"control_points":[[0,0,0],[1,0,0]]},{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[0,0,0],[1,0,0]]}]}"#, "curves[0]"),
-        (r#"{"type":"loft","sections":[{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[0,0,0],[1,0,0]]}]}"#, "`sections`"),
-        (r#"{"type":"cylinder","frame":{"origin":[0,0,0],"z":[0,0,1],"x":[1,0,0]},"radius":-1,"u_range":[0,1],"v_range":[0,1]}"#, "`radius`"),
-        (r#"{"type":"parametric_curve","tolerance":-1,"curve":{"kind":"viviani","a":1}}"#, "`tolerance`"),
-        (r#"{"type":"revolve","profile":{"type":"nurbs_surface"},"axis":{"origin":[0,0,0],"direction":[0,0,1]},"angle":1}"#, "profile"),
-        (r#"{"type":"torus","frame":{"origin":[0,0,0],"z":[0,0,1],"x":[1,0,0]},"major_radius":1,"minor_radius":1,"u_range":[0,1],"v_range":[0,1],"colour":1}"#, "colour"),
+        (
+            r#"{"type":"revolve","profile":{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[1,0,0],[2,0,1]]},"axis":{"origin":[0,0,0],"direction":[0,0,0]},"angle":1}"#,
+            "`axis`",
+        ),
+        (
+            r#"{"type":"revolve","profile":{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[1,0,0],[2,0,1]]},"axis":{"origin":[0,0,0],"direction":[0,0,1]},"angle":0}"#,
+            "`angle`",
+        ),
+        (
+            r#"{"type":"extrude","curve":{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[0,0,0],[1,0,0]]},"vector":[0,0,0]}"#,
+            "`vector`",
+        ),
+        (
+            r#"{"type":"ruled","curves":[{"type":"nurbs_curve","degree":1,"knots":[0,1,1],"control_points":[[0,0,0],[1,0,0]]},{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[0,0,0],[1,0,0]]}]}"#,
+            "curves[0]",
+        ),
+        (
+            r#"{"type":"loft","sections":[{"type":"nurbs_curve","degree":1,"knots":[0,0,1,1],"control_points":[[0,0,0],[1,0,0]]}]}"#,
+            "`sections`",
+        ),
+        (
+            r#"{"type":"cylinder","frame":{"origin":[0,0,0],"z":[0,0,1],"x":[1,0,0]},"radius":-1,"u_range":[0,1],"v_range":[0,1]}"#,
+            "`radius`",
+        ),
+        (
+            r#"{"type":"parametric_curve","tolerance":-1,"curve":{"kind":"viviani","a":1}}"#,
+            "`tolerance`",
+        ),
+        (
+            r#"{"type":"revolve","profile":{"type":"nurbs_surface"},"axis":{"origin":[0,0,0],"direction":[0,0,1]},"angle":1}"#,
+            "profile",
+        ),
+        (
+            r#"{"type":"torus","frame":{"origin":[0,0,0],"z":[0,0,1],"x":[1,0,0]},"major_radius":1,"minor_radius":1,"u_range":[0,1],"v_range":[0,1],"colour":1}"#,
+            "colour",
+        ),
     ];
     for (doc, want) in bad {
         let e = parse_geometry(doc, "f.json").unwrap_err().to_string();

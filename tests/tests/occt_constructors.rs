@@ -208,3 +208,76 @@ fn coons_patches_match_occt() {
         assert_eq!(boundary, 44);
     }
 }
+
+#[test]
+fn lofts_match_occt() {
+    for c in fixture("loft.json")["cases"].as_array().unwrap() {
+        let secs: Vec<NurbsCurve3> = c["sections"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(curve)
+            .collect();
+        let s = loft(&secs, 3, 1e-9).unwrap();
+        let (area, occt) = (s.area().unwrap(), f(&c["area"]));
+        let rel = (area - occt).abs() / occt;
+        match c["kind"].as_str().unwrap() {
+            // coaxial circles with linear radii: both are the frustum, known exactly
+            "cone" => {
+                let n = secs.len() as f64;
+                let (r1, r2, h) = (1.0, 1.0 + 0.5 * (n - 1.0), 2.0 * (n - 1.0));
+                let exact = std::f64::consts::PI * (r1 + r2) * (h * h + (r2 - r1).powi(2)).sqrt();
+                assert!(
+                    (area - exact).abs() <= 1e-12 * exact,
+                    "seed {}: {area} vs {exact}",
+                    c["seed"]
+                );
+                // BRepGProp is 1e-9 off the closed form here (while estimating 1e-16)
+                assert!(rel <= 1e-8, "seed {}: {area} vs OCCT {occt}", c["seed"]);
+            }
+            // compatible, smoothly varying sections: OCCT approximates, knotwork interpolates
+            // (both pass through every section), so the areas differ a little (measured
+            // 5e-8 to 2e-5 relative)
+            _ => assert!(
+                rel <= 1e-4,
+                "seed {}: {area} vs {occt} ({rel:e})",
+                c["seed"]
+            ),
+        }
+    }
+}
+
+#[test]
+fn sweeps_match_occt_and_pappus() {
+    for c in fixture("sweep.json")["cases"].as_array().unwrap() {
+        let (spine, prof) = (curve(&c["spine"]), curve(&c["profile"]));
+        let t = knotwork::math::Tolerance::new(1e-6).unwrap();
+        let (s, rep) = sweep(&prof, &spine, FrameRule::RotationMinimizing, t).unwrap();
+        assert!(rep.approximation.max_error <= 1e-6);
+        // a tube of radius r about a spine of length L (curvature below 1/r): 2 pi r L
+        let exact = std::f64::consts::TAU * f(&c["radius"]) * f(&c["spine_length"]);
+        let area = s.area().unwrap();
+        assert!(
+            (area - exact).abs() <= 1e-6 * exact,
+            "seed {}: {area} vs 2 pi r L {exact}",
+            c["seed"]
+        );
+        // OCCT's pipe is an approximation too; where it is within 1e-5 of the closed form,
+        // knotwork must be as well; where it is not (seed 18003: 2.8% over), knotwork must
+        // be the closer of the two
+        let occt = f(&c["area"]);
+        if (occt - exact).abs() <= 1e-5 * exact {
+            assert!(
+                (area - occt).abs() <= 1e-5 * occt,
+                "seed {}: {area} vs OCCT {occt}",
+                c["seed"]
+            );
+        } else {
+            assert!(
+                (area - exact).abs() < (occt - exact).abs(),
+                "seed {}",
+                c["seed"]
+            );
+        }
+    }
+}
