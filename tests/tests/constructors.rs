@@ -377,6 +377,36 @@ proptest! {
     }
 
     #[test]
+    fn coons_and_lofts_commute_with_similarities(pts in prop::collection::vec(prop::array::uniform3(-1.0f64..1.0), 8), ang in 0.0f64..6.0) {
+        let m = glam::DAffine3::from_scale_rotation_translation(
+            DVec3::splat(0.8),
+            glam::DQuat::from_axis_angle(DVec3::new(0.3, 1.0, -0.2).normalize(), ang),
+            DVec3::new(-2.0, 5.0, 1.0),
+        );
+        let p = |i: usize, base: DVec3| base + DVec3::from_array(pts[i]) * 0.3;
+        let (c00, c10, c01, c11) = (DVec3::ZERO, DVec3::new(4.0, 0.0, 0.0), DVec3::new(0.0, 3.0, 0.0), DVec3::new(4.0, 3.0, 0.5));
+        let edge = |a: DVec3, b: DVec3, i: usize| interpolate_curve(&[a, p(i, a * 0.6 + b * 0.4), p(i + 1, a * 0.3 + b * 0.7), b], 3);
+        let (v0, v1, u0, u1) = (edge(c00, c10, 0), edge(c01, c11, 2), edge(c00, c01, 4), edge(c10, c11, 6));
+        let t = |c: &NurbsCurve3| c.transformed(&m).unwrap();
+        let s = coons(&v0, &v1, &u0, &u1, tol(1e-9)).unwrap();
+        let st = coons(&t(&v0), &t(&v1), &t(&u0), &t(&u1), tol(1e-9)).unwrap();
+        let close = |a: &NurbsSurface3, b: &NurbsSurface3| grid(a, 9).iter().all(|(u, v, q)| (m.transform_point3(*q) - b.point(*u, *v).unwrap()).length() <= 1e-11 * 10.0);
+        prop_assert!(close(&s, &st));
+        // Coons boundaries, for random boundary curves
+        for w in samples(0.0, 1.0, 21) {
+            let on = |c: &NurbsCurve3| { let (a, b) = c.domain(); c.point((a * (1.0 - w) + b * w).min(b)).unwrap() };
+            prop_assert!((s.point(w, 0.0).unwrap() - on(&v0)).length() <= 1e-12 * 10.0);
+            prop_assert!((s.point(w, 1.0).unwrap() - on(&v1)).length() <= 1e-12 * 10.0);
+            prop_assert!((s.point(0.0, w).unwrap() - on(&u0)).length() <= 1e-12 * 10.0);
+            prop_assert!((s.point(1.0, w).unwrap() - on(&u1)).length() <= 1e-12 * 10.0);
+        }
+        let secs = [v0.clone(), v1.clone(), edge(c00 + DVec3::Z * 2.0, c10 + DVec3::Z * 2.0, 1)];
+        let l = loft(&secs, 3, 1e-9).unwrap();
+        let lt = loft(&secs.iter().map(t).collect::<Vec<_>>(), 3, 1e-9).unwrap();
+        prop_assert!(close(&l, &lt));
+    }
+
+    #[test]
     fn revolved_points_are_at_exact_radii(spec in curve_spec(), sweep in 0.1f64..=TAU) {
         let c = random_curve(&spec).map_points(|p| p + DVec3::new(25.0, 0.0, 0.0)).unwrap();
         let axis = Axis::new(DVec3::ZERO, DVec3::Z).unwrap();

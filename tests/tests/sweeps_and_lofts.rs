@@ -230,3 +230,35 @@ fn parametric_curves_meet_their_tolerance() {
         );
     }
 }
+
+#[test]
+fn sweeps_commute_with_rigid_motions() {
+    let m = glam::DAffine3::from_rotation_translation(
+        glam::DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 3.0).normalize(), 0.7),
+        DVec3::new(3.0, -1.0, 2.0),
+    );
+    let path = path_points(|t| DVec3::new(t * 5.0, (t * 3.0).sin(), 0.5 * t * t), 16);
+    let d = path.derivatives(0.0, 1).unwrap()[1].normalize();
+    let prof = circle(
+        &Frame::new(path.point(0.0).unwrap(), d, d.any_orthogonal_vector()).unwrap(),
+        0.4,
+    )
+    .unwrap();
+    for rule in [FrameRule::RotationMinimizing, FrameRule::Frenet] {
+        let (s, _) = sweep(&prof, &path, rule, tol(1e-5)).unwrap();
+        let (t, _) = sweep(
+            &prof.transformed(&m).unwrap(),
+            &path.transformed(&m).unwrap(),
+            rule,
+            tol(1e-5),
+        )
+        .unwrap();
+        let ((u0, u1), (v0, v1)) = s.domain();
+        for u in samples(u0, u1, 9) {
+            for v in samples(v0, v1, 9) {
+                let want = m.transform_point3(s.point(u, v).unwrap());
+                assert!((t.point(u, v).unwrap() - want).length() <= 1e-9, "{rule:?}");
+            }
+        }
+    }
+}

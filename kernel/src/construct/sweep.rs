@@ -147,7 +147,9 @@ pub fn sweep(
                 profile.map_points(|p| f.carry(&fr[0], p))
             })
             .collect::<Result<_>>()?;
-        let (s, vk) = loft_with_parameters(&copies, 3, 0.0)?;
+        // rigid copies keep a closed profile closed up to rounding
+        let closure = 1e-10 * profile.size().max(1.0);
+        let (s, vk) = loft_with_parameters(&copies, 3, closure)?;
         // Between sections the error is the distance from the exact sweep (the profile in
         // the frame halfway) to the surface, found from the seed halfway in v.
         let mut err: f64 = 0.0;
