@@ -158,6 +158,10 @@ pub enum Error {
         what: &'static str,
         why: &'static str,
     },
+    #[error("trim: {0}")]
+    Trim(#[from] crate::topology::TrimError),
+    #[error("{what} {index} does not exist in the model")]
+    UnknownId { what: &'static str, index: usize },
     #[error("{direction} direction: {source}")]
     InDirection {
         direction: Direction,

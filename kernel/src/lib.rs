@@ -11,5 +11,6 @@ pub mod error;
 pub mod geometry;
 pub mod math;
 pub mod nurbs;
+pub mod topology;
 
 pub use error::{Direction, Error, Result};

@@ -14,8 +14,15 @@ fn readme_library_snippet() -> knotwork::Result<()> {
     assert!((foot.point - DVec3::new(2f64.sqrt(), 2f64.sqrt(), 0.0)).length() <= 1e-12);
 
     use knotwork::construct::{revolve, Axis};
-    let tube = circle(&Frame::new(DVec3::new(10.0, 0.0, 0.0), DVec3::Y, DVec3::X)?, 3.0)?;
-    let torus = revolve(&tube, &Axis::new(DVec3::ZERO, DVec3::Z)?, std::f64::consts::TAU)?;
+    let tube = circle(
+        &Frame::new(DVec3::new(10.0, 0.0, 0.0), DVec3::Y, DVec3::X)?,
+        3.0,
+    )?;
+    let torus = revolve(
+        &tube,
+        &Axis::new(DVec3::ZERO, DVec3::Z)?,
+        std::f64::consts::TAU,
+    )?;
     let area = torus.area()?; // 4 pi^2 R r to 1e-12
     let exact = 4.0 * std::f64::consts::PI.powi(2) * 30.0;
     assert!((area - exact).abs() <= 1e-12 * exact);

@@ -1,0 +1,17 @@
+//! Layer 5: B-rep topology. An arena (`Model`) owns vertices, edges, loops, faces, shells
+//! and solids, referred to by typed ids; each coedge (a use of an edge by a face's loop)
+//! carries the edge's curve in that face's parameter plane (its pcurve).
+//!
+//! This is the first step of the B-rep issue: the arena, the geometry a face or edge can
+//! sit on, trim loops in uv with their validation, faces on a surface's natural boundary,
+//! and point-in-face classification.
+
+mod geom;
+mod ids;
+mod model;
+mod trim;
+
+pub use geom::{CurveGeom, SurfaceGeom};
+pub use ids::{CurveId, EdgeId, FaceId, LoopId, ShellId, SolidId, SurfaceId, VertexId};
+pub use model::{Coedge, Edge, Face, Loop, Model, Shell, Solid, Vertex};
+pub use trim::{classify_in_loops, loop_signed_area, Classification, PcurveUse, TrimError};

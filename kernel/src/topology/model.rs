@@ -1,0 +1,362 @@
+//! The B-rep arena.
+
+use super::geom::{CurveGeom, SurfaceGeom};
+use super::ids::*;
+use super::trim::{classify, validate_loops, Classification, Traversal, TrimError};
+use crate::math::{DVec2, DVec3, Tolerance};
+use crate::nurbs::NurbsCurve2;
+use crate::{Error, Result};
+
+/// A vertex: a point and the tolerance within which edges meet it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vertex {
+    pub point: DVec3,
+    pub tolerance: f64,
+}
+
+/// An edge: a piece `[range.0, range.1]` of a 3D curve between two vertices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Edge {
+    pub curve: CurveId,
+    pub range: (f64, f64),
+    pub start: VertexId,
+    pub end: VertexId,
+}
+
+/// A use of an edge by a loop. The pcurve is the edge in the face's parameter plane,
+/// parametrized like the edge's 3D curve over its range (OCCT's and STEP's convention);
+/// `reversed` says the loop runs the edge from its end to its start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coedge {
+    pub edge: EdgeId,
+    pub reversed: bool,
+    pub pcurve: NurbsCurve2,
+}
+
+/// A closed chain of edge uses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Loop {
+    pub coedges: Vec<Coedge>,
+}
+
+/// A face: the part of a surface inside its outer loop and outside its holes. `reversed`
+/// flips the face's normal against the surface's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Face {
+    pub surface: SurfaceId,
+    pub outer: LoopId,
+    pub holes: Vec<LoopId>,
+    pub reversed: bool,
+}
+
+/// A connected set of faces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shell {
+    pub faces: Vec<FaceId>,
+}
+
+/// A solid bounded by shells (the first the outer one).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solid {
+    pub shells: Vec<ShellId>,
+}
+
+/// The arena of a B-rep model. Every reference is a typed id into it; entities are added,
+/// validated on the way in, and never removed (ids stay valid).
+#[derive(Debug, Clone)]
+pub struct Model {
+    tolerance: Tolerance,
+    vertices: Vec<Vertex>,
+    edges: Vec<Edge>,
+    loops: Vec<Loop>,
+    faces: Vec<Face>,
+    shells: Vec<Shell>,
+    solids: Vec<Solid>,
+    curves: Vec<CurveGeom>,
+    surfaces: Vec<SurfaceGeom>,
+}
+
+macro_rules! getter {
+    ($fn:ident, $field:ident, $id:ty, $t:ty, $what:literal) => {
+        #[doc = concat!("The ", $what, " with this id.")]
+        pub fn $fn(&self, id: $id) -> Result<&$t> {
+            self.$field.get(id.index()).ok_or(Error::UnknownId {
+                what: $what,
+                index: id.index(),
+            })
+        }
+    };
+}
+
+impl Model {
+    /// An empty model whose entities meet within `tolerance` (a length).
+    pub fn new(tolerance: Tolerance) -> Self {
+        Model {
+            tolerance,
+            vertices: Vec::new(),
+            edges: Vec::new(),
+            loops: Vec::new(),
+            faces: Vec::new(),
+            shells: Vec::new(),
+            solids: Vec::new(),
+            curves: Vec::new(),
+            surfaces: Vec::new(),
+        }
+    }
+
+    /// The model's length tolerance.
+    pub fn tolerance(&self) -> Tolerance {
+        self.tolerance
+    }
+
+    getter!(vertex, vertices, VertexId, Vertex, "vertex");
+    getter!(edge, edges, EdgeId, Edge, "edge");
+    getter!(loop_, loops, LoopId, Loop, "loop");
+    getter!(face, faces, FaceId, Face, "face");
+    getter!(shell, shells, ShellId, Shell, "shell");
+    getter!(solid, solids, SolidId, Solid, "solid");
+    getter!(curve, curves, CurveId, CurveGeom, "curve");
+    getter!(surface, surfaces, SurfaceId, SurfaceGeom, "surface");
+
+    /// Numbers of vertices, edges, faces, shells, solids.
+    pub fn counts(&self) -> (usize, usize, usize, usize, usize) {
+        (
+            self.vertices.len(),
+            self.edges.len(),
+            self.faces.len(),
+            self.shells.len(),
+            self.solids.len(),
+        )
+    }
+
+    /// Adds a vertex at `point` with the model's tolerance.
+    pub fn add_vertex(&mut self, point: DVec3) -> Result<VertexId> {
+        if !point.is_finite() {
+            return Err(Error::NotFinite { what: "vertex" });
+        }
+        self.vertices.push(Vertex {
+            point,
+            tolerance: self.tolerance.get(),
+        });
+        Ok(VertexId(self.vertices.len() as u32 - 1))
+    }
+
+    pub fn add_curve(&mut self, c: CurveGeom) -> CurveId {
+        self.curves.push(c);
+        CurveId(self.curves.len() as u32 - 1)
+    }
+
+    pub fn add_surface(&mut self, s: SurfaceGeom) -> SurfaceId {
+        self.surfaces.push(s);
+        SurfaceId(self.surfaces.len() as u32 - 1)
+    }
+
+    /// Adds an edge; its curve's ends over `range` must be at its vertices (within their
+    /// tolerances).
+    pub fn add_edge(
+        &mut self,
+        curve: CurveId,
+        range: (f64, f64),
+        start: VertexId,
+        end: VertexId,
+    ) -> Result<EdgeId> {
+        let c = self.curve(curve)?;
+        let (a, b) = (c.point(range.0)?, c.point(range.1)?);
+        for (p, v) in [(a, start), (b, end)] {
+            let vx = self.vertex(v)?;
+            let gap = (p - vx.point).length();
+            if gap > vx.tolerance {
+                return Err(Error::Degenerate {
+                    what: "edge",
+                    why: "its curve does not end at its vertex",
+                });
+            }
+        }
+        self.edges.push(Edge {
+            curve,
+            range,
+            start,
+            end,
+        });
+        Ok(EdgeId(self.edges.len() as u32 - 1))
+    }
+
+    pub fn add_loop(&mut self, coedges: Vec<Coedge>) -> Result<LoopId> {
+        for c in &coedges {
+            self.edge(c.edge)?;
+        }
+        self.loops.push(Loop { coedges });
+        Ok(LoopId(self.loops.len() as u32 - 1))
+    }
+
+    fn traversals(&self, l: LoopId) -> Result<Vec<Traversal<'_>>> {
+        self.loop_(l)?
+            .coedges
+            .iter()
+            .map(|c| {
+                Ok(Traversal {
+                    curve: &c.pcurve,
+                    range: self.edge(c.edge)?.range,
+                    reversed: c.reversed,
+                })
+            })
+            .collect()
+    }
+
+    /// The parameter-plane gap allowed between consecutive pcurve ends: the model
+    /// tolerance over the surface's smallest speed would be exact; a fixed small fraction
+    /// of the domain is used instead where the surface is unbounded.
+    fn uv_gap(&self, s: &SurfaceGeom) -> f64 {
+        let ((u0, u1), (v0, v1)) = s.domain();
+        let size = (u1 - u0).abs().max((v1 - v0).abs());
+        if size.is_finite() && size > 0.0 {
+            1e-9 * size
+        } else {
+            self.tolerance.get()
+        }
+    }
+
+    /// Adds a face after validating its loops: closed, outer counter-clockwise, holes
+    /// clockwise, no self-intersections, holes inside the outer loop and apart, and every
+    /// pcurve on the surface within tolerance of its 3D edge.
+    pub fn add_face(
+        &mut self,
+        surface: SurfaceId,
+        outer: LoopId,
+        holes: Vec<LoopId>,
+        reversed: bool,
+    ) -> Result<FaceId> {
+        let s = self.surface(surface)?;
+        let mut loops = vec![self.traversals(outer)?];
+        for &h in &holes {
+            loops.push(self.traversals(h)?);
+        }
+        validate_loops(&loops, self.uv_gap(s))?;
+        for (li, &l) in std::iter::once(&outer).chain(&holes).enumerate() {
+            self.check_pcurves(s, l, li)?;
+        }
+        self.faces.push(Face {
+            surface,
+            outer,
+            holes,
+            reversed,
+        });
+        Ok(FaceId(self.faces.len() as u32 - 1))
+    }
+
+    fn check_pcurves(&self, s: &SurfaceGeom, l: LoopId, li: usize) -> Result<()> {
+        let tol = self.tolerance.get();
+        for (ci, c) in self.loop_(l)?.coedges.iter().enumerate() {
+            let e = self.edge(c.edge)?;
+            let curve = self.curve(e.curve)?;
+            let mut worst: f64 = 0.0;
+            for k in 0..=16 {
+                let t = e.range.0 + (e.range.1 - e.range.0) * k as f64 / 16.0;
+                let uv = c
+                    .pcurve
+                    .point(t.min(c.pcurve.domain().1).max(c.pcurve.domain().0))?;
+                worst = worst.max((s.point(uv.x, uv.y)? - curve.point(t)?).length());
+            }
+            if worst > tol || worst.is_nan() {
+                return Err(TrimError::PcurveMismatch {
+                    loop_index: li,
+                    coedge: ci,
+                    distance: worst,
+                    tolerance: tol,
+                }
+                .into());
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the uv point lies inside the face's trimmed domain.
+    pub fn classify_uv(&self, face: FaceId, uv: DVec2) -> Result<Classification> {
+        let f = self.face(face)?;
+        let mut loops = vec![self.traversals(f.outer)?];
+        for &h in &f.holes {
+            loops.push(self.traversals(h)?);
+        }
+        Ok(classify(&loops, uv))
+    }
+
+    pub fn add_shell(&mut self, faces: Vec<FaceId>) -> Result<ShellId> {
+        for &f in &faces {
+            self.face(f)?;
+        }
+        self.shells.push(Shell { faces });
+        Ok(ShellId(self.shells.len() as u32 - 1))
+    }
+
+    pub fn add_solid(&mut self, shells: Vec<ShellId>) -> Result<SolidId> {
+        for &s in &shells {
+            self.shell(s)?;
+        }
+        self.solids.push(Solid { shells });
+        Ok(SolidId(self.solids.len() as u32 - 1))
+    }
+
+    /// A face on the whole parameter domain of a bounded surface: four corner vertices,
+    /// four boundary edges (iso-curves, degenerate where the boundary collapses to a
+    /// pole) and a counter-clockwise outer loop of straight pcurves.
+    pub fn add_face_on_natural_boundary(&mut self, surface: SurfaceGeom) -> Result<FaceId> {
+        let SurfaceGeom::Nurbs(ns) = &surface else {
+            return Err(Error::Unsupported {
+                what: "a natural-boundary face on an analytic surface",
+                why: "convert it to NURBS over a bounded range first (to_nurbs)",
+            });
+        };
+        let ns = ns.clone();
+        let ((u0, u1), (v0, v1)) = ns.domain();
+        let sid = self.add_surface(surface);
+        let corners = [(u0, v0), (u1, v0), (u1, v1), (u0, v1)];
+        let mut vs = Vec::with_capacity(4);
+        for &(u, v) in &corners {
+            vs.push(self.add_vertex(ns.point(u, v)?)?);
+        }
+        let mut coedges = Vec::with_capacity(4);
+        for k in 0..4 {
+            let (a, b) = (corners[k], corners[(k + 1) % 4]);
+            // each side as an iso-curve, parametrized increasingly; the loop runs the top
+            // and left sides backwards
+            let (iso, range, reversed, pa, pb) = match k {
+                0 => (
+                    ns.iso_curve(crate::Direction::V, v0)?,
+                    (u0, u1),
+                    false,
+                    a,
+                    b,
+                ),
+                1 => (
+                    ns.iso_curve(crate::Direction::U, u1)?,
+                    (v0, v1),
+                    false,
+                    a,
+                    b,
+                ),
+                2 => (ns.iso_curve(crate::Direction::V, v1)?, (u0, u1), true, b, a),
+                _ => (ns.iso_curve(crate::Direction::U, u0)?, (v0, v1), true, b, a),
+            };
+            let cid = self.add_curve(CurveGeom::Nurbs(iso));
+            let (sv, ev) = if reversed {
+                (vs[(k + 1) % 4], vs[k])
+            } else {
+                (vs[k], vs[(k + 1) % 4])
+            };
+            let eid = self.add_edge(cid, range, sv, ev)?;
+            let pcurve = NurbsCurve2::new(
+                1,
+                vec![range.0, range.0, range.1, range.1],
+                vec![DVec2::new(pa.0, pa.1), DVec2::new(pb.0, pb.1)],
+                None,
+            )?;
+            coedges.push(Coedge {
+                edge: eid,
+                reversed,
+                pcurve,
+            });
+        }
+        let l = self.add_loop(coedges)?;
+        self.add_face(sid, l, vec![], false)
+    }
+}

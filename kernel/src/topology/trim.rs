@@ -1,0 +1,304 @@
+//! Trim loops in a face's parameter plane: closedness, orientation (outer loops
+//! counter-clockwise, holes clockwise), self-intersection, holes inside the outer loop and
+//! apart from each other; and point-in-face classification by winding number.
+//!
+//! Loops are checked on polylines of their pcurves (a fixed number of samples per knot
+//! span); orientation uses the exact signed area (Green's theorem by Gauss quadrature).
+
+use crate::math::{gauss_legendre, DVec2};
+use crate::nurbs::NurbsCurve2;
+use thiserror::Error;
+
+/// What is wrong with a face's trim loops. Loops are numbered 0 (outer), 1.. (holes).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum TrimError {
+    #[error("loop {loop_index} has no edges")]
+    EmptyLoop { loop_index: usize },
+    #[error("loop {loop_index} is not closed: edge use {coedge} ends {gap} away from where the next begins")]
+    LoopNotClosed {
+        loop_index: usize,
+        coedge: usize,
+        gap: f64,
+    },
+    #[error("loop {loop_index} runs {found} but must run {expected} (signed area {signed_area})")]
+    WrongOrientation {
+        loop_index: usize,
+        expected: &'static str,
+        found: &'static str,
+        signed_area: f64,
+    },
+    #[error("loop {loop_index} intersects itself near uv ({u}, {v})")]
+    SelfIntersecting { loop_index: usize, u: f64, v: f64 },
+    #[error("hole {loop_index} is not inside the outer loop")]
+    HoleOutside { loop_index: usize },
+    #[error("holes {first} and {second} overlap")]
+    HolesOverlap { first: usize, second: usize },
+    #[error("edge use {coedge} of loop {loop_index}: the pcurve is {distance} from the 3D edge (tolerance {tolerance})")]
+    PcurveMismatch {
+        loop_index: usize,
+        coedge: usize,
+        distance: f64,
+        tolerance: f64,
+    },
+}
+
+/// Samples per knot span of a pcurve when it is turned into a polyline.
+pub(crate) const POLYLINE_SAMPLES: usize = 16;
+
+/// A pcurve traversed forwards or backwards over `[a, b]`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Traversal<'a> {
+    pub curve: &'a NurbsCurve2,
+    pub range: (f64, f64),
+    pub reversed: bool,
+}
+
+impl Traversal<'_> {
+    pub fn start(&self) -> DVec2 {
+        let t = if self.reversed {
+            self.range.1
+        } else {
+            self.range.0
+        };
+        self.curve.point(t).unwrap_or(DVec2::NAN)
+    }
+    pub fn end(&self) -> DVec2 {
+        let t = if self.reversed {
+            self.range.0
+        } else {
+            self.range.1
+        };
+        self.curve.point(t).unwrap_or(DVec2::NAN)
+    }
+    /// Parameters of the knot-span pieces within the range, in traversal order.
+    fn pieces(&self) -> Vec<(f64, f64)> {
+        let (a, b) = self.range;
+        let mut cuts = vec![a];
+        cuts.extend(
+            self.curve
+                .knots()
+                .interior_breakpoints()
+                .into_iter()
+                .filter(|&k| k > a && k < b),
+        );
+        cuts.push(b);
+        let mut p: Vec<(f64, f64)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
+        if self.reversed {
+            p.reverse();
+            for x in p.iter_mut() {
+                *x = (x.1, x.0);
+            }
+        }
+        p
+    }
+    /// Polyline points, start included, end excluded.
+    fn polyline(&self, out: &mut Vec<DVec2>) {
+        for (s, e) in self.pieces() {
+            for k in 0..POLYLINE_SAMPLES {
+                let t = s + (e - s) * k as f64 / POLYLINE_SAMPLES as f64;
+                out.push(self.curve.point(t).unwrap_or(DVec2::NAN));
+            }
+        }
+    }
+    /// `∫ x dy` along the traversal (Gauss, per knot span).
+    fn x_dy(&self) -> f64 {
+        let (x, w) = gauss_legendre(12);
+        let mut s = 0.0;
+        for (a, b) in self.pieces() {
+            let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+            for (xi, wi) in x.iter().zip(&w) {
+                if let Ok(d) = self.curve.derivatives(m + h * xi, 1) {
+                    s += wi * h * d[0].x * d[1].y;
+                }
+            }
+        }
+        s
+    }
+}
+
+/// One edge use in a loop given without a model: the pcurve, the parameter range it is
+/// used over, and whether the loop runs it backwards.
+pub type PcurveUse<'a> = (&'a NurbsCurve2, (f64, f64), bool);
+
+/// The signed area enclosed by a loop (positive when counter-clockwise).
+pub fn loop_signed_area(coedges: &[PcurveUse]) -> f64 {
+    coedges
+        .iter()
+        .map(|&(curve, range, reversed)| {
+            Traversal {
+                curve,
+                range,
+                reversed,
+            }
+            .x_dy()
+        })
+        .sum()
+}
+
+fn polyline(loop_: &[Traversal]) -> Vec<DVec2> {
+    let mut out = Vec::new();
+    for t in loop_ {
+        t.polyline(&mut out);
+    }
+    out
+}
+
+fn cross(a: DVec2, b: DVec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Proper intersection of segments ab and cd (touching at shared ends does not count).
+fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
+    let (d1, d2) = (cross(b - a, c - a), cross(b - a, d - a));
+    let (d3, d4) = (cross(d - c, a - c), cross(d - c, b - c));
+    (d1 > 0.0 && d2 < 0.0 || d1 < 0.0 && d2 > 0.0) && (d3 > 0.0 && d4 < 0.0 || d3 < 0.0 && d4 > 0.0)
+}
+
+/// First crossing between two closed polylines (or of one with itself when `same`).
+fn first_crossing(p: &[DVec2], q: &[DVec2], same: bool) -> Option<DVec2> {
+    let (n, m) = (p.len(), q.len());
+    for i in 0..n {
+        let (a, b) = (p[i], p[(i + 1) % n]);
+        let (lo, hi) = (a.min(b), a.max(b));
+        for j in 0..m {
+            if same && (j == i || (j + 1) % m == i || (i + 1) % n == j) {
+                continue;
+            }
+            let (c, d) = (q[j], q[(j + 1) % m]);
+            if c.max(d).cmplt(lo).any() || c.min(d).cmpgt(hi).any() {
+                continue;
+            }
+            if segments_cross(a, b, c, d) {
+                return Some(0.5 * (a + b));
+            }
+        }
+    }
+    None
+}
+
+/// Winding number of a closed polyline about `p`.
+fn winding(poly: &[DVec2], p: DVec2) -> i32 {
+    let mut w = 0;
+    let n = poly.len();
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if a.y <= p.y {
+            if b.y > p.y && cross(b - a, p - a) > 0.0 {
+                w += 1;
+            }
+        } else if b.y <= p.y && cross(b - a, p - a) < 0.0 {
+            w -= 1;
+        }
+    }
+    w
+}
+
+/// Validates loops given as traversals: loop 0 outer (counter-clockwise), the rest holes
+/// (clockwise). `gap` is the largest allowed distance between consecutive ends in uv.
+pub(crate) fn validate_loops(loops: &[Vec<Traversal>], gap: f64) -> Result<(), TrimError> {
+    for (li, l) in loops.iter().enumerate() {
+        if l.is_empty() {
+            return Err(TrimError::EmptyLoop { loop_index: li });
+        }
+        for (ci, c) in l.iter().enumerate() {
+            let next = &l[(ci + 1) % l.len()];
+            let g = (c.end() - next.start()).length();
+            if g > gap || g.is_nan() {
+                return Err(TrimError::LoopNotClosed {
+                    loop_index: li,
+                    coedge: ci,
+                    gap: g,
+                });
+            }
+        }
+        let area: f64 = l.iter().map(|t| t.x_dy()).sum();
+        let (expected, ok) = if li == 0 {
+            ("counter-clockwise", area > 0.0)
+        } else {
+            ("clockwise", area < 0.0)
+        };
+        if !ok {
+            return Err(TrimError::WrongOrientation {
+                loop_index: li,
+                expected,
+                found: if area > 0.0 {
+                    "counter-clockwise"
+                } else {
+                    "clockwise"
+                },
+                signed_area: area,
+            });
+        }
+    }
+    let polys: Vec<Vec<DVec2>> = loops.iter().map(|l| polyline(l)).collect();
+    for (li, p) in polys.iter().enumerate() {
+        if let Some(x) = first_crossing(p, p, true) {
+            return Err(TrimError::SelfIntersecting {
+                loop_index: li,
+                u: x.x,
+                v: x.y,
+            });
+        }
+    }
+    for hi in 1..polys.len() {
+        let inside = winding(&polys[0], polys[hi][0]) != 0;
+        if !inside || first_crossing(&polys[0], &polys[hi], false).is_some() {
+            return Err(TrimError::HoleOutside { loop_index: hi });
+        }
+        for hj in hi + 1..polys.len() {
+            if first_crossing(&polys[hi], &polys[hj], false).is_some()
+                || winding(&polys[hi], polys[hj][0]) != 0
+                || winding(&polys[hj], polys[hi][0]) != 0
+            {
+                return Err(TrimError::HolesOverlap {
+                    first: hi,
+                    second: hj,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Where a uv point lies with respect to a face's loops.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Classification {
+    Inside,
+    Outside,
+}
+
+/// Classifies `p` against loops (outer first, then holes) by winding numbers of their
+/// polylines: inside the outer loop and outside every hole is inside the face.
+pub(crate) fn classify(loops: &[Vec<Traversal>], p: DVec2) -> Classification {
+    let mut polys = loops.iter().map(|l| polyline(l));
+    let Some(outer) = polys.next() else {
+        return Classification::Outside;
+    };
+    if winding(&outer, p) == 0 {
+        return Classification::Outside;
+    }
+    for h in polys {
+        if winding(&h, p) != 0 {
+            return Classification::Outside;
+        }
+    }
+    Classification::Inside
+}
+
+/// Classifies `p` against loops given as `(pcurve, range, reversed)` lists.
+pub fn classify_in_loops(loops: &[Vec<PcurveUse>], p: DVec2) -> Classification {
+    let t: Vec<Vec<Traversal>> = loops
+        .iter()
+        .map(|l| {
+            l.iter()
+                .map(|&(curve, range, reversed)| Traversal {
+                    curve,
+                    range,
+                    reversed,
+                })
+                .collect()
+        })
+        .collect();
+    classify(&t, p)
+}

@@ -1,0 +1,287 @@
+//! The B-rep arena: faces on natural boundaries, trimmed faces with holes, trim loop
+//! validation with typed errors, point-in-face classification.
+
+use knotwork::construct::bilinear;
+use knotwork::geometry::{circle, Frame};
+use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::nurbs::{NurbsCurve2, NurbsCurve3};
+use knotwork::topology::*;
+use knotwork::Error;
+
+fn model() -> Model {
+    Model::new(Tolerance::new(1e-7).unwrap())
+}
+
+/// A 2D curve as the 3D curve it is on the plane z = 0 (same parametrization).
+fn lift(c: &NurbsCurve2) -> NurbsCurve3 {
+    let pts: Vec<DVec3> = c
+        .control_points()
+        .iter()
+        .map(|p| DVec3::new(p.x, p.y, 0.0))
+        .collect();
+    NurbsCurve3::new(
+        c.degree(),
+        c.knots().as_slice().to_vec(),
+        pts,
+        Some(c.weights()),
+    )
+    .unwrap()
+}
+
+fn segment(a: DVec2, b: DVec2) -> NurbsCurve2 {
+    NurbsCurve2::new(1, vec![0.0, 0.0, 1.0, 1.0], vec![a, b], None).unwrap()
+}
+
+/// A circle in the uv plane, counter-clockwise, or clockwise when `cw`.
+fn circle2(c: DVec2, r: f64, cw: bool) -> NurbsCurve2 {
+    let z = if cw { -DVec3::Z } else { DVec3::Z };
+    let c3 = circle(
+        &Frame::new(DVec3::new(c.x, c.y, 0.0), z, DVec3::X).unwrap(),
+        r,
+    )
+    .unwrap();
+    NurbsCurve2::new(
+        2,
+        c3.knots().as_slice().to_vec(),
+        c3.control_points()
+            .iter()
+            .map(|p| DVec2::new(p.x, p.y))
+            .collect(),
+        Some(c3.weights()),
+    )
+    .unwrap()
+}
+
+/// Adds a loop of pcurves on the plane z = 0 (u, v, 0), each its own edge.
+fn add_loop(m: &mut Model, pcurves: &[NurbsCurve2]) -> LoopId {
+    let mut coedges = Vec::new();
+    for pc in pcurves {
+        let (a, b) = pc.domain();
+        let va = m.add_vertex(lift(pc).point(a).unwrap()).unwrap();
+        let vb = m.add_vertex(lift(pc).point(b).unwrap()).unwrap();
+        let cid = m.add_curve(CurveGeom::Nurbs(lift(pc)));
+        let e = m.add_edge(cid, (a, b), va, vb).unwrap();
+        coedges.push(Coedge {
+            edge: e,
+            reversed: false,
+            pcurve: pc.clone(),
+        });
+    }
+    m.add_loop(coedges).unwrap()
+}
+
+fn plane_surface(m: &mut Model) -> SurfaceId {
+    // S(u, v) = (u, v, 0) on [0, 10]^2 as a bilinear NURBS
+    let s = bilinear(
+        DVec3::ZERO,
+        DVec3::new(10.0, 0.0, 0.0),
+        DVec3::new(0.0, 10.0, 0.0),
+        DVec3::new(10.0, 10.0, 0.0),
+    )
+    .unwrap();
+    let s = s
+        .reparametrized(knotwork::Direction::U, 0.0, 10.0)
+        .unwrap()
+        .reparametrized(knotwork::Direction::V, 0.0, 10.0)
+        .unwrap();
+    m.add_surface(SurfaceGeom::Nurbs(s))
+}
+
+fn square(lo: f64, hi: f64, ccw: bool) -> Vec<NurbsCurve2> {
+    let mut c = [
+        DVec2::new(lo, lo),
+        DVec2::new(hi, lo),
+        DVec2::new(hi, hi),
+        DVec2::new(lo, hi),
+    ];
+    if !ccw {
+        c.reverse();
+    }
+    (0..4).map(|k| segment(c[k], c[(k + 1) % 4])).collect()
+}
+
+#[test]
+fn natural_boundary_faces() {
+    let mut m = model();
+    let s = bilinear(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1.0, 1.0, 0.5)).unwrap();
+    let f = m
+        .add_face_on_natural_boundary(SurfaceGeom::Nurbs(s))
+        .unwrap();
+    assert_eq!(m.counts(), (4, 4, 1, 0, 0));
+    assert_eq!(
+        m.classify_uv(f, DVec2::new(0.5, 0.5)).unwrap(),
+        Classification::Inside
+    );
+    assert_eq!(
+        m.classify_uv(f, DVec2::new(1.5, 0.5)).unwrap(),
+        Classification::Outside
+    );
+    let sh = m.add_shell(vec![f]).unwrap();
+    assert!(m.add_solid(vec![sh]).is_ok());
+    // an id from another model is reported, not followed
+    assert!(matches!(
+        model().face(f),
+        Err(Error::UnknownId {
+            what: "face",
+            index: 0
+        })
+    ));
+}
+
+#[test]
+fn plate_with_holes() {
+    let mut m = model();
+    let s = plane_surface(&mut m);
+    let outer = add_loop(&mut m, &square(0.0, 10.0, true));
+    let h1 = add_loop(&mut m, &[circle2(DVec2::new(3.0, 3.0), 1.2, true)]);
+    let h2 = add_loop(&mut m, &[circle2(DVec2::new(7.0, 3.5), 1.0, true)]);
+    let f = m.add_face(s, outer, vec![h1, h2], false).unwrap();
+    for (p, want) in [
+        ((5.0, 8.0), Classification::Inside),
+        ((3.0, 3.0), Classification::Outside),
+        ((7.0, 3.5), Classification::Outside),
+        ((3.0, 4.3), Classification::Inside),
+        ((11.0, 5.0), Classification::Outside),
+    ] {
+        assert_eq!(
+            m.classify_uv(f, DVec2::new(p.0, p.1)).unwrap(),
+            want,
+            "{p:?}"
+        );
+    }
+}
+
+#[test]
+fn bad_trim_loops_get_typed_errors() {
+    let trim = |e: Error| match e {
+        Error::Trim(t) => t,
+        other => panic!("not a trim error: {other}"),
+    };
+    // outer loop clockwise
+    let mut m = model();
+    let s = plane_surface(&mut m);
+    let cw = add_loop(&mut m, &square(0.0, 10.0, false));
+    let e = trim(m.add_face(s, cw, vec![], false).unwrap_err());
+    assert!(
+        matches!(
+            e,
+            TrimError::WrongOrientation {
+                loop_index: 0,
+                expected: "counter-clockwise",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // a hole counter-clockwise
+    let outer = add_loop(&mut m, &square(0.0, 10.0, true));
+    let ccw_hole = add_loop(&mut m, &[circle2(DVec2::new(5.0, 5.0), 1.0, false)]);
+    let e = trim(m.add_face(s, outer, vec![ccw_hole], false).unwrap_err());
+    assert!(
+        matches!(
+            e,
+            TrimError::WrongOrientation {
+                loop_index: 1,
+                expected: "clockwise",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // not closed: a gap between the last and first segment
+    let mut open = square(0.0, 10.0, true);
+    open[3] = segment(DVec2::new(0.0, 10.0), DVec2::new(0.0, 0.5));
+    let l = add_loop(&mut m, &open);
+    let e = trim(m.add_face(s, l, vec![], false).unwrap_err());
+    assert!(
+        matches!(
+            e,
+            TrimError::LoopNotClosed {
+                loop_index: 0,
+                coedge: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // self-intersecting: a bow tie with positive net area
+    let bow = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(10.0, 0.0),
+        DVec2::new(0.0, 6.0),
+        DVec2::new(0.0, 10.0),
+        DVec2::new(4.0, 3.0),
+    ];
+    let pcs: Vec<_> = (0..bow.len())
+        .map(|k| segment(bow[k], bow[(k + 1) % bow.len()]))
+        .collect();
+    let l = add_loop(&mut m, &pcs);
+    let e = trim(m.add_face(s, l, vec![], false).unwrap_err());
+    assert!(
+        matches!(e, TrimError::SelfIntersecting { loop_index: 0, .. }),
+        "{e}"
+    );
+    // a hole outside, and a hole crossing the outer loop
+    let outer = add_loop(&mut m, &square(0.0, 5.0, true));
+    let far = add_loop(&mut m, &[circle2(DVec2::new(8.0, 8.0), 1.0, true)]);
+    let e = trim(m.add_face(s, outer, vec![far], false).unwrap_err());
+    assert!(matches!(e, TrimError::HoleOutside { loop_index: 1 }), "{e}");
+    let crossing = add_loop(&mut m, &[circle2(DVec2::new(5.0, 2.5), 1.0, true)]);
+    let e = trim(m.add_face(s, outer, vec![crossing], false).unwrap_err());
+    assert!(matches!(e, TrimError::HoleOutside { loop_index: 1 }), "{e}");
+    // overlapping holes, and one inside another
+    let outer = add_loop(&mut m, &square(0.0, 10.0, true));
+    let a = add_loop(&mut m, &[circle2(DVec2::new(4.0, 5.0), 1.5, true)]);
+    let b = add_loop(&mut m, &[circle2(DVec2::new(5.5, 5.0), 1.5, true)]);
+    let e = trim(m.add_face(s, outer, vec![a, b], false).unwrap_err());
+    assert!(
+        matches!(
+            e,
+            TrimError::HolesOverlap {
+                first: 1,
+                second: 2
+            }
+        ),
+        "{e}"
+    );
+    let inner = add_loop(&mut m, &[circle2(DVec2::new(4.0, 5.0), 0.5, true)]);
+    let e = trim(m.add_face(s, outer, vec![a, inner], false).unwrap_err());
+    assert!(matches!(e, TrimError::HolesOverlap { .. }), "{e}");
+}
+
+#[test]
+fn pcurves_must_follow_their_edges() {
+    let mut m = model();
+    let s = plane_surface(&mut m);
+    // the 3D edge is the circle lifted by 0.01 off the plane: the pcurve disagrees
+    let pc = circle2(DVec2::new(5.0, 5.0), 1.0, true);
+    let off = lift(&pc)
+        .map_points(|p| p + DVec3::new(0.0, 0.0, 0.01))
+        .unwrap();
+    let (a, b) = pc.domain();
+    let va = m.add_vertex(off.point(a).unwrap()).unwrap();
+    let cid = m.add_curve(CurveGeom::Nurbs(off));
+    let e = m.add_edge(cid, (a, b), va, va).unwrap();
+    let hole = m
+        .add_loop(vec![Coedge {
+            edge: e,
+            reversed: false,
+            pcurve: pc,
+        }])
+        .unwrap();
+    let outer = add_loop(&mut m, &square(0.0, 10.0, true));
+    match m.add_face(s, outer, vec![hole], false).unwrap_err() {
+        Error::Trim(TrimError::PcurveMismatch {
+            loop_index: 1,
+            distance,
+            ..
+        }) => {
+            assert!((distance - 0.01).abs() < 1e-12)
+        }
+        other => panic!("{other}"),
+    }
+    // an edge whose curve misses its vertex
+    let v = m.add_vertex(DVec3::new(100.0, 0.0, 0.0)).unwrap();
+    let c = m.add_curve(CurveGeom::Nurbs(lift(&segment(DVec2::ZERO, DVec2::X))));
+    assert!(m.add_edge(c, (0.0, 1.0), v, v).is_err());
+}
