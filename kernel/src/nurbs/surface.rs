@@ -1,7 +1,7 @@
 //! Tensor-product NURBS surfaces over homogeneous control nets.
 
 use super::basis::{basis_derivatives, basis_functions, derivative_table, MAX_DEGREE};
-use super::curve::{check_homogeneous, to_homogeneous, NurbsCurve};
+use super::curve::{check_homogeneous, to_homogeneous};
 use super::knots::KnotVector;
 use crate::math::{binomial, ControlPoint, DVec3, DVec4, Homogeneous};
 use crate::{Direction, Error, Result};
@@ -356,48 +356,6 @@ impl<H: Homogeneous> NurbsSurface<H> {
             }
         }
         skl
-    }
-
-    /// The iso-parametric curve at fixed `u` (a curve in v) or fixed `v` (a curve in u).
-    pub fn iso_curve(&self, direction: Direction, t: f64) -> Result<NurbsCurve<H>> {
-        let (nu, nv) = (self.count_u(), self.count_v());
-        match direction {
-            Direction::U => {
-                // fixed u: contract the u direction
-                self.knots_u
-                    .check_parameter(t)
-                    .map_err(|e| e.in_direction(Direction::U))?;
-                let p = self.degree_u();
-                let s = self.knots_u.find_span(t);
-                let mut b = [0.0; MAX_DEGREE + 1];
-                basis_functions(self.knots_u.as_slice(), s, t, p, &mut b);
-                let pts = (0..nv)
-                    .map(|j| {
-                        (0..=p).fold(H::ZERO, |acc, k| {
-                            acc + self.points[(s - p + k) * nv + j] * b[k]
-                        })
-                    })
-                    .collect();
-                Ok(NurbsCurve::from_parts(self.knots_v.clone(), pts))
-            }
-            Direction::V => {
-                self.knots_v
-                    .check_parameter(t)
-                    .map_err(|e| e.in_direction(Direction::V))?;
-                let q = self.degree_v();
-                let s = self.knots_v.find_span(t);
-                let mut b = [0.0; MAX_DEGREE + 1];
-                basis_functions(self.knots_v.as_slice(), s, t, q, &mut b);
-                let pts = (0..nu)
-                    .map(|i| {
-                        (0..=q).fold(H::ZERO, |acc, l| {
-                            acc + self.points[i * nv + s - q + l] * b[l]
-                        })
-                    })
-                    .collect();
-                Ok(NurbsCurve::from_parts(self.knots_u.clone(), pts))
-            }
-        }
     }
 
     /// Maps every Cartesian control point through `f`, keeping weights (exact for affine maps).

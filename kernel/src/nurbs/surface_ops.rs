@@ -44,6 +44,30 @@ impl<H: Homogeneous> NurbsSurface<H> {
         }
     }
 
+    /// The iso-parametric curve at `t` of direction `dir`: fixed u for `Direction::U` (a
+    /// curve in v), fixed v for `Direction::V` (a curve in u). The blocks along `dir`
+    /// are combined with that direction's basis functions at `t`.
+    pub fn iso_curve(&self, dir: Direction, t: f64) -> Result<NurbsCurve<H>> {
+        let kv = self.knots_along(dir);
+        kv.check_parameter(t).map_err(|e| e.in_direction(dir))?;
+        let p = kv.degree();
+        let s = kv.find_span(t);
+        let mut b = [0.0; super::basis::MAX_DEGREE + 1];
+        super::basis::basis_functions(kv.as_slice(), s, t, p, &mut b);
+        let blocks = self.blocks_along(dir);
+        let mut pts = vec![H::ZERO; blocks.width];
+        for k in 0..=p {
+            for (q, c) in pts.iter_mut().zip(blocks.block(s - p + k)) {
+                *q = *q + *c * b[k];
+            }
+        }
+        let other = match dir {
+            Direction::U => self.knots_v.clone(),
+            Direction::V => self.knots_u.clone(),
+        };
+        Ok(NurbsCurve::from_parts(other, pts))
+    }
+
     /// Inserts the knot `t` `times` times in direction `dir` (A5.3 by A5.1 on rows).
     pub fn insert_knot(&self, dir: Direction, t: f64, times: usize) -> Result<Self> {
         let kv = self.knots_along(dir);
