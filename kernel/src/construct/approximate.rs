@@ -21,7 +21,8 @@ const MAX_SEGMENTS: usize = 1 << 16;
 
 /// A C1 piecewise cubic (Hermite, double interior knots) through `f(t)` with tangents
 /// `df(t)` at evenly spaced `t` in `[t0, t1]`, doubling the segments until the measured
-/// error is within `tolerance`. The NURBS parameter is `t` itself.
+/// error is within `tolerance` (at most 65536 segments; the report says what was
+/// reached). The NURBS parameter is `t` itself.
 pub fn approximate_curve(
     f: impl Fn(f64) -> DVec3,
     df: impl Fn(f64) -> DVec3,
