@@ -424,3 +424,31 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn closed_surfaces_enclose_their_volumes() {
+    // the torus from revolving a circle (normals outward): 2 pi^2 R r^2
+    let (big, r) = (10.0, 3.0);
+    let prof = circle(
+        &Frame::new(DVec3::new(big, 0.0, 0.0), DVec3::Y, DVec3::X).unwrap(),
+        r,
+    )
+    .unwrap();
+    let t = revolve(&prof, &Axis::new(DVec3::ZERO, DVec3::Z).unwrap(), TAU).unwrap();
+    let d = t.derivatives(0.1, 0.1, 1).unwrap();
+    let outward = d[1][0]
+        .cross(d[0][1])
+        .dot(d[0][0] - DVec3::new(d[0][0].x, d[0][0].y, 0.0).normalize() * big)
+        > 0.0;
+    let vol = t.volume_term().unwrap() * if outward { 1.0 } else { -1.0 };
+    let exact = 2.0 * PI * PI * big * r * r;
+    assert!((vol - exact).abs() <= 1e-9 * exact, "{vol} vs {exact}");
+    // the sphere as one exact NURBS patch, shifted off the origin (the volume must not move)
+    let s = Sphere::new(tilted(), 2.5)
+        .unwrap()
+        .to_nurbs((0.0, TAU), (-FRAC_PI_2, FRAC_PI_2))
+        .unwrap();
+    let vol = s.volume_term().unwrap().abs();
+    let exact = 4.0 / 3.0 * PI * 2.5f64.powi(3);
+    assert!((vol - exact).abs() <= 1e-9 * exact, "{vol} vs {exact}");
+}
