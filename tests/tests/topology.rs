@@ -108,6 +108,11 @@ fn natural_boundary_faces() {
         .add_face_on_natural_boundary(SurfaceGeom::Nurbs(s))
         .unwrap();
     assert_eq!(m.counts(), (4, 4, 1, 0, 0));
+    // the natural-boundary face has the surface's area
+    let s2 = bilinear(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1.0, 1.0, 0.5)).unwrap();
+    let whole = s2.area().unwrap();
+    let fa = m.face_area(f).unwrap();
+    assert!((fa - whole).abs() <= 1e-12 * whole, "{fa} vs {whole}");
     assert_eq!(
         m.classify_uv(f, DVec2::new(0.5, 0.5)).unwrap(),
         Classification::Inside
@@ -136,6 +141,10 @@ fn plate_with_holes() {
     let h1 = add_loop(&mut m, &[circle2(DVec2::new(3.0, 3.0), 1.2, true)]);
     let h2 = add_loop(&mut m, &[circle2(DVec2::new(7.0, 3.5), 1.0, true)]);
     let f = m.add_face(s, outer, vec![h1, h2], false).unwrap();
+    // area by quadrature over the trimmed domain: the square minus the two discs
+    let exact = 100.0 - std::f64::consts::PI * (1.2f64 * 1.2 + 1.0);
+    let area = m.face_area(f).unwrap();
+    assert!((area - exact).abs() <= 1e-9 * exact, "{area} vs {exact}");
     for (p, want) in [
         ((5.0, 8.0), Classification::Inside),
         ((3.0, 3.0), Classification::Outside),
@@ -284,4 +293,60 @@ fn pcurves_must_follow_their_edges() {
     let v = m.add_vertex(DVec3::new(100.0, 0.0, 0.0)).unwrap();
     let c = m.add_curve(CurveGeom::Nurbs(lift(&segment(DVec2::ZERO, DVec2::X))));
     assert!(m.add_edge(c, (0.0, 1.0), v, v).is_err());
+}
+
+#[test]
+fn trimmed_area_on_a_curved_surface() {
+    // a sphere patch (exact NURBS) trimmed by a disc of its parameter plane
+    use knotwork::geometry::ParametricSurface;
+    let n = knotwork::geometry::Sphere::new(Frame::WORLD, 2.0)
+        .unwrap()
+        .to_nurbs((0.0, 1.5), (-0.7, 0.7))
+        .unwrap();
+    let ((u0, u1), (v0, v1)) = n.domain();
+    let c = DVec2::new(0.5 * (u0 + u1), 0.5 * (v0 + v1));
+    let r = 0.3 * (u1 - u0).min(v1 - v0);
+    let pc = circle2(c, r, false);
+    let (a, b) = pc.domain();
+    // the 3D edge: the surface along the pcurve, interpolated at the pcurve's parameters
+    let ts: Vec<f64> = (0..=200).map(|k| a + (b - a) * k as f64 / 200.0).collect();
+    let pts: Vec<DVec3> = ts
+        .iter()
+        .map(|&t| {
+            let q = pc.point(t).unwrap();
+            n.point(q.x, q.y).unwrap()
+        })
+        .collect();
+    let kv = knotwork::nurbs::averaged_knots(&ts, 3).unwrap();
+    let ctrl = knotwork::nurbs::interpolate_points(&pts, &ts, &kv).unwrap();
+    let edge3 = NurbsCurve3::new(3, kv.as_slice().to_vec(), ctrl, None).unwrap();
+    let mut m = Model::new(Tolerance::new(1e-6).unwrap());
+    let sid = m.add_surface(SurfaceGeom::Nurbs(n.clone()));
+    let v = m.add_vertex(edge3.point(a).unwrap()).unwrap();
+    let cid = m.add_curve(CurveGeom::Nurbs(edge3));
+    let e = m.add_edge(cid, (a, b), v, v).unwrap();
+    let l = m
+        .add_loop(vec![Coedge {
+            edge: e,
+            reversed: false,
+            pcurve: pc,
+        }])
+        .unwrap();
+    let f = m.add_face(sid, l, vec![], false).unwrap();
+    // independent reference: polar Gauss quadrature over the disc in uv
+    let (x, w) = knotwork::math::gauss_legendre(40);
+    let mut exact = 0.0;
+    for (xt, wt) in x.iter().zip(&w) {
+        let th = std::f64::consts::PI * (1.0 + xt);
+        for (xr, wr) in x.iter().zip(&w) {
+            let rho = 0.5 * r * (1.0 + xr);
+            let d = n
+                .derivatives(c.x + rho * th.cos(), c.y + rho * th.sin(), 1)
+                .unwrap();
+            exact +=
+                std::f64::consts::PI * wt * 0.5 * r * wr * rho * d[1][0].cross(d[0][1]).length();
+        }
+    }
+    let area = m.face_area(f).unwrap();
+    assert!((area - exact).abs() <= 1e-9 * exact, "{area} vs {exact}");
 }

@@ -8,6 +8,7 @@
 
 mod geom;
 mod ids;
+mod mass;
 mod model;
 mod trim;
 

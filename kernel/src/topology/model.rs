@@ -189,6 +189,10 @@ impl Model {
         Ok(LoopId(self.loops.len() as u32 - 1))
     }
 
+    pub(crate) fn traversals_of(&self, l: LoopId) -> Result<Vec<Traversal<'_>>> {
+        self.traversals(l)
+    }
+
     fn traversals(&self, l: LoopId) -> Result<Vec<Traversal<'_>>> {
         self.loop_(l)?
             .coedges

@@ -1,0 +1,161 @@
+//! Integrals over trimmed faces without meshing: the trimmed uv domain is cut by lines
+//! of constant u at Gauss nodes; each line meets the trim loops at points found on
+//! monotone pieces of the pcurves, and the v-intervals inside are integrated with Gauss
+//! nodes too. The u range is split at every loop vertex and every u-extremum of a
+//! pcurve, so on each piece the interval ends vary smoothly with u (up to square-root
+//! behaviour at the ends, which a cosine change of variable absorbs).
+
+use super::geom::SurfaceGeom;
+use super::ids::FaceId;
+use super::model::Model;
+use super::trim::Traversal;
+use crate::math::{gauss_legendre, DVec3};
+use crate::nurbs::NurbsCurve2;
+use crate::Result;
+
+/// Gauss points in u per piece and in v per interval.
+const ORDER: usize = 24;
+/// Samples per knot span when looking for monotone pieces of a pcurve.
+const SCAN: usize = 32;
+
+/// A monotone-in-u piece of a pcurve: parameters `t0 < t1`, with `u(t0) != u(t1)`.
+struct Piece<'a> {
+    curve: &'a NurbsCurve2,
+    t: (f64, f64),
+    u: (f64, f64),
+}
+
+fn bisect_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let (mut fa, _) = (f(a), f(b));
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if m == a || m == b {
+            break;
+        }
+        let fm = f(m);
+        if (fm < 0.0) == (fa < 0.0) {
+            a = m;
+            fa = fm;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+fn monotone_pieces<'a>(t: &Traversal<'a>, out: &mut Vec<Piece<'a>>, breaks: &mut Vec<f64>) {
+    let c = t.curve;
+    let (a, b) = t.range;
+    let mut cuts = vec![a];
+    cuts.extend(
+        c.knots()
+            .interior_breakpoints()
+            .into_iter()
+            .filter(|&k| k > a && k < b),
+    );
+    cuts.push(b);
+    let du = |s: f64| c.derivatives(s, 1).map(|d| d[1].x).unwrap_or(0.0);
+    let mut ts = vec![a];
+    for w in cuts.windows(2) {
+        // u-extrema inside the span: sign changes of du/dt on a fine scan
+        let n = SCAN;
+        let mut prev = (w[0], du(w[0] + (w[1] - w[0]) * 1e-9));
+        for k in 1..=n {
+            let s = w[0] + (w[1] - w[0]) * k as f64 / n as f64;
+            let s_in = if k == n { s - (w[1] - w[0]) * 1e-9 } else { s };
+            let d = du(s_in);
+            if (d < 0.0) != (prev.1 < 0.0) && d != 0.0 && prev.1 != 0.0 {
+                ts.push(bisect_root(du, prev.0, s_in));
+            }
+            prev = (s, d);
+        }
+        ts.push(w[1]);
+    }
+    ts.dedup();
+    for w in ts.windows(2) {
+        let (u0, u1) = (
+            c.point(w[0]).map(|p| p.x).unwrap_or(f64::NAN),
+            c.point(w[1]).map(|p| p.x).unwrap_or(f64::NAN),
+        );
+        breaks.push(u0);
+        breaks.push(u1);
+        if u0 != u1 {
+            out.push(Piece {
+                curve: c,
+                t: (w[0], w[1]),
+                u: (u0, u1),
+            });
+        }
+    }
+}
+
+impl Model {
+    /// `∫∫ f(S, S_u, S_v) du dv` over the face's trimmed domain.
+    fn face_integral(&self, face: FaceId, f: impl Fn(DVec3, DVec3, DVec3) -> f64) -> Result<f64> {
+        let fc = self.face(face)?;
+        let surface: &SurfaceGeom = self.surface(fc.surface)?;
+        let mut pieces = Vec::new();
+        let mut breaks = Vec::new();
+        for &l in std::iter::once(&fc.outer).chain(&fc.holes) {
+            for t in self.traversals_of(l)? {
+                monotone_pieces(&t, &mut pieces, &mut breaks);
+            }
+        }
+        breaks.retain(|u| u.is_finite());
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        let (x, w) = gauss_legendre(ORDER);
+        let mut total = 0.0;
+        let mut vs: Vec<f64> = Vec::new();
+        for span in breaks.windows(2) {
+            let (ua, ub) = (span[0], span[1]);
+            if ub <= ua {
+                continue;
+            }
+            // u = ua + (ub - ua)(1 - cos(pi s)) / 2 clusters nodes at the piece's ends,
+            // where a loop turning back in u makes the v-interval vary like a square
+            // root; the substitution's derivative cancels that, so Gauss converges fast
+            for (xi, wi) in x.iter().zip(&w) {
+                let sv = 0.5 * (1.0 + xi);
+                let u = ua + (ub - ua) * 0.5 * (1.0 - (std::f64::consts::PI * sv).cos());
+                let jac =
+                    (ub - ua) * 0.5 * std::f64::consts::PI * (std::f64::consts::PI * sv).sin();
+                vs.clear();
+                for p in &pieces {
+                    let (lo, hi) = if p.u.0 < p.u.1 { p.u } else { (p.u.1, p.u.0) };
+                    if u <= lo || u >= hi {
+                        continue;
+                    }
+                    let g = |s: f64| p.curve.point(s).map(|q| q.x - u).unwrap_or(f64::NAN);
+                    let s = bisect_root(g, p.t.0, p.t.1);
+                    vs.push(p.curve.point(s)?.y);
+                }
+                vs.sort_by(f64::total_cmp);
+                // valid loops cross a line an even number of times; inside between pairs
+                let mut line = 0.0;
+                for pair in vs.chunks_exact(2) {
+                    let (va, vb) = (pair[0], pair[1]);
+                    let (mv, hv) = (0.5 * (va + vb), 0.5 * (vb - va));
+                    for (xj, wj) in x.iter().zip(&w) {
+                        let d = surface.derivatives2(u, mv + hv * xj)?;
+                        line += wj * hv * f(d[0][0], d[1][0], d[0][1]);
+                    }
+                }
+                total += 0.5 * wi * jac * line; // ds = dx / 2
+            }
+        }
+        Ok(total)
+    }
+
+    /// The area of a face, by quadrature over its trimmed parameter domain.
+    pub fn face_area(&self, face: FaceId) -> Result<f64> {
+        self.face_integral(face, |_, su, sv| su.cross(sv).length())
+    }
+
+    /// The face's divergence-theorem volume term `(1/3) ∫∫ S . n dA` with the face's
+    /// orientation (its normal `S_u x S_v`, negated for a reversed face).
+    pub fn face_volume_term(&self, face: FaceId) -> Result<f64> {
+        let sign = if self.face(face)?.reversed { -1.0 } else { 1.0 };
+        Ok(sign * self.face_integral(face, |p, su, sv| p.dot(su.cross(sv)) / 3.0)?)
+    }
+}
