@@ -350,3 +350,52 @@ fn trimmed_area_on_a_curved_surface() {
     let area = m.face_area(f).unwrap();
     assert!((area - exact).abs() <= 1e-9 * exact, "{area} vs {exact}");
 }
+
+#[test]
+fn boxes_are_valid_closed_solids() {
+    let mut m = model();
+    let s = m
+        .add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0))
+        .unwrap();
+    assert_eq!(m.counts(), (8, 12, 6, 1, 1));
+    let shell = m.solid(s).unwrap().shells[0];
+    assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
+    let vol = m.shell_volume(shell).unwrap();
+    assert!((vol - 6000.0).abs() <= 1e-9 * 6000.0, "{vol}");
+    let area = m.shell_area(shell).unwrap();
+    assert!((area - 2200.0).abs() <= 1e-9 * 2200.0, "{area}");
+    // off the origin the volume stays (the divergence theorem's terms cancel)
+    let s2 = m
+        .add_box(DVec3::new(-7.0, 3.0, 100.0), DVec3::new(-2.0, 4.0, 102.0))
+        .unwrap();
+    let sh2 = m.solid(s2).unwrap().shells[0];
+    assert!((m.shell_volume(sh2).unwrap() - 10.0).abs() <= 1e-9 * 10.0);
+    // an open shell: five faces of the box
+    let faces = m.shell(shell).unwrap().faces.clone();
+    let open = m.add_shell(faces[..5].to_vec()).unwrap();
+    let problems = m.check_closed_shell(open).unwrap();
+    assert_eq!(
+        problems
+            .iter()
+            .filter(|p| matches!(p, ShellProblem::EdgeUseCount { uses: 1, .. }))
+            .count(),
+        4
+    );
+    // a face turned inside out: its four edges now run the same way as their neighbours'
+    let f5 = m.face(faces[5]).unwrap().clone();
+    let flipped = m.add_face(f5.surface, f5.outer, vec![], true).unwrap();
+    let mut bad = faces[..5].to_vec();
+    bad.push(flipped);
+    let bad = m.add_shell(bad).unwrap();
+    let problems = m.check_closed_shell(bad).unwrap();
+    assert_eq!(
+        problems
+            .iter()
+            .filter(|p| matches!(p, ShellProblem::EdgeSameDirection { .. }))
+            .count(),
+        4,
+        "{problems:?}"
+    );
+    assert!(problems.iter().all(|p| !p.to_string().is_empty()));
+    assert!(m.add_box(DVec3::ZERO, DVec3::new(1.0, 0.0, 1.0)).is_err());
+}

@@ -6,12 +6,15 @@
 //! sit on, trim loops in uv with their validation, faces on a surface's natural boundary,
 //! and point-in-face classification.
 
+mod builders;
+mod check;
 mod geom;
 mod ids;
 mod mass;
 mod model;
 mod trim;
 
+pub use check::ShellProblem;
 pub use geom::{CurveGeom, SurfaceGeom};
 pub use ids::{CurveId, EdgeId, FaceId, LoopId, ShellId, SolidId, SurfaceId, VertexId};
 pub use model::{Coedge, Edge, Face, Loop, Model, Shell, Solid, Vertex};
