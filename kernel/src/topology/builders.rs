@@ -17,7 +17,7 @@ impl Model {
     pub fn add_box(&mut self, a: DVec3, b: DVec3) -> Result<SolidId> {
         let (lo, hi) = (a.min(b), a.max(b));
         let d = hi - lo;
-        if !(d.x > 0.0 && d.y > 0.0 && d.z > 0.0) || !d.is_finite() {
+        if !(d.x > 0.0 && d.y > 0.0 && d.z > 0.0 && d.is_finite()) {
             return Err(Error::Degenerate {
                 what: "box",
                 why: "its sides must have positive finite length",
