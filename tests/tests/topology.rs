@@ -399,3 +399,67 @@ fn boxes_are_valid_closed_solids() {
     assert!(problems.iter().all(|p| !p.to_string().is_empty()));
     assert!(m.add_box(DVec3::ZERO, DVec3::new(1.0, 0.0, 1.0)).is_err());
 }
+
+/// A named builder with the area and volume it must have, and its vertex and edge counts.
+type Primitive = (
+    &'static str,
+    Box<dyn Fn(&mut Model) -> knotwork::Result<SolidId>>,
+    f64,
+    f64,
+    (usize, usize),
+);
+
+#[test]
+fn primitive_solids_have_their_closed_form_areas_and_volumes() {
+    use std::f64::consts::PI;
+    let f = Frame::new(
+        DVec3::new(1.0, -2.0, 3.0),
+        DVec3::new(0.2, 0.1, 1.0),
+        DVec3::X,
+    )
+    .unwrap();
+    let cases: Vec<Primitive> = vec![
+        (
+            "cylinder",
+            Box::new(move |m: &mut Model| m.add_cylinder(f, 5.0, 20.0)),
+            250.0 * PI,
+            500.0 * PI,
+            (2, 3),
+        ),
+        (
+            "sphere",
+            Box::new(move |m: &mut Model| m.add_sphere(f, 10.0)),
+            400.0 * PI,
+            4000.0 * PI / 3.0,
+            (2, 3),
+        ),
+        (
+            "torus",
+            Box::new(move |m: &mut Model| m.add_torus(f, 10.0, 3.0)),
+            120.0 * PI * PI,
+            180.0 * PI * PI,
+            (1, 2),
+        ),
+    ];
+    for (name, build, area, volume, (v, e)) in cases {
+        let mut m = model();
+        let s = build(&mut m).unwrap();
+        let shell = m.solid(s).unwrap().shells[0];
+        assert_eq!(m.check_closed_shell(shell).unwrap(), vec![], "{name}");
+        assert_eq!(
+            (m.counts().0, m.counts().1),
+            (v, e),
+            "{name}: vertices and edges"
+        );
+        let a = m.shell_area(shell).unwrap();
+        let vol = m.shell_volume(shell).unwrap();
+        assert!(
+            (a - area).abs() <= 1e-9 * area,
+            "{name}: area {a} vs {area}"
+        );
+        assert!(
+            (vol - volume).abs() <= 1e-9 * volume,
+            "{name}: volume {vol} vs {volume}"
+        );
+    }
+}

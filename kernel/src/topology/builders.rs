@@ -89,3 +89,187 @@ impl Model {
         self.add_edge(c, (0.0, (q - p).length()), a, b)
     }
 }
+
+/// How far two boundary curves may be apart and still be one seam, relative to size.
+const SEAM_TOLERANCE: f64 = 1e-12;
+
+fn same_curve(a: &crate::nurbs::NurbsCurve3, b: &crate::nurbs::NurbsCurve3) -> bool {
+    let size = a.size().max(b.size()).max(1.0);
+    let (s, e) = a.domain();
+    (0..=16).all(|k| {
+        let t = s + (e - s) * k as f64 / 16.0;
+        match (a.point(t), b.point(t)) {
+            (Ok(p), Ok(q)) => (p - q).length() <= SEAM_TOLERANCE * size,
+            _ => false,
+        }
+    })
+}
+
+impl Model {
+    /// A face on the whole domain of a NURBS surface whose opposite boundaries may
+    /// coincide (seams: one edge used twice by the face, with two pcurves) and whose
+    /// boundaries may collapse to points (poles: degenerate edges). Returns the face and
+    /// the edges of its four sides (bottom, right, top, left; a seam's two sides share).
+    pub fn add_closed_patch(
+        &mut self,
+        s: crate::nurbs::NurbsSurface3,
+    ) -> Result<(super::ids::FaceId, [EdgeId; 4])> {
+        use crate::Direction::{U, V};
+        let ((u0, u1), (v0, v1)) = s.domain();
+        let sides = [
+            s.iso_curve(V, v0)?, // bottom, along u
+            s.iso_curve(U, u1)?, // right, along v
+            s.iso_curve(V, v1)?, // top, along u
+            s.iso_curve(U, u0)?, // left, along v
+        ];
+        let seam_u = same_curve(&sides[1], &sides[3]);
+        let seam_v = same_curve(&sides[0], &sides[2]);
+        // corner vertices, merged where seams or poles make corners coincide
+        let corners = [(u0, v0), (u1, v0), (u1, v1), (u0, v1)];
+        let mut vids: Vec<VertexId> = Vec::with_capacity(4);
+        for (k, &(u, v)) in corners.iter().enumerate() {
+            let p = s.point(u, v)?;
+            let found = vids
+                .iter()
+                .take(k)
+                .find(|&&id| {
+                    self.vertex(id)
+                        .map(|x| (x.point - p).length() <= self.tolerance().get())
+                        .unwrap_or(false)
+                })
+                .copied();
+            vids.push(match found {
+                Some(id) => id,
+                None => self.add_vertex(p)?,
+            });
+        }
+        let ranges = [(u0, u1), (v0, v1), (u0, u1), (v0, v1)];
+        // each side's edge runs with its curve's parameter: bottom and top left to right,
+        // right and left bottom to top
+        let ends = [(0, 1), (1, 2), (3, 2), (0, 3)];
+        let mut eids = [EdgeId(0); 4];
+        for k in 0..4 {
+            if (k == 3 && seam_u) || (k == 2 && seam_v) {
+                eids[k] = eids[k - 2];
+                continue;
+            }
+            let c = self.add_curve(CurveGeom::Nurbs(sides[k].clone()));
+            eids[k] = self.add_edge(c, ranges[k], vids[ends[k].0], vids[ends[k].1])?;
+        }
+        let line = |a: (f64, f64), b: (f64, f64), r: (f64, f64)| {
+            NurbsCurve2::new(
+                1,
+                vec![r.0, r.0, r.1, r.1],
+                vec![DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)],
+                None,
+            )
+        };
+        let coedges = vec![
+            Coedge {
+                edge: eids[0],
+                reversed: false,
+                pcurve: line((u0, v0), (u1, v0), ranges[0])?,
+            },
+            Coedge {
+                edge: eids[1],
+                reversed: false,
+                pcurve: line((u1, v0), (u1, v1), ranges[1])?,
+            },
+            Coedge {
+                edge: eids[2],
+                reversed: true,
+                pcurve: line((u0, v1), (u1, v1), ranges[2])?,
+            },
+            Coedge {
+                edge: eids[3],
+                reversed: true,
+                pcurve: line((u0, v0), (u0, v1), ranges[3])?,
+            },
+        ];
+        let sid = self.add_surface(SurfaceGeom::Nurbs(s));
+        let l = self.add_loop(coedges)?;
+        Ok((self.add_face(sid, l, vec![], false)?, eids))
+    }
+
+    /// A planar face bounded by one closed edge (a cap), on the plane through `frame`;
+    /// `reversed` runs the edge backwards (so the cap's loop is counter-clockwise about
+    /// the frame's normal).
+    fn add_cap(
+        &mut self,
+        frame: Frame,
+        edge: EdgeId,
+        reversed: bool,
+    ) -> Result<super::ids::FaceId> {
+        let e = self.edge(edge)?.clone();
+        let CurveGeom::Nurbs(c) = self.curve(e.curve)?.clone() else {
+            return Err(Error::Unsupported {
+                what: "a cap on a non-NURBS edge",
+                why: "caps map the edge's control points into the plane",
+            });
+        };
+        let uv: Vec<DVec2> = c
+            .control_points()
+            .iter()
+            .map(|p| {
+                DVec2::new(
+                    (*p - frame.origin()).dot(frame.x()),
+                    (*p - frame.origin()).dot(frame.y()),
+                )
+            })
+            .collect();
+        let pcurve = NurbsCurve2::new(
+            c.degree(),
+            c.knots().as_slice().to_vec(),
+            uv,
+            Some(c.weights()),
+        )?;
+        let sid = self.add_surface(SurfaceGeom::Plane(Plane { frame }));
+        let l = self.add_loop(vec![Coedge {
+            edge,
+            reversed,
+            pcurve,
+        }])?;
+        self.add_face(sid, l, vec![], false)
+    }
+
+    /// The closed cylinder of `radius` and `height` on the z axis of `frame` (from its
+    /// origin up): a lateral face with a seam and two planar caps.
+    pub fn add_cylinder(&mut self, frame: Frame, radius: f64, height: f64) -> Result<SolidId> {
+        use crate::geometry::{Cylinder, ParametricSurface};
+        if !(height.is_finite() && height > 0.0) {
+            return Err(Error::Degenerate {
+                what: "cylinder",
+                why: "the height must be positive and finite",
+            });
+        }
+        let lateral =
+            Cylinder::new(frame, radius)?.to_nurbs((0.0, std::f64::consts::TAU), (0.0, height))?;
+        let (side, e) = self.add_closed_patch(lateral)?;
+        let bottom = Frame::new(frame.origin(), -frame.z(), frame.x())?;
+        let top = Frame::new(frame.origin() + frame.z() * height, frame.z(), frame.x())?;
+        let b = self.add_cap(bottom, e[0], true)?;
+        let t = self.add_cap(top, e[2], false)?;
+        let shell = self.add_shell(vec![side, b, t])?;
+        self.add_solid(vec![shell])
+    }
+
+    /// The sphere of `radius` about `frame`'s origin: one face with a seam and two poles.
+    pub fn add_sphere(&mut self, frame: Frame, radius: f64) -> Result<SolidId> {
+        use crate::geometry::{ParametricSurface, Sphere};
+        let h = std::f64::consts::FRAC_PI_2;
+        let s = Sphere::new(frame, radius)?.to_nurbs((0.0, std::f64::consts::TAU), (-h, h))?;
+        let (f, _) = self.add_closed_patch(s)?;
+        let shell = self.add_shell(vec![f])?;
+        self.add_solid(vec![shell])
+    }
+
+    /// The torus about `frame`'s z axis: one face with two seams.
+    pub fn add_torus(&mut self, frame: Frame, major: f64, minor: f64) -> Result<SolidId> {
+        use crate::geometry::{ParametricSurface, Torus};
+        let t = std::f64::consts::TAU;
+        let s = Torus::new(frame, major, minor)?.to_nurbs((0.0, t), (0.0, t))?;
+        let (f, _) = self.add_closed_patch(s)?;
+        let shell = self.add_shell(vec![f])?;
+        self.add_solid(vec![shell])
+    }
+}

@@ -57,9 +57,12 @@ impl Model {
                     let e = self.edge(c.edge)?;
                     vertices.insert(e.start);
                     vertices.insert(e.end);
-                    uses.entry(c.edge)
-                        .or_default()
-                        .push(c.reversed != f.reversed);
+                    // a degenerate edge (a pole) is used once and counts for nothing
+                    if !self.is_degenerate(c.edge)? {
+                        uses.entry(c.edge)
+                            .or_default()
+                            .push(c.reversed != f.reversed);
+                    }
                 }
             }
         }
@@ -84,6 +87,21 @@ impl Model {
             problems.push(ShellProblem::EulerPoincare { value });
         }
         Ok(problems)
+    }
+
+    /// True when the edge's curve is a single point over its range (a pole).
+    pub fn is_degenerate(&self, edge: EdgeId) -> Result<bool> {
+        let e = self.edge(edge)?;
+        let c = self.curve(e.curve)?;
+        let p = c.point(e.range.0)?;
+        let tol = self.tolerance().get();
+        for k in 1..=8 {
+            let t = e.range.0 + (e.range.1 - e.range.0) * k as f64 / 8.0;
+            if (c.point(t)? - p).length() > tol {
+                return Ok(false);
+            }
+        }
+        Ok(true)
     }
 
     /// The volume enclosed by a closed shell (divergence theorem over its faces).

@@ -101,6 +101,21 @@ impl Model {
                 monotone_pieces(&t, &mut pieces, &mut breaks);
             }
         }
+        // the surface's own knots: the integrand is only piecewise smooth across them
+        let (uknots, vknots) = match surface {
+            SurfaceGeom::Nurbs(n) => (
+                n.knots_u().interior_breakpoints(),
+                n.knots_v().interior_breakpoints(),
+            ),
+            _ => (Vec::new(), Vec::new()),
+        };
+        let (umin, umax) = breaks
+            .iter()
+            .filter(|u| u.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &u| {
+                (a.min(u), b.max(u))
+            });
+        breaks.extend(uknots.into_iter().filter(|&k| k > umin && k < umax));
         breaks.retain(|u| u.is_finite());
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
@@ -134,11 +149,21 @@ impl Model {
                 // valid loops cross a line an even number of times; inside between pairs
                 let mut line = 0.0;
                 for pair in vs.chunks_exact(2) {
-                    let (va, vb) = (pair[0], pair[1]);
-                    let (mv, hv) = (0.5 * (va + vb), 0.5 * (vb - va));
-                    for (xj, wj) in x.iter().zip(&w) {
-                        let d = surface.derivatives2(u, mv + hv * xj)?;
-                        line += wj * hv * f(d[0][0], d[1][0], d[0][1]);
+                    // split the interval at the surface's v knots
+                    let mut cuts = vec![pair[0]];
+                    cuts.extend(
+                        vknots
+                            .iter()
+                            .copied()
+                            .filter(|&k| k > pair[0] && k < pair[1]),
+                    );
+                    cuts.push(pair[1]);
+                    for c in cuts.windows(2) {
+                        let (mv, hv) = (0.5 * (c[0] + c[1]), 0.5 * (c[1] - c[0]));
+                        for (xj, wj) in x.iter().zip(&w) {
+                            let d = surface.derivatives2(u, mv + hv * xj)?;
+                            line += wj * hv * f(d[0][0], d[1][0], d[0][1]);
+                        }
                     }
                 }
                 total += 0.5 * wi * jac * line; // ds = dx / 2
