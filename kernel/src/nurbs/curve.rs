@@ -123,7 +123,7 @@ impl<H: Homogeneous> NurbsCurve<H> {
         points: Vec<H::Point>,
         weights: Option<Vec<f64>>,
     ) -> Result<Self> {
-        check_degree(degree)?;
+        // for_control_points checks the degree too
         let knots = KnotVector::for_control_points(knots, degree, points.len())?;
         let homogeneous = to_homogeneous(&points, weights.as_deref())?;
         Ok(NurbsCurve {
@@ -135,7 +135,6 @@ impl<H: Homogeneous> NurbsCurve<H> {
 
     /// Builds a curve from homogeneous control points `(w P, w)`.
     pub fn from_homogeneous(degree: usize, knots: Vec<f64>, points: Vec<H>) -> Result<Self> {
-        check_degree(degree)?;
         let knots = KnotVector::for_control_points(knots, degree, points.len())?;
         check_homogeneous(&points, 0)?;
         Ok(NurbsCurve::from_parts(knots, points))

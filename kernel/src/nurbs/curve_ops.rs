@@ -9,6 +9,7 @@ use super::insert::{insert_knot, span_and_multiplicity};
 use super::knots::KnotVector;
 use super::refine::refine_knots;
 use super::remove::{homogeneous_tolerance, remove_knot};
+use super::split::split;
 use crate::math::{Homogeneous, Tolerance};
 use crate::{Error, Result};
 
@@ -83,70 +84,13 @@ impl<H: Homogeneous> NurbsCurve<H> {
         Self::with(k, p + by, q)
     }
 
-    /// Splits at `u` in `[a, b]` into the piece on `[a, u]` and the piece on `[u, b]`;
-    /// a piece whose domain would be empty (at an end) is `None`.
-    fn split_raw(&self, u: f64) -> Result<(Option<Self>, Option<Self>)> {
-        let p = self.degree();
-        let (a, b) = self.domain();
-        let s = self.knots.multiplicity(u);
-        let c = if s < p {
-            self.refine_knots(&vec![u; p - s])?
-        } else {
-            self.clone()
-        };
-        let k = c.knots.as_slice();
-        // u now has multiplicity >= p; the piece on [a, u] keeps the knots below u and
-        // ends with p + 1 copies of u, the piece on [u, b] starts with them.
-        let first_u = k.partition_point(|&x| x < u);
-        let after_u = k.partition_point(|&x| x <= u);
-        let left = if u > a {
-            let mut lk: Vec<f64> = k[..first_u].to_vec();
-            lk.extend(std::iter::repeat_n(u, p + 1));
-            let n = lk.len() - p - 1;
-            Some(NurbsCurve::from_parts(
-                KnotVector::new(lk, p)?,
-                c.points[..n].to_vec(),
-            ))
-        } else {
-            None
-        };
-        let right = if u < b {
-            let mut rk = vec![u; p + 1];
-            rk.extend_from_slice(&k[after_u..]);
-            let n = rk.len() - p - 1;
-            let np = c.points.len();
-            Some(NurbsCurve::from_parts(
-                KnotVector::new(rk, p)?,
-                c.points[np - n..].to_vec(),
-            ))
-        } else {
-            None
-        };
-        Ok((left, right))
-    }
-
     /// Splits the curve at an interior parameter `u` into two curves that join there.
     pub fn split(&self, u: f64) -> Result<(Self, Self)> {
-        let (a, b) = self.domain();
-        if !u.is_finite() {
-            return Err(Error::ParameterNotFinite { value: u });
-        }
-        if !(u > a && u < b) {
-            return Err(Error::ParameterOutOfDomain {
-                value: u,
-                start: a,
-                end: b,
-            });
-        }
-        match self.split_raw(u)? {
-            (Some(l), Some(r)) => Ok((l, r)),
-            // u is strictly inside the domain, so both pieces exist
-            _ => Err(Error::ParameterOutOfDomain {
-                value: u,
-                start: a,
-                end: b,
-            }),
-        }
+        let ((lk, l), (rk, r)) = split(self.degree(), &self.knots, &self.blocks(), u)?;
+        Ok((
+            NurbsCurve::from_parts(lk, l.data),
+            NurbsCurve::from_parts(rk, r.data),
+        ))
     }
 
     /// The Bezier segments of the curve, one per non-empty knot span, in order

@@ -15,6 +15,7 @@ mod insert;
 mod knots;
 mod refine;
 mod remove;
+mod split;
 mod surface;
 mod surface_ops;
 

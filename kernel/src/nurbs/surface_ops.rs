@@ -9,6 +9,7 @@ use super::insert::{insert_knot, span_and_multiplicity};
 use super::knots::KnotVector;
 use super::refine::refine_knots;
 use super::remove::{homogeneous_tolerance, remove_knot};
+use super::split::split;
 use super::surface::NurbsSurface;
 use crate::math::{Homogeneous, Tolerance};
 use crate::{Direction, Error, Result};
@@ -164,45 +165,10 @@ impl<H: Homogeneous> NurbsSurface<H> {
 
     /// Splits at the interior parameter `t` of direction `dir` into two surfaces.
     pub fn split(&self, dir: Direction, t: f64) -> Result<(Self, Self)> {
-        // As for curves: raise t to multiplicity p, then cut the knots once and the
-        // blocks (rows or columns) by index.
         let kv = self.knots_along(dir);
-        let p = kv.degree();
-        let (a, b) = kv.domain();
-        if !t.is_finite() {
-            return Err(Error::ParameterNotFinite { value: t }.in_direction(dir));
-        }
-        if !(t > a && t < b) {
-            return Err(Error::ParameterOutOfDomain {
-                value: t,
-                start: a,
-                end: b,
-            }
-            .in_direction(dir));
-        }
-        let s = kv.multiplicity(t);
-        let refined = if s < p {
-            self.refine_knots(dir, &vec![t; p - s])?
-        } else {
-            self.clone()
-        };
-        let kv = refined.knots_along(dir).as_slice().to_vec();
-        let bl = refined.blocks_along(dir);
-        let first_t = kv.partition_point(|&x| x < t);
-        let last = kv.partition_point(|&x| x <= t) - 1;
-        let mut lk = kv[..first_t].to_vec();
-        lk.extend(std::iter::repeat_n(t, p + 1));
-        let mut rk = vec![t; p + 1];
-        rk.extend_from_slice(&kv[last + 1..]);
-        let ln = lk.len() - p - 1;
-        let rn = rk.len() - p - 1;
-        let w = bl.width;
-        let total = bl.count();
-        let left = Blocks::from_vec(bl.data[..ln * w].to_vec(), w);
-        let right = Blocks::from_vec(bl.data[(total - rn) * w..].to_vec(), w);
-        let lk = KnotVector::new(lk, p).map_err(|e| e.in_direction(dir))?;
-        let rk = KnotVector::new(rk, p).map_err(|e| e.in_direction(dir))?;
-        Ok((self.rebuild(dir, lk, left), self.rebuild(dir, rk, right)))
+        let ((lk, l), (rk, r)) =
+            split(kv.degree(), kv, &self.blocks_along(dir), t).map_err(|e| e.in_direction(dir))?;
+        Ok((self.rebuild(dir, lk, l), self.rebuild(dir, rk, r)))
     }
 
     /// The surface with direction `dir` reversed.
