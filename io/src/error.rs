@@ -36,6 +36,13 @@ pub enum IoError {
         found: String,
         expected: &'static str,
     },
+    /// A text format's token is missing or malformed.
+    #[error("{path}: line {line}: {message}")]
+    Syntax {
+        path: String,
+        line: usize,
+        message: String,
+    },
     /// The operating system refused a read or write.
     #[error("{path}: {source}")]
     Os {

@@ -2,9 +2,11 @@
 //! nothing of them.
 //!
 //! - [`json`]: the JSON forms of curves and surfaces (`docs/format.md`).
+//! - [`bpt`]: Bezier patch files (Newell's teapot format).
 //! - [`atomic`]: writing a file so that readers never see a half-written one.
 
 pub mod atomic;
+pub mod bpt;
 mod error;
 pub mod json;
 

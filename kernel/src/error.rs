@@ -160,6 +160,8 @@ pub enum Error {
     },
     #[error("trim: {0}")]
     Trim(#[from] crate::topology::TrimError),
+    #[error("face {face} cannot be meshed: {why}")]
+    Tessellation { face: usize, why: String },
     #[error("{what} {index} does not exist in the model")]
     UnknownId { what: &'static str, index: usize },
     #[error("{direction} direction: {source}")]

@@ -11,6 +11,7 @@ pub mod error;
 pub mod geometry;
 pub mod math;
 pub mod nurbs;
+pub mod tessellate;
 pub mod topology;
 
 pub use error::{Direction, Error, Result};

@@ -167,7 +167,169 @@ fn main() {
             elevated.count_v()
         ),
     );
+    // meshing runs on one thread, as the anchors do
+    match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+        Ok(pool) => pool.install(|| mesh_workloads(reps)),
+        Err(e) => {
+            eprintln!("mesh workloads: no thread pool: {e}");
+            FAILED.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
     if check && FAILED.load(std::sync::atomic::Ordering::Relaxed) {
         std::process::exit(1);
+    }
+}
+
+/// Fails the run (for `--check`) with a message.
+fn fail(what: &str) {
+    eprintln!("{what}");
+    FAILED.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+fn mesh_line(
+    workload: &str,
+    seconds: f64,
+    deflection: f64,
+    r: &knotwork::tessellate::MeshReport,
+    extra: &str,
+) {
+    if r.max_deviation > deflection {
+        fail(&format!(
+            "{workload}{extra}: max deviation {} above the deflection {deflection}",
+            r.max_deviation
+        ));
+    }
+    emit(
+        workload,
+        seconds,
+        r.triangles as f64,
+        &format!(
+            "{extra},\"deflection\":{deflection},\"triangles\":{},\"nodes\":{},\"max_deviation\":{:.3e},\"edges_used_once\":{},\"edges_used_more\":{}",
+            r.triangles, r.vertices, r.max_deviation, r.edges_used_once, r.edges_used_more
+        ),
+    );
+}
+
+fn mesh_workloads(reps: usize) {
+    use knotwork::geometry::Frame;
+    use knotwork::math::{DVec3, Tolerance};
+    use knotwork::tessellate::{Mesh, MeshOptions};
+    use knotwork::topology::Model;
+
+    let options = |d: f64| MeshOptions::new(d, 0.5).expect("the workload tolerances are valid");
+    let run = |reps: usize, f: &dyn Fn() -> knotwork::Result<Mesh>| -> Option<(f64, Mesh)> {
+        let mut mesh = None;
+        let s = best_of(reps, || match f() {
+            Ok(m) => mesh = Some(m),
+            Err(e) => fail(&format!("meshing failed: {e}")),
+        });
+        mesh.map(|m| (s, m))
+    };
+
+    match knotwork_benches::workload_trimmed_face() {
+        Ok((model, face)) => {
+            for d in [0.01, 0.001] {
+                let o = options(d);
+                if let Some((s, mesh)) = run(reps, &|| model.tessellate(&[face], &o)) {
+                    match mesh.report(&model) {
+                        Ok(r) => mesh_line("mesh_trimmed", s, d, &r, ""),
+                        Err(e) => fail(&format!("mesh_trimmed: {e}")),
+                    }
+                }
+            }
+        }
+        Err(e) => fail(&format!("mesh_trimmed: {e}")),
+    }
+
+    let teapot =
+        std::env::var("KNOTWORK_TEAPOT").unwrap_or_else(|_| "../shared/data/teapot.bpt".into());
+    match std::fs::read_to_string(&teapot) {
+        Ok(text) => match knotwork_benches::teapot_model(&text) {
+            Ok((model, sewn)) => {
+                let o = options(0.001);
+                if let Some((s, mesh)) = run(reps, &|| model.tessellate_shell(sewn.shell, &o)) {
+                    match mesh.report(&model) {
+                        Ok(r) => {
+                            if r.edges_used_more > 0 {
+                                fail("mesh_teapot: mesh edges used more than twice");
+                            }
+                            mesh_line(
+                                "mesh_teapot",
+                                s,
+                                0.001,
+                                &r,
+                                &format!(",\"free_brep_edges\":{}", sewn.free_edges.len()),
+                            )
+                        }
+                        Err(e) => fail(&format!("mesh_teapot: {e}")),
+                    }
+                }
+            }
+            Err(e) => fail(&format!("mesh_teapot: {e}")),
+        },
+        Err(e) => eprintln!("mesh_teapot skipped: {teapot}: {e}"),
+    }
+
+    let pi = std::f64::consts::PI;
+    let mut model = match Tolerance::new(1e-7) {
+        Ok(t) => Model::new(t),
+        Err(e) => return fail(&format!("mesh_solids: {e}")),
+    };
+    let solids = [
+        (
+            "sphere_r10",
+            model.add_sphere(Frame::WORLD, 10.0),
+            400.0 * pi,
+            4000.0 * pi / 3.0,
+        ),
+        (
+            "torus_R10_r3",
+            model.add_torus(Frame::WORLD, 10.0, 3.0),
+            120.0 * pi * pi,
+            180.0 * pi * pi,
+        ),
+        (
+            "cylinder_r5_h20",
+            model.add_cylinder(Frame::WORLD, 5.0, 20.0),
+            250.0 * pi,
+            500.0 * pi,
+        ),
+        (
+            "box_10_20_30",
+            model.add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)),
+            2200.0,
+            6000.0,
+        ),
+    ];
+    let o = options(0.01);
+    for (name, solid, area, volume) in solids {
+        let solid = match solid {
+            Ok(s) => s,
+            Err(e) => {
+                fail(&format!("mesh_solids {name}: {e}"));
+                continue;
+            }
+        };
+        if let Some((s, mesh)) = run(reps, &|| model.tessellate_solid(solid, &o)) {
+            match mesh.report(&model) {
+                Ok(r) => {
+                    if r.edges_used_once + r.edges_used_more > 0 {
+                        fail(&format!("mesh_solids {name}: not watertight and manifold"));
+                    }
+                    mesh_line(
+                        "mesh_solids",
+                        s,
+                        0.01,
+                        &r,
+                        &format!(
+                            ",\"solid\":\"{name}\",\"area_rel_error\":{:.3e},\"volume_rel_error\":{:.3e}",
+                            (r.area - area).abs() / area,
+                            (r.volume - volume).abs() / volume
+                        ),
+                    )
+                }
+                Err(e) => fail(&format!("mesh_solids {name}: {e}")),
+            }
+        }
     }
 }

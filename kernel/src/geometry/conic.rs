@@ -2,8 +2,8 @@
 //! (The NURBS Book, A7.1).
 
 use super::frame::Frame;
-use crate::math::{DVec3, DVec4};
-use crate::nurbs::NurbsCurve3;
+use crate::math::{DVec2, DVec3, DVec4};
+use crate::nurbs::{NurbsCurve2, NurbsCurve3};
 use crate::{Error, Result};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -102,4 +102,23 @@ pub fn circle(frame: &Frame, radius: f64) -> Result<NurbsCurve3> {
 /// The full ellipse with semi-axes `radius_x` (along x) and `radius_y` (along y).
 pub fn ellipse(frame: &Frame, radius_x: f64, radius_y: f64) -> Result<NurbsCurve3> {
     ellipse_arc(frame, radius_x, radius_y, 0.0, 2.0 * PI)
+}
+
+/// The full circle of `radius` about `center` in a parameter plane (a trim curve),
+/// starting at angle 0 and running counter-clockwise, or clockwise for a hole.
+pub fn circle_uv(center: DVec2, radius: f64, clockwise: bool) -> Result<NurbsCurve2> {
+    let normal = if clockwise { -DVec3::Z } else { DVec3::Z };
+    let frame = Frame::new(DVec3::new(center.x, center.y, 0.0), normal, DVec3::X)?;
+    let c = circle(&frame, radius)?;
+    let pts: Vec<DVec2> = c
+        .control_points()
+        .iter()
+        .map(|p| DVec2::new(p.x, p.y))
+        .collect();
+    NurbsCurve2::new(
+        c.degree(),
+        c.knots().as_slice().to_vec(),
+        pts,
+        Some(c.weights()),
+    )
 }

@@ -13,7 +13,7 @@ pub use analytic::{
     Circle, Cone, Cylinder, Ellipse, Line, ParametricSurface, Plane, Sphere, Torus,
 };
 pub use closest::{CurveProjection, SurfaceProjection};
-pub use conic::{circle, circular_arc, ellipse, ellipse_arc, line_segment};
+pub use conic::{circle, circle_uv, circular_arc, ellipse, ellipse_arc, line_segment};
 pub use continuity::{classify_joint, Continuity};
 pub use differential::{CurveFrame, SurfaceCurvature};
 pub use frame::Frame;

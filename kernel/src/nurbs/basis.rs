@@ -25,6 +25,89 @@ pub fn basis_functions(knots: &[f64], span: usize, u: f64, p: usize, out: &mut [
     }
 }
 
+/// Basis functions and their first `order` (1 or 2) derivatives by the derivative
+/// formula (The NURBS Book, eq. 2.9) on the lower-degree functions the A2.2 recurrence
+/// passes through: cheaper than A2.3 when only low orders are needed. `out[k][j]` is the
+/// k-th derivative of `N_{span-p+j, p}`; requires `p < M`.
+#[inline]
+pub fn basis_low_derivatives<const M: usize>(
+    knots: &[f64],
+    span: usize,
+    u: f64,
+    p: usize,
+    order: usize,
+    out: &mut [[f64; M]; 3],
+) {
+    let mut left = [0.0; M];
+    let mut right = [0.0; M];
+    let mut n = [0.0; M];
+    // degree p-1 and p-2 values, kept on the way up
+    let mut n1 = [0.0; M];
+    let mut n2 = [0.0; M];
+    n[0] = 1.0;
+    if p == 2 {
+        n2[0] = 1.0;
+    }
+    if p == 1 {
+        n1[0] = 1.0;
+    }
+    for j in 1..=p {
+        left[j] = u - knots[span + 1 - j];
+        right[j] = knots[span + j] - u;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+        // whole-array copies: fixed size, so no call to memcpy
+        if j + 2 == p {
+            n2 = n;
+        }
+        if j + 1 == p {
+            n1 = n;
+        }
+    }
+    out[0] = n;
+    out[1] = [0.0; M];
+    out[2] = [0.0; M];
+    if p == 0 {
+        return;
+    }
+    // d/du of degree-q functions N_{span-q+r, q} from the degree q-1 values `lower`
+    // (indexed from N_{span-q+1, q-1})
+    let derive = |q: usize, lower: &[f64; M], dst: &mut [f64; M]| {
+        let qf = q as f64;
+        for r in 0..=q {
+            let mut d = 0.0;
+            if r >= 1 {
+                let den = knots[span + r] - knots[span + r - q];
+                if den != 0.0 {
+                    d += lower[r - 1] / den;
+                }
+            }
+            if r < q {
+                let den = knots[span + r + 1] - knots[span + r + 1 - q];
+                if den != 0.0 {
+                    d -= lower[r] / den;
+                }
+            }
+            dst[r] = qf * d;
+        }
+    };
+    let mut d1 = [0.0; M];
+    derive(p, &n1, &mut d1);
+    out[1] = d1;
+    if order >= 2 && p >= 2 {
+        let mut d1q = [0.0; M];
+        derive(p - 1, &n2, &mut d1q);
+        let mut d2 = [0.0; M];
+        derive(p, &d1q, &mut d2);
+        out[2] = d2;
+    }
+}
+
 /// Basis functions and their derivatives up to order `n` (A2.3): `ders[k][j]` is the
 /// k-th derivative of `N_{span-p+j, p}` at `u`; rows above `p` are zero.
 /// `ders` must hold `n + 1` rows of at least `p + 1` entries.
@@ -36,9 +119,23 @@ pub fn basis_derivatives(
     n: usize,
     ders: &mut [[f64; W]],
 ) {
-    let mut ndu = [[0.0; W]; W];
-    let mut left = [0.0; W];
-    let mut right = [0.0; W];
+    basis_derivatives_in::<W>(knots, span, u, p, n, ders)
+}
+
+/// [`basis_derivatives`] with scratch rows of `M` entries (`p < M`): small degrees use a
+/// small `M` so the scratch table stays in a few cache lines.
+#[inline]
+pub fn basis_derivatives_in<const M: usize>(
+    knots: &[f64],
+    span: usize,
+    u: f64,
+    p: usize,
+    n: usize,
+    ders: &mut [[f64; M]],
+) {
+    let mut ndu = [[0.0; M]; M];
+    let mut left = [0.0; M];
+    let mut right = [0.0; M];
     ndu[0][0] = 1.0;
     for j in 1..=p {
         left[j] = u - knots[span + 1 - j];
@@ -59,7 +156,7 @@ pub fn basis_derivatives(
     for row in ders.iter_mut().take(n + 1).skip(1) {
         row[..=p].iter_mut().for_each(|v| *v = 0.0);
     }
-    let mut a = [[0.0; W]; 2];
+    let mut a = [[0.0; M]; 2];
     for r in 0..=p {
         let (mut s1, mut s2) = (0usize, 1usize);
         a[0][0] = 1.0;

@@ -248,6 +248,38 @@ impl<H: Homogeneous> NurbsCurve<H> {
         out
     }
 
+    /// Point, first and second derivative at `u` clamped into the domain, without
+    /// allocation (the per-sample evaluation of tessellation).
+    pub fn derivatives2_clamped(&self, u: f64) -> [H::Point; 3] {
+        let (a, b) = self.domain();
+        let u = u.clamp(a, b);
+        if self.degree() < 8 {
+            self.derivatives2_with::<8>(u)
+        } else {
+            self.derivatives2_with::<{ MAX_DEGREE + 1 }>(u)
+        }
+    }
+
+    fn derivatives2_with<const M: usize>(&self, u: f64) -> [H::Point; 3] {
+        let p = self.degree();
+        let span = self.knots.find_span(u);
+        let mut b = [[0.0; M]; 3];
+        super::basis::basis_low_derivatives::<M>(self.knots.as_slice(), span, u, p, 2, &mut b);
+        let mut a = [H::ZERO; 3];
+        for j in 0..=p {
+            let pt = self.points[span - p + j];
+            for k in 0..3 {
+                a[k] = a[k] + pt * b[k][j];
+            }
+        }
+        // quotient rule (A4.2) for orders 0..=2
+        let inv = 1.0 / a[0].weight();
+        let c0 = a[0].weighted_part() * inv;
+        let c1 = (a[1].weighted_part() - c0 * a[1].weight()) * inv;
+        let c2 = (a[2].weighted_part() - c1 * (2.0 * a[1].weight()) - c0 * a[2].weight()) * inv;
+        [c0, c1, c2]
+    }
+
     /// An evaluator that caches each knot span's polynomial, for many evaluations.
     pub fn evaluator(&self) -> super::CurveEvaluator<'_, H> {
         super::CurveEvaluator::new(self)

@@ -1,6 +1,8 @@
 //! Tensor-product NURBS surfaces over homogeneous control nets.
 
-use super::basis::{basis_derivatives, basis_functions, derivative_table, MAX_DEGREE};
+use super::basis::{
+    basis_derivatives, basis_functions, basis_low_derivatives, derivative_table, MAX_DEGREE,
+};
 use super::curve::{check_homogeneous, to_homogeneous};
 use super::knots::KnotVector;
 use crate::math::{binomial, ControlPoint, DVec3, DVec4, Homogeneous};
@@ -356,6 +358,84 @@ impl<H: Homogeneous> NurbsSurface<H> {
             }
         }
         skl
+    }
+
+    /// Point and partial derivatives up to total order 2, `d[k][l] = d^(k+l) S / du^k dv^l`
+    /// (`k + l <= 2`, other entries zero), with the parameters clamped into the domain and
+    /// no allocation: the evaluation tessellation and projection run per sample.
+    pub fn derivatives2_clamped(&self, u: f64, v: f64) -> [[H::Point; 3]; 3] {
+        self.low_derivatives_clamped(u, v, 2)
+    }
+
+    /// Point and first partial derivatives (`d[0][0]`, `d[1][0]`, `d[0][1]`) as
+    /// [`NurbsSurface::derivatives2_clamped`] gives them, the second ones left out.
+    pub fn derivatives1_clamped(&self, u: f64, v: f64) -> [[H::Point; 3]; 3] {
+        self.low_derivatives_clamped(u, v, 1)
+    }
+
+    fn low_derivatives_clamped(&self, u: f64, v: f64, order: usize) -> [[H::Point; 3]; 3] {
+        let ((u0, u1), (v0, v1)) = self.domain();
+        let (u, v) = (u.clamp(u0, u1), v.clamp(v0, v1));
+        let spans = (self.knots_u.find_span(u), self.knots_v.find_span(v));
+        if self.degree_u() < 8 && self.degree_v() < 8 {
+            self.derivatives2_with::<8>(u, v, spans, order)
+        } else {
+            self.derivatives2_with::<{ MAX_DEGREE + 1 }>(u, v, spans, order)
+        }
+    }
+
+    fn derivatives2_with<const M: usize>(
+        &self,
+        u: f64,
+        v: f64,
+        (su, sv): (usize, usize),
+        order: usize,
+    ) -> [[H::Point; 3]; 3] {
+        let (p, q) = (self.degree_u(), self.degree_v());
+        let nv = self.count_v();
+        let mut bu = [[0.0; M]; 3];
+        let mut bv = [[0.0; M]; 3];
+        basis_low_derivatives::<M>(self.knots_u.as_slice(), su, u, p, order, &mut bu);
+        basis_low_derivatives::<M>(self.knots_v.as_slice(), sv, v, q, order, &mut bv);
+        // homogeneous derivatives a[k][l], then the quotient rule (A4.4) for order <= 2
+        let mut a = [[H::ZERO; 3]; 3];
+        for r in 0..=p {
+            let row = (su - p + r) * nv + sv - q;
+            let mut t = [H::ZERO; 3];
+            for s in 0..=q {
+                let pt = self.points[row + s];
+                for l in 0..=order {
+                    t[l] = t[l] + pt * bv[l][s];
+                }
+            }
+            for k in 0..=order {
+                let b = bu[k][r];
+                for l in 0..=order - k {
+                    a[k][l] = a[k][l] + t[l] * b;
+                }
+            }
+        }
+        let z = <H::Point as ControlPoint>::ZERO;
+        let w = a[0][0].weight();
+        let inv = 1.0 / w;
+        let s00 = a[0][0].weighted_part() * inv;
+        let s10 = (a[1][0].weighted_part() - s00 * a[1][0].weight()) * inv;
+        let s01 = (a[0][1].weighted_part() - s00 * a[0][1].weight()) * inv;
+        if order < 2 {
+            return [[s00, s01, z], [s10, z, z], [z, z, z]];
+        }
+        let s20 =
+            (a[2][0].weighted_part() - s10 * (2.0 * a[1][0].weight()) - s00 * a[2][0].weight())
+                * inv;
+        let s02 =
+            (a[0][2].weighted_part() - s01 * (2.0 * a[0][1].weight()) - s00 * a[0][2].weight())
+                * inv;
+        let s11 = (a[1][1].weighted_part()
+            - s10 * a[0][1].weight()
+            - s01 * a[1][0].weight()
+            - s00 * a[1][1].weight())
+            * inv;
+        [[s00, s01, s02], [s10, s11, z], [s20, z, z]]
     }
 
     /// Maps every Cartesian control point through `f`, keeping weights (exact for affine maps).

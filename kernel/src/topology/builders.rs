@@ -93,13 +93,12 @@ impl Model {
 /// How far two boundary curves may be apart and still be one seam, relative to size.
 const SEAM_TOLERANCE: f64 = 1e-12;
 
-fn same_curve(a: &crate::nurbs::NurbsCurve3, b: &crate::nurbs::NurbsCurve3) -> bool {
-    let size = a.size().max(b.size()).max(1.0);
-    let (s, e) = a.domain();
+fn same_curve(a: &CurveGeom, b: &CurveGeom, range: (f64, f64), size: f64) -> bool {
+    let (s, e) = range;
     (0..=16).all(|k| {
         let t = s + (e - s) * k as f64 / 16.0;
         match (a.point(t), b.point(t)) {
-            (Ok(p), Ok(q)) => (p - q).length() <= SEAM_TOLERANCE * size,
+            (Ok(p), Ok(q)) => (p - q).length() <= SEAM_TOLERANCE * size.max(1.0),
             _ => false,
         }
     })
@@ -116,19 +115,84 @@ impl Model {
     ) -> Result<(super::ids::FaceId, [EdgeId; 4])> {
         use crate::Direction::{U, V};
         let ((u0, u1), (v0, v1)) = s.domain();
+        let size = s.size();
         let sides = [
-            s.iso_curve(V, v0)?, // bottom, along u
-            s.iso_curve(U, u1)?, // right, along v
-            s.iso_curve(V, v1)?, // top, along u
-            s.iso_curve(U, u0)?, // left, along v
+            CurveGeom::Nurbs(s.iso_curve(V, v0)?), // bottom, along u
+            CurveGeom::Nurbs(s.iso_curve(U, u1)?), // right, along v
+            CurveGeom::Nurbs(s.iso_curve(V, v1)?), // top, along u
+            CurveGeom::Nurbs(s.iso_curve(U, u0)?), // left, along v
         ];
-        let seam_u = same_curve(&sides[1], &sides[3]);
-        let seam_v = same_curve(&sides[0], &sides[2]);
+        self.add_closed_face(SurfaceGeom::Nurbs(s), ((u0, u1), (v0, v1)), sides, size)
+    }
+
+    /// [`Model::add_closed_patch`] for any surface over the parameter box `domain`: the
+    /// sides' 3D curves are the surface along them ([`CurveGeom::OnSurface`]), exact for
+    /// analytic surfaces too.
+    pub fn add_closed_box_face(
+        &mut self,
+        surface: SurfaceGeom,
+        domain: ((f64, f64), (f64, f64)),
+    ) -> Result<(super::ids::FaceId, [EdgeId; 4])> {
+        let ((u0, u1), (v0, v1)) = domain;
+        if !(u0 < u1
+            && v0 < v1
+            && u1.is_finite()
+            && v1.is_finite()
+            && u0.is_finite()
+            && v0.is_finite())
+        {
+            return Err(Error::Degenerate {
+                what: "face parameter box",
+                why: "its ranges must be finite and increasing",
+            });
+        }
+        let on = |a: (f64, f64), b: (f64, f64), r: (f64, f64)| -> Result<CurveGeom> {
+            Ok(CurveGeom::OnSurface(Box::new(
+                super::geom::CurveOnSurface {
+                    surface: surface.clone(),
+                    pcurve: NurbsCurve2::new(
+                        1,
+                        vec![r.0, r.0, r.1, r.1],
+                        vec![DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)],
+                        None,
+                    )?,
+                },
+            )))
+        };
+        let sides = [
+            on((u0, v0), (u1, v0), (u0, u1))?,
+            on((u1, v0), (u1, v1), (v0, v1))?,
+            on((u0, v1), (u1, v1), (u0, u1))?,
+            on((u0, v0), (u0, v1), (v0, v1))?,
+        ];
+        let mut size: f64 = 0.0;
+        for k in 0..=4 {
+            for l in 0..=4 {
+                let (u, v) = (
+                    u0 + (u1 - u0) * k as f64 / 4.0,
+                    v0 + (v1 - v0) * l as f64 / 4.0,
+                );
+                size = size.max(surface.point(u, v)?.length());
+            }
+        }
+        self.add_closed_face(surface, domain, sides, size)
+    }
+
+    fn add_closed_face(
+        &mut self,
+        surface: SurfaceGeom,
+        ((u0, u1), (v0, v1)): ((f64, f64), (f64, f64)),
+        sides: [CurveGeom; 4],
+        size: f64,
+    ) -> Result<(super::ids::FaceId, [EdgeId; 4])> {
+        let ranges = [(u0, u1), (v0, v1), (u0, u1), (v0, v1)];
+        let seam_u = same_curve(&sides[1], &sides[3], ranges[1], size);
+        let seam_v = same_curve(&sides[0], &sides[2], ranges[0], size);
         // corner vertices, merged where seams or poles make corners coincide
         let corners = [(u0, v0), (u1, v0), (u1, v1), (u0, v1)];
         let mut vids: Vec<VertexId> = Vec::with_capacity(4);
         for (k, &(u, v)) in corners.iter().enumerate() {
-            let p = s.point(u, v)?;
+            let p = surface.point(u, v)?;
             let found = vids
                 .iter()
                 .take(k)
@@ -143,17 +207,17 @@ impl Model {
                 None => self.add_vertex(p)?,
             });
         }
-        let ranges = [(u0, u1), (v0, v1), (u0, u1), (v0, v1)];
         // each side's edge runs with its curve's parameter: bottom and top left to right,
         // right and left bottom to top
         let ends = [(0, 1), (1, 2), (3, 2), (0, 3)];
         let mut eids = [EdgeId(0); 4];
-        for k in 0..4 {
+        let [c0, c1, c2, c3] = sides;
+        for (k, c) in [c0, c1, c2, c3].into_iter().enumerate() {
             if (k == 3 && seam_u) || (k == 2 && seam_v) {
                 eids[k] = eids[k - 2];
                 continue;
             }
-            let c = self.add_curve(CurveGeom::Nurbs(sides[k].clone()));
+            let c = self.add_curve(c);
             eids[k] = self.add_edge(c, ranges[k], vids[ends[k].0], vids[ends[k].1])?;
         }
         let line = |a: (f64, f64), b: (f64, f64), r: (f64, f64)| {
@@ -186,7 +250,7 @@ impl Model {
                 pcurve: line((u0, v0), (u0, v1), ranges[3])?,
             },
         ];
-        let sid = self.add_surface(SurfaceGeom::Nurbs(s));
+        let sid = self.add_surface(surface);
         let l = self.add_loop(coedges)?;
         Ok((self.add_face(sid, l, vec![], false)?, eids))
     }
@@ -253,22 +317,23 @@ impl Model {
         self.add_solid(vec![shell])
     }
 
-    /// The sphere of `radius` about `frame`'s origin: one face with a seam and two poles.
+    /// The sphere of `radius` about `frame`'s origin: one face on the analytic sphere,
+    /// with a seam and two poles.
     pub fn add_sphere(&mut self, frame: Frame, radius: f64) -> Result<SolidId> {
-        use crate::geometry::{ParametricSurface, Sphere};
+        use crate::geometry::Sphere;
         let h = std::f64::consts::FRAC_PI_2;
-        let s = Sphere::new(frame, radius)?.to_nurbs((0.0, std::f64::consts::TAU), (-h, h))?;
-        let (f, _) = self.add_closed_patch(s)?;
+        let s = SurfaceGeom::Sphere(Sphere::new(frame, radius)?);
+        let (f, _) = self.add_closed_box_face(s, ((0.0, std::f64::consts::TAU), (-h, h)))?;
         let shell = self.add_shell(vec![f])?;
         self.add_solid(vec![shell])
     }
 
-    /// The torus about `frame`'s z axis: one face with two seams.
+    /// The torus about `frame`'s z axis: one face on the analytic torus, with two seams.
     pub fn add_torus(&mut self, frame: Frame, major: f64, minor: f64) -> Result<SolidId> {
-        use crate::geometry::{ParametricSurface, Torus};
+        use crate::geometry::Torus;
         let t = std::f64::consts::TAU;
-        let s = Torus::new(frame, major, minor)?.to_nurbs((0.0, t), (0.0, t))?;
-        let (f, _) = self.add_closed_patch(s)?;
+        let s = SurfaceGeom::Torus(Torus::new(frame, major, minor)?);
+        let (f, _) = self.add_closed_box_face(s, ((0.0, t), (0.0, t)))?;
         let shell = self.add_shell(vec![f])?;
         self.add_solid(vec![shell])
     }

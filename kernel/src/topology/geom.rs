@@ -2,7 +2,7 @@
 
 use crate::geometry::{Cone, Cylinder, Ellipse, Line, ParametricSurface, Plane, Sphere, Torus};
 use crate::math::DVec3;
-use crate::nurbs::{NurbsCurve3, NurbsSurface3};
+use crate::nurbs::{NurbsCurve2, NurbsCurve3, NurbsSurface3};
 use crate::Result;
 
 /// A surface a face can lie on.
@@ -57,6 +57,26 @@ impl SurfaceGeom {
         }
     }
 
+    /// Point and partial derivatives up to order 2 without allocation, parameters clamped
+    /// into a bounded domain (the per-sample evaluation of tessellation and projection).
+    pub fn derivatives2_clamped(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
+        match self {
+            SurfaceGeom::Nurbs(s) => s.derivatives2_clamped(u, v),
+            other => other
+                .analytic()
+                .map(|a| a.derivatives2(u, v))
+                .unwrap_or([[DVec3::ZERO; 3]; 3]),
+        }
+    }
+
+    /// [`SurfaceGeom::derivatives2_clamped`] without the second derivatives (zeros).
+    pub fn derivatives1_clamped(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
+        match self {
+            SurfaceGeom::Nurbs(s) => s.derivatives1_clamped(u, v),
+            _ => self.derivatives2_clamped(u, v),
+        }
+    }
+
     /// The point at `(u, v)`.
     pub fn point(&self, u: f64, v: f64) -> Result<DVec3> {
         match self {
@@ -73,15 +93,59 @@ pub enum CurveGeom {
     Line(Line),
     /// A circle or an ellipse, angle-parametrized.
     Ellipse(Ellipse),
+    /// The image of a uv curve on a surface, `S(c(t))`: the exact 3D curve of a trim
+    /// edge given only in the parameter plane.
+    OnSurface(Box<CurveOnSurface>),
+}
+
+/// A uv curve on a surface, evaluated through it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveOnSurface {
+    pub surface: SurfaceGeom,
+    pub pcurve: NurbsCurve2,
+}
+
+impl CurveOnSurface {
+    /// `S(c(t))` and its first two derivatives by the chain rule.
+    pub fn derivatives2(&self, t: f64) -> Result<[DVec3; 3]> {
+        self.pcurve.knots().check_parameter(t)?;
+        let c = self.pcurve.derivatives2_clamped(t);
+        let s = self.surface.derivatives2_clamped(c[0].x, c[0].y);
+        let (du, dv) = (c[1].x, c[1].y);
+        let d1 = s[1][0] * du + s[0][1] * dv;
+        let d2 = s[2][0] * (du * du)
+            + s[1][1] * (2.0 * du * dv)
+            + s[0][2] * (dv * dv)
+            + s[1][0] * c[2].x
+            + s[0][1] * c[2].y;
+        Ok([s[0][0], d1, d2])
+    }
 }
 
 impl CurveGeom {
+    /// Point, first and second derivative at `t`.
+    pub fn derivatives2(&self, t: f64) -> Result<[DVec3; 3]> {
+        match self {
+            CurveGeom::Nurbs(c) => {
+                c.knots().check_parameter(t)?;
+                Ok(c.derivatives2_clamped(t))
+            }
+            CurveGeom::Line(l) => Ok([l.point(t), l.direction(), DVec3::ZERO]),
+            CurveGeom::Ellipse(e) => Ok(e.derivatives2(t)),
+            CurveGeom::OnSurface(c) => c.derivatives2(t),
+        }
+    }
+
     /// The point at `t`.
     pub fn point(&self, t: f64) -> Result<DVec3> {
         match self {
             CurveGeom::Nurbs(c) => c.point(t),
             CurveGeom::Line(l) => Ok(l.point(t)),
             CurveGeom::Ellipse(e) => Ok(e.point(t)),
+            CurveGeom::OnSurface(c) => {
+                let uv = c.pcurve.point(t)?;
+                c.surface.point(uv.x, uv.y)
+            }
         }
     }
 }

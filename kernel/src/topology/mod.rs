@@ -12,10 +12,13 @@ mod geom;
 mod ids;
 mod mass;
 mod model;
+mod sew;
 mod trim;
+mod trimmed;
 
 pub use check::ShellProblem;
-pub use geom::{CurveGeom, SurfaceGeom};
+pub use geom::{CurveGeom, CurveOnSurface, SurfaceGeom};
 pub use ids::{CurveId, EdgeId, FaceId, LoopId, ShellId, SolidId, SurfaceId, VertexId};
 pub use model::{Coedge, Edge, Face, Loop, Model, Shell, Solid, Vertex};
+pub use sew::SewReport;
 pub use trim::{classify_in_loops, loop_signed_area, Classification, PcurveUse, TrimError};

@@ -118,6 +118,27 @@ impl Model {
     getter!(curve, curves, CurveId, CurveGeom, "curve");
     getter!(surface, surfaces, SurfaceId, SurfaceGeom, "surface");
 
+    pub(crate) fn edge_mut(&mut self, id: EdgeId) -> Result<&mut Edge> {
+        self.edges.get_mut(id.index()).ok_or(Error::UnknownId {
+            what: "edge",
+            index: id.index(),
+        })
+    }
+
+    pub(crate) fn face_mut(&mut self, id: FaceId) -> Result<&mut Face> {
+        self.faces.get_mut(id.index()).ok_or(Error::UnknownId {
+            what: "face",
+            index: id.index(),
+        })
+    }
+
+    pub(crate) fn loop_mut(&mut self, id: LoopId) -> Result<&mut Loop> {
+        self.loops.get_mut(id.index()).ok_or(Error::UnknownId {
+            what: "loop",
+            index: id.index(),
+        })
+    }
+
     /// Numbers of vertices, edges, faces, shells, solids.
     pub fn counts(&self) -> (usize, usize, usize, usize, usize) {
         (
@@ -210,7 +231,7 @@ impl Model {
     /// The parameter-plane gap allowed between consecutive pcurve ends: the model
     /// tolerance over the surface's smallest speed would be exact; a fixed small fraction
     /// of the domain is used instead where the surface is unbounded.
-    fn uv_gap(&self, s: &SurfaceGeom) -> f64 {
+    pub(crate) fn uv_gap(&self, s: &SurfaceGeom) -> f64 {
         let ((u0, u1), (v0, v1)) = s.domain();
         let size = (u1 - u0).abs().max((v1 - v0).abs());
         if size.is_finite() && size > 0.0 {

@@ -1,0 +1,230 @@
+//! Layer 6: tessellation of B-rep faces into one indexed triangle mesh.
+//!
+//! Each edge is discretized once ([`edge`]); each face takes those points as the
+//! constraints of a constrained Delaunay triangulation in its parameter plane, adds
+//! interior points and refines until its triangles are within the chordal and angular
+//! tolerances ([`face`]). Faces sharing an edge share its mesh vertices (the same
+//! indices), so a closed shell gives a closed mesh without welding. Faces are meshed in
+//! parallel and assembled in face order: the output is the same for any thread count.
+
+mod edge;
+mod face;
+mod report;
+mod sampler;
+
+pub use report::MeshReport;
+
+use crate::math::{DVec2, DVec3, Tolerance};
+use crate::topology::{FaceId, Model, ShellId, SolidId};
+use crate::{Error, Result};
+use edge::EdgeSamples;
+use rayon::prelude::*;
+
+/// Share of the tolerance that edge chords and refinement aim at. They measure the
+/// deviation along the surface normal at a sample's parameters, which near the edge of a
+/// parameter domain can be a little below the distance to the bounded surface that the
+/// report measures; and edges use the same share, or every triangle spanning two of their
+/// chords would fail refinement.
+pub(crate) const REFINE_SHARE: f64 = 0.9;
+
+/// How closely a mesh must follow the surfaces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshOptions {
+    /// Chordal tolerance: the largest distance allowed between the mesh and the surface.
+    pub tolerance: Tolerance,
+    /// Angular tolerance in radians: the largest angle between the surface normals at
+    /// the corners of a triangle, and between consecutive chords of an edge.
+    pub angle: f64,
+}
+
+impl MeshOptions {
+    /// Validated options: `tolerance` positive and finite, `angle` in `(0, pi]` radians.
+    pub fn new(tolerance: f64, angle: f64) -> Result<Self> {
+        let tolerance = Tolerance::new(tolerance)?;
+        if tolerance.get() <= 0.0 {
+            return Err(Error::Degenerate {
+                what: "mesh tolerance",
+                why: "it must be positive",
+            });
+        }
+        if !(angle > 0.0 && angle <= std::f64::consts::PI) {
+            return Err(Error::Degenerate {
+                what: "mesh angle",
+                why: "it must be in (0, pi] radians",
+            });
+        }
+        Ok(MeshOptions { tolerance, angle })
+    }
+}
+
+/// The mesh of one B-rep face: its local vertices (each with the index of the shared
+/// mesh position, its uv and its unit normal, oriented like the face) and triangles over
+/// the local vertices, counter-clockwise seen from the side the face's normal points to.
+/// A seam or pole vertex appears once per uv it has, all with the same position index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceMesh {
+    pub face: FaceId,
+    pub vertices: Vec<u32>,
+    pub uv: Vec<DVec2>,
+    pub normals: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// An indexed triangle mesh of faces: positions shared between faces along their common
+/// edges, and per face its triangles and normals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<DVec3>,
+    pub faces: Vec<FaceMesh>,
+}
+
+impl Mesh {
+    /// All triangles as indices into [`Mesh::positions`], face after face.
+    pub fn triangles(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
+        self.faces.iter().flat_map(|f| {
+            f.triangles
+                .iter()
+                .map(move |t| t.map(|i| f.vertices[i as usize]))
+        })
+    }
+
+    /// The number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.faces.iter().map(|f| f.triangles.len()).sum()
+    }
+}
+
+impl Model {
+    /// Meshes the given faces to the options' tolerances.
+    ///
+    /// ```
+    /// use knotwork::math::DVec3;
+    /// use knotwork::tessellate::MeshOptions;
+    /// use knotwork::topology::Model;
+    /// let mut m = Model::new(knotwork::math::Tolerance::new(1e-7)?);
+    /// let solid = m.add_box(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0))?;
+    /// let mesh = m.tessellate_solid(solid, &MeshOptions::new(0.01, 0.5)?)?;
+    /// assert_eq!(mesh.triangle_count(), 12);
+    /// assert_eq!(mesh.positions.len(), 8);
+    /// # Ok::<(), knotwork::Error>(())
+    /// ```
+    pub fn tessellate(&self, faces: &[FaceId], options: &MeshOptions) -> Result<Mesh> {
+        // the edges the faces use, each discretized once
+        let edge_count = self.counts().1;
+        let mut uses: Vec<Vec<edge::EdgeUse>> = vec![Vec::new(); edge_count];
+        for &f in faces {
+            let face = self.face(f)?;
+            let surface = self.surface(face.surface)?;
+            for &l in std::iter::once(&face.outer).chain(&face.holes) {
+                for c in &self.loop_(l)?.coedges {
+                    uses[c.edge.index()].push((surface, &c.pcurve));
+                }
+            }
+        }
+        let used_ids: Vec<usize> = (0..edge_count).filter(|&i| !uses[i].is_empty()).collect();
+        // one thread: no hand-over to the pool (it costs more than small models' work)
+        let serial = rayon::current_num_threads() <= 1;
+        let discretize =
+            |&i: &usize| self.discretize_edge(crate::topology::EdgeId(i as u32), &uses[i], options);
+        let discretized: Vec<Result<EdgeSamples>> = if serial {
+            used_ids.iter().map(discretize).collect()
+        } else {
+            used_ids.par_iter().map(discretize).collect()
+        };
+        let mut edges: Vec<Option<EdgeSamples>> = vec![None; edge_count];
+        for (&i, s) in used_ids.iter().zip(discretized) {
+            edges[i] = Some(s?);
+        }
+        // shared positions: model vertices first, then edge interiors, in id order
+        let mut positions: Vec<DVec3> = Vec::new();
+        let mut vertex_index: Vec<Option<u32>> = vec![None; self.counts().0];
+        let mut ids: Vec<Vec<u32>> = vec![Vec::new(); edge_count];
+        for &i in &used_ids {
+            let e = self.edge(crate::topology::EdgeId(i as u32))?;
+            for v in [e.start, e.end] {
+                if vertex_index[v.index()].is_none() {
+                    vertex_index[v.index()] = Some(positions.len() as u32);
+                    positions.push(self.vertex(v)?.point);
+                }
+            }
+        }
+        for &i in &used_ids {
+            let e = self.edge(crate::topology::EdgeId(i as u32))?;
+            let Some(s) = &edges[i] else { continue };
+            let n = s.points.len();
+            let mut g = Vec::with_capacity(n);
+            // the ends are the edge's vertices, indexed above
+            g.push(vertex_index[e.start.index()].unwrap_or(0));
+            for p in &s.points[1..n - 1] {
+                g.push(positions.len() as u32);
+                positions.push(*p);
+            }
+            g.push(vertex_index[e.end.index()].unwrap_or(0));
+            ids[i] = g;
+        }
+        let mesh_face = |&f: &FaceId| face::mesh_face(self, f, &edges, &ids, options);
+        let locals: Vec<Result<face::LocalMesh>> = if serial {
+            faces.iter().map(mesh_face).collect()
+        } else {
+            faces.par_iter().map(mesh_face).collect()
+        };
+        let mut out = Vec::with_capacity(faces.len());
+        for (&f, local) in faces.iter().zip(locals) {
+            let local = local?;
+            let mut vertices = Vec::with_capacity(local.global.len());
+            for (k, g) in local.global.iter().enumerate() {
+                vertices.push(match g {
+                    Some(g) => *g,
+                    None => {
+                        positions.push(local.points[k]);
+                        (positions.len() - 1) as u32
+                    }
+                });
+            }
+            if positions.len() > u32::MAX as usize {
+                return Err(Error::TooLarge {
+                    what: "mesh vertices",
+                    count: positions.len(),
+                    max: u32::MAX as usize,
+                });
+            }
+            // triangles with two corners on one position (at a pole) have no area
+            let triangles = local
+                .triangles
+                .into_iter()
+                .filter(|t| {
+                    let g = t.map(|i| vertices[i as usize]);
+                    g[0] != g[1] && g[1] != g[2] && g[0] != g[2]
+                })
+                .collect();
+            out.push(FaceMesh {
+                face: f,
+                vertices,
+                uv: local.uv,
+                normals: local.normals,
+                triangles,
+            });
+        }
+        // positions not used by any triangle (replaced refinement points) stay: indices
+        // must not move, and they cost nothing but space
+        Ok(Mesh {
+            positions,
+            faces: out,
+        })
+    }
+
+    /// Meshes every face of a shell.
+    pub fn tessellate_shell(&self, shell: ShellId, options: &MeshOptions) -> Result<Mesh> {
+        let faces = self.shell(shell)?.faces.clone();
+        self.tessellate(&faces, options)
+    }
+
+    /// Meshes every face of every shell of a solid.
+    pub fn tessellate_solid(&self, solid: SolidId, options: &MeshOptions) -> Result<Mesh> {
+        let mut faces = Vec::new();
+        for &s in &self.solid(solid)?.shells {
+            faces.extend(self.shell(s)?.faces.iter().copied());
+        }
+        self.tessellate(&faces, options)
+    }
+}

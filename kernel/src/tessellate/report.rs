@@ -1,0 +1,125 @@
+//! What a mesh is: counts, how its edges are used (0 used once and 0 used more than
+//! twice for a closed manifold), its area and enclosed volume, and its measured largest
+//! distance from the exact surfaces.
+
+use super::sampler::Sampler;
+use super::Mesh;
+use crate::math::DVec2;
+use crate::topology::Model;
+use crate::Result;
+use rayon::prelude::*;
+
+/// Figures of a mesh, all measured on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshReport {
+    pub triangles: usize,
+    /// Positions used by at least one triangle.
+    pub vertices: usize,
+    /// The largest distance from the mesh to its face's surface over every triangle's
+    /// centroid and edge midpoints (each an upper bound found by projection).
+    pub max_deviation: f64,
+    /// Undirected mesh edges used by one triangle (open boundary or cracks).
+    pub edges_used_once: usize,
+    /// Undirected mesh edges used by more than two triangles (non-manifold).
+    pub edges_used_more: usize,
+    pub area: f64,
+    /// The volume enclosed, by the divergence theorem over the oriented triangles
+    /// (meaningful for closed meshes).
+    pub volume: f64,
+}
+
+impl Mesh {
+    /// Mesh edges used once and used more than twice, over all faces.
+    pub fn edge_use(&self) -> (usize, usize) {
+        let mut keys: Vec<(u32, u32)> = Vec::with_capacity(self.triangle_count() * 3);
+        for t in self.triangles() {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                keys.push((a.min(b), a.max(b)));
+            }
+        }
+        keys.sort_unstable();
+        let (mut once, mut more) = (0, 0);
+        let mut i = 0;
+        while i < keys.len() {
+            let mut j = i + 1;
+            while j < keys.len() && keys[j] == keys[i] {
+                j += 1;
+            }
+            match j - i {
+                1 => once += 1,
+                2 => {}
+                _ => more += 1,
+            }
+            i = j;
+        }
+        (once, more)
+    }
+
+    /// Area and enclosed volume of the triangles.
+    pub fn area_volume(&self) -> (f64, f64) {
+        let (mut area, mut volume) = (0.0, 0.0);
+        for t in self.triangles() {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            area += 0.5 * (b - a).cross(c - a).length();
+            volume += a.dot(b.cross(c)) / 6.0;
+        }
+        (area, volume)
+    }
+
+    /// The full report; the deviation is measured against `model`'s surfaces.
+    pub fn report(&self, model: &Model) -> Result<MeshReport> {
+        let deviations: Vec<Result<f64>> = self
+            .faces
+            .par_iter()
+            .map(|f| {
+                let face = model.face(f.face)?;
+                let surface = model.surface(face.surface)?;
+                let sampler = Sampler::new(surface, face.reversed, DVec2::ZERO);
+                let mut worst: f64 = 0.0;
+                for t in &f.triangles {
+                    let [a, b, c] = t.map(|i| i as usize);
+                    let p = [a, b, c].map(|i| self.positions[f.vertices[i] as usize]);
+                    let uv = [a, b, c].map(|i| f.uv[i]);
+                    let samples = [
+                        ((p[0] + p[1] + p[2]) / 3.0, (uv[0] + uv[1] + uv[2]) / 3.0),
+                        (0.5 * (p[0] + p[1]), 0.5 * (uv[0] + uv[1])),
+                        (0.5 * (p[1] + p[2]), 0.5 * (uv[1] + uv[2])),
+                        (0.5 * (p[2] + p[0]), 0.5 * (uv[2] + uv[0])),
+                    ];
+                    for (q, g) in samples {
+                        // Newton from the uv guess and from each corner: near a pole
+                        // the uv of a mesh point is a poor guess, a corner a good one
+                        let d = [g, uv[0], uv[1], uv[2]]
+                            .into_iter()
+                            .map(|s| sampler.distance_from(q, s))
+                            .fold(f64::INFINITY, f64::min);
+                        worst = worst.max(d);
+                    }
+                }
+                Ok(worst)
+            })
+            .collect();
+        let mut max_deviation: f64 = 0.0;
+        for d in deviations {
+            max_deviation = max_deviation.max(d?);
+        }
+        let (edges_used_once, edges_used_more) = self.edge_use();
+        let (area, volume) = self.area_volume();
+        let mut used = vec![false; self.positions.len()];
+        for t in self.triangles() {
+            for i in t {
+                used[i as usize] = true;
+            }
+        }
+        Ok(MeshReport {
+            triangles: self.triangle_count(),
+            vertices: used.iter().filter(|&&u| u).count(),
+            max_deviation,
+            edges_used_once,
+            edges_used_more,
+            area,
+            volume,
+        })
+    }
+}

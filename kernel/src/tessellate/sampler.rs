@@ -1,0 +1,157 @@
+//! Surface evaluation for meshing: points with unit normals oriented like the face, and
+//! the second fundamental form that sets how densely a region must be sampled.
+
+use crate::math::{DVec2, DVec3};
+use crate::topology::SurfaceGeom;
+
+/// How far towards the face's middle a normal is taken where the partial derivatives
+/// are parallel (a pole), relative to the face's parameter extent.
+const POLE_NUDGE: f64 = 1e-7;
+
+/// A surface seen through one face: its orientation and the middle of its trimmed domain.
+pub(super) struct Sampler<'a> {
+    surface: &'a SurfaceGeom,
+    flip: bool,
+    center: DVec2,
+}
+
+/// The surface's shape at a point: the second fundamental form `l, m, n` (second
+/// derivatives along the normal), the speeds `|S_u|`, `|S_v|`, and the tangential parts
+/// of `S_uu` and `S_vv` across their iso-curves (`gu`, `gv`: how the iso-curves bend
+/// within the tangent plane).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Local {
+    pub l: f64,
+    pub m: f64,
+    pub n: f64,
+    pub su: f64,
+    pub sv: f64,
+    pub gu: f64,
+    pub gv: f64,
+}
+
+/// A surface sample: position and unit normal (face-oriented).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Sample {
+    pub point: DVec3,
+    pub normal: DVec3,
+}
+
+impl<'a> Sampler<'a> {
+    pub fn new(surface: &'a SurfaceGeom, flip: bool, center: DVec2) -> Self {
+        Sampler {
+            surface,
+            flip,
+            center,
+        }
+    }
+
+    pub fn d2(&self, uv: DVec2) -> [[DVec3; 3]; 3] {
+        self.surface.derivatives2_clamped(uv.x, uv.y)
+    }
+
+    fn oriented(&self, n: DVec3) -> DVec3 {
+        if self.flip {
+            -n
+        } else {
+            n
+        }
+    }
+
+    /// The unit normal from first derivatives, or `None` where they are parallel.
+    fn unit_normal(su: DVec3, sv: DVec3) -> Option<DVec3> {
+        let n = su.cross(sv);
+        let scale = su.length_squared().max(sv.length_squared());
+        if n.length_squared() <= 1e-24 * scale * scale || !n.is_finite() {
+            None
+        } else {
+            Some(n.normalize())
+        }
+    }
+
+    /// Position and face-oriented unit normal at `uv`; at a pole the normal is the limit
+    /// taken a little towards the middle of the face.
+    pub fn sample(&self, uv: DVec2) -> Sample {
+        let d = self.surface.derivatives1_clamped(uv.x, uv.y);
+        let n = Self::unit_normal(d[1][0], d[0][1]).unwrap_or_else(|| {
+            let toward = uv + (self.center - uv) * POLE_NUDGE;
+            let e = self.surface.derivatives1_clamped(toward.x, toward.y);
+            Self::unit_normal(e[1][0], e[0][1]).unwrap_or(DVec3::Z)
+        });
+        Sample {
+            point: d[0][0],
+            normal: self.oriented(n),
+        }
+    }
+
+    /// The local shape at `uv` ([`Local`]); at a pole, the limit taken a little towards
+    /// the middle of the face.
+    pub fn local(&self, uv: DVec2) -> Local {
+        let form = |d: &[[DVec3; 3]; 3]| {
+            let (su, sv) = (d[1][0], d[0][1]);
+            Self::unit_normal(su, sv).map(|n| {
+                let across_u = n.cross(su).normalize_or_zero();
+                let across_v = n.cross(sv).normalize_or_zero();
+                Local {
+                    l: d[2][0].dot(n),
+                    m: d[1][1].dot(n),
+                    n: d[0][2].dot(n),
+                    su: su.length(),
+                    sv: sv.length(),
+                    gu: d[2][0].dot(across_u),
+                    gv: d[0][2].dot(across_v),
+                }
+            })
+        };
+        let d = self.d2(uv);
+        form(&d).unwrap_or_else(|| {
+            let toward = uv + (self.center - uv) * POLE_NUDGE;
+            form(&self.d2(toward)).unwrap_or(Local {
+                su: d[1][0].length(),
+                sv: d[0][1].length(),
+                ..Local::default()
+            })
+        })
+    }
+
+    /// The distance from `p` to the surface, bounded above by Newton iterations from the
+    /// parameter guess `uv` (every iterate is a surface point, so the smallest distance
+    /// seen is an upper bound of the true one).
+    pub fn distance_from(&self, p: DVec3, uv: DVec2) -> f64 {
+        let ((u0, u1), (v0, v1)) = self.surface.domain();
+        let mut x = uv;
+        let mut best = f64::INFINITY;
+        for _ in 0..6 {
+            let d = self.d2(x);
+            let r = d[0][0] - p;
+            best = best.min(r.length());
+            let (su, sv) = (d[1][0], d[0][1]);
+            let g = DVec2::new(r.dot(su), r.dot(sv));
+            let a = su.dot(su) + r.dot(d[2][0]);
+            let b = su.dot(sv) + r.dot(d[1][1]);
+            let c = sv.dot(sv) + r.dot(d[0][2]);
+            let det = a * c - b * b;
+            if det.abs() <= 1e-300 || det.is_nan() || best == 0.0 {
+                break;
+            }
+            let step = DVec2::new(c * g.x - b * g.y, a * g.y - b * g.x) / det;
+            let next = x - step;
+            x = DVec2::new(
+                if u0 < u1 {
+                    next.x.clamp(u0, u1)
+                } else {
+                    next.x
+                },
+                if v0 < v1 {
+                    next.y.clamp(v0, v1)
+                } else {
+                    next.y
+                },
+            );
+            if !x.is_finite() {
+                break;
+            }
+        }
+        best
+    }
+}
