@@ -1,6 +1,9 @@
 //! `knotwork`: the command-line tool of the knotwork kernel. One file per subcommand.
 
 mod eval;
+mod info;
+mod mesh;
+mod model_input;
 mod output;
 
 use clap::{Parser, Subcommand};
@@ -21,11 +24,19 @@ struct Cli {
 enum Command {
     /// Evaluate a curve or surface file (or the embedded examples) at parameters.
     Eval(eval::EvalArgs),
+    /// Counts, area, volume, bounding box and validity of a model.
+    Info(info::InfoArgs),
+    /// Check a model's solids; exits 1 and lists the problems when one is invalid.
+    Check(info::CheckArgs),
+    /// Mesh a model (or the embedded default model) to a tolerance and write it.
+    Mesh(mesh::MeshArgs),
 }
 
 /// How a command failed: bad input (exit 2) or a failed check (exit 1).
 pub enum Failure {
     Input(String),
+    /// The model was read but is invalid (the problems were printed).
+    Check,
 }
 
 fn main() -> ExitCode {
@@ -39,6 +50,9 @@ fn main() -> ExitCode {
     };
     let r = match cli.command {
         Command::Eval(a) => eval::run(a),
+        Command::Info(a) => info::run_info(a),
+        Command::Check(a) => info::run_check(a),
+        Command::Mesh(a) => mesh::run(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,
@@ -46,5 +60,6 @@ fn main() -> ExitCode {
             eprintln!("error: {msg}");
             ExitCode::from(2)
         }
+        Err(Failure::Check) => ExitCode::from(1),
     }
 }

@@ -3,11 +3,13 @@
 //!
 //! - [`json`]: the JSON forms of curves and surfaces (`docs/format.md`).
 //! - [`bpt`]: Bezier patch files (Newell's teapot format).
+//! - [`mesh`]: mesh export (STL, OBJ, PLY, glb).
 //! - [`atomic`]: writing a file so that readers never see a half-written one.
 
 pub mod atomic;
 pub mod bpt;
 mod error;
 pub mod json;
+pub mod mesh;
 
 pub use error::IoError;

@@ -10,8 +10,19 @@ fn docs() -> String {
 fn format_md_examples_parse() {
     let text = std::fs::read_to_string(format!("{}/format.md", docs())).unwrap();
     let mut n = 0;
+    let mut models = 0;
     for block in text.split("```json").skip(1) {
         let json = block.split("```").next().unwrap();
+        let ty = serde_json::from_str::<serde_json::Value>(json)
+            .ok()
+            .and_then(|v| v["type"].as_str().map(str::to_string));
+        if ty.as_deref() == Some("model") {
+            let (m, _) = knotwork_io::json::parse_model(json, "docs/format.md")
+                .unwrap_or_else(|e| panic!("model example does not read: {e}\n{json}"));
+            assert!(m.counts().2 >= 1, "a model example without faces");
+            models += 1;
+            continue;
+        }
         let g = parse_geometry(json, "docs/format.md")
             .unwrap_or_else(|e| panic!("example {n} does not read: {e}\n{json}"));
         match g {
@@ -30,6 +41,7 @@ fn format_md_examples_parse() {
         n += 1;
     }
     assert!(n >= 16, "only {n} examples");
+    assert!(models >= 2, "only {models} model examples");
 }
 
 #[test]

@@ -440,6 +440,14 @@ fn primitive_solids_have_their_closed_form_areas_and_volumes() {
             180.0 * PI * PI,
             (1, 2),
         ),
+        (
+            // r = 3, h = 4: slant 5, lateral area pi r s, base pi r^2
+            "cone",
+            Box::new(move |m: &mut Model| m.add_cone(f, 3.0, 4.0)),
+            PI * 3.0 * 5.0 + PI * 9.0,
+            PI * 9.0 * 4.0 / 3.0,
+            (2, 3),
+        ),
     ];
     for (name, build, area, volume, (v, e)) in cases {
         let mut m = model();

@@ -75,6 +75,27 @@ impl Frame {
         Frame::new(origin, n, x)
     }
 
+    /// A frame from axes that are already unit and orthogonal (within 1e-12), kept bit
+    /// for bit (`y = z × x`): how a frame written to a file reads back unchanged.
+    pub fn from_axes(origin: DVec3, z: DVec3, x: DVec3) -> Result<Self> {
+        if !(origin.is_finite() && z.is_finite() && x.is_finite()) {
+            return Err(Error::NotFinite { what: "frame" });
+        }
+        let unit = |v: DVec3| (v.length() - 1.0).abs() <= 1e-12;
+        if !(unit(z) && unit(x) && z.dot(x).abs() <= 1e-12) {
+            return Err(Error::Degenerate {
+                what: "frame",
+                why: "its z and x axes must be unit and orthogonal",
+            });
+        }
+        Ok(Frame {
+            origin,
+            x,
+            y: z.cross(x),
+            z,
+        })
+    }
+
     /// The origin.
     pub fn origin(&self) -> DVec3 {
         self.origin

@@ -317,6 +317,28 @@ impl Model {
         self.add_solid(vec![shell])
     }
 
+    /// The closed cone of base `radius` and `height` on the z axis of `frame` (base at its
+    /// origin, apex above): a lateral face with a seam and a pole at the apex, and a
+    /// planar base.
+    pub fn add_cone(&mut self, frame: Frame, radius: f64, height: f64) -> Result<SolidId> {
+        use crate::geometry::{Cone, ParametricSurface};
+        if !(height.is_finite() && height > 0.0 && radius.is_finite() && radius > 0.0) {
+            return Err(Error::Degenerate {
+                what: "cone",
+                why: "the radius and height must be positive and finite",
+            });
+        }
+        let semi = -(radius / height).atan();
+        let slant = radius.hypot(height);
+        let lateral =
+            Cone::new(frame, radius, semi)?.to_nurbs((0.0, std::f64::consts::TAU), (0.0, slant))?;
+        let (side, e) = self.add_closed_patch(lateral)?;
+        let bottom = Frame::new(frame.origin(), -frame.z(), frame.x())?;
+        let b = self.add_cap(bottom, e[0], true)?;
+        let shell = self.add_shell(vec![side, b])?;
+        self.add_solid(vec![shell])
+    }
+
     /// The sphere of `radius` about `frame`'s origin: one face on the analytic sphere,
     /// with a seam and two poles.
     pub fn add_sphere(&mut self, frame: Frame, radius: f64) -> Result<SolidId> {

@@ -12,6 +12,11 @@ macro_rules! id {
             pub fn index(self) -> usize {
                 self.0 as usize
             }
+
+            /// The id of arena index `i` (looking it up checks that it exists).
+            pub fn from_index(i: usize) -> Self {
+                $name(i.min(u32::MAX as usize) as u32)
+            }
         }
 
         impl std::fmt::Display for $name {

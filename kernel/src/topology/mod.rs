@@ -6,16 +6,19 @@
 //! sit on, trim loops in uv with their validation, faces on a surface's natural boundary,
 //! and point-in-face classification.
 
+mod bbox;
 mod builders;
 mod check;
 mod geom;
 mod ids;
 mod mass;
 mod model;
+mod profile_solids;
 mod sew;
 mod trim;
 mod trimmed;
 
+pub use bbox::BoundingBox;
 pub use check::ShellProblem;
 pub use geom::{CurveGeom, CurveOnSurface, SurfaceGeom};
 pub use ids::{CurveId, EdgeId, FaceId, LoopId, ShellId, SolidId, SurfaceId, VertexId};

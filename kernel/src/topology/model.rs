@@ -63,7 +63,7 @@ pub struct Solid {
 
 /// The arena of a B-rep model. Every reference is a typed id into it; entities are added,
 /// validated on the way in, and never removed (ids stay valid).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     tolerance: Tolerance,
     vertices: Vec<Vertex>,
@@ -148,6 +148,27 @@ impl Model {
             self.shells.len(),
             self.solids.len(),
         )
+    }
+
+    /// Numbers of loops, curves and surfaces (the arenas [`Model::counts`] leaves out).
+    pub fn geometry_counts(&self) -> (usize, usize, usize) {
+        (self.loops.len(), self.curves.len(), self.surfaces.len())
+    }
+
+    /// Adds a vertex with its own tolerance (at least the model's): how a vertex read
+    /// from a file keeps the tolerance it was written with.
+    pub fn add_vertex_with_tolerance(&mut self, point: DVec3, tolerance: f64) -> Result<VertexId> {
+        if !point.is_finite() {
+            return Err(Error::NotFinite { what: "vertex" });
+        }
+        if !(tolerance.is_finite() && tolerance >= self.tolerance.get()) {
+            return Err(Error::Degenerate {
+                what: "vertex tolerance",
+                why: "it must be finite and at least the model's",
+            });
+        }
+        self.vertices.push(Vertex { point, tolerance });
+        Ok(VertexId(self.vertices.len() as u32 - 1))
     }
 
     /// Adds a vertex at `point` with the model's tolerance.

@@ -23,6 +23,20 @@ impl Line {
         })?;
         Ok(Line { origin, direction })
     }
+    /// A line whose direction is already unit (within 1e-12), kept bit for bit.
+    pub fn from_unit(origin: DVec3, direction: DVec3) -> Result<Self> {
+        if !(origin.is_finite() && direction.is_finite()) {
+            return Err(Error::NotFinite { what: "line" });
+        }
+        if (direction.length() - 1.0).abs() > 1e-12 {
+            return Err(Error::Degenerate {
+                what: "line",
+                why: "the direction must be a unit vector",
+            });
+        }
+        Ok(Line { origin, direction })
+    }
+
     pub fn origin(&self) -> DVec3 {
         self.origin
     }

@@ -1,0 +1,142 @@
+//! `knotwork info` and `knotwork check`: counts, mass properties, bounding box and the
+//! validity of a model's solids.
+
+use crate::model_input::{load, Loaded};
+use crate::output::print;
+use crate::Failure;
+use knotwork::topology::{ShellId, SolidId};
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct InfoArgs {
+    /// A JSON model (or surface) document; the embedded default model without it.
+    file: Option<PathBuf>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args)]
+pub struct CheckArgs {
+    /// A JSON model (or surface) document; the embedded default model without it.
+    file: Option<PathBuf>,
+}
+
+/// Problems of every solid's shells (they must be closed), one line each.
+fn problems(l: &Loaded) -> Result<Vec<String>, Failure> {
+    let m = &l.model;
+    let mut out = Vec::new();
+    for s in 0..m.counts().4 {
+        let solid = m
+            .solid(SolidId::from_index(s))
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        for &sh in &solid.shells {
+            for p in m
+                .check_closed_shell(sh)
+                .map_err(|e| Failure::Input(e.to_string()))?
+            {
+                out.push(format!("solid#{s} {sh}: {p}"));
+            }
+        }
+    }
+    Ok(out)
+}
+
+struct Summary {
+    area: f64,
+    volume: Option<f64>,
+    bbox: Option<([f64; 3], [f64; 3])>,
+    problems: Vec<String>,
+}
+
+fn summarize(l: &Loaded) -> Result<Summary, Failure> {
+    let m = &l.model;
+    let bad = |e: knotwork::Error| Failure::Input(format!("{}: {e}", l.name));
+    let faces = l.faces();
+    let mut area = 0.0;
+    for &f in &faces {
+        area += m.face_area(f).map_err(bad)?;
+    }
+    let problems = problems(l)?;
+    let solids = m.counts().4;
+    let volume = if solids > 0 && problems.is_empty() {
+        let mut v = 0.0;
+        for s in 0..solids {
+            let shells: Vec<ShellId> = m.solid(SolidId::from_index(s)).map_err(bad)?.shells.clone();
+            for sh in shells {
+                v += m.shell_volume(sh).map_err(bad)?;
+            }
+        }
+        Some(v)
+    } else {
+        None
+    };
+    let b = m.bounding_box(&faces).map_err(bad)?;
+    let bbox = (!b.is_empty()).then(|| (b.min.to_array(), b.max.to_array()));
+    Ok(Summary {
+        area,
+        volume,
+        bbox,
+        problems,
+    })
+}
+
+pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
+    let l = load(a.file.as_deref())?;
+    let s = summarize(&l)?;
+    let (v, e, f, sh, so) = l.model.counts();
+    if a.json {
+        let doc = json!({
+            "name": l.name,
+            "faces": f, "edges": e, "vertices": v, "shells": sh, "solids": so,
+            "area": s.area,
+            "volume": s.volume,
+            "bbox": s.bbox.map(|(lo, hi)| vec![lo, hi]),
+            "valid": s.problems.is_empty(),
+            "problems": s.problems,
+        });
+        print(&format!("{doc:#}\n"));
+    } else {
+        let mut t = format!(
+            "{}\n  {f} faces, {e} edges, {v} vertices, {sh} shells, {so} solids\n  area {:.6}\n",
+            l.name, s.area
+        );
+        match s.volume {
+            Some(v) => t.push_str(&format!("  volume {v:.6}\n")),
+            None => t.push_str("  volume: none (no valid closed solid)\n"),
+        }
+        if let Some((lo, hi)) = s.bbox {
+            t.push_str(&format!(
+                "  bbox [{:.6}, {:.6}, {:.6}] .. [{:.6}, {:.6}, {:.6}]\n",
+                lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
+            ));
+        }
+        if s.problems.is_empty() {
+            t.push_str("  valid\n");
+        } else {
+            t.push_str(&format!("  invalid: {} problems\n", s.problems.len()));
+            for p in &s.problems {
+                t.push_str(&format!("    {p}\n"));
+            }
+        }
+        print(&t);
+    }
+    Ok(())
+}
+
+pub fn run_check(a: CheckArgs) -> Result<(), Failure> {
+    let l = load(a.file.as_deref())?;
+    let problems = problems(&l)?;
+    if problems.is_empty() {
+        print(&format!("{}: valid\n", l.name));
+        Ok(())
+    } else {
+        let mut t = format!("{}: {} problems\n", l.name, problems.len());
+        for p in &problems {
+            t.push_str(&format!("  {p}\n"));
+        }
+        print(&t);
+        Err(Failure::Check)
+    }
+}

@@ -1,0 +1,89 @@
+//! `knotwork mesh`: tessellates a model to a chordal tolerance and writes STL, OBJ, PLY
+//! or glb (by the output's extension), atomically; prints the mesh report.
+
+use crate::model_input::load;
+use crate::output::print;
+use crate::Failure;
+use knotwork::tessellate::MeshOptions;
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct MeshArgs {
+    /// A JSON model (or surface) document; the embedded default model without it.
+    file: Option<PathBuf>,
+    /// The mesh file to write: .stl, .obj, .ply or .glb.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Largest distance from the mesh to the surfaces, in model units.
+    #[arg(long, default_value_t = 0.01)]
+    tolerance: f64,
+    /// Largest angle between the normals at a triangle's corners, in degrees.
+    #[arg(long, default_value_t = 28.6479)]
+    angle: f64,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: MeshArgs) -> Result<(), Failure> {
+    if knotwork_io::mesh::MeshFormat::from_path(&a.output).is_none() {
+        return Err(Failure::Input(format!(
+            "{}: the output must end in .stl, .obj, .ply or .glb",
+            a.output.display()
+        )));
+    }
+    let options = MeshOptions::new(a.tolerance, a.angle.to_radians())
+        .map_err(|e| Failure::Input(format!("--tolerance/--angle: {e}")))?;
+    let l = load(a.file.as_deref())?;
+    let faces = l.faces();
+    let start = Instant::now();
+    let mesh = l
+        .model
+        .tessellate(&faces, &options)
+        .map_err(|e| Failure::Input(format!("{}: {e}", l.name)))?;
+    let seconds = start.elapsed().as_secs_f64();
+    knotwork_io::mesh::write_mesh(&a.output, &mesh).map_err(|e| Failure::Input(e.to_string()))?;
+    let r = mesh
+        .report(&l.model)
+        .map_err(|e| Failure::Input(format!("{}: {e}", l.name)))?;
+    if a.json {
+        let doc = json!({
+            "input": l.name,
+            "output": a.output.display().to_string(),
+            "tolerance": a.tolerance,
+            "triangles": r.triangles,
+            "vertices": r.vertices,
+            "max_deviation": r.max_deviation,
+            "edges_used_once": r.edges_used_once,
+            "edges_used_more": r.edges_used_more,
+            "area": r.area,
+            "volume": r.volume,
+            "seconds": seconds,
+        });
+        print(&format!("{doc:#}\n"));
+    } else {
+        let closed = if r.edges_used_once == 0 && r.edges_used_more == 0 {
+            " (closed and manifold)"
+        } else {
+            ""
+        };
+        print(&format!(
+            "{} -> {}\n  {} triangles, {} vertices in {:.4} s\n  max deviation {:.3e} (tolerance {})\n  mesh edges used once {}, used more than twice {}{}\n  mesh area {:.6}, volume {:.6}\n",
+            l.name,
+            a.output.display(),
+            r.triangles,
+            r.vertices,
+            seconds,
+            r.max_deviation,
+            a.tolerance,
+            r.edges_used_once,
+            r.edges_used_more,
+            closed,
+            r.area,
+            r.volume
+        ));
+    }
+    Ok(())
+}

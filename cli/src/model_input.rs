@@ -1,0 +1,61 @@
+//! The model a command works on: a JSON model document, a single surface document (one
+//! face on its natural boundary), or, without a file, the embedded default model.
+
+use crate::Failure;
+use knotwork::math::Tolerance;
+use knotwork::topology::{FaceId, Model, SurfaceGeom};
+use knotwork_io::json::{parse_geometry, parse_model, Geometry};
+use std::path::Path;
+
+/// The default model: a bracket plate extruded from a profile of lines, arcs and a
+/// B-spline edge, with three round holes (`src/defaults/bracket.json`).
+pub const DEFAULT_MODEL: &str = include_str!("defaults/bracket.json");
+
+/// A loaded model and the name to call it by.
+pub struct Loaded {
+    pub model: Model,
+    pub name: String,
+}
+
+impl Loaded {
+    /// All faces, in arena order.
+    pub fn faces(&self) -> Vec<FaceId> {
+        (0..self.model.counts().2).map(FaceId::from_index).collect()
+    }
+}
+
+pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
+    let (text, name) = match file {
+        Some(p) => (
+            std::fs::read_to_string(p)
+                .map_err(|e| Failure::Input(format!("{}: {e}", p.display())))?,
+            p.display().to_string(),
+        ),
+        None => (
+            DEFAULT_MODEL.to_string(),
+            "default model (bracket)".to_string(),
+        ),
+    };
+    let ty = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(str::to_string))
+        .unwrap_or_default();
+    if ty == "model" || ty.is_empty() {
+        let (model, _units) =
+            parse_model(&text, &name).map_err(|e| Failure::Input(e.to_string()))?;
+        return Ok(Loaded { model, name });
+    }
+    match parse_geometry(&text, &name).map_err(|e| Failure::Input(e.to_string()))? {
+        Geometry::Surface(s) => {
+            let tol = Tolerance::new(1e-7).map_err(|e| Failure::Input(e.to_string()))?;
+            let mut model = Model::new(tol);
+            model
+                .add_face_on_natural_boundary(SurfaceGeom::Nurbs(s))
+                .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
+            Ok(Loaded { model, name })
+        }
+        _ => Err(Failure::Input(format!(
+            "{name}: a curve has no faces; give a model or a surface document"
+        ))),
+    }
+}

@@ -1,0 +1,786 @@
+//! The model document: a whole B-rep in shared arrays (`docs/format.md`, schema in
+//! `docs/schema/model.schema.json`).
+//!
+//! ```json
+//! {"type": "model", "version": 1, "units": "mm", "tolerance": 1e-7,
+//!  "curves": [...], "surfaces": [...], "vertices": [...], "edges": [...],
+//!  "loops": [...], "faces": [...], "shells": [...], "solids": [...], "features": [...]}
+//! ```
+//!
+//! Entities refer to each other by index; the arrays keep the arena's order, so a model
+//! written and read back is equal to the original. `features` are solids built from
+//! constructors when the document is read (they are written back as the B-rep they made).
+
+use super::geometry::{Geometry, GeometryDoc};
+use crate::IoError;
+use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
+use knotwork::math::{DVec3, Tolerance};
+use knotwork::nurbs::{NurbsCurve2, NurbsCurve3};
+use knotwork::topology::{
+    Coedge, CurveGeom, CurveId, CurveOnSurface, EdgeId, FaceId, LoopId, Model, ShellId,
+    SurfaceGeom, SurfaceId, VertexId,
+};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The model document versions this reader knows.
+pub const MODEL_VERSION: u32 = 1;
+
+/// Length units a model can be in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Units {
+    Mm,
+    M,
+    Inch,
+}
+
+/// A frame: origin and unit, orthogonal z and x axes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFrame {
+    pub origin: [f64; 3],
+    pub z: [f64; 3],
+    pub x: [f64; 3],
+}
+
+/// A curve an edge lies on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum CurveDoc {
+    NurbsCurve {
+        degree: usize,
+        knots: Vec<f64>,
+        control_points: Vec<Vec<f64>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        weights: Option<Vec<f64>>,
+    },
+    /// `origin + t direction`, unit direction.
+    Line {
+        origin: [f64; 3],
+        direction: [f64; 3],
+    },
+    /// `origin + major cos t x + minor sin t y` of the frame.
+    Ellipse {
+        frame: ModelFrame,
+        major: f64,
+        minor: f64,
+    },
+    /// `S(c(t))`: surface `surface` (an index) along the 2D NURBS `pcurve`.
+    OnSurface {
+        surface: usize,
+        pcurve: Box<CurveDoc>,
+    },
+}
+
+/// A surface a face lies on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SurfaceDoc {
+    NurbsSurface {
+        degree_u: usize,
+        degree_v: usize,
+        knots_u: Vec<f64>,
+        knots_v: Vec<f64>,
+        control_points: Vec<Vec<Vec<f64>>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        weights: Option<Vec<Vec<f64>>>,
+    },
+    Plane {
+        frame: ModelFrame,
+    },
+    Cylinder {
+        frame: ModelFrame,
+        radius: f64,
+    },
+    Cone {
+        frame: ModelFrame,
+        radius: f64,
+        semi_angle: f64,
+    },
+    Sphere {
+        frame: ModelFrame,
+        radius: f64,
+    },
+    Torus {
+        frame: ModelFrame,
+        major: f64,
+        minor: f64,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VertexDoc {
+    pub point: [f64; 3],
+    pub tolerance: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgeDoc {
+    pub curve: usize,
+    pub range: [f64; 2],
+    pub start: usize,
+    pub end: usize,
+}
+
+/// A use of an edge by a loop, with the edge's curve in the face's parameter plane.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoedgeDoc {
+    pub edge: usize,
+    pub reversed: bool,
+    pub pcurve: CurveDoc,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaceDoc {
+    pub surface: usize,
+    pub outer: usize,
+    #[serde(default)]
+    pub holes: Vec<usize>,
+    #[serde(default)]
+    pub reversed: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShellDoc {
+    pub faces: Vec<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolidDoc {
+    pub shells: Vec<usize>,
+}
+
+/// A solid built from a constructor when the document is read.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SolidFeatureDoc {
+    Box {
+        min: [f64; 3],
+        max: [f64; 3],
+    },
+    CylinderSolid {
+        frame: ModelFrame,
+        radius: f64,
+        height: f64,
+    },
+    ConeSolid {
+        frame: ModelFrame,
+        radius: f64,
+        height: f64,
+    },
+    SphereSolid {
+        frame: ModelFrame,
+        radius: f64,
+    },
+    TorusSolid {
+        frame: ModelFrame,
+        major: f64,
+        minor: f64,
+    },
+    /// A planar profile (outer loop, then holes; each a list of 3D NURBS curve
+    /// documents) moved along `vector`.
+    ExtrudedSolid {
+        loops: Vec<Vec<CurveDoc>>,
+        vector: [f64; 3],
+    },
+}
+
+/// The whole document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelDoc {
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub version: u32,
+    pub units: Units,
+    pub tolerance: f64,
+    #[serde(default)]
+    pub curves: Vec<CurveDoc>,
+    #[serde(default)]
+    pub surfaces: Vec<SurfaceDoc>,
+    #[serde(default)]
+    pub vertices: Vec<VertexDoc>,
+    #[serde(default)]
+    pub edges: Vec<EdgeDoc>,
+    #[serde(default)]
+    pub loops: Vec<Vec<CoedgeDoc>>,
+    #[serde(default)]
+    pub faces: Vec<FaceDoc>,
+    #[serde(default)]
+    pub shells: Vec<ShellDoc>,
+    #[serde(default)]
+    pub solids: Vec<SolidDoc>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub features: Vec<SolidFeatureDoc>,
+}
+
+fn v3(a: [f64; 3]) -> DVec3 {
+    DVec3::from_array(a)
+}
+
+/// Reading context: the file and a field path for every error.
+struct Cx<'a> {
+    path: &'a str,
+}
+
+impl Cx<'_> {
+    fn field(&self, field: impl Into<String>) -> impl Fn(knotwork::Error) -> IoError + '_ {
+        let field = field.into();
+        move |source| IoError::Field {
+            path: self.path.to_string(),
+            field: field.clone(),
+            source,
+        }
+    }
+
+    fn shape(&self, field: impl Into<String>, message: impl Into<String>) -> IoError {
+        IoError::Shape {
+            path: self.path.to_string(),
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    fn index(&self, field: String, i: usize, len: usize, what: &str) -> Result<u32, IoError> {
+        if i < len {
+            Ok(i as u32)
+        } else {
+            Err(self.shape(
+                field,
+                format!("{what} {i} does not exist (there are {len})"),
+            ))
+        }
+    }
+
+    fn frame(&self, field: &str, f: &ModelFrame) -> Result<Frame, IoError> {
+        Frame::from_axes(v3(f.origin), v3(f.z), v3(f.x)).map_err(self.field(field))
+    }
+
+    fn nurbs_curve(&self, field: &str, doc: &CurveDoc) -> Result<Geometry, IoError> {
+        let CurveDoc::NurbsCurve {
+            degree,
+            knots,
+            control_points,
+            weights,
+        } = doc
+        else {
+            return Err(self.shape(field, "expected a nurbs_curve"));
+        };
+        GeometryDoc::NurbsCurve {
+            degree: *degree,
+            knots: knots.clone(),
+            control_points: control_points.clone(),
+            weights: weights.clone(),
+        }
+        .to_geometry(&format!("{} ({field})", self.path))
+    }
+
+    fn curve2(&self, field: &str, doc: &CurveDoc) -> Result<NurbsCurve2, IoError> {
+        match self.nurbs_curve(field, doc)? {
+            Geometry::Curve2(c) => Ok(c),
+            _ => Err(self.shape(field, "a pcurve needs 2D control points")),
+        }
+    }
+
+    fn curve3(&self, field: &str, doc: &CurveDoc) -> Result<NurbsCurve3, IoError> {
+        match self.nurbs_curve(field, doc)? {
+            Geometry::Curve3(c) => Ok(c),
+            _ => Err(self.shape(field, "a model curve needs 3D control points")),
+        }
+    }
+
+    fn surface(&self, field: &str, doc: &SurfaceDoc) -> Result<SurfaceGeom, IoError> {
+        let f = |name: &str| format!("{field}.{name}");
+        Ok(match doc {
+            SurfaceDoc::NurbsSurface {
+                degree_u,
+                degree_v,
+                knots_u,
+                knots_v,
+                control_points,
+                weights,
+            } => {
+                let g = GeometryDoc::NurbsSurface {
+                    degree_u: *degree_u,
+                    degree_v: *degree_v,
+                    knots_u: knots_u.clone(),
+                    knots_v: knots_v.clone(),
+                    control_points: control_points.clone(),
+                    weights: weights.clone(),
+                }
+                .to_geometry(&format!("{} ({field})", self.path))?;
+                match g {
+                    Geometry::Surface(s) => SurfaceGeom::Nurbs(s),
+                    _ => return Err(self.shape(field, "expected a surface")),
+                }
+            }
+            SurfaceDoc::Plane { frame } => SurfaceGeom::Plane(Plane {
+                frame: self.frame(&f("frame"), frame)?,
+            }),
+            SurfaceDoc::Cylinder { frame, radius } => SurfaceGeom::Cylinder(
+                Cylinder::new(self.frame(&f("frame"), frame)?, *radius)
+                    .map_err(self.field(f("radius")))?,
+            ),
+            SurfaceDoc::Cone {
+                frame,
+                radius,
+                semi_angle,
+            } => SurfaceGeom::Cone(
+                Cone::new(self.frame(&f("frame"), frame)?, *radius, *semi_angle)
+                    .map_err(self.field(f("semi_angle")))?,
+            ),
+            SurfaceDoc::Sphere { frame, radius } => SurfaceGeom::Sphere(
+                Sphere::new(self.frame(&f("frame"), frame)?, *radius)
+                    .map_err(self.field(f("radius")))?,
+            ),
+            SurfaceDoc::Torus {
+                frame,
+                major,
+                minor,
+            } => SurfaceGeom::Torus(
+                Torus::new(self.frame(&f("frame"), frame)?, *major, *minor)
+                    .map_err(self.field(f("minor")))?,
+            ),
+        })
+    }
+}
+
+fn frame_doc(f: &Frame) -> ModelFrame {
+    ModelFrame {
+        origin: f.origin().to_array(),
+        z: f.z().to_array(),
+        x: f.x().to_array(),
+    }
+}
+
+fn curve2_doc(c: &NurbsCurve2) -> CurveDoc {
+    match GeometryDoc::from_geometry(&Geometry::Curve2(c.clone())) {
+        GeometryDoc::NurbsCurve {
+            degree,
+            knots,
+            control_points,
+            weights,
+        } => CurveDoc::NurbsCurve {
+            degree,
+            knots,
+            control_points,
+            weights,
+        },
+        // from_geometry maps a curve to a curve document
+        GeometryDoc::NurbsSurface { .. } => unreachable!("a curve's document is a curve"),
+    }
+}
+
+fn curve3_doc(c: &NurbsCurve3) -> CurveDoc {
+    match GeometryDoc::from_geometry(&Geometry::Curve3(c.clone())) {
+        GeometryDoc::NurbsCurve {
+            degree,
+            knots,
+            control_points,
+            weights,
+        } => CurveDoc::NurbsCurve {
+            degree,
+            knots,
+            control_points,
+            weights,
+        },
+        GeometryDoc::NurbsSurface { .. } => unreachable!("a curve's document is a curve"),
+    }
+}
+
+fn surface_doc(s: &SurfaceGeom) -> SurfaceDoc {
+    match s {
+        SurfaceGeom::Nurbs(n) => match GeometryDoc::from_geometry(&Geometry::Surface(n.clone())) {
+            GeometryDoc::NurbsSurface {
+                degree_u,
+                degree_v,
+                knots_u,
+                knots_v,
+                control_points,
+                weights,
+            } => SurfaceDoc::NurbsSurface {
+                degree_u,
+                degree_v,
+                knots_u,
+                knots_v,
+                control_points,
+                weights,
+            },
+            GeometryDoc::NurbsCurve { .. } => unreachable!("a surface's document is a surface"),
+        },
+        SurfaceGeom::Plane(p) => SurfaceDoc::Plane {
+            frame: frame_doc(&p.frame),
+        },
+        SurfaceGeom::Cylinder(c) => SurfaceDoc::Cylinder {
+            frame: frame_doc(c.frame()),
+            radius: c.radius(),
+        },
+        SurfaceGeom::Cone(c) => SurfaceDoc::Cone {
+            frame: frame_doc(c.frame()),
+            radius: c.radius(),
+            semi_angle: c.semi_angle(),
+        },
+        SurfaceGeom::Sphere(s) => SurfaceDoc::Sphere {
+            frame: frame_doc(s.frame()),
+            radius: s.radius(),
+        },
+        SurfaceGeom::Torus(t) => SurfaceDoc::Torus {
+            frame: frame_doc(t.frame()),
+            major: t.major_radius(),
+            minor: t.minor_radius(),
+        },
+    }
+}
+
+/// The document of a model (every entity, in arena order).
+pub fn model_doc(m: &Model, units: Units) -> Result<ModelDoc, IoError> {
+    let err = |e: knotwork::Error| IoError::Field {
+        path: "model".into(),
+        field: "arena".into(),
+        source: e,
+    };
+    let (nv, ne, nf, nsh, nso) = m.counts();
+    let (nl, nc, ns) = m.geometry_counts();
+    let mut surfaces = Vec::with_capacity(ns);
+    let mut surface_list = Vec::with_capacity(ns);
+    for i in 0..ns {
+        let s = m.surface(SurfaceId::from_index(i)).map_err(err)?;
+        surfaces.push(surface_doc(s));
+        surface_list.push(s);
+    }
+    let mut curves = Vec::with_capacity(nc);
+    for i in 0..nc {
+        let c = m.curve(CurveId::from_index(i)).map_err(err)?;
+        curves.push(match c {
+            CurveGeom::Nurbs(n) => curve3_doc(n),
+            CurveGeom::Line(l) => CurveDoc::Line {
+                origin: l.origin().to_array(),
+                direction: l.direction().to_array(),
+            },
+            CurveGeom::Ellipse(e) => {
+                let (major, minor) = e.radii();
+                CurveDoc::Ellipse {
+                    frame: frame_doc(e.frame()),
+                    major,
+                    minor,
+                }
+            }
+            CurveGeom::OnSurface(on) => {
+                let surface = surface_list
+                    .iter()
+                    .position(|s| **s == on.surface)
+                    .ok_or_else(|| IoError::Shape {
+                        path: "model".into(),
+                        field: format!("curves[{i}]"),
+                        message: "a curve on a surface the model does not hold".into(),
+                    })?;
+                CurveDoc::OnSurface {
+                    surface,
+                    pcurve: Box::new(curve2_doc(&on.pcurve)),
+                }
+            }
+        });
+    }
+    let mut vertices = Vec::with_capacity(nv);
+    for i in 0..nv {
+        let v = m.vertex(VertexId::from_index(i)).map_err(err)?;
+        vertices.push(VertexDoc {
+            point: v.point.to_array(),
+            tolerance: v.tolerance,
+        });
+    }
+    let mut edges = Vec::with_capacity(ne);
+    for i in 0..ne {
+        let e = m.edge(EdgeId::from_index(i)).map_err(err)?;
+        edges.push(EdgeDoc {
+            curve: e.curve.index(),
+            range: [e.range.0, e.range.1],
+            start: e.start.index(),
+            end: e.end.index(),
+        });
+    }
+    let mut loops = Vec::with_capacity(nl);
+    for i in 0..nl {
+        let l = m.loop_(LoopId::from_index(i)).map_err(err)?;
+        loops.push(
+            l.coedges
+                .iter()
+                .map(|c| CoedgeDoc {
+                    edge: c.edge.index(),
+                    reversed: c.reversed,
+                    pcurve: curve2_doc(&c.pcurve),
+                })
+                .collect(),
+        );
+    }
+    let mut faces = Vec::with_capacity(nf);
+    for i in 0..nf {
+        let f = m.face(FaceId::from_index(i)).map_err(err)?;
+        faces.push(FaceDoc {
+            surface: f.surface.index(),
+            outer: f.outer.index(),
+            holes: f.holes.iter().map(|h| h.index()).collect(),
+            reversed: f.reversed,
+        });
+    }
+    let mut shells = Vec::with_capacity(nsh);
+    for i in 0..nsh {
+        let s = m.shell(ShellId::from_index(i)).map_err(err)?;
+        shells.push(ShellDoc {
+            faces: s.faces.iter().map(|f| f.index()).collect(),
+        });
+    }
+    let mut solids = Vec::with_capacity(nso);
+    for i in 0..nso {
+        let s = m
+            .solid(knotwork::topology::SolidId::from_index(i))
+            .map_err(err)?;
+        solids.push(SolidDoc {
+            shells: s.shells.iter().map(|s| s.index()).collect(),
+        });
+    }
+    Ok(ModelDoc {
+        kind: "model".into(),
+        version: MODEL_VERSION,
+        units,
+        tolerance: m.tolerance().get(),
+        curves,
+        surfaces,
+        vertices,
+        edges,
+        loops,
+        faces,
+        shells,
+        solids,
+        features: Vec::new(),
+    })
+}
+
+/// The JSON text of a model (pretty-printed; every f64 reads back exactly).
+pub fn model_to_json(m: &Model, units: Units) -> Result<String, IoError> {
+    let doc = model_doc(m, units)?;
+    serde_json::to_string_pretty(&doc).map_err(|e| IoError::Shape {
+        path: "model".into(),
+        field: "document".into(),
+        message: e.to_string(),
+    })
+}
+
+impl ModelDoc {
+    /// Builds and validates the model (each face's loops are checked as it is added).
+    pub fn to_model(&self, path: &str) -> Result<Model, IoError> {
+        let cx = Cx { path };
+        if self.kind != "model" {
+            return Err(IoError::UnknownType {
+                path: path.into(),
+                found: self.kind.clone(),
+                expected: "model",
+            });
+        }
+        if self.version != MODEL_VERSION {
+            return Err(cx.shape(
+                "version",
+                format!(
+                    "version {} is not one this reader knows (it reads {MODEL_VERSION})",
+                    self.version
+                ),
+            ));
+        }
+        let tol = Tolerance::new(self.tolerance).map_err(cx.field("tolerance"))?;
+        let mut m = Model::new(tol);
+        let mut surfaces = Vec::with_capacity(self.surfaces.len());
+        for (i, s) in self.surfaces.iter().enumerate() {
+            let g = cx.surface(&format!("surfaces[{i}]"), s)?;
+            surfaces.push(g.clone());
+            m.add_surface(g);
+        }
+        for (i, c) in self.curves.iter().enumerate() {
+            let field = format!("curves[{i}]");
+            let g = match c {
+                CurveDoc::NurbsCurve { .. } => CurveGeom::Nurbs(cx.curve3(&field, c)?),
+                CurveDoc::Line { origin, direction } => CurveGeom::Line(
+                    Line::from_unit(v3(*origin), v3(*direction))
+                        .map_err(cx.field(format!("{field}.direction")))?,
+                ),
+                CurveDoc::Ellipse {
+                    frame,
+                    major,
+                    minor,
+                } => CurveGeom::Ellipse(
+                    Ellipse::new(cx.frame(&format!("{field}.frame"), frame)?, *major, *minor)
+                        .map_err(cx.field(format!("{field}.major")))?,
+                ),
+                CurveDoc::OnSurface { surface, pcurve } => {
+                    let k = cx.index(
+                        format!("{field}.surface"),
+                        *surface,
+                        surfaces.len(),
+                        "surface",
+                    )?;
+                    CurveGeom::OnSurface(Box::new(CurveOnSurface {
+                        surface: surfaces[k as usize].clone(),
+                        pcurve: cx.curve2(&format!("{field}.pcurve"), pcurve)?,
+                    }))
+                }
+            };
+            m.add_curve(g);
+        }
+        for (i, v) in self.vertices.iter().enumerate() {
+            m.add_vertex_with_tolerance(v3(v.point), v.tolerance)
+                .map_err(cx.field(format!("vertices[{i}]")))?;
+        }
+        let (nc, nv) = (self.curves.len(), self.vertices.len());
+        for (i, e) in self.edges.iter().enumerate() {
+            let f = |n: &str| format!("edges[{i}].{n}");
+            let c = cx.index(f("curve"), e.curve, nc, "curve")?;
+            let s = cx.index(f("start"), e.start, nv, "vertex")?;
+            let t = cx.index(f("end"), e.end, nv, "vertex")?;
+            m.add_edge(
+                CurveId::from_index(c as usize),
+                (e.range[0], e.range[1]),
+                VertexId::from_index(s as usize),
+                VertexId::from_index(t as usize),
+            )
+            .map_err(cx.field(format!("edges[{i}]")))?;
+        }
+        let ne = self.edges.len();
+        for (i, l) in self.loops.iter().enumerate() {
+            let mut coedges = Vec::with_capacity(l.len());
+            for (k, c) in l.iter().enumerate() {
+                let f = format!("loops[{i}][{k}]");
+                let e = cx.index(format!("{f}.edge"), c.edge, ne, "edge")?;
+                coedges.push(Coedge {
+                    edge: EdgeId::from_index(e as usize),
+                    reversed: c.reversed,
+                    pcurve: cx.curve2(&format!("{f}.pcurve"), &c.pcurve)?,
+                });
+            }
+            m.add_loop(coedges)
+                .map_err(cx.field(format!("loops[{i}]")))?;
+        }
+        let (nl, ns) = (self.loops.len(), self.surfaces.len());
+        for (i, f) in self.faces.iter().enumerate() {
+            let fl = |n: &str| format!("faces[{i}].{n}");
+            let s = cx.index(fl("surface"), f.surface, ns, "surface")?;
+            let o = cx.index(fl("outer"), f.outer, nl, "loop")?;
+            let mut holes = Vec::with_capacity(f.holes.len());
+            for (k, &h) in f.holes.iter().enumerate() {
+                holes.push(LoopId::from_index(cx.index(
+                    format!("faces[{i}].holes[{k}]"),
+                    h,
+                    nl,
+                    "loop",
+                )? as usize));
+            }
+            m.add_face(
+                SurfaceId::from_index(s as usize),
+                LoopId::from_index(o as usize),
+                holes,
+                f.reversed,
+            )
+            .map_err(cx.field(format!("faces[{i}]")))?;
+        }
+        let nf = self.faces.len();
+        for (i, s) in self.shells.iter().enumerate() {
+            let mut faces = Vec::with_capacity(s.faces.len());
+            for (k, &f) in s.faces.iter().enumerate() {
+                faces.push(FaceId::from_index(cx.index(
+                    format!("shells[{i}].faces[{k}]"),
+                    f,
+                    nf,
+                    "face",
+                )? as usize));
+            }
+            m.add_shell(faces)
+                .map_err(cx.field(format!("shells[{i}]")))?;
+        }
+        let nsh = self.shells.len();
+        for (i, s) in self.solids.iter().enumerate() {
+            let mut shells = Vec::with_capacity(s.shells.len());
+            for (k, &sh) in s.shells.iter().enumerate() {
+                shells.push(ShellId::from_index(cx.index(
+                    format!("solids[{i}].shells[{k}]"),
+                    sh,
+                    nsh,
+                    "shell",
+                )? as usize));
+            }
+            m.add_solid(shells)
+                .map_err(cx.field(format!("solids[{i}]")))?;
+        }
+        for (i, feature) in self.features.iter().enumerate() {
+            let field = format!("features[{i}]");
+            let built = match feature {
+                SolidFeatureDoc::Box { min, max } => m.add_box(v3(*min), v3(*max)),
+                SolidFeatureDoc::CylinderSolid {
+                    frame,
+                    radius,
+                    height,
+                } => {
+                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                    m.add_cylinder(fr, *radius, *height)
+                }
+                SolidFeatureDoc::ConeSolid {
+                    frame,
+                    radius,
+                    height,
+                } => {
+                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                    m.add_cone(fr, *radius, *height)
+                }
+                SolidFeatureDoc::SphereSolid { frame, radius } => {
+                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                    m.add_sphere(fr, *radius)
+                }
+                SolidFeatureDoc::TorusSolid {
+                    frame,
+                    major,
+                    minor,
+                } => {
+                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                    m.add_torus(fr, *major, *minor)
+                }
+                SolidFeatureDoc::ExtrudedSolid { loops, vector } => {
+                    let mut ls = Vec::with_capacity(loops.len());
+                    for (li, l) in loops.iter().enumerate() {
+                        let mut cs = Vec::with_capacity(l.len());
+                        for (ci, c) in l.iter().enumerate() {
+                            cs.push(cx.curve3(&format!("{field}.loops[{li}][{ci}]"), c)?);
+                        }
+                        ls.push(cs);
+                    }
+                    m.add_extruded_solid(&ls, v3(*vector))
+                }
+            };
+            built.map_err(cx.field(field))?;
+        }
+        Ok(m)
+    }
+}
+
+/// Parses a model document; errors name the line and column (JSON), or the field.
+pub fn parse_model(text: &str, path: &str) -> Result<(Model, Units), IoError> {
+    let doc: ModelDoc = serde_json::from_str(text).map_err(|e| IoError::Json {
+        path: path.to_string(),
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string(),
+    })?;
+    Ok((doc.to_model(path)?, doc.units))
+}
+
+/// Reads a model file.
+pub fn read_model(path: &Path) -> Result<(Model, Units), IoError> {
+    let text = std::fs::read_to_string(path).map_err(|source| IoError::Os {
+        path: path.display().to_string(),
+        source,
+    })?;
+    parse_model(&text, &path.display().to_string())
+}

@@ -1,0 +1,146 @@
+//! The JSON model document: every kind of model written and read back is equal to the
+//! original (bit for bit: same arena, same numbers), and reading is strict.
+
+use knotwork::geometry::{circle_uv, Frame};
+use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::nurbs::NurbsCurve2;
+use knotwork::topology::{Model, SurfaceGeom};
+use knotwork_io::json::{model_to_json, parse_model, Units};
+
+fn round_trip(m: &Model) {
+    let text = model_to_json(m, Units::Mm).unwrap();
+    let (back, units) = parse_model(&text, "rt.json").unwrap();
+    assert_eq!(units, Units::Mm);
+    assert_eq!(&back, m, "the model read back differs");
+    assert_eq!(model_to_json(&back, Units::Mm).unwrap(), text);
+}
+
+#[test]
+fn primitives_round_trip() {
+    let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+    let f = Frame::new(
+        DVec3::new(1.0, 2.0, 3.0),
+        DVec3::new(0.3, -0.2, 1.0),
+        DVec3::X,
+    )
+    .unwrap();
+    m.add_box(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0)).unwrap();
+    m.add_cylinder(f, 2.0, 5.0).unwrap();
+    m.add_cone(f, 2.0, 5.0).unwrap();
+    m.add_sphere(f, 3.0).unwrap();
+    m.add_torus(f, 5.0, 1.5).unwrap();
+    round_trip(&m);
+}
+
+#[test]
+fn trimmed_and_extruded_round_trip() {
+    let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+    let c = [
+        DVec2::ZERO,
+        DVec2::new(3.0, 0.0),
+        DVec2::new(3.0, 2.0),
+        DVec2::new(0.0, 2.0),
+    ];
+    let outer = (0..4)
+        .map(|k| {
+            NurbsCurve2::new(
+                1,
+                vec![0.0, 0.0, 1.0, 1.0],
+                vec![c[k], c[(k + 1) % 4]],
+                None,
+            )
+        })
+        .collect::<knotwork::Result<Vec<_>>>()
+        .unwrap();
+    let hole = circle_uv(DVec2::new(1.5, 1.0), 0.5, true).unwrap();
+    let plane = SurfaceGeom::Plane(knotwork::geometry::Plane {
+        frame: Frame::new(DVec3::ZERO, DVec3::new(0.1, 0.2, 1.0), DVec3::X).unwrap(),
+    });
+    m.add_trimmed_face(plane, &[outer, vec![hole]]).unwrap();
+    let (bracket, _) = parse_model(
+        include_str!("../../cli/src/defaults/bracket.json"),
+        "bracket",
+    )
+    .unwrap();
+    round_trip(&bracket);
+    round_trip(&m);
+}
+
+#[test]
+fn sewn_teapot_round_trips() {
+    let patches =
+        knotwork_io::bpt::read_bpt("teapot.bpt", include_str!("../data/teapot.bpt")).unwrap();
+    let mut m = Model::new(Tolerance::new(1e-6).unwrap());
+    let faces: Vec<_> = patches
+        .into_iter()
+        .map(|p| {
+            m.add_face_on_natural_boundary(SurfaceGeom::Nurbs(p))
+                .unwrap()
+        })
+        .collect();
+    m.sew(&faces, 1e-6).unwrap();
+    round_trip(&m);
+}
+
+#[test]
+fn reading_is_strict_and_names_the_place() {
+    let base = r#""type":"model","version":1,"units":"mm","tolerance":1e-7"#;
+    let cases = [
+        (format!("{{{base},\"extra\":1}}"), "extra"),
+        (r#"{"type":"model","version":2,"units":"mm","tolerance":1e-7}"#.to_string(), "version"),
+        (format!("{{{base},\"vertices\":[{{\"point\":[0,0,\"x\"],\"tolerance\":1e-7}}]}}"), "line"),
+        (format!("{{{base},\"faces\":[{{\"surface\":0,\"outer\":0}}]}}"), "faces[0].surface"),
+        (
+            format!("{{{base},\"surfaces\":[{{\"type\":\"plane\",\"frame\":{{\"origin\":[0,0,0],\"z\":[0,0,2],\"x\":[1,0,0]}}}}]}}"),
+            "surfaces[0].frame",
+        ),
+        (
+            format!("{{{base},\"curves\":[{{\"type\":\"line\",\"origin\":[0,0,0],\"direction\":[0,0,0]}}]}}"),
+            "curves[0].direction",
+        ),
+        (format!("{{{base},\"vertices\":[{{\"point\":[0,0,0],\"tolerance\":-1}}]}}"), "vertices[0]"),
+        (r#"{"type":"model","version":1,"units":"mm","tolerance":-1}"#.to_string(), "tolerance"),
+    ];
+    for (text, needle) in cases {
+        let e = parse_model(&text, "bad.json").unwrap_err().to_string();
+        assert!(e.contains(needle), "{needle}: {e}");
+    }
+}
+
+#[test]
+fn schema_names_every_field_the_reader_knows() {
+    // the schema's top-level properties are exactly the fields of a written document
+    let schema: serde_json::Value =
+        serde_json::from_str(include_str!("../../docs/schema/model.schema.json")).unwrap();
+    let mut props: Vec<String> = schema["properties"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .cloned()
+        .collect();
+    props.sort();
+    let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+    m.add_box(DVec3::ZERO, DVec3::ONE).unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_str(&model_to_json(&m, Units::M).unwrap()).unwrap();
+    let mut fields: Vec<String> = doc.as_object().unwrap().keys().cloned().collect();
+    fields.push("features".into()); // written only when present
+    fields.sort();
+    assert_eq!(props, fields);
+    // and each feature type of the reader is in the schema
+    let features = schema["$defs"]["feature"]["oneOf"].as_array().unwrap();
+    let names: Vec<&str> = features
+        .iter()
+        .map(|f| f["properties"]["type"]["const"].as_str().unwrap())
+        .collect();
+    for t in [
+        "box",
+        "cylinder_solid",
+        "cone_solid",
+        "sphere_solid",
+        "torus_solid",
+        "extruded_solid",
+    ] {
+        assert!(names.contains(&t), "{t}");
+    }
+}
