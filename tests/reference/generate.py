@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 FIXTURES = ["curves.json", "surfaces.json", "conics.json", "analytic.json", "revolution.json",
-            "ruled.json", "extrusion.json", "coons.json", "loft.json", "sweep.json"]
+            "ruled.json", "extrusion.json", "coons.json", "loft.json", "sweep.json", "brep.json"]
 
 
 def occ():
@@ -601,13 +601,88 @@ def occt_version():
         return "cadquery-ocp " + md.version("cadquery-ocp")
 
 
+def props_record(shape, volume=True):
+    """Area (and volume, centroid) by BRepGProp, asked for 1e-12, with OCCT's own error
+    estimates; the bounding box by BRepBndLib's optimal box (no gap)."""
+    from OCP import BRepGProp, GProp, Bnd, BRepBndLib
+    rec = {}
+    p = GProp.GProp_GProps()
+    rec["area_error"] = BRepGProp.BRepGProp.SurfaceProperties_s(shape, p, 1e-12)
+    rec["area"] = p.Mass()
+    if volume:
+        q = GProp.GProp_GProps()
+        rec["volume_error"] = BRepGProp.BRepGProp.VolumeProperties_s(shape, q, 1e-12)
+        rec["volume"] = q.Mass()
+        rec["centroid"] = list(q.CentreOfMass().Coord())
+    b = Bnd.Bnd_Box()
+    BRepBndLib.BRepBndLib.AddOptimal_s(shape, b, False, False)
+    lo, hi = b.CornerMin(), b.CornerMax()
+    rec["bbox"] = [list(lo.Coord()), list(hi.Coord())]
+    return rec
+
+
+def brep():
+    """Faces and solids built the same way in knotwork: BRepGProp area, volume and
+    centroid, and the optimal bounding box."""
+    from OCP import (BRepBuilderAPI, BRepPrimAPI, BRepLib, Geom, Geom2d, TColgp, TColStd,
+                     gp, GC)
+    cases = []
+    # the mesh_trimmed face: bicubic 8 x 8 sheet, three clockwise circle holes in uv
+    p = TColgp.TColgp_Array2OfPnt(1, 8, 1, 8)
+    for i in range(8):
+        for j in range(8):
+            p.SetValue(i + 1, j + 1, gp.gp_Pnt(10.0 * i / 7, 10.0 * j / 7,
+                                               1.5 * math.sin(0.9 * i) * math.cos(0.7 * j)))
+    k = arr1_real(TColStd, [0.0, 0.2, 0.4, 0.6, 0.8, 1.0])
+    m = arr1_int(TColStd, [4, 1, 1, 1, 1, 4])
+    srf = Geom.Geom_BSplineSurface(p, k, k, m, m, 3, 3)
+    holes = [[0.3, 0.3, 0.12], [0.7, 0.35, 0.10], [0.5, 0.72, 0.15]]
+    mf = BRepBuilderAPI.BRepBuilderAPI_MakeFace(srf, 1e-7)
+    for (x, y, r) in holes:
+        ax = gp.gp_Ax22d(gp.gp_Pnt2d(x, y), gp.gp_Dir2d(1, 0), gp.gp_Dir2d(0, -1))
+        c = Geom2d.Geom2d_Circle(gp.gp_Circ2d(ax, r))
+        e = BRepBuilderAPI.BRepBuilderAPI_MakeEdge(c, srf).Edge()
+        mf.Add(BRepBuilderAPI.BRepBuilderAPI_MakeWire(e).Wire())
+    face = mf.Face()
+    BRepLib.BRepLib.BuildCurves3d_s(face)
+    rec = {"name": "trimmed_sheet", "holes": holes}
+    rec.update(props_record(face, volume=False))
+    cases.append(rec)
+    # primitives
+    prims = [
+        ("box_10_20_30", BRepPrimAPI.BRepPrimAPI_MakeBox(10.0, 20.0, 30.0).Shape()),
+        ("cylinder_r5_h20", BRepPrimAPI.BRepPrimAPI_MakeCylinder(5.0, 20.0).Shape()),
+        ("cone_r3_h4", BRepPrimAPI.BRepPrimAPI_MakeCone(3.0, 0.0, 4.0).Shape()),
+        ("sphere_r10", BRepPrimAPI.BRepPrimAPI_MakeSphere(10.0).Shape()),
+        ("torus_R10_r3", BRepPrimAPI.BRepPrimAPI_MakeTorus(10.0, 3.0).Shape()),
+    ]
+    for name, shape in prims:
+        rec = {"name": name}
+        rec.update(props_record(shape))
+        cases.append(rec)
+    # a plate with holes, extruded: 60 x 40 rectangle, circles (x, y, r), height 10
+    plate_holes = [[15.0, 20.0, 6.0], [45.0, 20.0, 6.0], [30.0, 18.0, 3.0]]
+    poly = BRepBuilderAPI.BRepBuilderAPI_MakePolygon(
+        gp.gp_Pnt(0, 0, 0), gp.gp_Pnt(60, 0, 0), gp.gp_Pnt(60, 40, 0), gp.gp_Pnt(0, 40, 0), True)
+    mf = BRepBuilderAPI.BRepBuilderAPI_MakeFace(poly.Wire(), True)
+    for (x, y, r) in plate_holes:
+        circ = gp.gp_Circ(gp.gp_Ax2(gp.gp_Pnt(x, y, 0), gp.gp_Dir(0, 0, -1)), r)
+        e = BRepBuilderAPI.BRepBuilderAPI_MakeEdge(circ).Edge()
+        mf.Add(BRepBuilderAPI.BRepBuilderAPI_MakeWire(e).Wire())
+    prism = BRepPrimAPI.BRepPrimAPI_MakePrism(mf.Face(), gp.gp_Vec(0, 0, 10)).Shape()
+    rec = {"name": "plate_with_holes", "holes": plate_holes}
+    rec.update(props_record(prism))
+    cases.append(rec)
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
 def write(out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     for name, fn in [("curves.json", curves), ("surfaces.json", surfaces), ("conics.json", conics),
                      ("analytic.json", analytic), ("revolution.json", revolution), ("ruled.json", ruled),
                      ("extrusion.json", extrusion), ("coons.json", coons), ("loft.json", loft),
-                     ("sweep.json", sweep)]:
+                     ("sweep.json", sweep), ("brep.json", brep)]:
         doc = fn()
         with open(out / name, "w") as f:
             # one case per line: compact, yet a diff still points at the case

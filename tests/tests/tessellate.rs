@@ -329,3 +329,80 @@ fn bad_options_are_typed_errors() {
         assert!(MeshOptions::new(t, a).is_err(), "{t} {a}");
     }
 }
+
+#[test]
+fn points_classify_against_solids() {
+    use knotwork::tessellate::{PointClass, SolidClassifier};
+    let mut m = model();
+    let f = Frame::new(
+        DVec3::new(1.0, -2.0, 3.0),
+        DVec3::new(0.2, 0.1, 1.0),
+        DVec3::X,
+    )
+    .unwrap();
+    let sphere = m.add_sphere(f, 10.0).unwrap();
+    let torus = m.add_torus(f, 10.0, 3.0).unwrap();
+    let o = f.origin();
+    let c = SolidClassifier::new(&m, sphere).unwrap();
+    let dir = DVec3::new(0.3, -0.5, 0.8).normalize();
+    for (r, want) in [
+        (0.0, PointClass::Inside),
+        (9.0, PointClass::Inside),
+        (10.0 - 1e-5, PointClass::Inside),
+        (10.0, PointClass::OnBoundary),
+        (10.0 + 1e-5, PointClass::Outside),
+        (11.0, PointClass::Outside),
+        (100.0, PointClass::Outside),
+    ] {
+        assert_eq!(c.classify(o + dir * r).unwrap(), want, "sphere at {r}");
+    }
+    let t = SolidClassifier::new(&m, torus).unwrap();
+    // the torus's hole, its tube, just inside and outside the tube's surface
+    let x = f.x();
+    assert_eq!(t.classify(o).unwrap(), PointClass::Outside);
+    assert_eq!(t.classify(o + x * 10.0).unwrap(), PointClass::Inside);
+    assert_eq!(
+        t.classify(o + x * (13.0 - 1e-5)).unwrap(),
+        PointClass::Inside
+    );
+    assert_eq!(
+        t.classify(o + x * (13.0 + 1e-5)).unwrap(),
+        PointClass::Outside
+    );
+    assert_eq!(
+        t.classify(o + x * (7.0 + 1e-5)).unwrap(),
+        PointClass::Inside
+    );
+    assert_eq!(
+        t.classify(o + x * (7.0 - 1e-5)).unwrap(),
+        PointClass::Outside
+    );
+    assert!(t.classify(DVec3::NAN).is_err());
+}
+
+#[test]
+fn points_in_the_holes_of_the_bracket_are_outside() {
+    use knotwork::tessellate::{PointClass, SolidClassifier};
+    let (m, _) = knotwork_io::json::parse_model(
+        include_str!("../../cli/src/defaults/bracket.json"),
+        "bracket",
+    )
+    .unwrap();
+    let c = SolidClassifier::new(&m, knotwork::topology::SolidId::from_index(0)).unwrap();
+    for (p, want) in [
+        (DVec3::new(5.0, 20.0, 5.0), PointClass::Inside),
+        (DVec3::new(15.0, 20.0, 5.0), PointClass::Outside), // hole centre
+        (
+            DVec3::new(15.0 + 6.0 - 1e-4, 20.0, 5.0),
+            PointClass::Outside,
+        ),
+        (DVec3::new(15.0 + 6.0 + 1e-4, 20.0, 5.0), PointClass::Inside),
+        (DVec3::new(30.0, 18.0, 5.0), PointClass::Outside),
+        (DVec3::new(5.0, 20.0, 10.0 + 1e-4), PointClass::Outside),
+        (DVec3::new(5.0, 20.0, 10.0 - 1e-4), PointClass::Inside),
+        (DVec3::new(5.0, 20.0, 10.0), PointClass::OnBoundary),
+        (DVec3::new(-1.0, 20.0, 5.0), PointClass::Outside),
+    ] {
+        assert_eq!(c.classify(p).unwrap(), want, "{p}");
+    }
+}

@@ -7,6 +7,7 @@ use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::{NurbsCurve2, NurbsCurve3};
 use knotwork::topology::*;
 use knotwork::Error;
+use std::f64::consts::PI;
 
 fn model() -> Model {
     Model::new(Tolerance::new(1e-7).unwrap())
@@ -470,4 +471,199 @@ fn primitive_solids_have_their_closed_form_areas_and_volumes() {
             "{name}: volume {vol} vs {volume}"
         );
     }
+}
+
+#[test]
+fn revolved_profiles_make_closed_solids_with_exact_mass() {
+    use knotwork::construct::Axis;
+    use knotwork::geometry::{circular_arc, line_segment};
+    let axis = Axis::new(DVec3::new(1.0, 2.0, 0.0), DVec3::Z).unwrap();
+    let o = axis.origin();
+    let r = 3.0;
+    // a half disc against the axis: the arc from the south pole to the north pole, then
+    // down the axis (that segment sweeps nothing; its ends are poles)
+    let arc = circular_arc(
+        &Frame::new(o, -DVec3::Y, DVec3::X).unwrap(),
+        r,
+        -PI / 2.0,
+        PI,
+    )
+    .unwrap();
+    let half_disc = vec![
+        arc.clone(),
+        line_segment(o + DVec3::Z * r, o - DVec3::Z * r).unwrap(),
+    ];
+    // a right triangle against the axis: a cone of radius 2 and height 5
+    let tri = vec![
+        line_segment(o, o + DVec3::X * 2.0).unwrap(),
+        line_segment(o + DVec3::X * 2.0, o + DVec3::Z * 5.0).unwrap(),
+        line_segment(o + DVec3::Z * 5.0, o).unwrap(),
+    ];
+    let sphere_v = 4.0 / 3.0 * PI * r * r * r;
+    let sphere_a = 4.0 * PI * r * r;
+    let cone_v = PI * 4.0 * 5.0 / 3.0;
+    let cone_a = PI * 2.0 * 29f64.sqrt() + PI * 4.0;
+    for (name, profile, angle, volume, area) in [
+        ("sphere", &half_disc, 2.0 * PI, sphere_v, sphere_a),
+        (
+            "half sphere",
+            &half_disc,
+            PI,
+            sphere_v / 2.0,
+            sphere_a / 2.0 + PI * r * r,
+        ),
+        ("cone", &tri, 2.0 * PI, cone_v, cone_a),
+        // a quarter of the cone: a quarter of the curved and base areas plus two triangles
+        (
+            "quarter cone",
+            &tri,
+            PI / 2.0,
+            cone_v / 4.0,
+            cone_a / 4.0 + 2.0 * 5.0,
+        ),
+    ] {
+        for reversed in [false, true] {
+            let p: Vec<_> = if reversed {
+                profile.iter().rev().map(|c| c.reversed()).collect()
+            } else {
+                profile.clone()
+            };
+            let mut m = model();
+            let s = m.add_revolved_solid(&p, &axis, angle).unwrap();
+            let shell = m.solid(s).unwrap().shells[0];
+            assert_eq!(m.check_closed_shell(shell).unwrap(), vec![], "{name}");
+            let v = m.shell_volume(shell).unwrap();
+            let a = m.shell_area(shell).unwrap();
+            assert!(
+                (v - volume).abs() <= 1e-9 * volume,
+                "{name}: volume {v} vs {volume}"
+            );
+            assert!(
+                (a - area).abs() <= 1e-9 * area,
+                "{name}: area {a} vs {area}"
+            );
+            let mesh = m
+                .tessellate_solid(
+                    s,
+                    &knotwork::tessellate::MeshOptions::new(0.01, 0.5).unwrap(),
+                )
+                .unwrap();
+            let rep = mesh.report(&m).unwrap();
+            assert_eq!(
+                (rep.edges_used_once, rep.edges_used_more),
+                (0, 0),
+                "{name}: {rep:?}"
+            );
+            assert!(rep.max_deviation <= 0.01, "{name}: {rep:?}");
+        }
+    }
+}
+
+#[test]
+fn bad_revolution_profiles_are_typed_errors() {
+    use knotwork::construct::Axis;
+    use knotwork::geometry::line_segment;
+    let axis = Axis::new(DVec3::ZERO, DVec3::Z).unwrap();
+    let c = [
+        DVec3::new(2.0, 0.0, 0.0),
+        DVec3::new(3.0, 0.5, 0.0),
+        DVec3::new(3.0, 0.0, 1.0),
+    ];
+    let skew: Vec<_> = (0..3)
+        .map(|k| line_segment(c[k], c[(k + 1) % 3]).unwrap())
+        .collect();
+    let mut m = model();
+    assert!(
+        m.add_revolved_solid(&skew, &axis, PI).is_err(),
+        "not in a plane through the axis"
+    );
+    assert!(m.add_revolved_solid(&[], &axis, PI).is_err());
+    let flat: Vec<_> = skew
+        .iter()
+        .map(|_| line_segment(DVec3::ZERO, DVec3::Z).unwrap())
+        .collect();
+    assert!(
+        m.add_revolved_solid(&flat, &axis, PI).is_err(),
+        "on the axis"
+    );
+    let ok = [
+        DVec3::new(2.0, 0.0, 0.0),
+        DVec3::new(3.0, 0.0, 0.0),
+        DVec3::new(3.0, 0.0, 1.0),
+    ];
+    let tri: Vec<_> = (0..3)
+        .map(|k| line_segment(ok[k], ok[(k + 1) % 3]).unwrap())
+        .collect();
+    for angle in [0.0, -1.0, 7.0, f64::NAN] {
+        assert!(m.add_revolved_solid(&tri, &axis, angle).is_err(), "{angle}");
+    }
+}
+
+#[test]
+fn lofted_sections_make_closed_solids() {
+    use knotwork::geometry::line_segment;
+    // square sections: a frustum of a pyramid, volume h (A1 + A2 + sqrt(A1 A2)) / 3, as
+    // one closed polyline curve per section
+    let square = |s: f64, z: f64| {
+        let c = [
+            DVec3::new(-s, -s, z),
+            DVec3::new(s, -s, z),
+            DVec3::new(s, s, z),
+            DVec3::new(-s, s, z),
+            DVec3::new(-s, -s, z),
+        ];
+        NurbsCurve3::new(
+            1,
+            vec![0.0, 0.0, 0.25, 0.5, 0.75, 1.0, 1.0],
+            c.to_vec(),
+            None,
+        )
+        .unwrap()
+    };
+    let (lo, hi, h) = (square(2.0, 0.0), square(1.0, 3.0), 3.0);
+    let exact = h * (16.0 + 4.0 + 8.0) / 3.0;
+    for sections in [
+        vec![lo.clone(), hi.clone()],
+        vec![lo.reversed(), hi.reversed()],
+        vec![hi.clone(), lo.clone()],
+    ] {
+        let mut m = model();
+        let s = m.add_lofted_solid(&sections, 1).unwrap();
+        let shell = m.solid(s).unwrap().shells[0];
+        assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
+        let v = m.shell_volume(shell).unwrap();
+        assert!((v - exact).abs() <= 1e-9 * exact, "{v} vs {exact}");
+    }
+    // three circles, cubic across: a barrel; its mesh is closed and its volume agrees
+    let ring = |r: f64, z: f64| {
+        circle(
+            &Frame::new(DVec3::new(0.0, 0.0, z), DVec3::Z, DVec3::X).unwrap(),
+            r,
+        )
+        .unwrap()
+    };
+    let mut m = model();
+    let s = m
+        .add_lofted_solid(&[ring(2.0, 0.0), ring(3.0, 2.0), ring(2.0, 4.0)], 3)
+        .unwrap();
+    let shell = m.solid(s).unwrap().shells[0];
+    assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
+    let v = m.shell_volume(shell).unwrap();
+    let mesh = m
+        .tessellate_solid(
+            s,
+            &knotwork::tessellate::MeshOptions::new(0.001, 0.5).unwrap(),
+        )
+        .unwrap();
+    let r = mesh.report(&m).unwrap();
+    assert_eq!((r.edges_used_once, r.edges_used_more), (0, 0));
+    assert!(
+        (r.volume - v).abs() <= 0.001 * r.area,
+        "{} vs {v}",
+        r.volume
+    );
+    // bad input
+    let open = line_segment(DVec3::ZERO, DVec3::X).unwrap();
+    assert!(m.add_lofted_solid(&[open.clone(), open], 1).is_err());
+    assert!(m.add_lofted_solid(&[ring(1.0, 0.0)], 1).is_err());
 }

@@ -190,6 +190,27 @@ pub enum SolidFeatureDoc {
         loops: Vec<Vec<CurveDoc>>,
         vector: [f64; 3],
     },
+    /// A closed planar profile (3D NURBS curves in a plane through the axis) turned
+    /// about the axis through `angle` radians (caps below a full turn).
+    RevolvedSolid {
+        profile: Vec<CurveDoc>,
+        axis: AxisDoc,
+        angle: f64,
+    },
+    /// Closed sections (3D NURBS curves; the first and last planar), lofted with
+    /// `degree` across them and capped.
+    LoftedSolid {
+        sections: Vec<CurveDoc>,
+        degree: usize,
+    },
+}
+
+/// An axis: a point and a direction.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisDoc {
+    pub origin: [f64; 3],
+    pub direction: [f64; 3],
 }
 
 /// The whole document.
@@ -757,6 +778,26 @@ impl ModelDoc {
                         ls.push(cs);
                     }
                     m.add_extruded_solid(&ls, v3(*vector))
+                }
+                SolidFeatureDoc::RevolvedSolid {
+                    profile,
+                    axis,
+                    angle,
+                } => {
+                    let mut cs = Vec::with_capacity(profile.len());
+                    for (ci, c) in profile.iter().enumerate() {
+                        cs.push(cx.curve3(&format!("{field}.profile[{ci}]"), c)?);
+                    }
+                    let ax = knotwork::construct::Axis::new(v3(axis.origin), v3(axis.direction))
+                        .map_err(cx.field(format!("{field}.axis")))?;
+                    m.add_revolved_solid(&cs, &ax, *angle)
+                }
+                SolidFeatureDoc::LoftedSolid { sections, degree } => {
+                    let mut cs = Vec::with_capacity(sections.len());
+                    for (ci, c) in sections.iter().enumerate() {
+                        cs.push(cx.curve3(&format!("{field}.sections[{ci}]"), c)?);
+                    }
+                    m.add_lofted_solid(&cs, *degree)
                 }
             };
             built.map_err(cx.field(field))?;

@@ -7,11 +7,13 @@
 //! indices), so a closed shell gives a closed mesh without welding. Faces are meshed in
 //! parallel and assembled in face order: the output is the same for any thread count.
 
+mod classify;
 mod edge;
 mod face;
 mod report;
 mod sampler;
 
+pub use classify::{PointClass, SolidClassifier};
 pub use report::MeshReport;
 
 use crate::math::{DVec2, DVec3, Tolerance};

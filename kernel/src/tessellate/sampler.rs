@@ -118,20 +118,29 @@ impl<'a> Sampler<'a> {
     /// parameter guess `uv` (every iterate is a surface point, so the smallest distance
     /// seen is an upper bound of the true one).
     pub fn distance_from(&self, p: DVec3, uv: DVec2) -> f64 {
+        let (q, _) = self.closest(p, uv);
+        (p - q).length()
+    }
+
+    /// The surface point nearest `p` that Newton's method finds from `uv`, and its
+    /// parameters (the best iterate).
+    pub fn closest(&self, p: DVec3, uv: DVec2) -> (DVec3, DVec2) {
         let ((u0, u1), (v0, v1)) = self.surface.domain();
         let mut x = uv;
-        let mut best = f64::INFINITY;
-        for _ in 0..6 {
+        let mut best = (f64::INFINITY, DVec3::splat(f64::NAN), uv);
+        for _ in 0..8 {
             let d = self.d2(x);
             let r = d[0][0] - p;
-            best = best.min(r.length());
+            if r.length() < best.0 {
+                best = (r.length(), d[0][0], x);
+            }
             let (su, sv) = (d[1][0], d[0][1]);
             let g = DVec2::new(r.dot(su), r.dot(sv));
             let a = su.dot(su) + r.dot(d[2][0]);
             let b = su.dot(sv) + r.dot(d[1][1]);
             let c = sv.dot(sv) + r.dot(d[0][2]);
             let det = a * c - b * b;
-            if det.abs() <= 1e-300 || det.is_nan() || best == 0.0 {
+            if det.abs() <= 1e-300 || det.is_nan() || best.0 == 0.0 {
                 break;
             }
             let step = DVec2::new(c * g.x - b * g.y, a * g.y - b * g.x) / det;
@@ -152,6 +161,6 @@ impl<'a> Sampler<'a> {
                 break;
             }
         }
-        best
+        (best.1, best.2)
     }
 }

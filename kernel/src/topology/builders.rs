@@ -258,7 +258,7 @@ impl Model {
     /// A planar face bounded by one closed edge (a cap), on the plane through `frame`;
     /// `reversed` runs the edge backwards (so the cap's loop is counter-clockwise about
     /// the frame's normal).
-    fn add_cap(
+    pub(crate) fn add_cap(
         &mut self,
         frame: Frame,
         edge: EdgeId,

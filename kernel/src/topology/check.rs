@@ -113,6 +113,22 @@ impl Model {
         Ok(v)
     }
 
+    /// The centroid of the volume a closed shell encloses (divergence theorem).
+    pub fn shell_centroid(&self, shell: ShellId) -> Result<crate::math::DVec3> {
+        let (mut m, mut v) = (crate::math::DVec3::ZERO, 0.0);
+        for &f in &self.shell(shell)?.faces {
+            m += self.face_moment_term(f)?;
+            v += self.face_volume_term(f)?;
+        }
+        if v == 0.0 || !v.is_finite() {
+            return Err(crate::Error::Degenerate {
+                what: "shell",
+                why: "it encloses no volume",
+            });
+        }
+        Ok(m / v)
+    }
+
     /// The total area of a shell's faces.
     pub fn shell_area(&self, shell: ShellId) -> Result<f64> {
         let mut a = 0.0;

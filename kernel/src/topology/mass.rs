@@ -183,4 +183,15 @@ impl Model {
         let sign = if self.face(face)?.reversed { -1.0 } else { 1.0 };
         Ok(sign * self.face_integral(face, |p, su, sv| p.dot(su.cross(sv)) / 3.0)?)
     }
+
+    /// The face's divergence-theorem first-moment terms `∫∫ (x² n_x, y² n_y, z² n_z) / 2
+    /// dA` (oriented like [`Model::face_volume_term`]): summed over a closed shell they
+    /// are `∫ (x, y, z) dV`.
+    pub fn face_moment_term(&self, face: FaceId) -> Result<DVec3> {
+        let sign = if self.face(face)?.reversed { -1.0 } else { 1.0 };
+        let term = |k: usize| {
+            self.face_integral(face, move |p, su, sv| 0.5 * p[k] * p[k] * su.cross(sv)[k])
+        };
+        Ok(DVec3::new(term(0)?, term(1)?, term(2)?) * sign)
+    }
 }

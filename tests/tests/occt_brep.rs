@@ -1,0 +1,201 @@
+//! Faces and solids against OpenCascade: BRepGProp's area, volume and centroid and
+//! BRepBndLib's optimal box of the same shapes (fixture `brep.json`, written by
+//! `tests/reference/generate.py`), and closed forms where there are any.
+
+use knotwork::geometry::{circle, circle_uv, line_segment, Frame};
+use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::nurbs::{NurbsCurve2, NurbsSurface3};
+use knotwork::topology::{FaceId, Model, SolidId, SurfaceGeom};
+use serde_json::Value;
+
+fn fixture() -> Value {
+    let path = format!(
+        "{}/reference/fixtures/brep.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn v3(v: &Value) -> DVec3 {
+    DVec3::new(
+        v[0].as_f64().unwrap(),
+        v[1].as_f64().unwrap(),
+        v[2].as_f64().unwrap(),
+    )
+}
+
+fn sheet(m: &mut Model, holes: &[Value]) -> FaceId {
+    let mut pts = Vec::new();
+    for i in 0..8 {
+        for j in 0..8 {
+            let (fi, fj) = (i as f64, j as f64);
+            pts.push(DVec3::new(
+                10.0 * fi / 7.0,
+                10.0 * fj / 7.0,
+                1.5 * (0.9 * fi).sin() * (0.7 * fj).cos(),
+            ));
+        }
+    }
+    let k = vec![0.0, 0.0, 0.0, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.0, 1.0, 1.0];
+    let s = NurbsSurface3::new(3, 3, k.clone(), k, 8, 8, pts, None).unwrap();
+    let c = [
+        DVec2::ZERO,
+        DVec2::new(1.0, 0.0),
+        DVec2::new(1.0, 1.0),
+        DVec2::new(0.0, 1.0),
+    ];
+    let outer = (0..4)
+        .map(|k| {
+            NurbsCurve2::new(
+                1,
+                vec![0.0, 0.0, 1.0, 1.0],
+                vec![c[k], c[(k + 1) % 4]],
+                None,
+            )
+        })
+        .collect::<knotwork::Result<Vec<_>>>()
+        .unwrap();
+    let mut loops = vec![outer];
+    for h in holes {
+        let (x, y, r) = (
+            h[0].as_f64().unwrap(),
+            h[1].as_f64().unwrap(),
+            h[2].as_f64().unwrap(),
+        );
+        loops.push(vec![circle_uv(DVec2::new(x, y), r, true).unwrap()]);
+    }
+    m.add_trimmed_face(SurfaceGeom::Nurbs(s), &loops).unwrap()
+}
+
+fn plate(m: &mut Model, holes: &[Value]) -> SolidId {
+    let c = [
+        DVec3::ZERO,
+        DVec3::new(60.0, 0.0, 0.0),
+        DVec3::new(60.0, 40.0, 0.0),
+        DVec3::new(0.0, 40.0, 0.0),
+    ];
+    let outer = (0..4)
+        .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
+        .collect();
+    let mut loops = vec![outer];
+    for h in holes {
+        let centre = DVec3::new(h[0].as_f64().unwrap(), h[1].as_f64().unwrap(), 0.0);
+        let f = Frame::new(centre, -DVec3::Z, DVec3::X).unwrap();
+        loops.push(vec![circle(&f, h[2].as_f64().unwrap()).unwrap()]);
+    }
+    m.add_extruded_solid(&loops, DVec3::new(0.0, 0.0, 10.0))
+        .unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1.0)
+}
+
+#[test]
+fn faces_and_solids_match_occt() {
+    let doc = fixture();
+    for c in doc["cases"].as_array().unwrap() {
+        let name = c["name"].as_str().unwrap();
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let w = Frame::WORLD;
+        let faces: Vec<FaceId>;
+        let solid = match name {
+            "trimmed_sheet" => {
+                faces = vec![sheet(&mut m, c["holes"].as_array().unwrap())];
+                None
+            }
+            _ => {
+                let s = match name {
+                    "box_10_20_30" => m.add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)),
+                    "cylinder_r5_h20" => m.add_cylinder(w, 5.0, 20.0),
+                    "cone_r3_h4" => m.add_cone(w, 3.0, 4.0),
+                    "sphere_r10" => m.add_sphere(w, 10.0),
+                    "torus_R10_r3" => m.add_torus(w, 10.0, 3.0),
+                    "plate_with_holes" => Ok(plate(&mut m, c["holes"].as_array().unwrap())),
+                    other => panic!("unknown case {other}"),
+                }
+                .unwrap();
+                let shell = m.solid(s).unwrap().shells[0];
+                faces = m.shell(shell).unwrap().faces.clone();
+                Some(shell)
+            }
+        };
+        let area: f64 = faces.iter().map(|&f| m.face_area(f).unwrap()).sum();
+        let occt_area = c["area"].as_f64().unwrap();
+        assert!(
+            rel(area, occt_area) <= 1e-9,
+            "{name}: area {area} vs OCCT {occt_area}"
+        );
+        if let Some(shell) = solid {
+            assert!(m.check_closed_shell(shell).unwrap().is_empty(), "{name}");
+            let v = m.shell_volume(shell).unwrap();
+            let occt_v = c["volume"].as_f64().unwrap();
+            assert!(
+                rel(v, occt_v) <= 1e-9,
+                "{name}: volume {v} vs OCCT {occt_v}"
+            );
+            let g = m.shell_centroid(shell).unwrap();
+            let occt_g = v3(&c["centroid"]);
+            assert!(
+                (g - occt_g).length() <= 1e-9 * occt_g.length().max(10.0),
+                "{name}: centroid {g} vs {occt_g}"
+            );
+        }
+        // OCCT's optimal box may be widened by its tolerances (1e-7)
+        let b = m.bounding_box(&faces).unwrap();
+        let (lo, hi) = (v3(&c["bbox"][0]), v3(&c["bbox"][1]));
+        assert!(
+            (b.min - lo).abs().max_element() <= 2e-7,
+            "{name}: min {} vs {lo}",
+            b.min
+        );
+        assert!(
+            (b.max - hi).abs().max_element() <= 2e-7,
+            "{name}: max {} vs {hi}",
+            b.max
+        );
+    }
+}
+
+#[test]
+fn mass_properties_match_closed_forms() {
+    let f = Frame::new(
+        DVec3::new(1.0, -2.0, 3.0),
+        DVec3::new(0.2, 0.1, 1.0),
+        DVec3::X,
+    )
+    .unwrap();
+    let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+    // centroids: the sphere and torus at the frame's origin, the cylinder halfway up, the
+    // cone a quarter of the way up
+    let cases: Vec<(SolidId, DVec3)> = vec![
+        (m.add_sphere(f, 10.0).unwrap(), f.origin()),
+        (m.add_torus(f, 10.0, 3.0).unwrap(), f.origin()),
+        (
+            m.add_cylinder(f, 5.0, 20.0).unwrap(),
+            f.point(0.0, 0.0, 10.0),
+        ),
+        (m.add_cone(f, 3.0, 4.0).unwrap(), f.point(0.0, 0.0, 1.0)),
+    ];
+    for (s, want) in cases {
+        let shell = m.solid(s).unwrap().shells[0];
+        let g = m.shell_centroid(shell).unwrap();
+        assert!((g - want).length() <= 1e-9 * 10.0, "{g} vs {want}");
+    }
+    // the sphere's box: centre +- r along each axis, exactly
+    let mut m2 = Model::new(Tolerance::new(1e-7).unwrap());
+    let s = m2.add_sphere(f, 10.0).unwrap();
+    let shell = m2.solid(s).unwrap().shells[0];
+    let faces = m2.shell(shell).unwrap().faces.clone();
+    let b = m2.bounding_box(&faces).unwrap();
+    assert!(
+        (b.min - (f.origin() - DVec3::splat(10.0))).length() <= 1e-9 * 10.0,
+        "{:?}",
+        b
+    );
+    assert!(
+        (b.max - (f.origin() + DVec3::splat(10.0))).length() <= 1e-9 * 10.0,
+        "{:?}",
+        b
+    );
+}
