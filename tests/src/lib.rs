@@ -191,3 +191,43 @@ pub fn surface_deviation(a: &NurbsSurface3, b: &NurbsSurface3, n: usize) -> f64 
 pub fn hpoint(p: DVec3, w: f64) -> DVec4 {
     DVec4::new(p.x * w, p.y * w, p.z * w, w)
 }
+
+/// The bumpy bicubic sheet of the `mesh_trimmed` workload: 8 x 8 control points
+/// `(10 i / 7, 10 j / 7, 1.5 sin(0.9 i) cos(0.7 j))`, clamped uniform knots, 5 spans.
+pub fn bumpy_sheet() -> NurbsSurface3 {
+    let mut pts = Vec::with_capacity(64);
+    for i in 0..8 {
+        for j in 0..8 {
+            let (fi, fj) = (i as f64, j as f64);
+            pts.push(DVec3::new(
+                10.0 * fi / 7.0,
+                10.0 * fj / 7.0,
+                1.5 * (0.9 * fi).sin() * (0.7 * fj).cos(),
+            ));
+        }
+    }
+    let k = vec![0.0, 0.0, 0.0, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.0, 1.0, 1.0];
+    NurbsSurface3::new(3, 3, k.clone(), k, 8, 8, pts, None).expect("the sheet is valid")
+}
+
+/// The boundary of the uv rectangle `lo..hi` as four straight pcurves on `[0, 1]`,
+/// counter-clockwise from `lo`.
+pub fn rectangle_loop(lo: glam::DVec2, hi: glam::DVec2) -> Vec<knotwork::nurbs::NurbsCurve2> {
+    let c = [
+        lo,
+        glam::DVec2::new(hi.x, lo.y),
+        hi,
+        glam::DVec2::new(lo.x, hi.y),
+    ];
+    (0..4)
+        .map(|k| {
+            knotwork::nurbs::NurbsCurve2::new(
+                1,
+                vec![0.0, 0.0, 1.0, 1.0],
+                vec![c[k], c[(k + 1) % 4]],
+                None,
+            )
+            .expect("a segment is a valid curve")
+        })
+        .collect()
+}

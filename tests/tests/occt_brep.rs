@@ -4,7 +4,6 @@
 
 use knotwork::geometry::{circle, circle_uv, line_segment, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
-use knotwork::nurbs::{NurbsCurve2, NurbsSurface3};
 use knotwork::topology::{FaceId, Model, SolidId, SurfaceGeom};
 use serde_json::Value;
 
@@ -25,36 +24,8 @@ fn v3(v: &Value) -> DVec3 {
 }
 
 fn sheet(m: &mut Model, holes: &[Value]) -> FaceId {
-    let mut pts = Vec::new();
-    for i in 0..8 {
-        for j in 0..8 {
-            let (fi, fj) = (i as f64, j as f64);
-            pts.push(DVec3::new(
-                10.0 * fi / 7.0,
-                10.0 * fj / 7.0,
-                1.5 * (0.9 * fi).sin() * (0.7 * fj).cos(),
-            ));
-        }
-    }
-    let k = vec![0.0, 0.0, 0.0, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.0, 1.0, 1.0];
-    let s = NurbsSurface3::new(3, 3, k.clone(), k, 8, 8, pts, None).unwrap();
-    let c = [
-        DVec2::ZERO,
-        DVec2::new(1.0, 0.0),
-        DVec2::new(1.0, 1.0),
-        DVec2::new(0.0, 1.0),
-    ];
-    let outer = (0..4)
-        .map(|k| {
-            NurbsCurve2::new(
-                1,
-                vec![0.0, 0.0, 1.0, 1.0],
-                vec![c[k], c[(k + 1) % 4]],
-                None,
-            )
-        })
-        .collect::<knotwork::Result<Vec<_>>>()
-        .unwrap();
+    let s = knotwork_tests::bumpy_sheet();
+    let outer = knotwork_tests::rectangle_loop(DVec2::ZERO, DVec2::ONE);
     let mut loops = vec![outer];
     for h in holes {
         let (x, y, r) = (

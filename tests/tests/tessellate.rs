@@ -6,7 +6,6 @@
 
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
-use knotwork::nurbs::{NurbsCurve2, NurbsSurface3};
 use knotwork::tessellate::{Mesh, MeshOptions, MeshReport};
 use knotwork::topology::{FaceId, Model, SolidId, SurfaceGeom};
 use proptest::prelude::*;
@@ -139,36 +138,8 @@ fn output_is_the_same_for_any_thread_count() {
 
 /// The `mesh_trimmed` face: a bumpy bicubic sheet over the unit square with three holes.
 fn trimmed_face(m: &mut Model, holes: &[(f64, f64, f64)]) -> FaceId {
-    let mut pts = Vec::new();
-    for i in 0..8 {
-        for j in 0..8 {
-            let (fi, fj) = (i as f64, j as f64);
-            pts.push(DVec3::new(
-                10.0 * fi / 7.0,
-                10.0 * fj / 7.0,
-                1.5 * (0.9 * fi).sin() * (0.7 * fj).cos(),
-            ));
-        }
-    }
-    let k = vec![0.0, 0.0, 0.0, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.0, 1.0, 1.0];
-    let s = NurbsSurface3::new(3, 3, k.clone(), k, 8, 8, pts, None).unwrap();
-    let c = [
-        DVec2::ZERO,
-        DVec2::new(1.0, 0.0),
-        DVec2::new(1.0, 1.0),
-        DVec2::new(0.0, 1.0),
-    ];
-    let outer = (0..4)
-        .map(|k| {
-            NurbsCurve2::new(
-                1,
-                vec![0.0, 0.0, 1.0, 1.0],
-                vec![c[k], c[(k + 1) % 4]],
-                None,
-            )
-        })
-        .collect::<knotwork::Result<Vec<_>>>()
-        .unwrap();
+    let s = knotwork_tests::bumpy_sheet();
+    let outer = knotwork_tests::rectangle_loop(DVec2::ZERO, DVec2::ONE);
     let mut loops = vec![outer];
     for &(x, y, r) in holes {
         loops.push(vec![circle_uv(DVec2::new(x, y), r, true).unwrap()]);

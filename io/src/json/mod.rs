@@ -11,8 +11,7 @@ pub use features::{AxisDoc, FeatureDoc, FrameDoc, FrameRuleDoc, ParametricDoc, F
 pub use geometry::{parse_geometry, read_geometry, to_json, Geometry, GeometryDoc};
 pub use model::{
     model_doc, model_to_json, parse_model, read_model, CoedgeDoc, CurveDoc, EdgeDoc, FaceDoc,
-    ModelDoc, ModelFrame, ShellDoc, SolidDoc, SolidFeatureDoc, SurfaceDoc, Units, VertexDoc,
-    MODEL_VERSION,
+    ModelDoc, ShellDoc, SolidDoc, SolidFeatureDoc, SurfaceDoc, Units, VertexDoc, MODEL_VERSION,
 };
 
 use crate::IoError;

@@ -11,6 +11,7 @@
 //! written and read back is equal to the original. `features` are solids built from
 //! constructors when the document is read (they are written back as the B-rep they made).
 
+use super::features::{AxisDoc, FrameDoc};
 use super::geometry::{Geometry, GeometryDoc};
 use crate::IoError;
 use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
@@ -35,15 +36,6 @@ pub enum Units {
     Inch,
 }
 
-/// A frame: origin and unit, orthogonal z and x axes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ModelFrame {
-    pub origin: [f64; 3],
-    pub z: [f64; 3],
-    pub x: [f64; 3],
-}
-
 /// A curve an edge lies on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
@@ -62,7 +54,7 @@ pub enum CurveDoc {
     },
     /// `origin + major cos t x + minor sin t y` of the frame.
     Ellipse {
-        frame: ModelFrame,
+        frame: FrameDoc,
         major: f64,
         minor: f64,
     },
@@ -87,23 +79,23 @@ pub enum SurfaceDoc {
         weights: Option<Vec<Vec<f64>>>,
     },
     Plane {
-        frame: ModelFrame,
+        frame: FrameDoc,
     },
     Cylinder {
-        frame: ModelFrame,
+        frame: FrameDoc,
         radius: f64,
     },
     Cone {
-        frame: ModelFrame,
+        frame: FrameDoc,
         radius: f64,
         semi_angle: f64,
     },
     Sphere {
-        frame: ModelFrame,
+        frame: FrameDoc,
         radius: f64,
     },
     Torus {
-        frame: ModelFrame,
+        frame: FrameDoc,
         major: f64,
         minor: f64,
     },
@@ -166,21 +158,21 @@ pub enum SolidFeatureDoc {
         max: [f64; 3],
     },
     CylinderSolid {
-        frame: ModelFrame,
+        frame: FrameDoc,
         radius: f64,
         height: f64,
     },
     ConeSolid {
-        frame: ModelFrame,
+        frame: FrameDoc,
         radius: f64,
         height: f64,
     },
     SphereSolid {
-        frame: ModelFrame,
+        frame: FrameDoc,
         radius: f64,
     },
     TorusSolid {
-        frame: ModelFrame,
+        frame: FrameDoc,
         major: f64,
         minor: f64,
     },
@@ -203,14 +195,6 @@ pub enum SolidFeatureDoc {
         sections: Vec<CurveDoc>,
         degree: usize,
     },
-}
-
-/// An axis: a point and a direction.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AxisDoc {
-    pub origin: [f64; 3],
-    pub direction: [f64; 3],
 }
 
 /// The whole document.
@@ -280,7 +264,7 @@ impl Cx<'_> {
         }
     }
 
-    fn frame(&self, field: &str, f: &ModelFrame) -> Result<Frame, IoError> {
+    fn frame(&self, field: &str, f: &FrameDoc) -> Result<Frame, IoError> {
         Frame::from_axes(v3(f.origin), v3(f.z), v3(f.x)).map_err(self.field(field))
     }
 
@@ -373,16 +357,17 @@ impl Cx<'_> {
     }
 }
 
-fn frame_doc(f: &Frame) -> ModelFrame {
-    ModelFrame {
+fn frame_doc(f: &Frame) -> FrameDoc {
+    FrameDoc {
         origin: f.origin().to_array(),
         z: f.z().to_array(),
         x: f.x().to_array(),
     }
 }
 
-fn curve2_doc(c: &NurbsCurve2) -> CurveDoc {
-    match GeometryDoc::from_geometry(&Geometry::Curve2(c.clone())) {
+/// The model form of a NURBS curve document (2D for pcurves, 3D for edges).
+fn nurbs_curve_doc(g: Geometry) -> CurveDoc {
+    match GeometryDoc::from_geometry(&g) {
         GeometryDoc::NurbsCurve {
             degree,
             knots,
@@ -394,26 +379,17 @@ fn curve2_doc(c: &NurbsCurve2) -> CurveDoc {
             control_points,
             weights,
         },
-        // from_geometry maps a curve to a curve document
+        // callers pass curves, and a curve's document is a curve document
         GeometryDoc::NurbsSurface { .. } => unreachable!("a curve's document is a curve"),
     }
 }
 
+fn curve2_doc(c: &NurbsCurve2) -> CurveDoc {
+    nurbs_curve_doc(Geometry::Curve2(c.clone()))
+}
+
 fn curve3_doc(c: &NurbsCurve3) -> CurveDoc {
-    match GeometryDoc::from_geometry(&Geometry::Curve3(c.clone())) {
-        GeometryDoc::NurbsCurve {
-            degree,
-            knots,
-            control_points,
-            weights,
-        } => CurveDoc::NurbsCurve {
-            degree,
-            knots,
-            control_points,
-            weights,
-        },
-        GeometryDoc::NurbsSurface { .. } => unreachable!("a curve's document is a curve"),
-    }
+    nurbs_curve_doc(Geometry::Curve3(c.clone()))
 }
 
 fn surface_doc(s: &SurfaceGeom) -> SurfaceDoc {
