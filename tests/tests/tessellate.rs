@@ -377,3 +377,15 @@ fn points_in_the_holes_of_the_bracket_are_outside() {
         assert_eq!(c.classify(p).unwrap(), want, "{p}");
     }
 }
+
+#[test]
+fn meshes_too_fine_to_hold_are_errors_not_aborts() {
+    // a sphere the size of the solar system at a micrometre: far beyond any face's budget
+    // (its model tolerance fits its size: 1e12 carries about 1e-4 of rounding)
+    let mut m = Model::new(Tolerance::new(1e-3).unwrap());
+    let s = m.add_sphere(Frame::WORLD, 1e12).unwrap();
+    let e = m
+        .tessellate_solid(s, &MeshOptions::new(1e-6, 0.5).unwrap())
+        .unwrap_err();
+    assert!(matches!(e, knotwork::Error::TooLarge { .. }), "{e}");
+}

@@ -169,6 +169,17 @@ impl Model {
         }
         let total = *cum.last().unwrap_or(&0.0);
         let min_segments = if e.start == e.end { 3 } else { 1 };
+        if total.is_nan() || total > super::face::MAX_FACE_POINTS as f64 {
+            return Err(crate::Error::TooLarge {
+                what: "chords of one edge's mesh",
+                count: if total.is_finite() {
+                    total as usize
+                } else {
+                    usize::MAX
+                },
+                max: super::face::MAX_FACE_POINTS,
+            });
+        }
         let n = (total.ceil() as usize).max(min_segments);
         let mut params = Vec::with_capacity(n + 1);
         params.push(a);

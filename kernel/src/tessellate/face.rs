@@ -404,7 +404,7 @@ fn rows(
     lo: DVec2,
     hi: DVec2,
     o: &MeshOptions,
-) -> (Vec<Row>, PlaneMap, f64) {
+) -> Result<(Vec<Row>, PlaneMap, f64)> {
     let (ku, kv) = surface_knots(surface);
     let us = fine_samples(lo.x, hi.x, &ku);
     let vs = fine_samples(lo.y, hi.y, &kv);
@@ -432,9 +432,22 @@ fn rows(
     let cv = cumulative(&vs, &across);
     let total = cv[cv.len() - 1];
     if !(total.is_finite() && total > 1e-9) {
-        return (Vec::new(), plane, kappa);
+        return Ok((Vec::new(), plane, kappa));
+    }
+    let too_many = |count: f64| Error::TooLarge {
+        what: "points of one face's mesh",
+        count: if count.is_finite() {
+            count as usize
+        } else {
+            usize::MAX
+        },
+        max: MAX_FACE_POINTS,
+    };
+    if total > MAX_FACE_POINTS as f64 {
+        return Err(too_many(total));
     }
     let n = total.ceil() as usize;
+    let mut points = 0.0;
     let levels: Vec<f64> = (0..=n)
         .map(|k| {
             if k == 0 {
@@ -455,6 +468,10 @@ fn rows(
             .collect();
         let cu = cumulative(&us, &along);
         let tu = cu[cu.len() - 1];
+        points += tu.ceil();
+        if points.is_nan() || points > MAX_FACE_POINTS as f64 {
+            return Err(too_many(points));
+        }
         let m = (tu.ceil() as usize).max(1);
         let shift = if k % 2 == 1 { 0.5 } else { 0.0 };
         let mut row_us = Vec::with_capacity(m + 2);
@@ -474,7 +491,7 @@ fn rows(
             us: row_us,
         });
     }
-    (out, plane, kappa)
+    Ok((out, plane, kappa))
 }
 
 /// The row's points inside the loops (even-odd rule) and clear of the boundary.
@@ -678,7 +695,7 @@ pub(super) fn mesh_face(
         // flat: the boundary alone triangulates it exactly
         (Vec::new(), PlaneMap::identity(), 0.0)
     } else {
-        rows(&sampler, surface, lo, hi, o)
+        rows(&sampler, surface, lo, hi, o)?
     };
     let segs = segments(&loops);
     let mut row_points: Vec<(f64, Vec<DVec2>)> = Vec::with_capacity(rows.len());
