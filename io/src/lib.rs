@@ -3,6 +3,7 @@
 //!
 //! - [`json`]: the JSON forms of curves and surfaces (`docs/format.md`).
 //! - [`bpt`]: Bezier patch files (Newell's teapot format).
+//! - [`step`]: STEP Part 21 files (the exchange structure so far).
 //! - [`mesh`]: mesh export (STL, OBJ, PLY, glb).
 //! - [`atomic`]: writing a file so that readers never see a half-written one.
 
@@ -11,5 +12,6 @@ pub mod bpt;
 mod error;
 pub mod json;
 pub mod mesh;
+pub mod step;
 
 pub use error::IoError;
