@@ -65,7 +65,7 @@ fn add_loop(m: &mut Model, pcurves: &[NurbsCurve2]) -> LoopId {
         coedges.push(Coedge {
             edge: e,
             reversed: false,
-            pcurve: pc.clone(),
+            pcurve: pc.clone().into(),
         });
     }
     m.add_loop(coedges).unwrap()
@@ -276,7 +276,7 @@ fn pcurves_must_follow_their_edges() {
         .add_loop(vec![Coedge {
             edge: e,
             reversed: false,
-            pcurve: pc,
+            pcurve: pc.into(),
         }])
         .unwrap();
     let outer = add_loop(&mut m, &square(0.0, 10.0, true));
@@ -330,7 +330,7 @@ fn trimmed_area_on_a_curved_surface() {
         .add_loop(vec![Coedge {
             edge: e,
             reversed: false,
-            pcurve: pc,
+            pcurve: pc.into(),
         }])
         .unwrap();
     let f = m.add_face(sid, l, vec![], false).unwrap();

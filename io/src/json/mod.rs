@@ -11,7 +11,8 @@ pub use features::{AxisDoc, FeatureDoc, FrameDoc, FrameRuleDoc, ParametricDoc, F
 pub use geometry::{parse_geometry, read_geometry, to_json, Geometry, GeometryDoc};
 pub use model::{
     model_doc, model_to_json, parse_model, read_model, CoedgeDoc, CurveDoc, EdgeDoc, FaceDoc,
-    ModelDoc, ShellDoc, SolidDoc, SolidFeatureDoc, SurfaceDoc, Units, VertexDoc, MODEL_VERSION,
+    ModelDoc, PcurveDoc, ShellDoc, SolidDoc, SolidFeatureDoc, SurfaceDoc, Units, VertexDoc,
+    MODEL_VERSION,
 };
 
 use crate::IoError;

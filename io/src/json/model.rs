@@ -15,10 +15,11 @@ use super::features::{AxisDoc, FrameDoc};
 use super::geometry::{Geometry, GeometryDoc};
 use crate::IoError;
 use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
+use knotwork::math::DVec2;
 use knotwork::math::{DVec3, Tolerance};
-use knotwork::nurbs::{NurbsCurve2, NurbsCurve3};
+use knotwork::nurbs::NurbsCurve3;
 use knotwork::topology::{
-    Coedge, CurveGeom, CurveId, CurveOnSurface, EdgeId, FaceId, LoopId, Model, ShellId,
+    Coedge, CurveGeom, CurveId, CurveOnSurface, EdgeId, FaceId, LoopId, Model, Pcurve, ShellId,
     SurfaceGeom, SurfaceId, VertexId,
 };
 use serde::{Deserialize, Serialize};
@@ -58,10 +59,40 @@ pub enum CurveDoc {
         major: f64,
         minor: f64,
     },
-    /// `S(c(t))`: surface `surface` (an index) along the 2D NURBS `pcurve`.
+    /// `S(c(t))`: surface `surface` (an index) along the 2D `pcurve`.
     OnSurface {
         surface: usize,
-        pcurve: Box<CurveDoc>,
+        pcurve: Box<PcurveDoc>,
+    },
+}
+
+/// A curve in a face's parameter plane.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PcurveDoc {
+    /// 2D control points.
+    NurbsCurve {
+        degree: usize,
+        knots: Vec<f64>,
+        control_points: Vec<Vec<f64>>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        weights: Option<Vec<f64>>,
+    },
+    /// `origin + t direction`, `t` in `domain`.
+    #[serde(rename = "line_2d")]
+    Line2d {
+        origin: [f64; 2],
+        direction: [f64; 2],
+        domain: [f64; 2],
+    },
+    /// `center + radius (cos a, sin a)`, `a = phase + rate t`, `t` in `domain`.
+    #[serde(rename = "circle_2d")]
+    Circle2d {
+        center: [f64; 2],
+        radius: f64,
+        phase: f64,
+        rate: f64,
+        domain: [f64; 2],
     },
 }
 
@@ -123,7 +154,7 @@ pub struct EdgeDoc {
 pub struct CoedgeDoc {
     pub edge: usize,
     pub reversed: bool,
-    pub pcurve: CurveDoc,
+    pub pcurve: PcurveDoc,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -287,10 +318,41 @@ impl Cx<'_> {
         .to_geometry(&format!("{} ({field})", self.path))
     }
 
-    fn curve2(&self, field: &str, doc: &CurveDoc) -> Result<NurbsCurve2, IoError> {
-        match self.nurbs_curve(field, doc)? {
-            Geometry::Curve2(c) => Ok(c),
-            _ => Err(self.shape(field, "a pcurve needs 2D control points")),
+    fn pcurve(&self, field: &str, doc: &PcurveDoc) -> Result<Pcurve, IoError> {
+        let v2 = |a: [f64; 2]| DVec2::new(a[0], a[1]);
+        match doc {
+            PcurveDoc::NurbsCurve {
+                degree,
+                knots,
+                control_points,
+                weights,
+            } => {
+                let g = GeometryDoc::NurbsCurve {
+                    degree: *degree,
+                    knots: knots.clone(),
+                    control_points: control_points.clone(),
+                    weights: weights.clone(),
+                }
+                .to_geometry(&format!("{} ({field})", self.path))?;
+                match g {
+                    Geometry::Curve2(c) => Ok(Pcurve::Nurbs(c)),
+                    _ => Err(self.shape(field, "a pcurve needs 2D control points")),
+                }
+            }
+            PcurveDoc::Line2d {
+                origin,
+                direction,
+                domain,
+            } => Pcurve::line(v2(*origin), v2(*direction), (domain[0], domain[1]))
+                .map_err(self.field(field)),
+            PcurveDoc::Circle2d {
+                center,
+                radius,
+                phase,
+                rate,
+                domain,
+            } => Pcurve::circle(v2(*center), *radius, *phase, *rate, (domain[0], domain[1]))
+                .map_err(self.field(field)),
         }
     }
 
@@ -384,8 +446,45 @@ fn nurbs_curve_doc(g: Geometry) -> CurveDoc {
     }
 }
 
-fn curve2_doc(c: &NurbsCurve2) -> CurveDoc {
-    nurbs_curve_doc(Geometry::Curve2(c.clone()))
+fn pcurve_doc(c: &Pcurve) -> PcurveDoc {
+    match c {
+        Pcurve::Nurbs(n) => match nurbs_curve_doc(Geometry::Curve2(n.clone())) {
+            CurveDoc::NurbsCurve {
+                degree,
+                knots,
+                control_points,
+                weights,
+            } => PcurveDoc::NurbsCurve {
+                degree,
+                knots,
+                control_points,
+                weights,
+            },
+            _ => unreachable!("a NURBS curve's document is a NURBS curve document"),
+        },
+        Pcurve::Line {
+            origin,
+            direction,
+            domain,
+        } => PcurveDoc::Line2d {
+            origin: origin.to_array(),
+            direction: direction.to_array(),
+            domain: [domain.0, domain.1],
+        },
+        Pcurve::Circle {
+            center,
+            radius,
+            phase,
+            rate,
+            domain,
+        } => PcurveDoc::Circle2d {
+            center: center.to_array(),
+            radius: *radius,
+            phase: *phase,
+            rate: *rate,
+            domain: [domain.0, domain.1],
+        },
+    }
 }
 
 fn curve3_doc(c: &NurbsCurve3) -> CurveDoc {
@@ -480,7 +579,7 @@ pub fn model_doc(m: &Model, units: Units) -> Result<ModelDoc, IoError> {
                     })?;
                 CurveDoc::OnSurface {
                     surface,
-                    pcurve: Box::new(curve2_doc(&on.pcurve)),
+                    pcurve: Box::new(pcurve_doc(&on.pcurve)),
                 }
             }
         });
@@ -512,7 +611,7 @@ pub fn model_doc(m: &Model, units: Units) -> Result<ModelDoc, IoError> {
                 .map(|c| CoedgeDoc {
                     edge: c.edge.index(),
                     reversed: c.reversed,
-                    pcurve: curve2_doc(&c.pcurve),
+                    pcurve: pcurve_doc(&c.pcurve),
                 })
                 .collect(),
         );
@@ -623,7 +722,7 @@ impl ModelDoc {
                     )?;
                     CurveGeom::OnSurface(Box::new(CurveOnSurface {
                         surface: surfaces[k as usize].clone(),
-                        pcurve: cx.curve2(&format!("{field}.pcurve"), pcurve)?,
+                        pcurve: cx.pcurve(&format!("{field}.pcurve"), pcurve)?,
                     }))
                 }
             };
@@ -656,7 +755,7 @@ impl ModelDoc {
                 coedges.push(Coedge {
                     edge: EdgeId::from_index(e as usize),
                     reversed: c.reversed,
-                    pcurve: cx.curve2(&format!("{f}.pcurve"), &c.pcurve)?,
+                    pcurve: cx.pcurve(&format!("{f}.pcurve"), &c.pcurve)?,
                 });
             }
             m.add_loop(coedges)

@@ -4,12 +4,11 @@
 
 use super::{MeshOptions, REFINE_SHARE};
 use crate::math::{DVec2, DVec3};
-use crate::nurbs::NurbsCurve2;
 use crate::topology::{CurveGeom, EdgeId, Model, SurfaceGeom};
 use crate::Result;
 
 /// A face's view of an edge: its surface and the edge's pcurve on it.
-pub(super) type EdgeUse<'a> = (&'a SurfaceGeom, &'a NurbsCurve2);
+pub(super) type EdgeUse<'a> = (&'a SurfaceGeom, &'a crate::topology::Pcurve);
 
 /// The unit surface normal along the pcurve at `t` (unoriented; `None` at a pole).
 fn use_normal((s, c): EdgeUse, t: f64) -> Option<DVec3> {

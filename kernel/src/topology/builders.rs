@@ -71,7 +71,7 @@ impl Model {
                 coedges.push(Coedge {
                     edge,
                     reversed,
-                    pcurve,
+                    pcurve: pcurve.into(),
                 });
             }
             let l = self.add_loop(coedges)?;
@@ -155,7 +155,8 @@ impl Model {
                         vec![r.0, r.0, r.1, r.1],
                         vec![DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)],
                         None,
-                    )?,
+                    )?
+                    .into(),
                 },
             )))
         };
@@ -232,22 +233,22 @@ impl Model {
             Coedge {
                 edge: eids[0],
                 reversed: false,
-                pcurve: line((u0, v0), (u1, v0), ranges[0])?,
+                pcurve: line((u0, v0), (u1, v0), ranges[0])?.into(),
             },
             Coedge {
                 edge: eids[1],
                 reversed: false,
-                pcurve: line((u1, v0), (u1, v1), ranges[1])?,
+                pcurve: line((u1, v0), (u1, v1), ranges[1])?.into(),
             },
             Coedge {
                 edge: eids[2],
                 reversed: true,
-                pcurve: line((u0, v1), (u1, v1), ranges[2])?,
+                pcurve: line((u0, v1), (u1, v1), ranges[2])?.into(),
             },
             Coedge {
                 edge: eids[3],
                 reversed: true,
-                pcurve: line((u0, v0), (u0, v1), ranges[3])?,
+                pcurve: line((u0, v0), (u0, v1), ranges[3])?.into(),
             },
         ];
         let sid = self.add_surface(surface);
@@ -291,37 +292,64 @@ impl Model {
         let l = self.add_loop(vec![Coedge {
             edge,
             reversed,
+            pcurve: pcurve.into(),
+        }])?;
+        self.add_face(sid, l, vec![], false)
+    }
+
+    /// A planar cap on the circle edge `edge` (an iso-curve of a surface of revolution
+    /// about `frame`'s z axis at height `height`, parametrized by angle from the frame's x
+    /// axis): the cap's pcurve is the angle-parametrized circle; `bottom` caps face down
+    /// the axis.
+    fn add_circle_cap(
+        &mut self,
+        frame: Frame,
+        height: f64,
+        radius: f64,
+        edge: EdgeId,
+        bottom: bool,
+    ) -> Result<super::ids::FaceId> {
+        let centre = frame.origin() + frame.z() * height;
+        let normal = if bottom { -frame.z() } else { frame.z() };
+        let cap = Frame::new(centre, normal, frame.x())?;
+        let range = self.edge(edge)?.range;
+        // seen from below, the angle runs clockwise
+        let rate = if bottom { -1.0 } else { 1.0 };
+        let pcurve = super::pcurve::Pcurve::circle(DVec2::ZERO, radius, 0.0, rate, range)?;
+        let sid = self.add_surface(SurfaceGeom::Plane(Plane { frame: cap }));
+        let l = self.add_loop(vec![Coedge {
+            edge,
+            reversed: bottom,
             pcurve,
         }])?;
         self.add_face(sid, l, vec![], false)
     }
 
     /// The closed cylinder of `radius` and `height` on the z axis of `frame` (from its
-    /// origin up): a lateral face with a seam and two planar caps.
+    /// origin up): a lateral face on the analytic cylinder with a seam, and two planar
+    /// caps trimmed by angle-parametrized circles.
     pub fn add_cylinder(&mut self, frame: Frame, radius: f64, height: f64) -> Result<SolidId> {
-        use crate::geometry::{Cylinder, ParametricSurface};
+        use crate::geometry::Cylinder;
         if !(height.is_finite() && height > 0.0) {
             return Err(Error::Degenerate {
                 what: "cylinder",
                 why: "the height must be positive and finite",
             });
         }
-        let lateral =
-            Cylinder::new(frame, radius)?.to_nurbs((0.0, std::f64::consts::TAU), (0.0, height))?;
-        let (side, e) = self.add_closed_patch(lateral)?;
-        let bottom = Frame::new(frame.origin(), -frame.z(), frame.x())?;
-        let top = Frame::new(frame.origin() + frame.z() * height, frame.z(), frame.x())?;
-        let b = self.add_cap(bottom, e[0], true)?;
-        let t = self.add_cap(top, e[2], false)?;
+        let lateral = SurfaceGeom::Cylinder(Cylinder::new(frame, radius)?);
+        let (side, e) =
+            self.add_closed_box_face(lateral, ((0.0, std::f64::consts::TAU), (0.0, height)))?;
+        let b = self.add_circle_cap(frame, 0.0, radius, e[0], true)?;
+        let t = self.add_circle_cap(frame, height, radius, e[2], false)?;
         let shell = self.add_shell(vec![side, b, t])?;
         self.add_solid(vec![shell])
     }
 
     /// The closed cone of base `radius` and `height` on the z axis of `frame` (base at its
-    /// origin, apex above): a lateral face with a seam and a pole at the apex, and a
-    /// planar base.
+    /// origin, apex above): a lateral face on the analytic cone with a seam and a pole at
+    /// the apex, and a planar base.
     pub fn add_cone(&mut self, frame: Frame, radius: f64, height: f64) -> Result<SolidId> {
-        use crate::geometry::{Cone, ParametricSurface};
+        use crate::geometry::Cone;
         if !(height.is_finite() && height > 0.0 && radius.is_finite() && radius > 0.0) {
             return Err(Error::Degenerate {
                 what: "cone",
@@ -330,11 +358,10 @@ impl Model {
         }
         let semi = -(radius / height).atan();
         let slant = radius.hypot(height);
-        let lateral =
-            Cone::new(frame, radius, semi)?.to_nurbs((0.0, std::f64::consts::TAU), (0.0, slant))?;
-        let (side, e) = self.add_closed_patch(lateral)?;
-        let bottom = Frame::new(frame.origin(), -frame.z(), frame.x())?;
-        let b = self.add_cap(bottom, e[0], true)?;
+        let lateral = SurfaceGeom::Cone(Cone::new(frame, radius, semi)?);
+        let (side, e) =
+            self.add_closed_box_face(lateral, ((0.0, std::f64::consts::TAU), (0.0, slant)))?;
+        let b = self.add_circle_cap(frame, 0.0, radius, e[0], true)?;
         let shell = self.add_shell(vec![side, b])?;
         self.add_solid(vec![shell])
     }

@@ -2,7 +2,7 @@
 
 use crate::geometry::{Cone, Cylinder, Ellipse, Line, ParametricSurface, Plane, Sphere, Torus};
 use crate::math::DVec3;
-use crate::nurbs::{NurbsCurve2, NurbsCurve3, NurbsSurface3};
+use crate::nurbs::{NurbsCurve3, NurbsSurface3};
 use crate::Result;
 
 /// A surface a face can lie on.
@@ -102,14 +102,22 @@ pub enum CurveGeom {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveOnSurface {
     pub surface: SurfaceGeom,
-    pub pcurve: NurbsCurve2,
+    pub pcurve: super::pcurve::Pcurve,
 }
 
 impl CurveOnSurface {
     /// `S(c(t))` and its first two derivatives by the chain rule.
     pub fn derivatives2(&self, t: f64) -> Result<[DVec3; 3]> {
-        self.pcurve.knots().check_parameter(t)?;
-        let c = self.pcurve.derivatives2_clamped(t);
+        let c = match &self.pcurve {
+            super::pcurve::Pcurve::Nurbs(n) => {
+                n.knots().check_parameter(t)?;
+                n.derivatives2_clamped(t)
+            }
+            other => {
+                let d = other.derivatives(t, 2)?;
+                [d[0], d[1], d[2]]
+            }
+        };
         let s = self.surface.derivatives2_clamped(c[0].x, c[0].y);
         let (du, dv) = (c[1].x, c[1].y);
         let d1 = s[1][0] * du + s[0][1] * dv;

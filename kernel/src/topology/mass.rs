@@ -8,9 +8,9 @@
 use super::geom::SurfaceGeom;
 use super::ids::FaceId;
 use super::model::Model;
+use super::pcurve::Pcurve;
 use super::trim::Traversal;
 use crate::math::{gauss_legendre, DVec3};
-use crate::nurbs::NurbsCurve2;
 use crate::Result;
 
 /// Gauss points in u per piece and in v per interval.
@@ -20,7 +20,7 @@ const SCAN: usize = 32;
 
 /// A monotone-in-u piece of a pcurve: parameters `t0 < t1`, with `u(t0) != u(t1)`.
 struct Piece<'a> {
-    curve: &'a NurbsCurve2,
+    curve: &'a Pcurve,
     t: (f64, f64),
     u: (f64, f64),
 }
@@ -47,12 +47,7 @@ fn monotone_pieces<'a>(t: &Traversal<'a>, out: &mut Vec<Piece<'a>>, breaks: &mut
     let c = t.curve;
     let (a, b) = t.range;
     let mut cuts = vec![a];
-    cuts.extend(
-        c.knots()
-            .interior_breakpoints()
-            .into_iter()
-            .filter(|&k| k > a && k < b),
-    );
+    cuts.extend(c.breakpoints().into_iter().filter(|&k| k > a && k < b));
     cuts.push(b);
     let du = |s: f64| c.derivatives(s, 1).map(|d| d[1].x).unwrap_or(0.0);
     let mut ts = vec![a];

@@ -30,7 +30,7 @@ pub struct Edge {
 pub struct Coedge {
     pub edge: EdgeId,
     pub reversed: bool,
-    pub pcurve: NurbsCurve2,
+    pub pcurve: super::pcurve::Pcurve,
 }
 
 /// A closed chain of edge uses.
@@ -399,7 +399,7 @@ impl Model {
             coedges.push(Coedge {
                 edge: eid,
                 reversed,
-                pcurve,
+                pcurve: pcurve.into(),
             });
         }
         let l = self.add_loop(coedges)?;

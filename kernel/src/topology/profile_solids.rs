@@ -145,22 +145,24 @@ impl Model {
                     Coedge {
                         edge: eb,
                         reversed: false,
-                        pcurve: segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?,
+                        pcurve: segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?.into(),
                     },
                     Coedge {
                         edge: verticals[next],
                         reversed: false,
-                        pcurve: segment(DVec2::new(b, 0.0), DVec2::new(b, 1.0), (0.0, height))?,
+                        pcurve: segment(DVec2::new(b, 0.0), DVec2::new(b, 1.0), (0.0, height))?
+                            .into(),
                     },
                     Coedge {
                         edge: et,
                         reversed: true,
-                        pcurve: segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?,
+                        pcurve: segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?.into(),
                     },
                     Coedge {
                         edge: verticals[k],
                         reversed: true,
-                        pcurve: segment(DVec2::new(a, 0.0), DVec2::new(a, 1.0), (0.0, height))?,
+                        pcurve: segment(DVec2::new(a, 0.0), DVec2::new(a, 1.0), (0.0, height))?
+                            .into(),
                     },
                 ];
                 let sid = self.add_surface(SurfaceGeom::Nurbs(surface));
@@ -171,12 +173,12 @@ impl Model {
                 bottom_coedges.push(Coedge {
                     edge: eb,
                     reversed: false,
-                    pcurve: uv.clone(),
+                    pcurve: uv.clone().into(),
                 });
                 top_coedges.push(Coedge {
                     edge: et,
                     reversed: false,
-                    pcurve: uv,
+                    pcurve: uv.into(),
                 });
             }
             bottom_loops.push(self.add_loop(bottom_coedges)?);
@@ -349,12 +351,12 @@ impl Model {
                     start_cap.push(Coedge {
                         edge: e,
                         reversed: false,
-                        pcurve: uv_cap.clone(),
+                        pcurve: uv_cap.clone().into(),
                     });
                     end_cap.push(Coedge {
                         edge: e,
                         reversed: false,
-                        pcurve: uv_cap,
+                        pcurve: uv_cap.into(),
                     });
                 }
                 continue;
@@ -386,22 +388,22 @@ impl Model {
                 Coedge {
                     edge: bottom,
                     reversed: false,
-                    pcurve: segment(DVec2::new(0.0, a), DVec2::new(1.0, a), (0.0, 1.0))?,
+                    pcurve: segment(DVec2::new(0.0, a), DVec2::new(1.0, a), (0.0, 1.0))?.into(),
                 },
                 Coedge {
                     edge: last,
                     reversed: false,
-                    pcurve: segment(DVec2::new(1.0, a), DVec2::new(1.0, b), range)?,
+                    pcurve: segment(DVec2::new(1.0, a), DVec2::new(1.0, b), range)?.into(),
                 },
                 Coedge {
                     edge: top,
                     reversed: true,
-                    pcurve: segment(DVec2::new(0.0, b), DVec2::new(1.0, b), (0.0, 1.0))?,
+                    pcurve: segment(DVec2::new(0.0, b), DVec2::new(1.0, b), (0.0, 1.0))?.into(),
                 },
                 Coedge {
                     edge: first,
                     reversed: true,
-                    pcurve: segment(DVec2::new(0.0, a), DVec2::new(0.0, b), range)?,
+                    pcurve: segment(DVec2::new(0.0, a), DVec2::new(0.0, b), range)?.into(),
                 },
             ];
             let sid = self.add_surface(SurfaceGeom::Nurbs(s.clone()));
@@ -412,12 +414,12 @@ impl Model {
                 start_cap.push(Coedge {
                     edge: first,
                     reversed: false,
-                    pcurve: uv_cap.clone(),
+                    pcurve: uv_cap.clone().into(),
                 });
                 end_cap.push(Coedge {
                     edge: last,
                     reversed: false,
-                    pcurve: uv_cap,
+                    pcurve: uv_cap.into(),
                 });
             }
         }

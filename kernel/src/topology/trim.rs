@@ -5,8 +5,8 @@
 //! Loops are checked on polylines of their pcurves (a fixed number of samples per knot
 //! span); orientation uses the exact signed area (Green's theorem by Gauss quadrature).
 
+use super::pcurve::Pcurve;
 use crate::math::{gauss_legendre, DVec2};
-use crate::nurbs::NurbsCurve2;
 use thiserror::Error;
 
 /// What is wrong with a face's trim loops. Loops are numbered 0 (outer), 1.. (holes).
@@ -49,7 +49,7 @@ pub(crate) const POLYLINE_SAMPLES: usize = 16;
 /// A pcurve traversed forwards or backwards over `[a, b]`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Traversal<'a> {
-    pub curve: &'a NurbsCurve2,
+    pub curve: &'a Pcurve,
     pub range: (f64, f64),
     pub reversed: bool,
 }
@@ -77,8 +77,7 @@ impl Traversal<'_> {
         let mut cuts = vec![a];
         cuts.extend(
             self.curve
-                .knots()
-                .interior_breakpoints()
+                .breakpoints()
                 .into_iter()
                 .filter(|&k| k > a && k < b),
         );
@@ -119,7 +118,7 @@ impl Traversal<'_> {
 
 /// One edge use in a loop given without a model: the pcurve, the parameter range it is
 /// used over, and whether the loop runs it backwards.
-pub type PcurveUse<'a> = (&'a NurbsCurve2, (f64, f64), bool);
+pub type PcurveUse<'a> = (&'a Pcurve, (f64, f64), bool);
 
 /// The signed area enclosed by a loop (positive when counter-clockwise).
 pub fn loop_signed_area(coedges: &[PcurveUse]) -> f64 {

@@ -4,6 +4,7 @@
 use super::geom::{CurveGeom, CurveOnSurface, SurfaceGeom};
 use super::ids::FaceId;
 use super::model::{Coedge, Model};
+use super::pcurve::Pcurve;
 use super::trim::{validate_loops, Traversal};
 use crate::nurbs::NurbsCurve2;
 use crate::Result;
@@ -33,6 +34,20 @@ impl Model {
         &mut self,
         surface: SurfaceGeom,
         loops: &[Vec<NurbsCurve2>],
+    ) -> Result<FaceId> {
+        let loops: Vec<Vec<Pcurve>> = loops
+            .iter()
+            .map(|l| l.iter().cloned().map(Pcurve::from).collect())
+            .collect();
+        self.add_trimmed_face_on(surface, &loops)
+    }
+
+    /// [`Model::add_trimmed_face`] with pcurves of any kind (analytic lines and circles
+    /// too).
+    pub fn add_trimmed_face_on(
+        &mut self,
+        surface: SurfaceGeom,
+        loops: &[Vec<Pcurve>],
     ) -> Result<FaceId> {
         if loops.is_empty() {
             return Err(super::TrimError::EmptyLoop { loop_index: 0 }.into());

@@ -1,0 +1,247 @@
+//! Curves in a face's parameter plane (pcurves): NURBS, or the analytic lines and circles
+//! that edges of analytic faces have (a circle edge on a plane is a circle in uv
+//! parametrized by angle, which no NURBS is; STEP and OCCT store them so).
+
+use crate::math::DVec2;
+use crate::nurbs::NurbsCurve2;
+use crate::{Error, Result};
+use std::f64::consts::FRAC_PI_2;
+
+/// A pcurve, parametrized like its edge's 3D curve over the edge's range.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pcurve {
+    Nurbs(NurbsCurve2),
+    /// `origin + t direction` for `t` in `domain`.
+    Line {
+        origin: DVec2,
+        direction: DVec2,
+        domain: (f64, f64),
+    },
+    /// `center + radius (cos a, sin a)` with `a = phase + rate t` for `t` in `domain`
+    /// (`rate` negative: clockwise).
+    Circle {
+        center: DVec2,
+        radius: f64,
+        phase: f64,
+        rate: f64,
+        domain: (f64, f64),
+    },
+}
+
+impl From<NurbsCurve2> for Pcurve {
+    fn from(c: NurbsCurve2) -> Self {
+        Pcurve::Nurbs(c)
+    }
+}
+
+fn check_domain((a, b): (f64, f64)) -> Result<()> {
+    if a.is_finite() && b.is_finite() && a < b {
+        Ok(())
+    } else {
+        Err(Error::EmptyDomain { start: a, end: b })
+    }
+}
+
+impl Pcurve {
+    /// A validated line pcurve.
+    pub fn line(origin: DVec2, direction: DVec2, domain: (f64, f64)) -> Result<Self> {
+        if !(origin.is_finite() && direction.is_finite()) {
+            return Err(Error::NotFinite {
+                what: "line pcurve",
+            });
+        }
+        check_domain(domain)?;
+        Ok(Pcurve::Line {
+            origin,
+            direction,
+            domain,
+        })
+    }
+
+    /// A validated circle pcurve (`radius > 0`, `rate != 0`).
+    pub fn circle(
+        center: DVec2,
+        radius: f64,
+        phase: f64,
+        rate: f64,
+        domain: (f64, f64),
+    ) -> Result<Self> {
+        if !(center.is_finite() && phase.is_finite() && rate.is_finite()) {
+            return Err(Error::NotFinite {
+                what: "circle pcurve",
+            });
+        }
+        if !(radius.is_finite() && radius > 0.0) || rate == 0.0 {
+            return Err(Error::Degenerate {
+                what: "circle pcurve",
+                why: "the radius must be positive and the rate not zero",
+            });
+        }
+        check_domain(domain)?;
+        Ok(Pcurve::Circle {
+            center,
+            radius,
+            phase,
+            rate,
+            domain,
+        })
+    }
+
+    /// The parameter range.
+    pub fn domain(&self) -> (f64, f64) {
+        match self {
+            Pcurve::Nurbs(c) => c.domain(),
+            Pcurve::Line { domain, .. } | Pcurve::Circle { domain, .. } => *domain,
+        }
+    }
+
+    fn check(&self, t: f64) -> Result<()> {
+        let (a, b) = self.domain();
+        if t.is_finite() && t >= a && t <= b {
+            Ok(())
+        } else {
+            Err(Error::ParameterOutOfDomain {
+                value: t,
+                start: a,
+                end: b,
+            })
+        }
+    }
+
+    /// The point at `t`.
+    pub fn point(&self, t: f64) -> Result<DVec2> {
+        match self {
+            Pcurve::Nurbs(c) => c.point(t),
+            Pcurve::Line {
+                origin, direction, ..
+            } => {
+                self.check(t)?;
+                Ok(*origin + *direction * t)
+            }
+            Pcurve::Circle {
+                center,
+                radius,
+                phase,
+                rate,
+                ..
+            } => {
+                self.check(t)?;
+                let (s, c) = (phase + rate * t).sin_cos();
+                Ok(*center + DVec2::new(c, s) * *radius)
+            }
+        }
+    }
+
+    /// The point and its derivatives up to order `n`.
+    pub fn derivatives(&self, t: f64, n: usize) -> Result<Vec<DVec2>> {
+        match self {
+            Pcurve::Nurbs(c) => c.derivatives(t, n),
+            Pcurve::Line {
+                origin, direction, ..
+            } => {
+                self.check(t)?;
+                let mut out = vec![*origin + *direction * t];
+                for k in 1..=n {
+                    out.push(if k == 1 { *direction } else { DVec2::ZERO });
+                }
+                Ok(out)
+            }
+            Pcurve::Circle {
+                center,
+                radius,
+                phase,
+                rate,
+                ..
+            } => {
+                self.check(t)?;
+                let a = phase + rate * t;
+                let mut out = Vec::with_capacity(n + 1);
+                let mut scale = *radius;
+                for k in 0..=n {
+                    // d^k/dt^k (cos a, sin a) = rate^k (cos(a + k pi/2), sin(a + k pi/2))
+                    let (s, c) = (a + k as f64 * FRAC_PI_2).sin_cos();
+                    out.push(DVec2::new(c, s) * scale + if k == 0 { *center } else { DVec2::ZERO });
+                    scale *= rate;
+                }
+                Ok(out)
+            }
+        }
+    }
+
+    /// Parameters inside the domain where the curve is only piecewise smooth (NURBS
+    /// knots), or where a circle passes a quarter turn (so samples per piece see at most
+    /// a quarter of it).
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match self {
+            Pcurve::Nurbs(c) => c.knots().interior_breakpoints(),
+            Pcurve::Line { .. } => Vec::new(),
+            Pcurve::Circle { rate, domain, .. } => {
+                let (a, b) = *domain;
+                let turns = ((b - a) * rate.abs() / FRAC_PI_2).ceil() as usize;
+                (1..turns.min(64))
+                    .map(|k| a + (b - a) * k as f64 / turns as f64)
+                    .collect()
+            }
+        }
+    }
+
+    /// The same curve run backwards over the same domain: `t -> a + b - t`.
+    pub fn reversed(&self) -> Self {
+        match self {
+            Pcurve::Nurbs(c) => Pcurve::Nurbs(c.reversed()),
+            Pcurve::Line {
+                origin,
+                direction,
+                domain,
+            } => Pcurve::Line {
+                origin: *origin + *direction * (domain.0 + domain.1),
+                direction: -*direction,
+                domain: *domain,
+            },
+            Pcurve::Circle {
+                center,
+                radius,
+                phase,
+                rate,
+                domain,
+            } => Pcurve::Circle {
+                center: *center,
+                radius: *radius,
+                phase: phase + rate * (domain.0 + domain.1),
+                rate: -rate,
+                domain: *domain,
+            },
+        }
+    }
+
+    /// The same curve on `[start, end]` by an increasing affine change of parameter.
+    pub fn reparametrized(&self, start: f64, end: f64) -> Result<Self> {
+        check_domain((start, end))?;
+        let (a, b) = self.domain();
+        // t_old = a + (t_new - start) k
+        let k = (b - a) / (end - start);
+        Ok(match self {
+            Pcurve::Nurbs(c) => Pcurve::Nurbs(c.reparametrized(start, end)?),
+            Pcurve::Line {
+                origin, direction, ..
+            } => Pcurve::Line {
+                origin: *origin + *direction * (a - start * k),
+                direction: *direction * k,
+                domain: (start, end),
+            },
+            Pcurve::Circle {
+                center,
+                radius,
+                phase,
+                rate,
+                ..
+            } => Pcurve::Circle {
+                center: *center,
+                radius: *radius,
+                phase: phase + rate * (a - start * k),
+                rate: rate * k,
+                domain: (start, end),
+            },
+        })
+    }
+}
