@@ -43,6 +43,14 @@ pub enum IoError {
         line: usize,
         message: String,
     },
+    /// A STEP entity instance is malformed or refers to what it may not.
+    #[error("{path}: line {line}: #{id}: {message}")]
+    Entity {
+        path: String,
+        id: u64,
+        line: usize,
+        message: String,
+    },
     /// The operating system refused a read or write.
     #[error("{path}: {source}")]
     Os {

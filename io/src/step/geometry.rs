@@ -1,0 +1,591 @@
+//! STEP geometry entities mapped to kernel geometry: points, directions, placements,
+//! lines, circles, ellipses, B-spline curves and surfaces (simple and complex rational
+//! forms), planes, cylinders, cones, spheres and tori. Every error names the instance it
+//! is about and its line; references are followed to a bounded depth, so a reference
+//! cycle is an error, not a stack overflow.
+
+use super::part21::{Exchange, Instance, Param};
+use crate::IoError;
+use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
+use knotwork::math::{DVec2, DVec3};
+use knotwork::nurbs::{NurbsCurve2, NurbsCurve3, NurbsSurface3};
+use knotwork::topology::{CurveGeom, SurfaceGeom};
+
+/// How deep geometry may refer to geometry (a curve's placement's point, ...).
+const MAX_DEPTH: usize = 32;
+/// Control points of one B-spline curve or surface more than this are refused.
+pub const MAX_CONTROL_POINTS: usize = 1 << 22;
+
+/// A 3D curve and how its parameter relates to the file's: `t_kernel = scale * t_step`
+/// (a STEP line runs `p + t v` with `|v|` the vector's magnitude; the kernel's lines are
+/// parametrized by length).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepCurve {
+    pub geom: CurveGeom,
+    pub scale: f64,
+}
+
+/// Reads geometry out of an exchange structure.
+pub struct StepGeometry<'a> {
+    pub x: &'a Exchange,
+    pub path: &'a str,
+    /// Multiplies plane-angle values into radians (1 for a file in radians).
+    pub angle_unit: f64,
+}
+
+fn kind(p: &Param) -> &'static str {
+    match p {
+        Param::Ref(_) => "a reference",
+        Param::Integer(_) => "an integer",
+        Param::Real(_) => "a real",
+        Param::String(_) => "a string",
+        Param::Enum(_) => "an enumeration",
+        Param::Binary(_) => "a binary",
+        Param::List(_) => "a list",
+        Param::Typed(..) => "a typed value",
+        Param::Unset => "$",
+        Param::Derived => "*",
+    }
+}
+
+impl<'a> StepGeometry<'a> {
+    pub fn new(x: &'a Exchange, path: &'a str) -> Self {
+        StepGeometry {
+            x,
+            path,
+            angle_unit: 1.0,
+        }
+    }
+
+    /// An error about instance `i`.
+    pub fn error(&self, i: &Instance, message: impl Into<String>) -> IoError {
+        IoError::Entity {
+            path: self.path.to_string(),
+            id: i.id,
+            line: i.line,
+            message: message.into(),
+        }
+    }
+
+    /// The instance `#id`, referred to by `from`.
+    pub fn get(&self, from: &Instance, id: u64) -> Result<&'a Instance, IoError> {
+        self.x.get(id).ok_or_else(|| {
+            self.error(
+                from,
+                format!("refers to #{id}, which the file does not define"),
+            )
+        })
+    }
+
+    /// The single record of a simple instance, checked for its name and attribute count.
+    pub fn simple<'b>(
+        &self,
+        i: &'b Instance,
+        name: &str,
+        count: usize,
+    ) -> Result<&'b [Param], IoError> {
+        let p = i
+            .record(name)
+            .ok_or_else(|| self.error(i, format!("expected {name}")))?;
+        if p.len() != count {
+            return Err(self.error(
+                i,
+                format!("{name} has {} attributes, expected {count}", p.len()),
+            ));
+        }
+        Ok(p)
+    }
+
+    pub fn real(&self, i: &Instance, p: &Param, what: &str) -> Result<f64, IoError> {
+        let x = match p {
+            Param::Real(x) => *x,
+            Param::Integer(n) => *n as f64,
+            Param::Typed(_, inner) => return self.real(i, inner, what),
+            other => {
+                return Err(self.error(i, format!("{what} must be a number, found {}", kind(other))))
+            }
+        };
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.error(i, format!("{what} is not finite")))
+        }
+    }
+
+    pub fn int(&self, i: &Instance, p: &Param, what: &str) -> Result<i64, IoError> {
+        match p {
+            Param::Integer(n) => Ok(*n),
+            other => Err(self.error(
+                i,
+                format!("{what} must be an integer, found {}", kind(other)),
+            )),
+        }
+    }
+
+    pub fn list<'b>(&self, i: &Instance, p: &'b Param, what: &str) -> Result<&'b [Param], IoError> {
+        match p {
+            Param::List(l) => Ok(l),
+            other => Err(self.error(i, format!("{what} must be a list, found {}", kind(other)))),
+        }
+    }
+
+    pub fn reference(&self, i: &Instance, p: &Param, what: &str) -> Result<u64, IoError> {
+        match p {
+            Param::Ref(r) => Ok(*r),
+            other => Err(self.error(
+                i,
+                format!("{what} must be a reference, found {}", kind(other)),
+            )),
+        }
+    }
+
+    fn coords(&self, i: &Instance, p: &Param, n: usize) -> Result<Vec<f64>, IoError> {
+        let l = self.list(i, p, "the coordinates")?;
+        if l.len() != n {
+            return Err(self.error(i, format!("has {} coordinates, expected {n}", l.len())));
+        }
+        l.iter().map(|c| self.real(i, c, "a coordinate")).collect()
+    }
+
+    /// `CARTESIAN_POINT` in 3D.
+    pub fn point3(&self, id: u64, from: &Instance) -> Result<DVec3, IoError> {
+        let i = self.get(from, id)?;
+        let p = self.simple(i, "CARTESIAN_POINT", 2)?;
+        let c = self.coords(i, &p[1], 3)?;
+        Ok(DVec3::new(c[0], c[1], c[2]))
+    }
+
+    /// `CARTESIAN_POINT` in 2D (a pcurve's).
+    pub fn point2(&self, id: u64, from: &Instance) -> Result<DVec2, IoError> {
+        let i = self.get(from, id)?;
+        let p = self.simple(i, "CARTESIAN_POINT", 2)?;
+        let c = self.coords(i, &p[1], 2)?;
+        Ok(DVec2::new(c[0], c[1]))
+    }
+
+    fn direction(&self, id: u64, from: &Instance, n: usize) -> Result<Vec<f64>, IoError> {
+        let i = self.get(from, id)?;
+        let p = self.simple(i, "DIRECTION", 2)?;
+        let c = self.coords(i, &p[1], n)?;
+        let len = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !(len > 0.0 && len.is_finite()) {
+            return Err(self.error(i, "a direction of zero length"));
+        }
+        Ok(c.iter().map(|x| x / len).collect())
+    }
+
+    /// `DIRECTION` in 3D, normalized.
+    pub fn direction3(&self, id: u64, from: &Instance) -> Result<DVec3, IoError> {
+        let c = self.direction(id, from, 3)?;
+        Ok(DVec3::new(c[0], c[1], c[2]))
+    }
+
+    /// `DIRECTION` in 2D, normalized.
+    pub fn direction2(&self, id: u64, from: &Instance) -> Result<DVec2, IoError> {
+        let c = self.direction(id, from, 2)?;
+        Ok(DVec2::new(c[0], c[1]))
+    }
+
+    /// `VECTOR(name, direction, magnitude)` as (unit direction, magnitude).
+    fn vector<T>(
+        &self,
+        id: u64,
+        from: &Instance,
+        dir: impl Fn(&Self, u64, &Instance) -> Result<T, IoError>,
+    ) -> Result<(T, f64), IoError> {
+        let i = self.get(from, id)?;
+        let p = self.simple(i, "VECTOR", 3)?;
+        let d = dir(self, self.reference(i, &p[1], "the orientation")?, i)?;
+        let m = self.real(i, &p[2], "the magnitude")?;
+        if m <= 0.0 {
+            return Err(self.error(
+                i,
+                format!("a vector's magnitude must be positive, found {m}"),
+            ));
+        }
+        Ok((d, m))
+    }
+
+    /// `AXIS2_PLACEMENT_3D(name, location, axis, ref_direction)`, with OCCT's defaults
+    /// for a missing axis (z) or reference direction (`gp_Ax2`'s rule).
+    pub fn placement3(&self, id: u64, from: &Instance) -> Result<Frame, IoError> {
+        let i = self.get(from, id)?;
+        let p = self.simple(i, "AXIS2_PLACEMENT_3D", 4)?;
+        let o = self.point3(self.reference(i, &p[1], "the location")?, i)?;
+        let z = match &p[2] {
+            Param::Unset => DVec3::Z,
+            q => self.direction3(self.reference(i, q, "the axis")?, i)?,
+        };
+        let frame = match &p[3] {
+            Param::Unset => Frame::from_normal(o, z),
+            q => Frame::new(
+                o,
+                z,
+                self.direction3(self.reference(i, q, "the reference direction")?, i)?,
+            ),
+        };
+        frame.map_err(|e| self.error(i, e.to_string()))
+    }
+
+    /// A 3D curve: `LINE`, `CIRCLE`, `ELLIPSE`, a B-spline curve (simple, Bezier, uniform,
+    /// quasi-uniform or complex rational), or the 3D curve of a `SURFACE_CURVE` /
+    /// `SEAM_CURVE`.
+    pub fn curve3(&self, id: u64, from: &Instance) -> Result<StepCurve, IoError> {
+        self.curve3_at(id, from, 0)
+    }
+
+    fn curve3_at(&self, id: u64, from: &Instance, depth: usize) -> Result<StepCurve, IoError> {
+        let i = self.get(from, id)?;
+        if depth > MAX_DEPTH {
+            return Err(self.error(i, "curves refer to curves too deeply (a reference cycle?)"));
+        }
+        let name = i.records[0].0.as_str();
+        let plain = |g| {
+            Ok(StepCurve {
+                geom: g,
+                scale: 1.0,
+            })
+        };
+        match name {
+            "LINE" if !i.is_complex() => {
+                let p = self.simple(i, "LINE", 3)?;
+                let o = self.point3(self.reference(i, &p[1], "the point")?, i)?;
+                let (d, m) =
+                    self.vector(self.reference(i, &p[2], "the vector")?, i, Self::direction3)?;
+                let line = Line::from_unit(o, d).map_err(|e| self.error(i, e.to_string()))?;
+                Ok(StepCurve {
+                    geom: CurveGeom::Line(line),
+                    scale: m,
+                })
+            }
+            "CIRCLE" if !i.is_complex() => {
+                let p = self.simple(i, "CIRCLE", 3)?;
+                let f = self.placement3(self.reference(i, &p[1], "the position")?, i)?;
+                let r = self.real(i, &p[2], "the radius")?;
+                plain(CurveGeom::Ellipse(
+                    Ellipse::circle(f, r).map_err(|e| self.error(i, e.to_string()))?,
+                ))
+            }
+            "ELLIPSE" if !i.is_complex() => {
+                let p = self.simple(i, "ELLIPSE", 4)?;
+                let f = self.placement3(self.reference(i, &p[1], "the position")?, i)?;
+                let (a, b) = (
+                    self.real(i, &p[2], "semi_axis_1")?,
+                    self.real(i, &p[3], "semi_axis_2")?,
+                );
+                plain(CurveGeom::Ellipse(
+                    Ellipse::new(f, a, b).map_err(|e| self.error(i, e.to_string()))?,
+                ))
+            }
+            "SURFACE_CURVE" | "SEAM_CURVE" if !i.is_complex() => {
+                let p = self.simple(i, name, 4)?;
+                self.curve3_at(self.reference(i, &p[1], "curve_3d")?, i, depth + 1)
+            }
+            _ if i.record("B_SPLINE_CURVE").is_some()
+                || name.starts_with("B_SPLINE_CURVE")
+                || name.ends_with("B_SPLINE_CURVE") =>
+            {
+                let (degree, pts, knots, weights) = self.bspline_curve(i, 3)?;
+                let pts: Vec<DVec3> = pts.iter().map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+                let c = NurbsCurve3::new(degree, knots, pts, weights)
+                    .map_err(|e| self.error(i, e.to_string()))?;
+                plain(CurveGeom::Nurbs(c))
+            }
+            other => Err(self.error(i, format!("{other} is not a supported 3D curve"))),
+        }
+    }
+
+    /// A B-spline curve in 2D (a pcurve's B-spline).
+    pub fn bspline2(&self, i: &Instance) -> Result<NurbsCurve2, IoError> {
+        let (degree, pts, knots, weights) = self.bspline_curve(i, 2)?;
+        let pts: Vec<DVec2> = pts.iter().map(|c| DVec2::new(c[0], c[1])).collect();
+        NurbsCurve2::new(degree, knots, pts, weights).map_err(|e| self.error(i, e.to_string()))
+    }
+
+    /// Degree, control points (as coordinate lists of `dim`), the flat knot vector and
+    /// the weights of a B-spline curve instance in any of its forms.
+    #[allow(clippy::type_complexity)]
+    fn bspline_curve(
+        &self,
+        i: &Instance,
+        dim: usize,
+    ) -> Result<(usize, Vec<Vec<f64>>, Vec<f64>, Option<Vec<f64>>), IoError> {
+        // simple forms carry everything in one record after the name; complex ones split
+        // it into B_SPLINE_CURVE, B_SPLINE_CURVE_WITH_KNOTS and RATIONAL_B_SPLINE_CURVE
+        let (base, with_knots, rational): (Vec<&Param>, Option<Vec<&Param>>, Option<&Param>) =
+            if let Some(b) = i.record("B_SPLINE_CURVE") {
+                (
+                    b.iter().collect(),
+                    i.record("B_SPLINE_CURVE_WITH_KNOTS")
+                        .map(|k| k.iter().collect()),
+                    i.record("RATIONAL_B_SPLINE_CURVE").and_then(|r| r.first()),
+                )
+            } else {
+                let (name, p) = &i.records[0];
+                if p.is_empty() {
+                    return Err(self.error(i, format!("{name} has no attributes")));
+                }
+                let rest: Vec<&Param> = p[1..].iter().collect();
+                match name.as_str() {
+                    "B_SPLINE_CURVE_WITH_KNOTS" if rest.len() == 8 => {
+                        (rest[..5].to_vec(), Some(rest[5..].to_vec()), None)
+                    }
+                    "BEZIER_CURVE" | "UNIFORM_CURVE" | "QUASI_UNIFORM_CURVE" if rest.len() == 5 => {
+                        (rest, None, None)
+                    }
+                    other => {
+                        return Err(self.error(i, format!("{other} has {} attributes", p.len())))
+                    }
+                }
+            };
+        if base.len() != 5 {
+            return Err(self.error(
+                i,
+                format!("B_SPLINE_CURVE has {} attributes, expected 5", base.len()),
+            ));
+        }
+        let degree = self.int(i, base[0], "the degree")?;
+        if !(1..=knotwork::nurbs::MAX_DEGREE as i64).contains(&degree) {
+            return Err(self.error(
+                i,
+                format!(
+                    "degree {degree} is outside 1..={}",
+                    knotwork::nurbs::MAX_DEGREE
+                ),
+            ));
+        }
+        let degree = degree as usize;
+        let refs = self.list(i, base[1], "the control points")?;
+        if refs.len() > MAX_CONTROL_POINTS {
+            return Err(self.error(
+                i,
+                format!(
+                    "{} control points is above the limit {MAX_CONTROL_POINTS}",
+                    refs.len()
+                ),
+            ));
+        }
+        let mut pts = Vec::with_capacity(refs.len());
+        for r in refs {
+            let pi = self.get(i, self.reference(i, r, "a control point")?)?;
+            let p = self.simple(pi, "CARTESIAN_POINT", 2)?;
+            pts.push(self.coords(pi, &p[1], dim)?);
+        }
+        let n = pts.len();
+        let knots = match with_knots {
+            Some(k) => {
+                if k.len() != 3 {
+                    return Err(self.error(
+                        i,
+                        "B_SPLINE_CURVE_WITH_KNOTS needs multiplicities, knots and a knot type",
+                    ));
+                }
+                let mults = self.list(i, k[0], "the multiplicities")?;
+                let vals = self.list(i, k[1], "the knots")?;
+                if mults.len() != vals.len() {
+                    return Err(self.error(
+                        i,
+                        format!("{} multiplicities for {} knots", mults.len(), vals.len()),
+                    ));
+                }
+                let mut flat = Vec::new();
+                for (m, v) in mults.iter().zip(vals) {
+                    let m = self.int(i, m, "a multiplicity")?;
+                    if m < 1 || m as usize > degree + 1 {
+                        return Err(self
+                            .error(i, format!("multiplicity {m} is outside 1..={}", degree + 1)));
+                    }
+                    let v = self.real(i, v, "a knot")?;
+                    flat.extend(std::iter::repeat_n(v, m as usize));
+                    if flat.len() > n + degree + 1 {
+                        break;
+                    }
+                }
+                flat
+            }
+            None => {
+                // Bezier: clamped on [0, 1]; uniform: 0, 1, 2, ...; quasi-uniform: clamped
+                // with unit spacing
+                let name = i.records[0].0.as_str();
+                let m = n + degree + 1;
+                match name {
+                    "UNIFORM_CURVE" => (0..m).map(|k| k as f64 - degree as f64).collect(),
+                    "QUASI_UNIFORM_CURVE" => {
+                        let spans = n - degree;
+                        (0..m)
+                            .map(|k| (k as f64 - degree as f64).clamp(0.0, spans as f64))
+                            .collect()
+                    }
+                    _ => {
+                        if n != degree + 1 {
+                            return Err(self.error(i, format!("a Bezier curve of degree {degree} needs {} control points, has {n}", degree + 1)));
+                        }
+                        let mut k = vec![0.0; degree + 1];
+                        k.extend(std::iter::repeat_n(1.0, degree + 1));
+                        k
+                    }
+                }
+            }
+        };
+        let weights = match rational {
+            Some(w) => {
+                let w = self.list(i, w, "the weights")?;
+                Some(
+                    w.iter()
+                        .map(|x| self.real(i, x, "a weight"))
+                        .collect::<Result<Vec<_>, _>>()?,
+                )
+            }
+            None => None,
+        };
+        Ok((degree, pts, knots, weights))
+    }
+
+    /// A surface: `PLANE`, `CYLINDRICAL_SURFACE`, `CONICAL_SURFACE`, `SPHERICAL_SURFACE`,
+    /// `TOROIDAL_SURFACE`, or a B-spline surface with knots (simple or complex rational).
+    pub fn surface(&self, id: u64, from: &Instance) -> Result<SurfaceGeom, IoError> {
+        let i = self.get(from, id)?;
+        let name = i.records[0].0.as_str();
+        let wrap = |r: knotwork::Result<SurfaceGeom>| r.map_err(|e| self.error(i, e.to_string()));
+        match name {
+            "PLANE" if !i.is_complex() => {
+                let p = self.simple(i, "PLANE", 2)?;
+                let frame = self.placement3(self.reference(i, &p[1], "the position")?, i)?;
+                Ok(SurfaceGeom::Plane(Plane { frame }))
+            }
+            "CYLINDRICAL_SURFACE" if !i.is_complex() => {
+                let p = self.simple(i, name, 3)?;
+                let f = self.placement3(self.reference(i, &p[1], "the position")?, i)?;
+                let r = self.real(i, &p[2], "the radius")?;
+                wrap(Cylinder::new(f, r).map(SurfaceGeom::Cylinder))
+            }
+            "CONICAL_SURFACE" if !i.is_complex() => {
+                let p = self.simple(i, name, 4)?;
+                let f = self.placement3(self.reference(i, &p[1], "the position")?, i)?;
+                let r = self.real(i, &p[2], "the radius")?;
+                let a = self.real(i, &p[3], "the semi-angle")? * self.angle_unit;
+                wrap(Cone::new(f, r, a).map(SurfaceGeom::Cone))
+            }
+            "SPHERICAL_SURFACE" if !i.is_complex() => {
+                let p = self.simple(i, name, 3)?;
+                let f = self.placement3(self.reference(i, &p[1], "the position")?, i)?;
+                let r = self.real(i, &p[2], "the radius")?;
+                wrap(Sphere::new(f, r).map(SurfaceGeom::Sphere))
+            }
+            "TOROIDAL_SURFACE" if !i.is_complex() => {
+                let p = self.simple(i, name, 4)?;
+                let f = self.placement3(self.reference(i, &p[1], "the position")?, i)?;
+                let (a, b) = (
+                    self.real(i, &p[2], "the major radius")?,
+                    self.real(i, &p[3], "the minor radius")?,
+                );
+                wrap(Torus::new(f, a, b).map(SurfaceGeom::Torus))
+            }
+            _ if i.record("B_SPLINE_SURFACE").is_some()
+                || name == "B_SPLINE_SURFACE_WITH_KNOTS" =>
+            {
+                self.bspline_surface(i).map(SurfaceGeom::Nurbs)
+            }
+            other => Err(self.error(i, format!("{other} is not a supported surface"))),
+        }
+    }
+
+    fn bspline_surface(&self, i: &Instance) -> Result<NurbsSurface3, IoError> {
+        let (base, with_knots, rational): (Vec<&Param>, Vec<&Param>, Option<&Param>) =
+            if let Some(b) = i.record("B_SPLINE_SURFACE") {
+                let k = i.record("B_SPLINE_SURFACE_WITH_KNOTS").ok_or_else(|| {
+                    self.error(i, "a B_SPLINE_SURFACE without B_SPLINE_SURFACE_WITH_KNOTS")
+                })?;
+                (
+                    b.iter().collect(),
+                    k.iter().collect(),
+                    i.record("RATIONAL_B_SPLINE_SURFACE")
+                        .and_then(|r| r.first()),
+                )
+            } else {
+                let p = &i.records[0].1;
+                if p.len() != 13 {
+                    return Err(self.error(
+                        i,
+                        format!(
+                            "B_SPLINE_SURFACE_WITH_KNOTS has {} attributes, expected 13",
+                            p.len()
+                        ),
+                    ));
+                }
+                (p[1..8].iter().collect(), p[8..].iter().collect(), None)
+            };
+        if base.len() != 7 || with_knots.len() != 5 {
+            return Err(self.error(i, "a B-spline surface needs 7 base and 5 knot attributes"));
+        }
+        let du = self.int(i, base[0], "the u degree")?;
+        let dv = self.int(i, base[1], "the v degree")?;
+        let max = knotwork::nurbs::MAX_DEGREE as i64;
+        if !(1..=max).contains(&du) || !(1..=max).contains(&dv) {
+            return Err(self.error(i, format!("degrees ({du}, {dv}) outside 1..={max}")));
+        }
+        let rows = self.list(i, base[2], "the control points")?;
+        let mut net: Vec<Vec<DVec3>> = Vec::with_capacity(rows.len());
+        let mut total = 0usize;
+        for row in rows {
+            let row = self.list(i, row, "a row of control points")?;
+            total += row.len();
+            if total > MAX_CONTROL_POINTS {
+                return Err(self.error(i, format!("more than {MAX_CONTROL_POINTS} control points")));
+            }
+            let mut r = Vec::with_capacity(row.len());
+            for q in row {
+                r.push(self.point3(self.reference(i, q, "a control point")?, i)?);
+            }
+            net.push(r);
+        }
+        let flat = |m: &Param, k: &Param, what: &str, degree: i64| -> Result<Vec<f64>, IoError> {
+            let m = self.list(i, m, what)?;
+            let k = self.list(i, k, what)?;
+            if m.len() != k.len() {
+                return Err(self.error(
+                    i,
+                    format!("{what}: {} multiplicities for {} knots", m.len(), k.len()),
+                ));
+            }
+            let mut out = Vec::new();
+            for (mm, kk) in m.iter().zip(k) {
+                let mm = self.int(i, mm, "a multiplicity")?;
+                if mm < 1 || mm > degree + 1 {
+                    return Err(self.error(
+                        i,
+                        format!("{what}: multiplicity {mm} outside 1..={}", degree + 1),
+                    ));
+                }
+                out.extend(std::iter::repeat_n(
+                    self.real(i, kk, "a knot")?,
+                    mm as usize,
+                ));
+                if out.len() > MAX_CONTROL_POINTS {
+                    return Err(self.error(i, format!("{what}: too many knots")));
+                }
+            }
+            Ok(out)
+        };
+        let ku = flat(with_knots[0], with_knots[2], "u knots", du)?;
+        let kv = flat(with_knots[1], with_knots[3], "v knots", dv)?;
+        let weights = match rational {
+            Some(w) => {
+                let rows = self.list(i, w, "the weights")?;
+                let mut out = Vec::with_capacity(rows.len());
+                for row in rows {
+                    let row = self.list(i, row, "a row of weights")?;
+                    out.push(
+                        row.iter()
+                            .map(|x| self.real(i, x, "a weight"))
+                            .collect::<Result<Vec<_>, _>>()?,
+                    );
+                }
+                Some(out)
+            }
+            None => None,
+        };
+        NurbsSurface3::from_net(du as usize, dv as usize, ku, kv, &net, weights.as_deref())
+            .map_err(|e| self.error(i, e.to_string()))
+    }
+}
