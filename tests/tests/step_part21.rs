@@ -287,3 +287,68 @@ mod geometry {
         );
     }
 }
+
+mod read {
+    use super::OCCT;
+    use knotwork::tessellate::MeshOptions;
+    use knotwork_io::step::read::read_step;
+
+    #[test]
+    fn the_occt_part_reads_into_a_valid_solid_with_exact_mass() {
+        let r = read_step("cut_box_cylinder.step", OCCT).unwrap();
+        assert_eq!(r.solids.len(), 1);
+        assert!(r.unsupported.is_empty(), "{:?}", r.unsupported);
+        let m = &r.model;
+        let shell = m.solid(r.solids[0]).unwrap().shells[0];
+        assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
+        let (v, e, f, _, _) = m.counts();
+        // OCCT's counts of the box with a hole: 7 faces, 15 edges, 10 vertices
+        assert_eq!((f, e, v), (7, 15, 10));
+        let exact = 4000.0 - 90.0 * std::f64::consts::PI;
+        let vol = m.shell_volume(shell).unwrap();
+        assert!((vol - exact).abs() <= 1e-9 * exact, "{vol} vs {exact}");
+        // area: 2 x (400 - 9 pi) + 4 x 200 + 2 pi 3 x 10
+        let area = 2.0 * (400.0 - 9.0 * std::f64::consts::PI) + 800.0 + 60.0 * std::f64::consts::PI;
+        let a = m.shell_area(shell).unwrap();
+        assert!((a - area).abs() <= 1e-9 * area, "{a} vs {area}");
+        let mesh = m
+            .tessellate_shell(shell, &MeshOptions::new(0.01, 0.5).unwrap())
+            .unwrap();
+        let rep = mesh.report(m).unwrap();
+        assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
+    }
+
+    #[test]
+    fn truncated_and_mutated_files_never_panic() {
+        // every cut of the file is an error (it ends early), never a panic
+        let bytes = OCCT.as_bytes();
+        for k in (0..bytes.len()).step_by(97) {
+            let cut = String::from_utf8_lossy(&bytes[..k]);
+            assert!(read_step("cut.stp", &cut).is_err(), "cut at {k}");
+        }
+        // single-character mutations: a value or an error
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let alphabet = b"0123456789.,;()#$*'E-+AZ \n";
+        for _ in 0..400 {
+            let mut m = bytes.to_vec();
+            for _ in 0..3 {
+                let at = (next() % m.len() as u64) as usize;
+                m[at] = alphabet[(next() % alphabet.len() as u64) as usize];
+            }
+            let text = String::from_utf8_lossy(&m);
+            if let Ok(r) = read_step("mutated.stp", &text) {
+                for &s in &r.solids {
+                    let shell = r.model.solid(s).unwrap().shells[0];
+                    let _ = r.model.check_closed_shell(shell);
+                    let _ = r.model.shell_volume(shell);
+                }
+            }
+        }
+    }
+}

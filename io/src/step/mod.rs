@@ -5,3 +5,4 @@
 
 pub mod geometry;
 pub mod part21;
+pub mod read;
