@@ -1,7 +1,8 @@
 //! STEP (ISO 10303-21) files. This first part is the exchange structure: [`part21`]
 //! parses a file into entity instances (header and data), each kept with its line.
-//! [`geometry`] maps geometry entities to kernel curves and surfaces; the B-rep
-//! (topology, pcurves, units) and writing come next.
+//! [`geometry`] maps geometry entities to kernel curves and surfaces; [`read`] builds the
+//! B-rep (units, uncertainty, topology, exact pcurves on planes and cylinders so far).
+//! Writing comes next.
 
 pub mod geometry;
 pub mod part21;
