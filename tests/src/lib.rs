@@ -192,22 +192,9 @@ pub fn hpoint(p: DVec3, w: f64) -> DVec4 {
     DVec4::new(p.x * w, p.y * w, p.z * w, w)
 }
 
-/// The bumpy bicubic sheet of the `mesh_trimmed` workload: 8 x 8 control points
-/// `(10 i / 7, 10 j / 7, 1.5 sin(0.9 i) cos(0.7 j))`, clamped uniform knots, 5 spans.
+/// The bumpy bicubic sheet of the `mesh_trimmed` workload (the benches' definition).
 pub fn bumpy_sheet() -> NurbsSurface3 {
-    let mut pts = Vec::with_capacity(64);
-    for i in 0..8 {
-        for j in 0..8 {
-            let (fi, fj) = (i as f64, j as f64);
-            pts.push(DVec3::new(
-                10.0 * fi / 7.0,
-                10.0 * fj / 7.0,
-                1.5 * (0.9 * fi).sin() * (0.7 * fj).cos(),
-            ));
-        }
-    }
-    let k = vec![0.0, 0.0, 0.0, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.0, 1.0, 1.0];
-    NurbsSurface3::new(3, 3, k.clone(), k, 8, 8, pts, None).expect("the sheet is valid")
+    knotwork_benches::workload_trimmed_surface()
 }
 
 /// The boundary of the uv rectangle `lo..hi` as four straight pcurves on `[0, 1]`,

@@ -578,40 +578,12 @@ impl<'a> Reader<'a> {
             let (start, _) = ends(&coedges[k])?;
             let turns = ((prev_end.x - start.x) / TAU).round();
             if turns != 0.0 {
-                coedges[k].pcurve = shift_u(&coedges[k].pcurve, turns * TAU);
+                coedges[k].pcurve = coedges[k]
+                    .pcurve
+                    .translated(DVec2::new(turns * TAU, 0.0))
+                    .map_err(self.kerr(i))?;
             }
         }
         Ok(())
-    }
-}
-
-fn shift_u(p: &Pcurve, du: f64) -> Pcurve {
-    match p {
-        Pcurve::Line {
-            origin,
-            direction,
-            domain,
-        } => Pcurve::Line {
-            origin: *origin + DVec2::new(du, 0.0),
-            direction: *direction,
-            domain: *domain,
-        },
-        Pcurve::Circle {
-            center,
-            radius,
-            phase,
-            rate,
-            domain,
-        } => Pcurve::Circle {
-            center: *center + DVec2::new(du, 0.0),
-            radius: *radius,
-            phase: *phase,
-            rate: *rate,
-            domain: *domain,
-        },
-        Pcurve::Nurbs(n) => Pcurve::Nurbs(
-            n.map_points(|q| q + DVec2::new(du, 0.0))
-                .unwrap_or_else(|_| n.clone()),
-        ),
     }
 }

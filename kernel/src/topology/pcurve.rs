@@ -244,4 +244,34 @@ impl Pcurve {
             },
         })
     }
+
+    /// The same curve moved by `d` in the parameter plane (a seam's other side is the
+    /// curve moved by a period).
+    pub fn translated(&self, d: DVec2) -> Result<Self> {
+        Ok(match self {
+            Pcurve::Nurbs(n) => Pcurve::Nurbs(n.map_points(|q| q + d)?),
+            Pcurve::Line {
+                origin,
+                direction,
+                domain,
+            } => Pcurve::Line {
+                origin: *origin + d,
+                direction: *direction,
+                domain: *domain,
+            },
+            Pcurve::Circle {
+                center,
+                radius,
+                phase,
+                rate,
+                domain,
+            } => Pcurve::Circle {
+                center: *center + d,
+                radius: *radius,
+                phase: *phase,
+                rate: *rate,
+                domain: *domain,
+            },
+        })
+    }
 }
