@@ -116,3 +116,90 @@ pub fn teapot_model(text: &str) -> Result<(Model, knotwork::topology::SewReport)
     let report = m.sew(&faces, 1e-6).map_err(|e| e.to_string())?;
     Ok((m, report))
 }
+
+/// The `step_read` workload's file built from one OCCT-written part: `single` is a
+/// complete STEP file of one solid (`tests/data/step/cut_box_cylinder.step`); its data
+/// section is repeated 400 times with instance ids shifted apart and every 3D point moved
+/// to its place on the 20 x 20 grid of pitch 30 (2D points, a pcurve's, stay).
+pub fn step_read_file(single: &str) -> Option<String> {
+    let (head, rest) = single.split_once("DATA;")?;
+    let data = rest.split("ENDSEC;").next()?;
+    let max_id: u64 = data
+        .split('#')
+        .skip(1)
+        .filter_map(|s| {
+            let d: String = s.chars().take_while(|c| c.is_ascii_digit()).collect();
+            d.parse().ok()
+        })
+        .max()?;
+    let mut out = String::with_capacity(single.len() * 401);
+    out.push_str(head);
+    out.push_str("DATA;\n");
+    for k in 0..400u64 {
+        let (dx, dy) = (30.0 * (k % 20) as f64, 30.0 * (k / 20) as f64);
+        out.push_str(&shift_copy(data, k * max_id, dx, dy)?);
+    }
+    out.push_str("ENDSEC;\nEND-ISO-10303-21;\n");
+    Some(out)
+}
+
+/// One copy of a data section: ids plus `offset`, 3D points moved by `(dx, dy)`.
+fn shift_copy(data: &str, offset: u64, dx: f64, dy: f64) -> Option<String> {
+    let mut out = String::with_capacity(data.len() + 1024);
+    for stmt in data.split_inclusive(';') {
+        let stmt = renumber(stmt, offset)?;
+        match stmt.find("CARTESIAN_POINT(") {
+            Some(at) => {
+                let open = stmt[at..].find("(\'")? + at;
+                let coords_start = stmt[open..].find(",(")? + open + 2;
+                let coords_end = stmt[coords_start..].find(')')? + coords_start;
+                let nums: Vec<f64> = stmt[coords_start..coords_end]
+                    .split(',')
+                    .map(|t| t.trim().parse::<f64>().ok())
+                    .collect::<Option<_>>()?;
+                let moved = if nums.len() == 3 {
+                    vec![nums[0] + dx, nums[1] + dy, nums[2]]
+                } else {
+                    nums
+                };
+                let text: Vec<String> = moved
+                    .iter()
+                    .map(|x| format!("{x:?}").replace('e', "E"))
+                    .collect();
+                out.push_str(&stmt[..coords_start]);
+                out.push_str(&text.join(","));
+                out.push_str(&stmt[coords_end..]);
+            }
+            None => out.push_str(&stmt),
+        }
+    }
+    Some(out)
+}
+
+fn renumber(s: &str, offset: u64) -> Option<String> {
+    let b = s.as_bytes();
+    let mut out = String::with_capacity(s.len() + 64);
+    let mut i = 0;
+    let mut in_string = false;
+    while i < b.len() {
+        let c = b[i];
+        if c == b'\'' {
+            in_string = !in_string;
+        }
+        if c == b'#' && !in_string {
+            let mut j = i + 1;
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            let n: u64 = s[i + 1..j].parse().ok()?;
+            out.push('#');
+            out.push_str(&(n + offset).to_string());
+            i = j;
+        } else {
+            let ch = s[i..].chars().next()?;
+            out.push(ch);
+            i += ch.len_utf8();
+        }
+    }
+    Some(out)
+}

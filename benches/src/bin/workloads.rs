@@ -36,9 +36,58 @@ const OCCT_CHECKSUMS: &[(&str, f64)] = &[
     ("surface_eval", 10000134.334102843),
     ("surface_normals", 819345.5263385056),
     ("degree_elevate", 89100.26822587021),
+    ("step_read", 1486902.664470805),
 ];
 
 static FAILED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// The system allocator, counting the bytes live and their peak: how much memory reading
+/// a STEP file takes is measured, not estimated.
+struct Counting;
+
+static LIVE: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+/// Counting is on only for the untimed memory run (its atomics would slow timed ones).
+static COUNTING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+static PEAK: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+// SAFETY: every call forwards to the system allocator unchanged; the counters are
+// bookkeeping only.
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: std::alloc::Layout) -> *mut u8 {
+        use std::sync::atomic::Ordering::Relaxed;
+        let p = unsafe { std::alloc::System.alloc(l) };
+        if !p.is_null() && COUNTING.load(Relaxed) {
+            let now = LIVE.fetch_add(l.size(), Relaxed) + l.size();
+            PEAK.fetch_max(now, Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: std::alloc::Layout) {
+        use std::sync::atomic::Ordering::Relaxed;
+        if COUNTING.load(Relaxed) {
+            // blocks allocated before counting began may be freed now: saturate at 0
+            let _ = LIVE.fetch_update(Relaxed, Relaxed, |x| Some(x.saturating_sub(l.size())));
+        }
+        unsafe { std::alloc::System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: std::alloc::Layout, new: usize) -> *mut u8 {
+        use std::sync::atomic::Ordering::Relaxed;
+        let q = unsafe { std::alloc::System.realloc(p, l, new) };
+        if !q.is_null() && COUNTING.load(Relaxed) {
+            if new >= l.size() {
+                let now = LIVE.fetch_add(new - l.size(), Relaxed) + new - l.size();
+                PEAK.fetch_max(now, Relaxed);
+            } else {
+                let d = l.size() - new;
+                let _ = LIVE.fetch_update(Relaxed, Relaxed, |x| Some(x.saturating_sub(d)));
+            }
+        }
+        q
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
 
 fn emit(workload: &str, seconds: f64, checksum: f64, extra: &str) {
     if let Some((_, want)) = OCCT_CHECKSUMS.iter().find(|(w, _)| *w == workload) {
@@ -167,6 +216,7 @@ fn main() {
             elevated.count_v()
         ),
     );
+    step_read(reps);
     // meshing runs on one thread, as the anchors do
     match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
         Ok(pool) => pool.install(|| mesh_workloads(reps)),
@@ -332,4 +382,66 @@ fn mesh_workloads(reps: usize) {
             }
         }
     }
+}
+
+/// `step_read`: the 400-part file (built from the OCCT-written part in `tests/data`) read
+/// into a B-rep; checksum the total volume; the heap's peak above what was live before
+/// reading, against the file's size.
+fn step_read(reps: usize) {
+    let path = "tests/data/step/cut_box_cylinder.step";
+    let Ok(single) = std::fs::read_to_string(path) else {
+        eprintln!("step_read skipped: {path} not found (run from the project root)");
+        return;
+    };
+    let Some(text) = knotwork_benches::step_read_file(&single) else {
+        return fail("step_read: the part file has no data section");
+    };
+    // read and build, timed; the volume of what was read is the checksum, computed after
+    let mut last = None;
+    let s = best_of(reps, || {
+        match knotwork_io::step::read::read_step("plates.step", &text) {
+            Ok(r) => last = Some(r),
+            Err(e) => fail(&format!("step_read: {e}")),
+        }
+    });
+    let Some(r) = last else { return };
+    let solids = r.solids.len();
+    let mut volume = 0.0;
+    for &so in &r.solids {
+        for &sh in &r
+            .model
+            .solid(so)
+            .map(|x| x.shells.clone())
+            .unwrap_or_default()
+        {
+            volume += r.model.shell_volume(sh).unwrap_or(f64::NAN);
+        }
+    }
+    drop(r);
+    // one more, untimed read with the allocator counting: the heap's peak while reading
+    let peak = {
+        use std::sync::atomic::Ordering::Relaxed;
+        LIVE.store(0, Relaxed);
+        PEAK.store(0, Relaxed);
+        COUNTING.store(true, Relaxed);
+        let r = knotwork_io::step::read::read_step("plates.step", &text);
+        let peak = PEAK.load(Relaxed);
+        drop(r);
+        COUNTING.store(false, Relaxed);
+        peak
+    };
+    let exact = 400.0 * (4000.0 - 90.0 * std::f64::consts::PI);
+    if (volume - exact).abs() > 1e-9 * exact {
+        fail(&format!("step_read: volume {volume} differs from {exact}"));
+    }
+    emit(
+        "step_read",
+        s,
+        volume,
+        &format!(
+            ",\"solids\":{solids},\"bytes\":{},\"peak_heap_bytes\":{peak},\"memory_over_file\":{:.2}",
+            text.len(),
+            peak as f64 / text.len() as f64
+        ),
+    );
 }
