@@ -75,16 +75,11 @@ pub fn workload_trimmed_surface() -> NurbsSurface3 {
         .expect("workload surface is valid by construction")
 }
 
-/// The trimmed face of `mesh_trimmed`: the unit uv square minus three circular holes.
-pub fn workload_trimmed_face() -> knotwork::Result<(Model, FaceId)> {
-    let mut m = Model::new(Tolerance::new(1e-7)?);
-    let c = [
-        DVec2::ZERO,
-        DVec2::new(1.0, 0.0),
-        DVec2::new(1.0, 1.0),
-        DVec2::new(0.0, 1.0),
-    ];
-    let outer = (0..4)
+/// The boundary of the uv rectangle `lo..hi` as four straight pcurves on `[0, 1]`,
+/// counter-clockwise from `lo`.
+pub fn rectangle_loop(lo: DVec2, hi: DVec2) -> knotwork::Result<Vec<NurbsCurve2>> {
+    let c = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
+    (0..4)
         .map(|k| {
             NurbsCurve2::new(
                 1,
@@ -93,7 +88,13 @@ pub fn workload_trimmed_face() -> knotwork::Result<(Model, FaceId)> {
                 None,
             )
         })
-        .collect::<knotwork::Result<Vec<_>>>()?;
+        .collect()
+}
+
+/// The trimmed face of `mesh_trimmed`: the unit uv square minus three circular holes.
+pub fn workload_trimmed_face() -> knotwork::Result<(Model, FaceId)> {
+    let mut m = Model::new(Tolerance::new(1e-7)?);
+    let outer = rectangle_loop(DVec2::ZERO, DVec2::ONE)?;
     let mut loops = vec![outer];
     for (x, y, r) in [(0.3, 0.3, 0.12), (0.7, 0.35, 0.10), (0.5, 0.72, 0.15)] {
         loops.push(vec![circle_uv(DVec2::new(x, y), r, true)?]);

@@ -197,24 +197,7 @@ pub fn bumpy_sheet() -> NurbsSurface3 {
     knotwork_benches::workload_trimmed_surface()
 }
 
-/// The boundary of the uv rectangle `lo..hi` as four straight pcurves on `[0, 1]`,
-/// counter-clockwise from `lo`.
+/// The boundary of the uv rectangle `lo..hi` (the benches' definition).
 pub fn rectangle_loop(lo: glam::DVec2, hi: glam::DVec2) -> Vec<knotwork::nurbs::NurbsCurve2> {
-    let c = [
-        lo,
-        glam::DVec2::new(hi.x, lo.y),
-        hi,
-        glam::DVec2::new(lo.x, hi.y),
-    ];
-    (0..4)
-        .map(|k| {
-            knotwork::nurbs::NurbsCurve2::new(
-                1,
-                vec![0.0, 0.0, 1.0, 1.0],
-                vec![c[k], c[(k + 1) % 4]],
-                None,
-            )
-            .expect("a segment is a valid curve")
-        })
-        .collect()
+    knotwork_benches::rectangle_loop(lo, hi).expect("a rectangle's sides are valid curves")
 }

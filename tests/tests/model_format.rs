@@ -3,7 +3,6 @@
 
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
-use knotwork::nurbs::NurbsCurve2;
 use knotwork::topology::{Model, SurfaceGeom};
 use knotwork_io::json::{model_to_json, parse_model, Units};
 
@@ -35,23 +34,7 @@ fn primitives_round_trip() {
 #[test]
 fn trimmed_and_extruded_round_trip() {
     let mut m = Model::new(Tolerance::new(1e-7).unwrap());
-    let c = [
-        DVec2::ZERO,
-        DVec2::new(3.0, 0.0),
-        DVec2::new(3.0, 2.0),
-        DVec2::new(0.0, 2.0),
-    ];
-    let outer = (0..4)
-        .map(|k| {
-            NurbsCurve2::new(
-                1,
-                vec![0.0, 0.0, 1.0, 1.0],
-                vec![c[k], c[(k + 1) % 4]],
-                None,
-            )
-        })
-        .collect::<knotwork::Result<Vec<_>>>()
-        .unwrap();
+    let outer = knotwork_tests::rectangle_loop(DVec2::ZERO, DVec2::new(3.0, 2.0));
     let hole = circle_uv(DVec2::new(1.5, 1.0), 0.5, true).unwrap();
     let plane = SurfaceGeom::Plane(knotwork::geometry::Plane {
         frame: Frame::new(DVec3::ZERO, DVec3::new(0.1, 0.2, 1.0), DVec3::X).unwrap(),

@@ -119,23 +119,9 @@ pub fn basis_derivatives(
     n: usize,
     ders: &mut [[f64; W]],
 ) {
-    basis_derivatives_in::<W>(knots, span, u, p, n, ders)
-}
-
-/// [`basis_derivatives`] with scratch rows of `M` entries (`p < M`): small degrees use a
-/// small `M` so the scratch table stays in a few cache lines.
-#[inline]
-pub fn basis_derivatives_in<const M: usize>(
-    knots: &[f64],
-    span: usize,
-    u: f64,
-    p: usize,
-    n: usize,
-    ders: &mut [[f64; M]],
-) {
-    let mut ndu = [[0.0; M]; M];
-    let mut left = [0.0; M];
-    let mut right = [0.0; M];
+    let mut ndu = [[0.0; W]; W];
+    let mut left = [0.0; W];
+    let mut right = [0.0; W];
     ndu[0][0] = 1.0;
     for j in 1..=p {
         left[j] = u - knots[span + 1 - j];
@@ -156,7 +142,7 @@ pub fn basis_derivatives_in<const M: usize>(
     for row in ders.iter_mut().take(n + 1).skip(1) {
         row[..=p].iter_mut().for_each(|v| *v = 0.0);
     }
-    let mut a = [[0.0; M]; 2];
+    let mut a = [[0.0; W]; 2];
     for r in 0..=p {
         let (mut s1, mut s2) = (0usize, 1usize);
         a[0][0] = 1.0;
