@@ -10,7 +10,8 @@ use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct InfoArgs {
-    /// A JSON model (or surface) document; the embedded default model without it.
+    /// A STEP file or a JSON model (or surface) document; the embedded default model
+    /// without it.
     file: Option<PathBuf>,
     /// Print JSON.
     #[arg(long)]
@@ -19,7 +20,8 @@ pub struct InfoArgs {
 
 #[derive(clap::Args)]
 pub struct CheckArgs {
-    /// A JSON model (or surface) document; the embedded default model without it.
+    /// A STEP file or a JSON model (or surface) document; the embedded default model
+    /// without it.
     file: Option<PathBuf>,
 }
 

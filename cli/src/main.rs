@@ -1,5 +1,6 @@
 //! `knotwork`: the command-line tool of the knotwork kernel. One file per subcommand.
 
+mod convert;
 mod eval;
 mod info;
 mod mesh;
@@ -28,6 +29,8 @@ enum Command {
     Info(info::InfoArgs),
     /// Check a model's solids; exits 1 and lists the problems when one is invalid.
     Check(info::CheckArgs),
+    /// Convert a model between JSON and STEP (formats by extension), writing atomically.
+    Convert(convert::ConvertArgs),
     /// Mesh a model (or the embedded default model) to a tolerance and write it.
     Mesh(mesh::MeshArgs),
 }
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Info(a) => info::run_info(a),
         Command::Check(a) => info::run_check(a),
         Command::Mesh(a) => mesh::run(a),
+        Command::Convert(a) => convert::run(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

@@ -11,7 +11,8 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct MeshArgs {
-    /// A JSON model (or surface) document; the embedded default model without it.
+    /// A STEP file or a JSON model (or surface) document; the embedded default model
+    /// without it.
     file: Option<PathBuf>,
     /// The mesh file to write: .stl, .obj, .ply or .glb.
     #[arg(short, long)]

@@ -1,10 +1,11 @@
-//! The model a command works on: a JSON model document, a single surface document (one
-//! face on its natural boundary), or, without a file, the embedded default model.
+//! The model a command works on: a STEP file (`.step`/`.stp`), a JSON model document, a
+//! single surface document (one face on its natural boundary), or, without a file, the
+//! embedded default model.
 
 use crate::Failure;
 use knotwork::math::Tolerance;
 use knotwork::topology::{FaceId, Model, SurfaceGeom};
-use knotwork_io::json::{parse_geometry, parse_model, Geometry};
+use knotwork_io::json::{parse_geometry, parse_model, Geometry, Units};
 use std::path::Path;
 
 /// The default model: a bracket plate extruded from a profile of lines, arcs and a
@@ -15,6 +16,16 @@ pub const DEFAULT_MODEL: &str = include_str!("defaults/bracket.json");
 pub struct Loaded {
     pub model: Model,
     pub name: String,
+    pub units: Units,
+    /// STEP entity types the reader skipped, with counts (empty for JSON).
+    pub unsupported: Vec<(String, usize)>,
+}
+
+/// True for a path ending in `.step` or `.stp` (any case).
+pub fn is_step(p: &Path) -> bool {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("step") || e.eq_ignore_ascii_case("stp"))
 }
 
 impl Loaded {
@@ -36,14 +47,29 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
             "default model (bracket)".to_string(),
         ),
     };
+    if file.is_some_and(is_step) || text.trim_start().starts_with("ISO-10303-21") {
+        let r = knotwork_io::step::read::read_step(&name, &text)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        return Ok(Loaded {
+            model: r.model,
+            name,
+            units: r.units,
+            unsupported: r.unsupported.into_iter().collect(),
+        });
+    }
     let ty = serde_json::from_str::<serde_json::Value>(&text)
         .ok()
         .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(str::to_string))
         .unwrap_or_default();
     if ty == "model" || ty.is_empty() {
-        let (model, _units) =
+        let (model, units) =
             parse_model(&text, &name).map_err(|e| Failure::Input(e.to_string()))?;
-        return Ok(Loaded { model, name });
+        return Ok(Loaded {
+            model,
+            name,
+            units,
+            unsupported: Vec::new(),
+        });
     }
     match parse_geometry(&text, &name).map_err(|e| Failure::Input(e.to_string()))? {
         Geometry::Surface(s) => {
@@ -52,7 +78,12 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
             model
                 .add_face_on_natural_boundary(SurfaceGeom::Nurbs(s))
                 .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
-            Ok(Loaded { model, name })
+            Ok(Loaded {
+                model,
+                name,
+                units: Units::Mm,
+                unsupported: Vec::new(),
+            })
         }
         _ => Err(Failure::Input(format!(
             "{name}: a curve has no faces; give a model or a surface document"

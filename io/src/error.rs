@@ -51,6 +51,9 @@ pub enum IoError {
         line: usize,
         message: String,
     },
+    /// A model holds something a format cannot express (named by its kind and index).
+    #[error("cannot write {what}: {message}")]
+    Unwritable { what: String, message: String },
     /// The operating system refused a read or write.
     #[error("{path}: {source}")]
     Os {

@@ -281,6 +281,11 @@ impl<'a> StepGeometry<'a> {
                 let p = self.simple(i, name, 4)?;
                 self.curve3_at(self.reference(i, &p[1], "curve_3d")?, i, depth + 1)
             }
+            // an edge's vertices bound it, so a trimmed curve is its basis curve
+            "TRIMMED_CURVE" if !i.is_complex() => {
+                let p = self.simple(i, name, 6)?;
+                self.curve3_at(self.reference(i, &p[1], "the basis curve")?, i, depth + 1)
+            }
             _ if i.record("B_SPLINE_CURVE").is_some()
                 || name.starts_with("B_SPLINE_CURVE")
                 || name.ends_with("B_SPLINE_CURVE") =>
@@ -293,6 +298,62 @@ impl<'a> StepGeometry<'a> {
             }
             other => Err(self.error(i, format!("{other} is not a supported 3D curve"))),
         }
+    }
+
+    /// A pcurve's 2D curve, in the file's parameters: `LINE`, `CIRCLE` (as an
+    /// angle-parametrized [`Pcurve`] over `domain`), a B-spline curve, or the basis of a
+    /// `TRIMMED_CURVE`. `None` for 2D curves a pcurve cannot hold (ellipses, ...).
+    pub fn curve2(
+        &self,
+        id: u64,
+        from: &Instance,
+        domain: (f64, f64),
+    ) -> Result<Option<knotwork::topology::Pcurve>, IoError> {
+        use knotwork::topology::Pcurve;
+        let mut id = id;
+        let mut from = from;
+        for _ in 0..MAX_DEPTH {
+            let i = self.get(from, id)?;
+            let name = i.records[0].0.as_str();
+            let wrap = |r: knotwork::Result<Pcurve>| r.map_err(|e| self.error(i, e.to_string()));
+            return match name {
+                "LINE" if !i.is_complex() => {
+                    let p = self.simple(i, "LINE", 3)?;
+                    let o = self.point2(self.reference(i, &p[1], "the point")?, i)?;
+                    let (d, m) =
+                        self.vector(self.reference(i, &p[2], "the vector")?, i, Self::direction2)?;
+                    wrap(Pcurve::line(o, d * m, domain)).map(Some)
+                }
+                "CIRCLE" if !i.is_complex() => {
+                    let p = self.simple(i, "CIRCLE", 3)?;
+                    let a = self.get(i, self.reference(i, &p[1], "the position")?)?;
+                    let ap = self.simple(a, "AXIS2_PLACEMENT_2D", 3)?;
+                    let c = self.point2(self.reference(a, &ap[1], "the location")?, a)?;
+                    let x = match &ap[2] {
+                        Param::Unset => DVec2::X,
+                        q => {
+                            self.direction2(self.reference(a, q, "the reference direction")?, a)?
+                        }
+                    };
+                    let r = self.real(i, &p[2], "the radius")?;
+                    wrap(Pcurve::circle(c, r, x.y.atan2(x.x), 1.0, domain)).map(Some)
+                }
+                "TRIMMED_CURVE" if !i.is_complex() => {
+                    let p = self.simple(i, name, 6)?;
+                    from = i;
+                    id = self.reference(i, &p[1], "the basis curve")?;
+                    continue;
+                }
+                _ if i.record("B_SPLINE_CURVE").is_some()
+                    || name.starts_with("B_SPLINE_CURVE")
+                    || name.ends_with("B_SPLINE_CURVE") =>
+                {
+                    self.bspline2(i).map(|c| Some(Pcurve::Nurbs(c)))
+                }
+                _ => Ok(None),
+            };
+        }
+        Err(self.error(from, "trimmed curves nest too deeply (a reference cycle?)"))
     }
 
     /// A B-spline curve in 2D (a pcurve's B-spline).

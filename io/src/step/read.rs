@@ -7,6 +7,7 @@
 
 use super::geometry::{StepCurve, StepGeometry};
 use super::part21::{parse, Exchange, Instance, Param};
+use super::pcurves;
 use crate::json::Units;
 use crate::IoError;
 use knotwork::math::{DVec2, DVec3, Tolerance};
@@ -15,7 +16,7 @@ use knotwork::topology::{
     VertexId,
 };
 use std::collections::{BTreeMap, HashMap};
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// The model tolerance when a file states no uncertainty.
 pub const DEFAULT_UNCERTAINTY: f64 = 1e-7;
@@ -131,9 +132,8 @@ struct Reader<'a> {
     model: Model,
     units: Units,
     vertices: HashMap<u64, VertexId>,
-    /// Per EDGE_CURVE: the kernel edge, its curve's parameter scale, whether the stored
-    /// edge runs like the file's (from its first vertex to its second).
-    edges: HashMap<u64, (EdgeId, StepCurve, bool)>,
+    /// Per EDGE_CURVE: the edge as read.
+    edges: HashMap<u64, ReadEdge>,
     unsupported: BTreeMap<String, usize>,
 }
 
@@ -266,22 +266,43 @@ impl<'a> Reader<'a> {
     }
 
     fn shell(&mut self, id: u64, from: &Instance) -> Result<ShellId, IoError> {
+        let (faces, i) = self.shell_faces(id, from, 0)?;
+        self.model.add_shell(faces).map_err(self.kerr(i))
+    }
+
+    /// The faces of a shell; an `ORIENTED_CLOSED_SHELL` used reversed flips them.
+    fn shell_faces(
+        &mut self,
+        id: u64,
+        from: &Instance,
+        depth: usize,
+    ) -> Result<(Vec<FaceId>, &'a Instance), IoError> {
         let i = self.g.get(from, id)?;
         let name = i.records[0].0.as_str();
-        let p = match name {
-            "CLOSED_SHELL" | "OPEN_SHELL" => self.g.simple(i, name, 2)?,
-            "ORIENTED_CLOSED_SHELL" => {
-                return Err(self
-                    .g
-                    .error(i, "ORIENTED_CLOSED_SHELL is not supported yet"))
+        match name {
+            "CLOSED_SHELL" | "OPEN_SHELL" => {
+                let p = self.g.simple(i, name, 2)?;
+                let mut faces = Vec::new();
+                for f in self.g.list(i, &p[1], "the faces")? {
+                    faces.push(self.face(self.g.reference(i, f, "a face")?, i)?);
+                }
+                Ok((faces, i))
             }
-            other => return Err(self.g.error(i, format!("expected a shell, found {other}"))),
-        };
-        let mut faces = Vec::new();
-        for f in self.g.list(i, &p[1], "the faces")? {
-            faces.push(self.face(self.g.reference(i, f, "a face")?, i)?);
+            "ORIENTED_CLOSED_SHELL" if depth < 4 => {
+                let p = self.g.simple(i, name, 4)?;
+                let forward = matches!(&p[3], Param::Enum(e) if e == "T");
+                let (faces, _) =
+                    self.shell_faces(self.g.reference(i, &p[2], "the shell")?, i, depth + 1)?;
+                if !forward {
+                    for &f in &faces {
+                        let r = self.model.face(f).map_err(self.kerr(i))?.reversed;
+                        self.model.set_face_reversed(f, !r).map_err(self.kerr(i))?;
+                    }
+                }
+                Ok((faces, i))
+            }
+            other => Err(self.g.error(i, format!("expected a shell, found {other}"))),
         }
-        self.model.add_shell(faces).map_err(self.kerr(i))
     }
 
     fn vertex(&mut self, id: u64, from: &Instance) -> Result<VertexId, IoError> {
@@ -296,7 +317,8 @@ impl<'a> Reader<'a> {
         Ok(v)
     }
 
-    /// The parameter of `p` on the curve (the kernel's parameter).
+    /// The parameter of `p` on the curve (the kernel's parameter); on a B-spline, a
+    /// point within tolerance of an end is that end exactly.
     fn parameter(&self, c: &CurveGeom, p: DVec3, i: &Instance) -> Result<f64, IoError> {
         Ok(match c {
             CurveGeom::Line(l) => (p - l.origin()).dot(l.direction()),
@@ -311,22 +333,38 @@ impl<'a> Reader<'a> {
                     t
                 }
             }
-            CurveGeom::Nurbs(n) => n.closest_point(p).map_err(self.kerr(i))?.parameter,
+            CurveGeom::Nurbs(n) => {
+                let (a, b) = n.domain();
+                let tol = self.model.tolerance().get();
+                let at = |t: f64| n.point(t).map(|q| (q - p).length());
+                if at(a).map_err(self.kerr(i))? <= tol {
+                    a
+                } else if at(b).map_err(self.kerr(i))? <= tol {
+                    b
+                } else {
+                    n.closest_point(p).map_err(self.kerr(i))?.parameter
+                }
+            }
             CurveGeom::OnSurface(_) => {
                 return Err(self.g.error(i, "a curve on a surface as an edge's curve"))
             }
         })
     }
 
-    fn edge(&mut self, id: u64, from: &Instance) -> Result<(EdgeId, StepCurve, bool), IoError> {
+    fn edge(&mut self, id: u64, from: &Instance) -> Result<ReadEdge, IoError> {
         if let Some(e) = self.edges.get(&id) {
             return Ok(e.clone());
         }
         let i = self.g.get(from, id)?;
         let p = self.g.simple(i, "EDGE_CURVE", 5)?;
-        let v1 = self.vertex(self.g.reference(i, &p[1], "the start vertex")?, i)?;
-        let v2 = self.vertex(self.g.reference(i, &p[2], "the end vertex")?, i)?;
-        let curve = self.g.curve3(self.g.reference(i, &p[3], "the curve")?, i)?;
+        let (f1, f2) = (
+            self.g.reference(i, &p[1], "the start vertex")?,
+            self.g.reference(i, &p[2], "the end vertex")?,
+        );
+        let v1 = self.vertex(f1, i)?;
+        let v2 = self.vertex(f2, i)?;
+        let curve_entity = self.g.reference(i, &p[3], "the curve")?;
+        let curve = self.g.curve3(curve_entity, i)?;
         let same = match &p[4] {
             Param::Enum(e) => e == "T",
             _ => return Err(self.g.error(i, "same_sense must be .T. or .F.")),
@@ -335,19 +373,22 @@ impl<'a> Reader<'a> {
             self.model.vertex(v1).map_err(self.kerr(i))?.point,
             self.model.vertex(v2).map_err(self.kerr(i))?.point,
         );
-        let (mut t1, mut t2) = (
-            self.parameter(&curve.geom, p1, i)?,
-            self.parameter(&curve.geom, p2, i)?,
-        );
-        let periodic = matches!(curve.geom, CurveGeom::Ellipse(_));
         // the stored edge runs with increasing parameter: from v1 when same_sense
         let (start, end) = if same { (v1, v2) } else { (v2, v1) };
-        if !same {
-            std::mem::swap(&mut t1, &mut t2);
-        }
-        if periodic && t2 <= t1 {
-            t2 += TAU;
-        }
+        let (t1, t2) = match &curve.geom {
+            // a closed B-spline between one vertex and itself: all of it
+            CurveGeom::Nurbs(n) if f1 == f2 => n.domain(),
+            geom => {
+                let (mut t1, mut t2) = (self.parameter(geom, p1, i)?, self.parameter(geom, p2, i)?);
+                if !same {
+                    std::mem::swap(&mut t1, &mut t2);
+                }
+                if matches!(geom, CurveGeom::Ellipse(_)) && (t2 <= t1 || f1 == f2) {
+                    t2 = if f1 == f2 { t1 + TAU } else { t2 + TAU };
+                }
+                (t1, t2)
+            }
+        };
         if t2 <= t1 {
             return Err(self.g.error(
                 i,
@@ -359,124 +400,376 @@ impl<'a> Reader<'a> {
             .model
             .add_edge(cid, (t1, t2), start, end)
             .map_err(self.kerr(i))?;
-        self.edges.insert(id, (e, curve.clone(), same));
-        Ok((e, curve, same))
+        let r = ReadEdge {
+            edge: e,
+            curve,
+            forward: same,
+            curve_entity,
+        };
+        self.edges.insert(id, r.clone());
+        Ok(r)
     }
 
-    /// The pcurve of edge `e` on `surface`, parametrized like the edge's curve.
-    fn pcurve(&self, e: EdgeId, surface: &SurfaceGeom, i: &Instance) -> Result<Pcurve, IoError> {
-        let edge = self.model.edge(e).map_err(self.kerr(i))?;
+    /// The pcurves the file gives edge `e` on the surface `surface_id`, mapped into the
+    /// kernel's parameters (the 3D curve's parameter scale, the cone's v along its
+    /// generatrix, angles in radians); those that stray from the edge are dropped.
+    fn file_pcurves(
+        &self,
+        e: &ReadEdge,
+        surface_id: u64,
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<Vec<Pcurve>, IoError> {
+        let sc = self.g.get(i, e.curve_entity)?;
+        let name = sc.records[0].0.as_str();
+        if !matches!(name, "SURFACE_CURVE" | "SEAM_CURVE") || sc.is_complex() {
+            return Ok(Vec::new());
+        }
+        let p = self.g.simple(sc, name, 4)?;
+        let edge = self.model.edge(e.edge).map_err(self.kerr(i))?;
         let curve = self.model.curve(edge.curve).map_err(self.kerr(i))?;
         let range = edge.range;
-        let unsupported = |what: &str| {
-            self.g
-                .error(i, format!("pcurves of {what} are not supported yet"))
+        let scale = e.curve.scale;
+        let au = self.g.angle_unit;
+        let (su, sv) = match surface {
+            SurfaceGeom::Plane(_) | SurfaceGeom::Nurbs(_) => (1.0, 1.0),
+            SurfaceGeom::Cylinder(_) => (au, 1.0),
+            SurfaceGeom::Cone(c) => (au, 1.0 / c.semi_angle().cos()),
+            SurfaceGeom::Sphere(_) | SurfaceGeom::Torus(_) => (au, au),
         };
-        match (surface, curve) {
-            (SurfaceGeom::Plane(pl), CurveGeom::Line(l)) => {
-                let f = pl.frame;
-                let uv =
-                    |p: DVec3| DVec2::new((p - f.origin()).dot(f.x()), (p - f.origin()).dot(f.y()));
-                let d = l.direction();
-                Pcurve::line(
-                    uv(l.origin()),
-                    DVec2::new(d.dot(f.x()), d.dot(f.y())),
-                    range,
-                )
-                .map_err(self.kerr(i))
+        let map = |q: DVec2| DVec2::new(q.x * su, q.y * sv);
+        let tol = self.accept_tolerance(surface);
+        let mut out = Vec::new();
+        for g in self.g.list(sc, &p[2], "the associated geometry")? {
+            let pi = self.g.get(sc, self.g.reference(sc, g, "a pcurve")?)?;
+            if pi.records[0].0 != "PCURVE" || pi.is_complex() {
+                continue;
             }
-            (SurfaceGeom::Plane(pl), CurveGeom::Ellipse(c)) => {
-                let f = pl.frame;
-                let (a, b) = c.radii();
-                if a != b || c.frame().z().cross(f.z()).length() > 1e-9 {
-                    return Err(unsupported(
-                        "ellipses, or circles not parallel to their plane",
-                    ));
+            let pp = self.g.simple(pi, "PCURVE", 3)?;
+            if self.g.reference(pi, &pp[1], "the basis surface")? != surface_id {
+                continue;
+            }
+            let rep = self
+                .g
+                .get(pi, self.g.reference(pi, &pp[2], "the representation")?)?;
+            let rp = self.g.simple(rep, "DEFINITIONAL_REPRESENTATION", 3)?;
+            let Some(first) = self.g.list(rep, &rp[1], "the items")?.first() else {
+                continue;
+            };
+            // the file's parameter is t / scale
+            let step_domain = (range.0 / scale, range.1 / scale);
+            let Some(c2) = self.g.curve2(
+                self.g.reference(rep, first, "a 2D curve")?,
+                rep,
+                step_domain,
+            )?
+            else {
+                continue;
+            };
+            let mapped = match c2 {
+                Pcurve::Line {
+                    origin, direction, ..
+                } => Pcurve::line(map(origin), map(direction) / scale, range),
+                Pcurve::Circle {
+                    center,
+                    radius,
+                    phase,
+                    rate,
+                    ..
+                } if su == 1.0 && sv == 1.0 => {
+                    Pcurve::circle(center, radius, phase, rate / scale, range)
                 }
-                let cf = c.frame();
-                let o = cf.origin() - f.origin();
-                let centre = DVec2::new(o.dot(f.x()), o.dot(f.y()));
-                let phase = cf.x().dot(f.y()).atan2(cf.x().dot(f.x()));
-                let rate = if cf.z().dot(f.z()) > 0.0 { 1.0 } else { -1.0 };
-                Pcurve::circle(centre, a, phase, rate, range).map_err(self.kerr(i))
-            }
-            (SurfaceGeom::Plane(pl), CurveGeom::Nurbs(n)) => {
-                let f = pl.frame;
-                let pts: Vec<DVec2> = n
-                    .control_points()
-                    .iter()
-                    .map(|p| DVec2::new((*p - f.origin()).dot(f.x()), (*p - f.origin()).dot(f.y())))
-                    .collect();
-                let c = knotwork::nurbs::NurbsCurve2::new(
-                    n.degree(),
-                    n.knots().as_slice().to_vec(),
-                    pts,
-                    n.is_rational().then(|| n.weights()),
-                )
-                .map_err(self.kerr(i))?;
-                Ok(Pcurve::Nurbs(c))
-            }
-            (SurfaceGeom::Cylinder(cy), CurveGeom::Line(l)) => {
-                let f = cy.frame();
-                let d = l.direction();
-                if d.cross(f.z()).length() > 1e-9 {
-                    return Err(unsupported("lines on a cylinder not along its axis"));
+                Pcurve::Circle { .. } => continue,
+                Pcurve::Nurbs(n) => {
+                    let (a, b) = n.domain();
+                    let pts: Vec<DVec2> = n.control_points().iter().map(|&q| map(q)).collect();
+                    knotwork::nurbs::NurbsCurve2::new(
+                        n.degree(),
+                        n.knots().as_slice().to_vec(),
+                        pts,
+                        n.is_rational().then(|| n.weights()),
+                    )
+                    .and_then(|c| c.reparametrized(a * scale, b * scale))
+                    .map(Pcurve::Nurbs)
                 }
-                let o = l.origin() - f.origin();
-                let u = o.dot(f.y()).atan2(o.dot(f.x())).rem_euclid(TAU);
-                Pcurve::line(
-                    DVec2::new(u, o.dot(f.z())),
-                    DVec2::new(0.0, d.dot(f.z())),
-                    range,
-                )
-                .map_err(self.kerr(i))
             }
-            (SurfaceGeom::Cylinder(cy), CurveGeom::Ellipse(c)) => {
-                let f = cy.frame();
-                let cf = c.frame();
-                let (a, b) = c.radii();
-                if a != b || cf.z().cross(f.z()).length() > 1e-9 {
-                    return Err(unsupported(
-                        "ellipses, or circles not across a cylinder's axis",
-                    ));
-                }
-                let o = cf.origin() - f.origin();
-                let phase = cf.x().dot(f.y()).atan2(cf.x().dot(f.x())).rem_euclid(TAU);
-                let rate = if cf.z().dot(f.z()) > 0.0 { 1.0 } else { -1.0 };
-                // u = phase + rate t, v = height of the circle's plane
-                Pcurve::line(
-                    DVec2::new(phase, o.dot(f.z())),
-                    DVec2::new(rate, 0.0),
-                    range,
-                )
-                .map_err(self.kerr(i))
-            }
-            (s, c) => {
-                let sname = match s {
-                    SurfaceGeom::Nurbs(_) => "NURBS surfaces",
-                    SurfaceGeom::Plane(_) | SurfaceGeom::Cylinder(_) => {
-                        "these curves on planes or cylinders"
-                    }
-                    SurfaceGeom::Cone(_) => "cones",
-                    SurfaceGeom::Sphere(_) => "spheres",
-                    SurfaceGeom::Torus(_) => "tori",
-                };
-                let _ = c;
-                Err(unsupported(sname))
+            .map_err(self.kerr(pi))?;
+            if pcurves::deviation(surface, curve, &mapped, range) <= tol {
+                out.push(mapped);
             }
         }
+        Ok(out)
+    }
+
+    /// How far a pcurve read or fitted may stray from its edge: the model tolerance (the
+    /// kernel checks every pcurve against it).
+    fn accept_tolerance(&self, _surface: &SurfaceGeom) -> f64 {
+        self.model.tolerance().get()
+    }
+
+    /// The candidate pcurves of edge `e` on the face's surface: the exact one where
+    /// there is a closed form, else the file's (two for a seam), else a projection.
+    fn pcurves(
+        &self,
+        e: &ReadEdge,
+        surface_id: u64,
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<Vec<Pcurve>, IoError> {
+        let edge = self.model.edge(e.edge).map_err(self.kerr(i))?;
+        let curve = self.model.curve(edge.curve).map_err(self.kerr(i))?;
+        let range = edge.range;
+        let tol = self.accept_tolerance(surface);
+        let exact = pcurves::affine_pcurve(surface, curve, range, tol)
+            .or_else(|| pcurves::plane_circle(surface, curve, range))
+            .or_else(|| pcurves::plane_nurbs(surface, curve))
+            .filter(|p| pcurves::deviation(surface, curve, p, range) <= tol);
+        if let Some(p) = exact {
+            return Ok(vec![p]);
+        }
+        let from_file = self.file_pcurves(e, surface_id, surface, i)?;
+        if !from_file.is_empty() {
+            return Ok(from_file);
+        }
+        pcurves::projected_pcurve(surface, curve, range, 0.5 * tol)
+            .map(|p| vec![p])
+            .map_err(|why| self.g.error(i, format!("no pcurve for the edge: {why}")))
+    }
+
+    /// A loop's ends in uv, in the loop's direction.
+    fn ends(
+        &self,
+        edge: EdgeId,
+        reversed: bool,
+        p: &Pcurve,
+        i: &Instance,
+    ) -> Result<(DVec2, DVec2), IoError> {
+        let r = self.model.edge(edge).map_err(self.kerr(i))?.range;
+        let (a, b) = (
+            p.point(r.0).map_err(self.kerr(i))?,
+            p.point(r.1).map_err(self.kerr(i))?,
+        );
+        Ok(if reversed { (b, a) } else { (a, b) })
+    }
+
+    /// How far apart two loop points are in uv, 0 where the surface is one point all
+    /// along the segment between them (a pole, which a degenerate edge will bridge).
+    fn junction(&self, surface: &SurfaceGeom, a: DVec2, b: DVec2) -> f64 {
+        let tol = self.model.tolerance().get();
+        let p = |q: DVec2| surface.derivatives1_clamped(q.x, q.y)[0][0];
+        let (pa, pb, pm) = (p(a), p(b), p((a + b) * 0.5));
+        if (pa - pb).length() <= tol && (pa - pm).length() <= tol && (a - b).length() > 0.0 {
+            0.0
+        } else {
+            (a - b).length()
+        }
+    }
+
+    /// Picks one pcurve per coedge: a seam's two candidates are told apart by which
+    /// one continues from the coedge before and leads into the one after (junctions at
+    /// a pole tell nothing).
+    fn resolve(
+        &self,
+        uses: Vec<(EdgeId, bool, Vec<Pcurve>)>,
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<Vec<Coedge>, IoError> {
+        let n = uses.len();
+        let mut chosen: Vec<Option<Pcurve>> = uses
+            .iter()
+            .map(|(_, _, c)| (c.len() == 1).then(|| c[0].clone()))
+            .collect();
+        // a pass that decides only where the neighbours tell the candidates apart, then
+        // one that takes the best even on a tie
+        let mut decisive = true;
+        loop {
+            let mut progress = false;
+            for k in 0..n {
+                if chosen[k].is_some() {
+                    continue;
+                }
+                let (e, rev, cands) = &uses[k];
+                let (prev, next) = ((k + n - 1) % n, (k + 1) % n);
+                let before = match &chosen[prev] {
+                    Some(p) => Some(self.ends(uses[prev].0, uses[prev].1, p, i)?.1),
+                    None => None,
+                };
+                let after = match &chosen[next] {
+                    Some(q) => Some(self.ends(uses[next].0, uses[next].1, q, i)?.0),
+                    None => None,
+                };
+                if before.is_none() && after.is_none() && decisive {
+                    continue;
+                }
+                let mut scores = Vec::with_capacity(cands.len());
+                for c in cands {
+                    let (s, t) = self.ends(*e, *rev, c, i)?;
+                    let mut score = 0.0;
+                    if let Some(b) = before {
+                        score += self.junction(surface, b, s);
+                    }
+                    if let Some(a) = after {
+                        score += self.junction(surface, t, a);
+                    }
+                    scores.push(score);
+                }
+                let best = (0..cands.len())
+                    .min_by(|&x, &y| scores[x].total_cmp(&scores[y]))
+                    .unwrap_or(0);
+                let tie = scores
+                    .iter()
+                    .enumerate()
+                    .any(|(j, &sc)| j != best && sc <= scores[best] + 1e-12);
+                if tie && decisive {
+                    continue;
+                }
+                chosen[k] = Some(cands[best].clone());
+                progress = true;
+            }
+            if chosen.iter().all(Option::is_some) {
+                break;
+            }
+            if !progress {
+                if !decisive {
+                    break;
+                }
+                decisive = false;
+            }
+        }
+        uses.into_iter()
+            .zip(chosen)
+            .map(|((edge, reversed, cands), c)| {
+                let pcurve = c
+                    .or_else(|| cands.into_iter().next())
+                    .ok_or_else(|| self.g.error(i, "an edge without a pcurve"))?;
+                Ok(Coedge {
+                    edge,
+                    reversed,
+                    pcurve,
+                })
+            })
+            .collect()
+    }
+
+    /// Inserts the degenerate edges STEP leaves out: where consecutive coedges meet in
+    /// 3D but not in uv, and the surface is one point all along the gap (a pole), an
+    /// edge along the pole joins them.
+    fn insert_poles(
+        &mut self,
+        coedges: Vec<Coedge>,
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<Vec<Coedge>, IoError> {
+        if matches!(surface, SurfaceGeom::Plane(_)) {
+            return Ok(coedges);
+        }
+        let n = coedges.len();
+        let mut out = Vec::with_capacity(n + 2);
+        let tol = self.model.tolerance().get();
+        for k in 0..n {
+            let c = &coedges[k];
+            let next = &coedges[(k + 1) % n];
+            let (_, end) = self.ends(c.edge, c.reversed, &c.pcurve, i)?;
+            let (start, _) = self.ends(next.edge, next.reversed, &next.pcurve, i)?;
+            out.push(c.clone());
+            if (end - start).length() <= 1e-9 * (1.0 + end.length()) {
+                continue;
+            }
+            let (pa, pb, pm) = (
+                surface.point(end.x, end.y).map_err(self.kerr(i))?,
+                surface.point(start.x, start.y).map_err(self.kerr(i))?,
+                surface
+                    .point(0.5 * (end.x + start.x), 0.5 * (end.y + start.y))
+                    .map_err(self.kerr(i))?,
+            );
+            if (pa - pb).length() > tol || (pa - pm).length() > tol {
+                continue;
+            }
+            let edge = self.model.edge(c.edge).map_err(self.kerr(i))?;
+            let v = if c.reversed { edge.start } else { edge.end };
+            let len = (start - end).length();
+            let pcurve =
+                Pcurve::line(end, (start - end) / len, (0.0, len)).map_err(self.kerr(i))?;
+            let cid = self.model.add_curve(CurveGeom::OnSurface(Box::new(
+                knotwork::topology::CurveOnSurface {
+                    surface: surface.clone(),
+                    pcurve: pcurve.clone(),
+                },
+            )));
+            let e = self
+                .model
+                .add_edge(cid, (0.0, len), v, v)
+                .map_err(self.kerr(i))?;
+            out.push(Coedge {
+                edge: e,
+                reversed: false,
+                pcurve,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Shifts a loop by whole periods so that its smallest u (and v) lies in
+    /// `[0, period)`, or, with `near`, so that its middle is nearest `near`'s middle.
+    fn shift_loop(
+        &self,
+        coedges: &mut [Coedge],
+        periods: (Option<f64>, Option<f64>),
+        near: Option<(DVec2, DVec2)>,
+        i: &Instance,
+    ) -> Result<(DVec2, DVec2), IoError> {
+        let (lo, hi) = self.uv_box(coedges, i)?;
+        let shift = |lo: f64, hi: f64, p: Option<f64>, target: Option<(f64, f64)>| match p {
+            None => 0.0,
+            Some(p) => match target {
+                None => -((lo + 1e-9) / p).floor() * p,
+                Some((a, b)) => ((0.5 * (a + b) - 0.5 * (lo + hi)) / p).round() * p,
+            },
+        };
+        let d = DVec2::new(
+            shift(lo.x, hi.x, periods.0, near.map(|(a, b)| (a.x, b.x))),
+            shift(lo.y, hi.y, periods.1, near.map(|(a, b)| (a.y, b.y))),
+        );
+        if d != DVec2::ZERO {
+            for c in coedges.iter_mut() {
+                c.pcurve = c.pcurve.translated(d).map_err(self.kerr(i))?;
+            }
+        }
+        Ok((lo + d, hi + d))
+    }
+
+    /// The box of a loop's pcurves, sampled.
+    fn uv_box(&self, coedges: &[Coedge], i: &Instance) -> Result<(DVec2, DVec2), IoError> {
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for c in coedges {
+            let r = self.model.edge(c.edge).map_err(self.kerr(i))?.range;
+            for k in 0..=8 {
+                let q = c
+                    .pcurve
+                    .point(r.0 + (r.1 - r.0) * k as f64 / 8.0)
+                    .map_err(self.kerr(i))?;
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+        }
+        Ok((lo, hi))
     }
 
     fn face(&mut self, id: u64, from: &Instance) -> Result<FaceId, IoError> {
         let i = self.g.get(from, id)?;
-        let p = self.g.simple(i, "ADVANCED_FACE", 4)?;
-        let surface = self
-            .g
-            .surface(self.g.reference(i, &p[2], "the surface")?, i)?;
+        let kind = i.records[0].0.as_str();
+        if kind != "ADVANCED_FACE" && kind != "FACE_SURFACE" {
+            return Err(self.g.error(i, format!("expected a face, found {kind}")));
+        }
+        let p = self.g.simple(i, kind, 4)?;
+        let surface_id = self.g.reference(i, &p[2], "the surface")?;
+        let surface = self.g.surface(surface_id, i)?;
         let same = matches!(&p[3], Param::Enum(e) if e == "T");
-        let periodic_u = matches!(surface, SurfaceGeom::Cylinder(_));
+        let periods = pcurves::periods(&surface);
+        let bounds = self.g.list(i, &p[1], "the bounds")?;
         let mut loops: Vec<(bool, Vec<Coedge>)> = Vec::new();
-        for b in self.g.list(i, &p[1], "the bounds")? {
+        for b in bounds {
             let bi = self.g.get(i, self.g.reference(i, b, "a bound")?)?;
             let kind = bi.records[0].0.as_str();
             if kind != "FACE_BOUND" && kind != "FACE_OUTER_BOUND" {
@@ -487,34 +780,48 @@ impl<'a> Reader<'a> {
             let bp = self.g.simple(bi, kind, 3)?;
             let bound_forward = matches!(&bp[2], Param::Enum(e) if e == "T");
             let li = self.g.get(bi, self.g.reference(bi, &bp[1], "the loop")?)?;
+            if li.records[0].0 == "VERTEX_LOOP" {
+                // a closed surface bounded by a point: all of a sphere
+                if bounds.len() != 1 || !matches!(surface, SurfaceGeom::Sphere(_)) {
+                    return Err(self.g.error(
+                        li,
+                        "a vertex loop bounds only a whole sphere here (one bound on a sphere)",
+                    ));
+                }
+                let (f, _) = self
+                    .model
+                    .add_closed_box_face(surface, ((0.0, TAU), (-FRAC_PI_2, FRAC_PI_2)))
+                    .map_err(self.kerr(i))?;
+                self.model
+                    .set_face_reversed(f, !same)
+                    .map_err(self.kerr(i))?;
+                return Ok(f);
+            }
             let lp = self.g.simple(li, "EDGE_LOOP", 2)?;
-            let mut coedges = Vec::new();
+            let mut uses = Vec::new();
             for oe in self.g.list(li, &lp[1], "the edges")? {
                 let oi = self
                     .g
                     .get(li, self.g.reference(li, oe, "an oriented edge")?)?;
                 let op = self.g.simple(oi, "ORIENTED_EDGE", 5)?;
                 let forward = matches!(&op[4], Param::Enum(e) if e == "T");
-                let (e, _, stored_forward) =
-                    self.edge(self.g.reference(oi, &op[3], "the edge")?, oi)?;
-                let pcurve = self.pcurve(e, &surface, oi)?;
-                coedges.push(Coedge {
-                    edge: e,
-                    reversed: forward != stored_forward,
-                    pcurve,
-                });
+                let e = self.edge(self.g.reference(oi, &op[3], "the edge")?, oi)?;
+                let cands = self.pcurves(&e, surface_id, &surface, oi)?;
+                uses.push((e.edge, forward != e.forward, cands));
             }
             // loops run counter-clockwise about the face's normal (outer); in the
             // surface's uv that is reversed when the face is
             if bound_forward != same {
-                coedges.reverse();
-                for c in coedges.iter_mut() {
-                    c.reversed = !c.reversed;
+                uses.reverse();
+                for u in uses.iter_mut() {
+                    u.1 = !u.1;
                 }
             }
-            if periodic_u {
-                self.close_in_u(&mut coedges, li)?;
+            let mut coedges = self.resolve(uses, &surface, li)?;
+            if periods != (None, None) {
+                self.close_periodic(&mut coedges, &surface, li)?;
             }
+            let coedges = self.insert_poles(coedges, &surface, li)?;
             loops.push((kind == "FACE_OUTER_BOUND", coedges));
         }
         if loops.is_empty() {
@@ -545,6 +852,14 @@ impl<'a> Reader<'a> {
                 best.1
             }
         };
+        if periods != (None, None) {
+            let b = self.shift_loop(&mut loops[outer].1, periods, None, i)?;
+            for (k, (_, l)) in loops.iter_mut().enumerate() {
+                if k != outer {
+                    self.shift_loop(l, periods, Some(b), i)?;
+                }
+            }
+        }
         let sid = self.model.add_surface(surface);
         let mut ids: Vec<LoopId> = Vec::new();
         let mut outer_id = None;
@@ -562,28 +877,112 @@ impl<'a> Reader<'a> {
             .map_err(self.kerr(i))
     }
 
-    /// Shifts pcurves by whole turns in u so that each starts where the one before ends
-    /// (a seam's two uses then sit at u = 0 and u = 2 pi).
-    fn close_in_u(&self, coedges: &mut [Coedge], i: &Instance) -> Result<(), IoError> {
-        let ends = |c: &Coedge| -> Result<(DVec2, DVec2), IoError> {
-            let r = self.model.edge(c.edge).map_err(self.kerr(i))?.range;
-            let (a, b) = (
-                c.pcurve.point(r.0).map_err(self.kerr(i))?,
-                c.pcurve.point(r.1).map_err(self.kerr(i))?,
+    /// Shifts pcurves by whole periods so that each starts where the one before ends
+    /// (a seam's two uses then sit a period apart). At a pole, where the angle means
+    /// nothing, the loop is cut into chains (the degenerate edge inserted there bridges
+    /// them); each chain after the first takes the shift, by a whole turn or none, that
+    /// encloses the most area, the way a face wrapping round the pole does.
+    fn close_periodic(
+        &self,
+        coedges: &mut [Coedge],
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<(), IoError> {
+        let (pu, pv) = pcurves::periods(surface);
+        let tol = self.model.tolerance().get();
+        let n = coedges.len();
+        let mut at_pole = Vec::with_capacity(n);
+        for k in 0..n {
+            let prev = &coedges[(k + n - 1) % n];
+            let (_, end) = self.ends(prev.edge, prev.reversed, &prev.pcurve, i)?;
+            at_pole.push(pcurves::near_pole(surface, end, tol));
+        }
+        if let Some(k0) = at_pole.iter().position(|&p| p) {
+            coedges.rotate_left(k0);
+            at_pole.rotate_left(k0);
+        }
+        let mut chains = vec![0];
+        for k in 1..n {
+            if at_pole[k] {
+                chains.push(k);
+                continue;
+            }
+            let prev = &coedges[k - 1];
+            let (_, prev_end) = self.ends(prev.edge, prev.reversed, &prev.pcurve, i)?;
+            let c = &coedges[k];
+            let (start, _) = self.ends(c.edge, c.reversed, &c.pcurve, i)?;
+            let d = DVec2::new(
+                pcurves::unwrap(start.x, prev_end.x, pu) - start.x,
+                pcurves::unwrap(start.y, prev_end.y, pv) - start.y,
             );
-            Ok(if c.reversed { (b, a) } else { (a, b) })
+            if d != DVec2::ZERO {
+                coedges[k].pcurve = coedges[k].pcurve.translated(d).map_err(self.kerr(i))?;
+            }
+        }
+        let Some(period) = pu else {
+            return Ok(());
         };
-        for k in 1..coedges.len() {
-            let (_, prev_end) = ends(&coedges[k - 1])?;
-            let (start, _) = ends(&coedges[k])?;
-            let turns = ((prev_end.x - start.x) / TAU).round();
-            if turns != 0.0 {
-                coedges[k].pcurve = coedges[k]
-                    .pcurve
-                    .translated(DVec2::new(turns * TAU, 0.0))
-                    .map_err(self.kerr(i))?;
+        chains.push(n);
+        for w in 1..chains.len() - 1 {
+            let (a, b) = (chains[w], chains[w + 1]);
+            let mut best = (f64::NEG_INFINITY, 0.0);
+            for shift in [0.0, period, -period] {
+                let mut trial = coedges.to_vec();
+                for c in trial[a..b].iter_mut() {
+                    c.pcurve = c
+                        .pcurve
+                        .translated(DVec2::new(shift, 0.0))
+                        .map_err(self.kerr(i))?;
+                }
+                let area = self.area_u_dv(&trial, i)?.abs();
+                if area > best.0 + 1e-9 {
+                    best = (area, shift);
+                }
+            }
+            if best.1 != 0.0 {
+                for c in coedges[a..b].iter_mut() {
+                    c.pcurve = c
+                        .pcurve
+                        .translated(DVec2::new(best.1, 0.0))
+                        .map_err(self.kerr(i))?;
+                }
             }
         }
         Ok(())
     }
+
+    /// The integral of u dv round a loop, sampled: its enclosed area, which gaps along
+    /// u at a pole (constant v) do not change.
+    fn area_u_dv(&self, coedges: &[Coedge], i: &Instance) -> Result<f64, IoError> {
+        let mut area = 0.0;
+        for c in coedges {
+            let r = self.model.edge(c.edge).map_err(self.kerr(i))?.range;
+            let mut seg = 0.0;
+            let mut prev: Option<DVec2> = None;
+            for k in 0..=16 {
+                let q = c
+                    .pcurve
+                    .point(r.0 + (r.1 - r.0) * k as f64 / 16.0)
+                    .map_err(self.kerr(i))?;
+                if let Some(p) = prev {
+                    seg += 0.5 * (p.x + q.x) * (q.y - p.y);
+                }
+                prev = Some(q);
+            }
+            // sampled forwards; a reversed use runs it backwards
+            area += if c.reversed { -seg } else { seg };
+        }
+        Ok(area)
+    }
+}
+
+/// An edge as read: the kernel edge, its curve's parameter scale, whether the kernel
+/// edge runs like the file's (from its first vertex to its second), and the file's
+/// curve entity (whose `SURFACE_CURVE` lists the pcurves).
+#[derive(Debug, Clone)]
+struct ReadEdge {
+    edge: EdgeId,
+    curve: StepCurve,
+    forward: bool,
+    curve_entity: u64,
 }

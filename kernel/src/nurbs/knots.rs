@@ -233,13 +233,17 @@ impl KnotVector {
             .collect()
     }
 
-    /// Checks that `u` is finite and within the domain (with no slack).
+    /// Checks that `u` is finite and within the domain ([`PARAMETER_SLACK`] outside it
+    /// counts as its end).
     pub fn check_parameter(&self, u: f64) -> Result<()> {
         if !u.is_finite() {
             return Err(Error::ParameterNotFinite { value: u });
         }
         let (start, end) = self.domain();
-        if u < start || u > end {
+        // parameters computed from the domain's ends (a file's 10.000000000000002 for
+        // 10) are the ends within rounding: evaluation clamps them to the end span
+        let slack = PARAMETER_SLACK * start.abs().max(end.abs()).max(1.0);
+        if u < start - slack || u > end + slack {
             return Err(Error::ParameterOutOfDomain {
                 value: u,
                 start,
@@ -249,6 +253,10 @@ impl KnotVector {
         Ok(())
     }
 }
+
+/// How far outside its domain (relative to the domain's magnitude, at least 1) a
+/// parameter is still taken for the domain's end: a few units of rounding.
+pub const PARAMETER_SLACK: f64 = 1e-12;
 
 /// A degree the kernel supports: `1..=MAX_DEGREE`.
 pub(crate) fn check_degree(degree: usize) -> Result<()> {

@@ -316,6 +316,13 @@ impl Model {
         Ok(())
     }
 
+    /// Sets which way the face's normal points against its surface's (its loops stay in
+    /// the surface's parameter plane, so they stay valid).
+    pub fn set_face_reversed(&mut self, face: FaceId, reversed: bool) -> Result<()> {
+        self.face_mut(face)?.reversed = reversed;
+        Ok(())
+    }
+
     /// Whether the uv point lies inside the face's trimmed domain.
     pub fn classify_uv(&self, face: FaceId, uv: DVec2) -> Result<Classification> {
         let f = self.face(face)?;

@@ -1,0 +1,86 @@
+//! `knotwork convert`: a model from JSON or STEP to JSON or STEP, by the files'
+//! extensions (`.json`, `.step`/`.stp`); the output is written atomically.
+
+use crate::model_input::{is_step, load};
+use crate::output::print;
+use crate::Failure;
+use knotwork_io::step::write::{write_step_file, Bodies, WriteOptions};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct ConvertArgs {
+    /// A STEP file or a JSON model document; the embedded default model without it.
+    file: Option<PathBuf>,
+    /// The file to write: .json, .step or .stp.
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+/// Now as an ISO 8601 UTC time stamp (`2026-12-12T10:00:00`), for the STEP header.
+fn timestamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // civil date from days since 1970-01-01 (H. Hinnant's algorithm)
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+pub fn run(a: ConvertArgs) -> Result<(), Failure> {
+    let to_step = is_step(&a.output);
+    let to_json = a
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if !(to_step || to_json) {
+        return Err(Failure::Input(format!(
+            "{}: the output must end in .json, .step or .stp",
+            a.output.display()
+        )));
+    }
+    let l = load(a.file.as_deref())?;
+    let out = a.output.display().to_string();
+    if to_step {
+        let name = a
+            .output
+            .file_stem()
+            .map_or("knotwork part".into(), |s| s.to_string_lossy().into_owned());
+        let options = WriteOptions {
+            units: l.units,
+            name,
+            timestamp: timestamp(),
+        };
+        write_step_file(&a.output, &l.model, &Bodies::all(&l.model), &options)
+            .map_err(|e| Failure::Input(format!("{out}: {e}")))?;
+    } else {
+        let text = knotwork_io::json::model_to_json(&l.model, l.units)
+            .map_err(|e| Failure::Input(format!("{out}: {e}")))?;
+        knotwork_io::atomic::write_atomic(&a.output, text.as_bytes())
+            .map_err(|e| Failure::Input(e.to_string()))?;
+    }
+    let (v, e, f, sh, so) = l.model.counts();
+    let mut msg = format!(
+        "{} -> {out}: {so} solids, {sh} shells, {f} faces, {e} edges, {v} vertices\n",
+        l.name
+    );
+    for (name, n) in &l.unsupported {
+        msg.push_str(&format!("skipped {n} x {name} (not supported)\n"));
+    }
+    print(&msg);
+    Ok(())
+}

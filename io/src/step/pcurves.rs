@@ -1,0 +1,274 @@
+//! Pcurves of edges read from a file, in the kernel's parameters of the face's surface:
+//! exact where the edge runs along an affine line of the parameter plane (lines and
+//! circles on planes, cylinders, cones, spheres, tori) or is a circle in a plane's uv,
+//! and by projection and a fitted C1 cubic otherwise. Also the pieces loops need after
+//! that: the periods of a surface and the poles where STEP leaves out degenerate edges.
+
+use knotwork::math::{DVec2, DVec3};
+use knotwork::nurbs::hermite_spline;
+use knotwork::topology::{CurveGeom, Pcurve, SurfaceGeom};
+use std::f64::consts::TAU;
+
+/// The kernel parameters of a point on (or near) an analytic surface, in closed form;
+/// angles in (-pi, pi]. `None` for NURBS surfaces.
+pub fn analytic_uv(s: &SurfaceGeom, p: DVec3) -> Option<DVec2> {
+    let local = |f: &knotwork::geometry::Frame| {
+        let d = p - f.origin();
+        DVec3::new(d.dot(f.x()), d.dot(f.y()), d.dot(f.z()))
+    };
+    Some(match s {
+        SurfaceGeom::Plane(pl) => {
+            let l = local(&pl.frame);
+            DVec2::new(l.x, l.y)
+        }
+        SurfaceGeom::Cylinder(c) => {
+            let l = local(c.frame());
+            DVec2::new(l.y.atan2(l.x), l.z)
+        }
+        SurfaceGeom::Cone(c) => {
+            let l = local(c.frame());
+            let a = c.semi_angle();
+            let v = l.z / a.cos();
+            // on the far side of the apex the radius is negative: the angle turns by pi
+            let u = if c.radius() + v * a.sin() >= 0.0 {
+                l.y.atan2(l.x)
+            } else {
+                (-l.y).atan2(-l.x)
+            };
+            DVec2::new(u, v)
+        }
+        SurfaceGeom::Sphere(sp) => {
+            let l = local(sp.frame());
+            DVec2::new(l.y.atan2(l.x), l.z.atan2(l.x.hypot(l.y)))
+        }
+        SurfaceGeom::Torus(t) => {
+            let l = local(t.frame());
+            let rho = l.x.hypot(l.y) - t.major_radius();
+            DVec2::new(l.y.atan2(l.x), l.z.atan2(rho))
+        }
+        SurfaceGeom::Nurbs(_) => return None,
+    })
+}
+
+/// The periods of the surface's parameters (`None`: not periodic).
+pub fn periods(s: &SurfaceGeom) -> (Option<f64>, Option<f64>) {
+    match s {
+        SurfaceGeom::Cylinder(_) | SurfaceGeom::Cone(_) | SurfaceGeom::Sphere(_) => {
+            (Some(TAU), None)
+        }
+        SurfaceGeom::Torus(_) => (Some(TAU), Some(TAU)),
+        SurfaceGeom::Plane(_) | SurfaceGeom::Nurbs(_) => (None, None),
+    }
+}
+
+/// `x` moved by whole periods to within half a period of `near`.
+pub fn unwrap(x: f64, near: f64, period: Option<f64>) -> f64 {
+    match period {
+        Some(p) => x + ((near - x) / p).round() * p,
+        None => x,
+    }
+}
+
+/// True where the surface's u direction collapses to a point at `uv` (a sphere's poles,
+/// a cone's apex): there the angle of a point is meaningless.
+pub fn near_pole(s: &SurfaceGeom, uv: DVec2, tol: f64) -> bool {
+    match s {
+        SurfaceGeom::Sphere(sp) => sp.radius() * uv.y.cos().abs() <= tol,
+        SurfaceGeom::Cone(c) => (c.radius() + uv.y * c.semi_angle().sin()).abs() <= tol,
+        _ => false,
+    }
+}
+
+/// Rounds a rate to exactly 0 or +-1 when it is that within rounding (iso-lines keep
+/// exact directions, so seams and poles compare exactly).
+fn snap(x: f64) -> f64 {
+    if x.abs() < 1e-12 {
+        0.0
+    } else if (x.abs() - 1.0).abs() < 1e-11 {
+        x.signum()
+    } else {
+        x
+    }
+}
+
+/// The exact pcurve when the edge's parameters on the surface are affine in its
+/// parameter (iso-lines: lines and circles on cylinders, cones, spheres and tori, lines
+/// on planes), checked at interior samples.
+pub fn affine_pcurve(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    (t0, t1): (f64, f64),
+    tol: f64,
+) -> Option<Pcurve> {
+    if matches!(c, CurveGeom::Nurbs(_) | CurveGeom::OnSurface(_)) {
+        return None;
+    }
+    let (pu, pv) = periods(s);
+    let n = 8;
+    let mut ts = Vec::with_capacity(n);
+    let mut uvs: Vec<DVec2> = Vec::with_capacity(n);
+    for k in 1..n {
+        let t = t0 + (t1 - t0) * k as f64 / n as f64;
+        let mut uv = analytic_uv(s, c.point(t).ok()?)?;
+        if near_pole(s, uv, tol) {
+            continue;
+        }
+        if let Some(prev) = uvs.last() {
+            uv = DVec2::new(unwrap(uv.x, prev.x, pu), unwrap(uv.y, prev.y, pv));
+        }
+        ts.push(t);
+        uvs.push(uv);
+    }
+    if ts.len() < 3 {
+        return None;
+    }
+    let (a, b) = (0, ts.len() - 1);
+    let d = (uvs[b] - uvs[a]) / (ts[b] - ts[a]);
+    let d = DVec2::new(snap(d.x), snap(d.y));
+    let mid = ts.len() / 2;
+    let origin = uvs[mid] - d * ts[mid];
+    for (t, uv) in ts.iter().zip(&uvs) {
+        let e = origin + d * *t - *uv;
+        if e.length() > 1e-9 * (1.0 + uv.length()) {
+            return None;
+        }
+    }
+    Pcurve::line(origin, d, (t0, t1)).ok()
+}
+
+/// A circle edge on a plane as the plane's angle-parametrized uv circle.
+pub fn plane_circle(s: &SurfaceGeom, c: &CurveGeom, range: (f64, f64)) -> Option<Pcurve> {
+    let (SurfaceGeom::Plane(pl), CurveGeom::Ellipse(e)) = (s, c) else {
+        return None;
+    };
+    let f = pl.frame;
+    let (a, b) = e.radii();
+    let cf = e.frame();
+    if a != b || cf.z().cross(f.z()).length() > 1e-9 {
+        return None;
+    }
+    let o = cf.origin() - f.origin();
+    let centre = DVec2::new(o.dot(f.x()), o.dot(f.y()));
+    let phase = cf.x().dot(f.y()).atan2(cf.x().dot(f.x()));
+    let rate = if cf.z().dot(f.z()) > 0.0 { 1.0 } else { -1.0 };
+    Pcurve::circle(centre, a, phase, rate, range).ok()
+}
+
+/// A B-spline edge on a plane: its control points mapped into the plane's uv (exact).
+pub fn plane_nurbs(s: &SurfaceGeom, c: &CurveGeom) -> Option<Pcurve> {
+    let (SurfaceGeom::Plane(pl), CurveGeom::Nurbs(n)) = (s, c) else {
+        return None;
+    };
+    let f = pl.frame;
+    let pts: Vec<DVec2> = n
+        .control_points()
+        .iter()
+        .map(|p| DVec2::new((*p - f.origin()).dot(f.x()), (*p - f.origin()).dot(f.y())))
+        .collect();
+    knotwork::nurbs::NurbsCurve2::new(
+        n.degree(),
+        n.knots().as_slice().to_vec(),
+        pts,
+        n.is_rational().then(|| n.weights()),
+    )
+    .ok()
+    .map(Pcurve::Nurbs)
+}
+
+/// The largest distance between the surface along `p` and the curve, at 17 parameters.
+pub fn deviation(s: &SurfaceGeom, c: &CurveGeom, p: &Pcurve, (t0, t1): (f64, f64)) -> f64 {
+    let (d0, d1) = p.domain();
+    let mut worst: f64 = 0.0;
+    for k in 0..=16 {
+        let t = t0 + (t1 - t0) * k as f64 / 16.0;
+        let d = match (p.point(t.clamp(d0, d1)), c.point(t)) {
+            (Ok(uv), Ok(q)) => (s.derivatives1_clamped(uv.x, uv.y)[0][0] - q).length(),
+            _ => f64::INFINITY,
+        };
+        worst = worst.max(if d.is_nan() { f64::INFINITY } else { d });
+    }
+    worst
+}
+
+/// The uv of `p` on the surface near `seed` (closed form, or Newton on a NURBS).
+fn project(s: &SurfaceGeom, p: DVec3, seed: Option<DVec2>) -> Option<DVec2> {
+    if let Some(uv) = analytic_uv(s, p) {
+        return Some(uv);
+    }
+    let SurfaceGeom::Nurbs(n) = s else {
+        return None;
+    };
+    let r = match seed {
+        Some(q) => n.closest_point_near(p, (q.x, q.y)),
+        None => n.closest_point(p),
+    }
+    .ok()?;
+    Some(DVec2::new(r.u, r.v))
+}
+
+/// A pcurve by projecting the curve onto the surface: uv and its derivative at evenly
+/// spaced parameters (periodic parameters kept continuous), a C1 cubic through them,
+/// the spacing halved until the surface along it is within `tol` of the curve.
+pub fn projected_pcurve(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    (t0, t1): (f64, f64),
+    tol: f64,
+) -> Result<Pcurve, String> {
+    let (pu, pv) = periods(s);
+    let mut segments = 8;
+    loop {
+        let mut pts: Vec<DVec2> = Vec::with_capacity(segments + 1);
+        let mut tans: Vec<DVec2> = Vec::with_capacity(segments + 1);
+        let mut ts: Vec<f64> = Vec::with_capacity(segments + 1);
+        for k in 0..=segments {
+            let t = t0 + (t1 - t0) * k as f64 / segments as f64;
+            let d = c.derivatives2(t).map_err(|e| e.to_string())?;
+            let mut uv = project(s, d[0], pts.last().copied())
+                .ok_or("the curve does not project onto the surface")?;
+            if let Some(prev) = pts.last() {
+                uv = DVec2::new(unwrap(uv.x, prev.x, pu), unwrap(uv.y, prev.y, pv));
+            }
+            if near_pole(s, uv, tol) {
+                return Err("the curve passes through a pole of the surface".into());
+            }
+            // C'(t) = S_u u' + S_v v': the least-squares uv velocity
+            let sd = s.derivatives2_clamped(uv.x, uv.y);
+            let (su, sv) = (sd[1][0], sd[0][1]);
+            let (a, b, cc) = (su.dot(su), su.dot(sv), sv.dot(sv));
+            let det = a * cc - b * b;
+            if det.abs() <= f64::EPSILON * a * cc {
+                return Err("the surface is singular along the curve".into());
+            }
+            let (r1, r2) = (su.dot(d[1]), sv.dot(d[1]));
+            tans.push(DVec2::new(
+                (cc * r1 - b * r2) / det,
+                (a * r2 - b * r1) / det,
+            ));
+            pts.push(uv);
+            ts.push(t);
+        }
+        let fit = hermite_spline::<DVec3>(&pts, &tans, Some(&ts)).map_err(|e| e.to_string())?;
+        let p = Pcurve::Nurbs(fit);
+        let err = deviation(s, c, &p, (t0, t1)).max({
+            // and between the samples, where the fit is least constrained
+            let mut worst: f64 = 0.0;
+            for w in ts.windows(2) {
+                let t = 0.5 * (w[0] + w[1]);
+                let uv = p.point(t).map_err(|e| e.to_string())?;
+                let q = c.point(t).map_err(|e| e.to_string())?;
+                worst = worst.max((s.point(uv.x, uv.y).map_err(|e| e.to_string())? - q).length());
+            }
+            worst
+        });
+        if err <= tol {
+            return Ok(p);
+        }
+        if segments >= 4096 {
+            return Err(format!(
+                "projecting it onto the surface came within {err:.3e} only (tolerance {tol:.1e})"
+            ));
+        }
+        segments *= 2;
+    }
+}

@@ -1,0 +1,351 @@
+//! Models written to STEP and read back by knotwork: the same counts, area and volume,
+//! and NURBS geometry bit for bit (JSON <-> STEP <-> JSON is lossless for it, JSON being
+//! bit-exact already). The live OCCT side of the round trip is in
+//! `tests/reference/generate.py` (`scripts/reference-check`).
+
+use knotwork::construct::Axis;
+use knotwork::geometry::{circle, circle_uv, line_segment, Frame};
+use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::nurbs::NurbsCurve3;
+use knotwork::topology::{CurveGeom, FaceId, Model, SurfaceGeom};
+use knotwork_io::json::Units;
+use knotwork_io::step::read::{read_step, StepModel};
+use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
+
+fn new_model() -> Model {
+    Model::new(Tolerance::new(1e-7).unwrap())
+}
+
+fn tilted() -> Frame {
+    Frame::new(
+        DVec3::new(1.0, -2.0, 3.0),
+        DVec3::new(0.3, -0.4, 0.85),
+        DVec3::new(1.0, 0.2, 0.0),
+    )
+    .unwrap()
+}
+
+fn segment(a: [f64; 3], b: [f64; 3]) -> NurbsCurve3 {
+    line_segment(DVec3::from(a), DVec3::from(b)).unwrap()
+}
+
+/// Every model the tests write: solids on each kind of surface, and open shells.
+fn cases() -> Vec<(&'static str, Model)> {
+    let mut out = Vec::new();
+    let mut m = new_model();
+    m.add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0))
+        .unwrap();
+    out.push(("box", m));
+    let mut m = new_model();
+    m.add_cylinder(tilted(), 5.0, 20.0).unwrap();
+    out.push(("cylinder", m));
+    let mut m = new_model();
+    m.add_cone(tilted(), 3.0, 4.0).unwrap();
+    out.push(("cone", m));
+    let mut m = new_model();
+    m.add_sphere(tilted(), 10.0).unwrap();
+    out.push(("sphere", m));
+    let mut m = new_model();
+    m.add_torus(tilted(), 10.0, 3.0).unwrap();
+    out.push(("torus", m));
+    // a triangle turned half a turn: rational B-spline faces and planar caps
+    let mut m = new_model();
+    let profile = vec![
+        segment([62.0, 0.0, 0.0], [64.0, 0.0, 0.0]),
+        segment([64.0, 0.0, 0.0], [64.0, 0.0, 3.0]),
+        segment([64.0, 0.0, 3.0], [62.0, 0.0, 0.0]),
+    ];
+    let axis = Axis::new(DVec3::new(60.0, 0.0, 0.0), DVec3::Z).unwrap();
+    m.add_revolved_solid(&profile, &axis, std::f64::consts::PI)
+        .unwrap();
+    out.push(("revolved", m));
+    // a full turn touching the axis: a sphere-like solid with poles on B-splines
+    let mut m = new_model();
+    let profile = vec![
+        segment([0.0, 0.0, -1.0], [2.0, 0.0, -1.0]),
+        segment([2.0, 0.0, -1.0], [2.0, 0.0, 1.0]),
+        segment([2.0, 0.0, 1.0], [0.0, 0.0, 1.0]),
+        segment([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]),
+    ];
+    let axis = Axis::new(DVec3::ZERO, DVec3::Z).unwrap();
+    m.add_revolved_solid(&profile, &axis, std::f64::consts::TAU)
+        .unwrap();
+    out.push(("revolved_full_turn", m));
+    // a lofted frustum of squares
+    let mut m = new_model();
+    let square = |h: f64, s: f64| {
+        let c = [[-s, -s, h], [s, -s, h], [s, s, h], [-s, s, h], [-s, -s, h]];
+        NurbsCurve3::new(
+            1,
+            vec![0.0, 0.0, 1.0, 2.0, 3.0, 4.0, 4.0],
+            c.iter().map(|p| DVec3::from(*p)).collect(),
+            None,
+        )
+        .unwrap()
+    };
+    m.add_lofted_solid(&[square(0.0, 2.0), square(1.0, 1.5), square(3.0, 1.0)], 2)
+        .unwrap();
+    out.push(("lofted", m));
+    // a plate with holes (circle edges on planes, clockwise on the bottom cap)
+    let mut m = new_model();
+    let c = [
+        DVec3::ZERO,
+        DVec3::new(60.0, 0.0, 0.0),
+        DVec3::new(60.0, 40.0, 0.0),
+        DVec3::new(0.0, 40.0, 0.0),
+    ];
+    let outer = (0..4)
+        .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
+        .collect();
+    let mut loops = vec![outer];
+    for (x, y, r) in [(15.0, 20.0, 5.0), (40.0, 12.0, 4.0), (45.0, 30.0, 6.0)] {
+        let f = Frame::new(DVec3::new(x, y, 0.0), -DVec3::Z, DVec3::X).unwrap();
+        loops.push(vec![circle(&f, r).unwrap()]);
+    }
+    m.add_extruded_solid(&loops, DVec3::new(0.0, 0.0, 10.0))
+        .unwrap();
+    out.push(("plate_with_holes", m));
+    // the CLI's default bracket (lines, arcs and a B-spline edge, three holes)
+    let text = include_str!("../../cli/src/defaults/bracket.json");
+    let (m, _) = knotwork_io::json::parse_model(text, "bracket.json").unwrap();
+    out.push(("bracket", m));
+    // an open shell: a trimmed B-spline sheet with holes (edges given only in uv)
+    let mut m = new_model();
+    let mut loops = vec![knotwork_tests::rectangle_loop(DVec2::ZERO, DVec2::ONE)];
+    for (x, y, r) in [(0.3, 0.3, 0.1), (0.7, 0.6, 0.15)] {
+        loops.push(vec![circle_uv(DVec2::new(x, y), r, true).unwrap()]);
+    }
+    let f = m
+        .add_trimmed_face(SurfaceGeom::Nurbs(knotwork_tests::bumpy_sheet()), &loops)
+        .unwrap();
+    m.add_shell(vec![f]).unwrap();
+    out.push(("trimmed_sheet", m));
+    // the teapot's 32 patches sewn into one open shell
+    let text = include_str!("../data/teapot.bpt");
+    let (m, _) = knotwork_benches::teapot_model(text).unwrap();
+    out.push(("teapot", m));
+    out
+}
+
+fn faces(m: &Model) -> Vec<FaceId> {
+    (0..m.counts().2).map(FaceId::from_index).collect()
+}
+
+/// The edges the faces use (sewing leaves merged ones in the arena unused).
+fn used_edges(m: &Model) -> Vec<knotwork::topology::EdgeId> {
+    let mut es = std::collections::BTreeSet::new();
+    for f in faces(m) {
+        let f = m.face(f).unwrap();
+        for l in std::iter::once(&f.outer).chain(&f.holes) {
+            for c in &m.loop_(*l).unwrap().coedges {
+                es.insert(c.edge);
+            }
+        }
+    }
+    es.into_iter().collect()
+}
+
+/// Vertices and edges in use.
+fn used(m: &Model) -> (usize, usize) {
+    let es = used_edges(m);
+    let mut vs = std::collections::BTreeSet::new();
+    for &e in &es {
+        let e = m.edge(e).unwrap();
+        vs.insert(e.start);
+        vs.insert(e.end);
+    }
+    (vs.len(), es.len())
+}
+
+fn area(m: &Model) -> f64 {
+    faces(m).iter().map(|&f| m.face_area(f).unwrap()).sum()
+}
+
+fn volume(m: &Model) -> f64 {
+    let mut v = 0.0;
+    for s in 0..m.counts().4 {
+        let solid = m.solid(knotwork::topology::SolidId::from_index(s)).unwrap();
+        for &sh in &solid.shells {
+            v += m.shell_volume(sh).unwrap();
+        }
+    }
+    v
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+fn roundtrip(name: &str, m: &Model, units: Units) -> (String, StepModel) {
+    let options = WriteOptions {
+        units,
+        ..WriteOptions::default()
+    };
+    let text = write_step(m, &Bodies::all(m), &options).unwrap();
+    let back = read_step("roundtrip.step", &text).unwrap_or_else(|e| {
+        let path = std::env::temp_dir().join(format!("knotwork-roundtrip-{name}.step"));
+        let _ = std::fs::write(&path, &text);
+        panic!("{name}: {e} (file kept in {})", path.display())
+    });
+    (text, back)
+}
+
+#[test]
+fn every_model_reads_back_with_the_same_counts_area_and_volume() {
+    for (name, m) in cases() {
+        let (_, back) = roundtrip(name, &m, Units::Mm);
+        let r = &back.model;
+        let (_, _, f0, _, s0) = m.counts();
+        let (_, _, f1, _, s1) = r.counts();
+        assert_eq!((f1, s1), (f0, s0), "{name}: faces and solids");
+        assert_eq!(used(r), used(&m), "{name}: vertices and edges in use");
+        assert!(
+            back.unsupported.is_empty(),
+            "{name}: {:?}",
+            back.unsupported
+        );
+        let (a0, a1) = (area(&m), area(r));
+        assert!(rel(a1, a0) <= 1e-9, "{name}: area {a1} vs {a0}");
+        if s0 > 0 {
+            let (w0, w1) = (volume(&m), volume(r));
+            assert!(rel(w1, w0) <= 1e-9, "{name}: volume {w1} vs {w0}");
+            for s in &back.solids {
+                for &sh in &r.solid(*s).unwrap().shells {
+                    assert!(r.check_closed_shell(sh).unwrap().is_empty(), "{name}");
+                }
+            }
+        } else {
+            assert!(
+                !back.shells.is_empty(),
+                "{name}: the open shell is read back"
+            );
+        }
+    }
+}
+
+#[test]
+fn nurbs_geometry_reads_back_bit_for_bit() {
+    for (name, m) in cases() {
+        let (_, back) = roundtrip(name, &m, Units::Mm);
+        let r = &back.model;
+        let read: Vec<&SurfaceGeom> = faces(r)
+            .iter()
+            .map(|&f| r.surface(r.face(f).unwrap().surface).unwrap())
+            .collect();
+        for f in faces(&m) {
+            let s0 = m.surface(m.face(f).unwrap().surface).unwrap();
+            if let SurfaceGeom::Nurbs(_) = s0 {
+                assert!(read.contains(&s0), "{name}: face {f:?}'s B-spline surface");
+            }
+        }
+        let curves: Vec<&NurbsCurve3> = (0..r.counts().1)
+            .filter_map(|e| {
+                let e = r.edge(knotwork::topology::EdgeId::from_index(e)).unwrap();
+                match r.curve(e.curve).unwrap() {
+                    CurveGeom::Nurbs(c) => Some(c),
+                    _ => None,
+                }
+            })
+            .collect();
+        for e in used_edges(&m) {
+            let e = m.edge(e).unwrap();
+            if let CurveGeom::Nurbs(c) = m.curve(e.curve).unwrap() {
+                let p = c.control_points();
+                if p.iter().all(|q| *q == p[0]) {
+                    // a pole: STEP has no curve for it, the reader makes its own
+                    continue;
+                }
+                assert!(
+                    curves.contains(&c),
+                    "{name}: a B-spline edge curve did not come back exactly"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn json_to_step_to_json_keeps_nurbs_geometry() {
+    let text = include_str!("../../cli/src/defaults/bracket.json");
+    let (m, units) = knotwork_io::json::parse_model(text, "bracket.json").unwrap();
+    let (_, back) = roundtrip("units", &m, units);
+    assert_eq!(back.units, units);
+    let again = knotwork_io::json::model_to_json(&back.model, back.units).unwrap();
+    let (m2, _) = knotwork_io::json::parse_model(&again, "again.json").unwrap();
+    assert_eq!(m2, back.model, "JSON of the STEP model reads back equal");
+    let read: Vec<&SurfaceGeom> = faces(&m2)
+        .iter()
+        .map(|&f| m2.surface(m2.face(f).unwrap().surface).unwrap())
+        .collect();
+    let mut nurbs = 0;
+    for f in faces(&m) {
+        let s0 = m.surface(m.face(f).unwrap().surface).unwrap();
+        if let SurfaceGeom::Nurbs(_) = s0 {
+            assert!(read.contains(&s0), "face {f:?}'s B-spline surface");
+            nurbs += 1;
+        }
+    }
+    assert!(nurbs > 0, "the bracket has B-spline faces");
+}
+
+#[test]
+fn units_and_tolerance_are_written() {
+    let mut m = Model::new(Tolerance::new(1e-5).unwrap());
+    m.add_box(DVec3::ZERO, DVec3::ONE).unwrap();
+    for units in [Units::Mm, Units::M, Units::Inch] {
+        let (text, back) = roundtrip("units", &m, units);
+        assert_eq!(back.units, units);
+        assert_eq!(back.model.tolerance().get(), 1e-5);
+        assert!(text.contains("AUTOMOTIVE_DESIGN"));
+        assert!(text.contains("PRODUCT_DEFINITION_SHAPE"));
+    }
+}
+
+#[test]
+fn reals_have_a_point_and_read_back_exactly() {
+    let mut out = String::new();
+    let mut buf = zmij_buffer();
+    for x in [
+        0.0,
+        -0.0,
+        1.0,
+        -2.5,
+        100.0,
+        1e-7,
+        1.5e-300,
+        6.02e23,
+        std::f64::consts::PI,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+        5e-324,
+    ] {
+        out.clear();
+        knotwork_io::step::write::push_real(&mut out, &mut buf, x);
+        assert!(out.contains('.'), "{out}");
+        assert!(!out.contains('e'), "{out}: exponents are written E");
+        let body = format!("#1=CARTESIAN_POINT('',({out},0.,0.));");
+        let text = format!(
+            "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_NAME('','',(''),(''),'','','');\nFILE_SCHEMA(('X'));\nENDSEC;\nDATA;\n{body}\nENDSEC;\nEND-ISO-10303-21;\n"
+        );
+        let x2 = knotwork_io::step::part21::parse("r.step", &text).unwrap();
+        let p = &x2.instances[0].records[0].1[1];
+        let knotwork_io::step::part21::Param::List(l) = p else {
+            panic!("{p:?}")
+        };
+        let knotwork_io::step::part21::Param::Real(r) = l[0] else {
+            panic!("{:?}", l[0])
+        };
+        assert_eq!(r.to_bits(), x.to_bits(), "{out}");
+    }
+}
+
+fn zmij_buffer() -> knotwork_io::step::write::RealBuffer {
+    knotwork_io::step::write::RealBuffer::new()
+}
+
+#[test]
+fn writing_nothing_is_an_error() {
+    let m = new_model();
+    let e = write_step(&m, &Bodies::all(&m), &WriteOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("nothing to write"), "{e}");
+}
