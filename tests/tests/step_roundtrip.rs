@@ -349,3 +349,55 @@ fn writing_nothing_is_an_error() {
     let e = write_step(&m, &Bodies::all(&m), &WriteOptions::default()).unwrap_err();
     assert!(e.to_string().contains("nothing to write"), "{e}");
 }
+
+/// The knotwork side of the live OCCT round trip: every model above and every OCCT
+/// fixture part, written by knotwork into `$KNOTWORK_STEP_OUT` (a temp dir without it)
+/// with `manifest.json` holding knotwork's counts, area and volume of each;
+/// `tests/reference/step_parts.py --import DIR` then imports them in OCCT.
+#[test]
+fn export_for_occt() {
+    let dir = match std::env::var_os("KNOTWORK_STEP_OUT") {
+        Some(d) => std::path::PathBuf::from(d),
+        None => std::env::temp_dir().join(format!("knotwork-step-out-{}", std::process::id())),
+    };
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut models: Vec<(String, Model)> = cases()
+        .into_iter()
+        .map(|(n, m)| (n.to_string(), m))
+        .collect();
+    let fixtures = format!("{}/reference/fixtures/step", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<_> = std::fs::read_dir(&fixtures)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "step"))
+        .collect();
+    names.sort();
+    for p in names {
+        let text = std::fs::read_to_string(&p).unwrap();
+        let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
+        let r = read_step(&stem, &text).unwrap();
+        models.push((format!("occt_{stem}"), r.model));
+    }
+    let mut manifest = Vec::new();
+    for (name, m) in &models {
+        let options = WriteOptions {
+            name: name.clone(),
+            ..WriteOptions::default()
+        };
+        let path = dir.join(format!("{name}.step"));
+        knotwork_io::step::write::write_step_file(&path, m, &Bodies::all(m), &options).unwrap();
+        let solids = m.counts().4;
+        manifest.push(serde_json::json!({
+            "name": name,
+            "solids": solids,
+            "faces": m.counts().2,
+            "area": area(m),
+            "volume": if solids > 0 { Some(volume(m)) } else { None },
+        }));
+    }
+    let doc = serde_json::json!({ "cases": manifest });
+    std::fs::write(dir.join("manifest.json"), doc.to_string()).unwrap();
+    if std::env::var_os("KNOTWORK_STEP_OUT").is_none() {
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

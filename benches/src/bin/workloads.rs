@@ -384,6 +384,64 @@ fn mesh_workloads(reps: usize) {
     }
 }
 
+/// `step_write`: the 400 parts (as read by `step_read`: planes and cylinders, like
+/// OCCT's) written to a STEP file in the temp directory, text and file write timed
+/// (no fsync, as OCCT's writer does not); checksum the file's size. The file is read
+/// back, untimed, and must hold the same volume.
+fn step_write(reps: usize, r: &knotwork_io::step::read::StepModel) {
+    use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
+    let path = std::env::temp_dir().join(format!("knotwork-plates-{}.step", std::process::id()));
+    let bodies = Bodies {
+        solids: r.solids.clone(),
+        shells: Vec::new(),
+    };
+    let options = WriteOptions::default();
+    let mut bytes = 0usize;
+    let s = best_of(reps, || {
+        match write_step(&r.model, &bodies, &options)
+            .map_err(|e| e.to_string())
+            .and_then(|t| {
+                std::fs::write(&path, &t)
+                    .map(|_| t.len())
+                    .map_err(|e| e.to_string())
+            }) {
+            Ok(n) => bytes = n,
+            Err(e) => fail(&format!("step_write: {e}")),
+        }
+    });
+    let back = std::fs::read_to_string(&path)
+        .map_err(|e| e.to_string())
+        .and_then(|t| {
+            knotwork_io::step::read::read_step("plates.step", &t).map_err(|e| e.to_string())
+        });
+    let _ = std::fs::remove_file(&path);
+    match back {
+        Ok(b) if b.solids.len() == 400 => {
+            let v: f64 = b
+                .solids
+                .iter()
+                .filter_map(|&so| b.model.solid(so).ok())
+                .flat_map(|so| so.shells.clone())
+                .map(|sh| b.model.shell_volume(sh).unwrap_or(f64::NAN))
+                .sum();
+            let exact = 400.0 * (4000.0 - 90.0 * std::f64::consts::PI);
+            if (v - exact).abs() > 1e-9 * exact {
+                fail(&format!(
+                    "step_write: the file read back holds volume {v}, not {exact}"
+                ));
+            }
+        }
+        Ok(b) => fail(&format!("step_write: {} solids read back", b.solids.len())),
+        Err(e) => fail(&format!("step_write: reading the file back: {e}")),
+    }
+    emit(
+        "step_write",
+        s,
+        bytes as f64,
+        &format!(",\"solids\":400,\"bytes\":{bytes}"),
+    );
+}
+
 /// `step_read`: the 400-part file (built from the OCCT-written part in `tests/data`) read
 /// into a B-rep; checksum the total volume; the heap's peak above what was live before
 /// reading, against the file's size.
@@ -405,6 +463,7 @@ fn step_read(reps: usize) {
         }
     });
     let Some(r) = last else { return };
+    step_write(reps, &r);
     let solids = r.solids.len();
     let mut volume = 0.0;
     for &so in &r.solids {

@@ -551,6 +551,118 @@ impl<'a> StepGeometry<'a> {
         }
     }
 
+    /// True for the swept surfaces, which are unbounded or need the extent of the face
+    /// on them: `SURFACE_OF_LINEAR_EXTRUSION`, `SURFACE_OF_REVOLUTION`.
+    pub fn is_swept(&self, id: u64, from: &Instance) -> Result<bool, IoError> {
+        let i = self.get(from, id)?;
+        Ok(matches!(
+            i.records[0].0.as_str(),
+            "SURFACE_OF_LINEAR_EXTRUSION" | "SURFACE_OF_REVOLUTION"
+        ))
+    }
+
+    /// A swept surface as a NURBS surface covering `points` (samples of the face's
+    /// edges). An extrusion `C(u) + v V` of a B-spline keeps the file's parameters
+    /// exactly (v over a range found from the points and `C`'s control points, which
+    /// bound it); an extruded conic and a surface of revolution (u around the axis, a
+    /// rational arc over the whole turn) do not, so their pcurves are projected: the
+    /// flag says whether the file's parameters still hold.
+    pub fn swept_surface(
+        &self,
+        id: u64,
+        from: &Instance,
+        points: &[DVec3],
+    ) -> Result<(SurfaceGeom, bool), IoError> {
+        let i = self.get(from, id)?;
+        let name = i.records[0].0.as_str();
+        let wrap = |r: knotwork::Result<NurbsSurface3>| {
+            r.map(SurfaceGeom::Nurbs)
+                .map_err(|e| self.error(i, e.to_string()))
+        };
+        let basis = |p: &Param| -> Result<(NurbsCurve3, bool), IoError> {
+            let c = self.curve3(self.reference(i, p, "the swept curve")?, i)?;
+            match c.geom {
+                CurveGeom::Nurbs(n) => Ok((n, true)),
+                CurveGeom::Ellipse(e) => e
+                    .to_nurbs(0.0, std::f64::consts::TAU)
+                    .map(|n| (n, false))
+                    .map_err(|e| self.error(i, e.to_string())),
+                _ => Err(self.error(i, "a swept line (write the plane as a PLANE)")),
+            }
+        };
+        match name {
+            "SURFACE_OF_LINEAR_EXTRUSION" if !i.is_complex() => {
+                let p = self.simple(i, name, 3)?;
+                let (c, keeps) = basis(&p[1])?;
+                let (d, m) = self.vector(
+                    self.reference(i, &p[2], "the extrusion axis")?,
+                    i,
+                    Self::direction3,
+                )?;
+                let v = d * m;
+                let along = |q: DVec3| q.dot(d) / m;
+                let (cmin, cmax) = c
+                    .control_points()
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                        (a.min(along(*q)), b.max(along(*q)))
+                    });
+                let (mut v0, mut v1) = (f64::INFINITY, f64::NEG_INFINITY);
+                for q in points {
+                    v0 = v0.min(along(*q) - cmax);
+                    v1 = v1.max(along(*q) - cmin);
+                }
+                // no points (a face with no edge loop): some range, the loops decide
+                if v0.partial_cmp(&v1) != Some(std::cmp::Ordering::Less) {
+                    (v0, v1) = (0.0, 1.0);
+                }
+                let n = c.control_points().len();
+                let mut net = Vec::with_capacity(2 * n);
+                for q in c.control_points() {
+                    net.push(*q + v * v0);
+                    net.push(*q + v * v1);
+                }
+                let w = c.is_rational().then(|| {
+                    c.weights()
+                        .iter()
+                        .flat_map(|&x| [x, x])
+                        .collect::<Vec<f64>>()
+                });
+                wrap(NurbsSurface3::new(
+                    c.degree(),
+                    1,
+                    c.knots().as_slice().to_vec(),
+                    vec![v0, v0, v1, v1],
+                    n,
+                    2,
+                    net,
+                    w,
+                ))
+                .map(|s| (s, keeps))
+            }
+            "SURFACE_OF_REVOLUTION" if !i.is_complex() => {
+                let p = self.simple(i, name, 3)?;
+                let (c, _) = basis(&p[1])?;
+                let a = self.get(i, self.reference(i, &p[2], "the axis")?)?;
+                let ap = self.simple(a, "AXIS1_PLACEMENT", 3)?;
+                let o = self.point3(self.reference(a, &ap[1], "the location")?, a)?;
+                let z = match &ap[2] {
+                    Param::Unset => DVec3::Z,
+                    q => self.direction3(self.reference(a, q, "the axis")?, a)?,
+                };
+                let axis = knotwork::construct::Axis::new(o, z)
+                    .map_err(|e| self.error(a, e.to_string()))?;
+                wrap(knotwork::construct::revolve(
+                    &c,
+                    &axis,
+                    std::f64::consts::TAU,
+                ))
+                .map(|s| (s, false))
+            }
+            other => Err(self.error(i, format!("{other} is not a swept surface"))),
+        }
+    }
+
     fn bspline_surface(&self, i: &Instance) -> Result<NurbsSurface3, IoError> {
         let (base, with_knots, rational): (Vec<&Param>, Vec<&Param>, Option<&Param>) =
             if let Some(b) = i.record("B_SPLINE_SURFACE") {

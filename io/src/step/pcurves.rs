@@ -61,6 +61,29 @@ pub fn periods(s: &SurfaceGeom) -> (Option<f64>, Option<f64>) {
     }
 }
 
+/// A NURBS surface's closed directions as periods (`u1 - u0` where its u = u0 and u = u1
+/// boundaries coincide, likewise v): not periodic parameters, but where a seam's two
+/// pcurves lie a "period" apart.
+pub fn closed_periods(s: &SurfaceGeom, tol: f64) -> (Option<f64>, Option<f64>) {
+    let SurfaceGeom::Nurbs(n) = s else {
+        return (None, None);
+    };
+    let ((u0, u1), (v0, v1)) = n.domain();
+    let p = |u: f64, v: f64| s.derivatives1_clamped(u, v)[0][0];
+    let closed = |a: &dyn Fn(f64) -> DVec3, b: &dyn Fn(f64) -> DVec3| {
+        (0..=8).all(|k| {
+            let t = k as f64 / 8.0;
+            (a(t) - b(t)).length() <= tol
+        })
+    };
+    let in_v = |t: f64| v0 + (v1 - v0) * t;
+    let in_u = |t: f64| u0 + (u1 - u0) * t;
+    (
+        closed(&|t| p(u0, in_v(t)), &|t| p(u1, in_v(t))).then_some(u1 - u0),
+        closed(&|t| p(in_u(t), v0), &|t| p(in_u(t), v1)).then_some(v1 - v0),
+    )
+}
+
 /// `x` moved by whole periods to within half a period of `near`.
 pub fn unwrap(x: f64, near: f64, period: Option<f64>) -> f64 {
     match period {
@@ -175,14 +198,29 @@ pub fn plane_nurbs(s: &SurfaceGeom, c: &CurveGeom) -> Option<Pcurve> {
     .map(Pcurve::Nurbs)
 }
 
-/// The largest distance between the surface along `p` and the curve, at 17 parameters.
+/// Whether `uv` is in a NURBS surface's domain (within rounding); always for the
+/// analytic surfaces, whose parameters extend.
+fn inside(s: &SurfaceGeom, uv: DVec2) -> bool {
+    let SurfaceGeom::Nurbs(n) = s else {
+        return true;
+    };
+    let ((u0, u1), (v0, v1)) = n.domain();
+    let su = 1e-9 * (u1 - u0).abs().max(1.0);
+    let sv = 1e-9 * (v1 - v0).abs().max(1.0);
+    uv.x >= u0 - su && uv.x <= u1 + su && uv.y >= v0 - sv && uv.y <= v1 + sv
+}
+
+/// The largest distance between the surface along `p` and the curve, at 17 parameters
+/// (infinite where `p` leaves a NURBS surface's domain).
 pub fn deviation(s: &SurfaceGeom, c: &CurveGeom, p: &Pcurve, (t0, t1): (f64, f64)) -> f64 {
     let (d0, d1) = p.domain();
     let mut worst: f64 = 0.0;
     for k in 0..=16 {
         let t = t0 + (t1 - t0) * k as f64 / 16.0;
         let d = match (p.point(t.clamp(d0, d1)), c.point(t)) {
-            (Ok(uv), Ok(q)) => (s.derivatives1_clamped(uv.x, uv.y)[0][0] - q).length(),
+            (Ok(uv), Ok(q)) if inside(s, uv) => {
+                (s.derivatives1_clamped(uv.x, uv.y)[0][0] - q).length()
+            }
             _ => f64::INFINITY,
         };
         worst = worst.max(if d.is_nan() { f64::INFINITY } else { d });
@@ -206,6 +244,12 @@ fn project(s: &SurfaceGeom, p: DVec3, seed: Option<DVec2>) -> Option<DVec2> {
     Some(DVec2::new(r.u, r.v))
 }
 
+/// A projected point further than this many tolerances from the surface means the
+/// curve is not on it.
+const OFF_SURFACE: f64 = 100.0;
+/// The projection's fit stops refining at this many cubic pieces.
+const MAX_SEGMENTS: usize = 4096;
+
 /// A pcurve by projecting the curve onto the surface: uv and its derivative at evenly
 /// spaced parameters (periodic parameters kept continuous), a C1 cubic through them,
 /// the spacing halved until the surface along it is within `tol` of the curve.
@@ -215,8 +259,14 @@ pub fn projected_pcurve(
     (t0, t1): (f64, f64),
     tol: f64,
 ) -> Result<Pcurve, String> {
-    let (pu, pv) = periods(s);
+    let (pu, pv) = match s {
+        SurfaceGeom::Nurbs(_) => closed_periods(s, tol),
+        _ => periods(s),
+    };
     let mut segments = 8;
+    // each round seeds its projections from the last round's fit; only the very first
+    // point needs a global search
+    let mut previous: Option<Pcurve> = None;
     loop {
         let mut pts: Vec<DVec2> = Vec::with_capacity(segments + 1);
         let mut tans: Vec<DVec2> = Vec::with_capacity(segments + 1);
@@ -224,16 +274,25 @@ pub fn projected_pcurve(
         for k in 0..=segments {
             let t = t0 + (t1 - t0) * k as f64 / segments as f64;
             let d = c.derivatives2(t).map_err(|e| e.to_string())?;
-            let mut uv = project(s, d[0], pts.last().copied())
-                .ok_or("the curve does not project onto the surface")?;
+            let seed = match &previous {
+                Some(p) => p.point(t).ok(),
+                None => pts.last().copied(),
+            };
+            let mut uv =
+                project(s, d[0], seed).ok_or("the curve does not project onto the surface")?;
             if let Some(prev) = pts.last() {
                 uv = DVec2::new(unwrap(uv.x, prev.x, pu), unwrap(uv.y, prev.y, pv));
             }
             if near_pole(s, uv, tol) {
                 return Err("the curve passes through a pole of the surface".into());
             }
-            // C'(t) = S_u u' + S_v v': the least-squares uv velocity
             let sd = s.derivatives2_clamped(uv.x, uv.y);
+            // a curve that is not on the surface has no pcurve: say so at once
+            let off = (sd[0][0] - d[0]).length();
+            if off > OFF_SURFACE * tol {
+                return Err(format!("the curve is {off:.3e} away from the surface"));
+            }
+            // C'(t) = S_u u' + S_v v': the least-squares uv velocity
             let (su, sv) = (sd[1][0], sd[0][1]);
             let (a, b, cc) = (su.dot(su), su.dot(sv), sv.dot(sv));
             let det = a * cc - b * b;
@@ -264,11 +323,12 @@ pub fn projected_pcurve(
         if err <= tol {
             return Ok(p);
         }
-        if segments >= 4096 {
+        if segments >= MAX_SEGMENTS {
             return Err(format!(
                 "projecting it onto the surface came within {err:.3e} only (tolerance {tol:.1e})"
             ));
         }
         segments *= 2;
+        previous = Some(p);
     }
 }

@@ -55,6 +55,8 @@ const KNOWN: &[&str] = &[
     "SPHERICAL_SURFACE",
     "TOROIDAL_SURFACE",
     "B_SPLINE_SURFACE_WITH_KNOTS",
+    "SURFACE_OF_LINEAR_EXTRUSION",
+    "SURFACE_OF_REVOLUTION",
     "VERTEX_POINT",
     "EDGE_CURVE",
     "ORIENTED_EDGE",
@@ -531,9 +533,41 @@ impl<'a> Reader<'a> {
         if !from_file.is_empty() {
             return Ok(from_file);
         }
-        pcurves::projected_pcurve(surface, curve, range, 0.5 * tol)
-            .map(|p| vec![p])
-            .map_err(|why| self.g.error(i, format!("no pcurve for the edge: {why}")))
+        let p = pcurves::projected_pcurve(surface, curve, range, 0.5 * tol)
+            .map_err(|why| self.g.error(i, format!("no pcurve for the edge: {why}")))?;
+        // on a closed B-spline surface, a pcurve along the seam has a twin a "period"
+        // over: both are candidates, and the loop picks
+        let mut out = vec![p.clone()];
+        if let SurfaceGeom::Nurbs(n) = surface {
+            let ((u0, u1), (v0, v1)) = n.domain();
+            let (pu, pv) = pcurves::closed_periods(surface, tol);
+            let (lo, hi) = self.uv_box(
+                &[Coedge {
+                    edge: e.edge,
+                    reversed: false,
+                    pcurve: p.clone(),
+                }],
+                i,
+            )?;
+            let on = |a: f64, b: f64, x: f64, span: f64| {
+                (a - x).abs() <= 1e-9 * span && (b - x).abs() <= 1e-9 * span
+            };
+            let twin = if pu.is_some() && on(lo.x, hi.x, u0, u1 - u0) {
+                Some(DVec2::new(u1 - u0, 0.0))
+            } else if pu.is_some() && on(lo.x, hi.x, u1, u1 - u0) {
+                Some(DVec2::new(u0 - u1, 0.0))
+            } else if pv.is_some() && on(lo.y, hi.y, v0, v1 - v0) {
+                Some(DVec2::new(0.0, v1 - v0))
+            } else if pv.is_some() && on(lo.y, hi.y, v1, v1 - v0) {
+                Some(DVec2::new(0.0, v0 - v1))
+            } else {
+                None
+            };
+            if let Some(d) = twin {
+                out.push(p.translated(d).map_err(self.kerr(i))?);
+            }
+        }
+        Ok(out)
     }
 
     /// A loop's ends in uv, in the loop's direction.
@@ -756,6 +790,34 @@ impl<'a> Reader<'a> {
         Ok((lo, hi))
     }
 
+    /// Points along every edge of a face's bounds (which reads the edges).
+    fn bound_points(&mut self, bounds: &Param, i: &'a Instance) -> Result<Vec<DVec3>, IoError> {
+        let mut out = Vec::new();
+        for b in self.g.list(i, bounds, "the bounds")? {
+            let bi = self.g.get(i, self.g.reference(i, b, "a bound")?)?;
+            let bp = self.g.simple(bi, bi.records[0].0.as_str(), 3)?;
+            let li = self.g.get(bi, self.g.reference(bi, &bp[1], "the loop")?)?;
+            if li.records[0].0 != "EDGE_LOOP" {
+                continue;
+            }
+            let lp = self.g.simple(li, "EDGE_LOOP", 2)?;
+            for oe in self.g.list(li, &lp[1], "the edges")? {
+                let oi = self
+                    .g
+                    .get(li, self.g.reference(li, oe, "an oriented edge")?)?;
+                let op = self.g.simple(oi, "ORIENTED_EDGE", 5)?;
+                let e = self.edge(self.g.reference(oi, &op[3], "the edge")?, oi)?;
+                let edge = self.model.edge(e.edge).map_err(self.kerr(oi))?;
+                let c = self.model.curve(edge.curve).map_err(self.kerr(oi))?;
+                for k in 0..=16 {
+                    let t = edge.range.0 + (edge.range.1 - edge.range.0) * k as f64 / 16.0;
+                    out.push(c.point(t).map_err(self.kerr(oi))?);
+                }
+            }
+        }
+        Ok(out)
+    }
+
     fn face(&mut self, id: u64, from: &Instance) -> Result<FaceId, IoError> {
         let i = self.g.get(from, id)?;
         let kind = i.records[0].0.as_str();
@@ -764,7 +826,14 @@ impl<'a> Reader<'a> {
         }
         let p = self.g.simple(i, kind, 4)?;
         let surface_id = self.g.reference(i, &p[2], "the surface")?;
-        let surface = self.g.surface(surface_id, i)?;
+        let (surface, file_params) = if self.g.is_swept(surface_id, i)? {
+            let points = self.bound_points(&p[1], i)?;
+            self.g.swept_surface(surface_id, i, &points)?
+        } else {
+            (self.g.surface(surface_id, i)?, true)
+        };
+        // pcurves are looked up by their surface's entity; none fit a re-parametrized one
+        let pcurve_surface = if file_params { surface_id } else { 0 };
         let same = matches!(&p[3], Param::Enum(e) if e == "T");
         let periods = pcurves::periods(&surface);
         let bounds = self.g.list(i, &p[1], "the bounds")?;
@@ -806,7 +875,7 @@ impl<'a> Reader<'a> {
                 let op = self.g.simple(oi, "ORIENTED_EDGE", 5)?;
                 let forward = matches!(&op[4], Param::Enum(e) if e == "T");
                 let e = self.edge(self.g.reference(oi, &op[3], "the edge")?, oi)?;
-                let cands = self.pcurves(&e, surface_id, &surface, oi)?;
+                let cands = self.pcurves(&e, pcurve_surface, &surface, oi)?;
                 uses.push((e.edge, forward != e.forward, cands));
             }
             // loops run counter-clockwise about the face's normal (outer); in the

@@ -845,13 +845,15 @@ impl<'m> Writer<'m> {
         })
     }
 
-    /// A loop's bound: `EDGE_LOOP` of its edges (poles left out), or a `VERTEX_LOOP`
-    /// when only a seam bounds it.
+    /// A loop's bound: `EDGE_LOOP` of its edges (poles left out), or, on a whole
+    /// sphere (`sphere`: one loop, and only a seam in it), a `VERTEX_LOOP` as OCCT
+    /// writes it.
     fn bound(
         &mut self,
         lid: knotwork::topology::LoopId,
         outer: bool,
         sense: bool,
+        sphere: bool,
     ) -> Result<u64, IoError> {
         let what = format!("loop {}", lid.index());
         let l = self.m.loop_(lid).map_err(kernel(what.clone()))?;
@@ -861,7 +863,14 @@ impl<'m> Writer<'m> {
                 kept.push((c.edge, c.reversed));
             }
         }
-        let loop_id = if kept.len() == 2 && kept[0].0 == kept[1].0 || kept.is_empty() {
+        if kept.is_empty() && !sphere {
+            return Err(unwritable(
+                &what,
+                "every edge of it is degenerate (within its vertex's tolerance of it)",
+            ));
+        }
+        let seam_only = kept.len() == 2 && kept[0].0 == kept[1].0;
+        let loop_id = if sphere && (seam_only || kept.is_empty()) {
             let v = match kept.first() {
                 Some(&(e, _)) => self.m.edge(e).map_err(kernel(what.clone()))?.start,
                 None => {
@@ -906,10 +915,12 @@ impl<'m> Writer<'m> {
             .map_err(kernel(format!("face {}", fid.index())))?
             .clone();
         let (sid, _) = self.surface(f.surface)?;
+        let sphere =
+            matches!(self.m.surface(f.surface), Ok(SurfaceGeom::Sphere(_))) && f.holes.is_empty();
         let same = f.reversed == flip;
-        let mut bounds = vec![self.bound(f.outer, true, same)?];
+        let mut bounds = vec![self.bound(f.outer, true, same, sphere)?];
         for &h in &f.holes {
-            bounds.push(self.bound(h, false, same)?);
+            bounds.push(self.bound(h, false, same, false)?);
         }
         let id = self.begin();
         self.out.push_str("ADVANCED_FACE('',");
@@ -920,14 +931,13 @@ impl<'m> Writer<'m> {
         Ok(id)
     }
 
-    /// Records every use of an edge by the faces of `shell` (with the face's surface and
-    /// the pcurve), and whether the shell is closed (every edge used twice).
-    fn collect_uses(&mut self, shell: ShellId) -> Result<bool, IoError> {
-        let what = format!("shell {}", shell.index());
+    /// Records every use of an edge by `faces` (with the face's surface and the
+    /// pcurve), and whether they close (every edge used twice).
+    fn collect_uses(&mut self, faces: &[FaceId], what: &str) -> Result<bool, IoError> {
+        let what = what.to_string();
         let m = self.m;
-        let sh = m.shell(shell).map_err(kernel(what.clone()))?;
         let mut count: HashMap<EdgeId, usize> = HashMap::new();
-        for &fid in &sh.faces {
+        for &fid in faces {
             let f = m.face(fid).map_err(kernel(what.clone()))?;
             for lid in std::iter::once(&f.outer).chain(&f.holes) {
                 let l = m.loop_(*lid).map_err(kernel(what.clone()))?;
@@ -949,15 +959,75 @@ impl<'m> Writer<'m> {
 
     /// A shell's `CLOSED_SHELL` or `OPEN_SHELL`.
     fn shell(&mut self, shell: ShellId, flip: bool) -> Result<(u64, bool), IoError> {
-        let closed = self.collect_uses(shell)?;
+        let what = format!("shell {}", shell.index());
         let faces = self
             .m
             .shell(shell)
-            .map_err(kernel(format!("shell {}", shell.index())))?
+            .map_err(kernel(what.clone()))?
             .faces
             .clone();
+        self.shell_of(&faces, flip, &what)
+    }
+
+    /// The connected parts of a free shell, each its own STEP shell (OCCT splits a
+    /// shell whose faces do not all connect, and warns).
+    fn free_shells(&mut self, shell: ShellId) -> Result<Vec<u64>, IoError> {
+        let what = format!("shell {}", shell.index());
+        let m = self.m;
+        let faces = m.shell(shell).map_err(kernel(what.clone()))?.faces.clone();
+        // union-find over faces sharing an edge
+        let mut parent: Vec<usize> = (0..faces.len()).collect();
+        fn root(p: &mut [usize], mut k: usize) -> usize {
+            while p[k] != k {
+                p[k] = p[p[k]];
+                k = p[k];
+            }
+            k
+        }
+        let mut first_use: HashMap<EdgeId, usize> = HashMap::new();
+        for (k, &fid) in faces.iter().enumerate() {
+            let f = m.face(fid).map_err(kernel(what.clone()))?;
+            for lid in std::iter::once(&f.outer).chain(&f.holes) {
+                for c in &m.loop_(*lid).map_err(kernel(what.clone()))?.coedges {
+                    if self.degenerate(c.edge)? {
+                        continue;
+                    }
+                    match first_use.get(&c.edge) {
+                        Some(&j) => {
+                            let (a, b) = (root(&mut parent, j), root(&mut parent, k));
+                            parent[a] = b;
+                        }
+                        None => {
+                            first_use.insert(c.edge, k);
+                        }
+                    }
+                }
+            }
+        }
+        let mut parts: Vec<(usize, Vec<FaceId>)> = Vec::new();
+        for (k, &fid) in faces.iter().enumerate() {
+            let r = root(&mut parent, k);
+            match parts.iter_mut().find(|(x, _)| *x == r) {
+                Some((_, v)) => v.push(fid),
+                None => parts.push((r, vec![fid])),
+            }
+        }
+        let mut out = Vec::with_capacity(parts.len());
+        for (_, part) in parts {
+            out.push(self.shell_of(&part, false, &what)?.0);
+        }
+        Ok(out)
+    }
+
+    fn shell_of(
+        &mut self,
+        faces: &[FaceId],
+        flip: bool,
+        what: &str,
+    ) -> Result<(u64, bool), IoError> {
+        let closed = self.collect_uses(faces, what)?;
         let mut ids = Vec::with_capacity(faces.len());
-        for f in faces {
+        for &f in faces {
             ids.push(self.face(f, flip)?);
         }
         let kind = if closed { "CLOSED_SHELL" } else { "OPEN_SHELL" };
@@ -1080,7 +1150,7 @@ impl<'m> Writer<'m> {
         }
         let mut shells = Vec::new();
         for &s in &bodies.shells {
-            shells.push(self.shell(s, false)?.0);
+            shells.extend(self.free_shells(s)?);
         }
         let brep = (!bodies.solids.is_empty()).then(|| {
             let id = self.begin();

@@ -23,6 +23,10 @@ const EDGE_COSINE: f64 = 0.966;
 const QUAD_SINE: f64 = 0.1;
 /// Pieces are subdivided at most this many times.
 const MAX_DEPTH: usize = 24;
+/// A search examines at most this many pieces (a smooth curve or surface needs a few
+/// hundred; a net with a wild control point could otherwise split every piece down to
+/// MAX_DEPTH), then answers with the best point found.
+const MAX_PIECES: usize = 1 << 16;
 /// Newton stops when the cosine between the derivative and the offset falls below this.
 const ZERO_COSINE: f64 = 1e-14;
 /// Newton stops when a step moves the parameter less than this fraction of the piece.
@@ -329,10 +333,12 @@ impl<H: Homogeneous> NurbsCurve<H> {
                 open.push(Queued(bound(&p, &piece.pts), piece));
             }
         }
+        let mut examined = 0;
         while let Some(Queued(lb, piece)) = open.pop() {
-            if lb >= best.distance {
-                break; // every other piece is farther still
+            if lb >= best.distance || examined >= MAX_PIECES {
+                break; // every other piece is farther still (or the budget is spent)
             }
+            examined += 1;
             let CurvePiece {
                 depth,
                 t: (t0, t1),
@@ -551,10 +557,12 @@ impl NurbsSurface3 {
                 open.push(Queued(bound(&p, &pa.net), pa));
             }
         }
+        let mut examined = 0;
         while let Some(Queued(lb, pa)) = open.pop() {
-            if lb >= best.distance {
+            if lb >= best.distance || examined >= MAX_PIECES {
                 break;
             }
+            examined += 1;
             if !pa.bezier {
                 let (a, b) = pa.spans;
                 let local = NurbsSurface3::from_parts(

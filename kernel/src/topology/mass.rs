@@ -18,6 +18,50 @@ const ORDER: usize = 24;
 /// Samples per knot span when looking for monotone pieces of a pcurve.
 const SCAN: usize = 32;
 
+/// Agreement, relative to the integral of the absolute value, at which an interval's
+/// Gauss sum is taken as converged (the whole interval against its two halves).
+const CONVERGED: f64 = 1e-13;
+/// How many times an interval may be halved.
+const MAX_HALVINGS: usize = 6;
+
+/// A Gauss-Legendre rule on [-1, 1], applied adaptively.
+struct Rule<'a> {
+    x: &'a [f64],
+    w: &'a [f64],
+}
+
+impl Rule<'_> {
+    /// The sum and the sum of absolute values (the scale convergence is judged on).
+    fn on(&self, a: f64, b: f64, f: &mut impl FnMut(f64) -> Result<f64>) -> Result<(f64, f64)> {
+        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+        let (mut s, mut abs) = (0.0, 0.0);
+        for (xi, wi) in self.x.iter().zip(self.w) {
+            let y = wi * f(m + h * xi)?;
+            s += y;
+            abs += y.abs();
+        }
+        Ok((s * h, abs * h.abs()))
+    }
+
+    /// `∫ f` over `[a, b]`, halving the interval until the whole and the halves agree.
+    fn adaptive(
+        &self,
+        a: f64,
+        b: f64,
+        depth: usize,
+        f: &mut impl FnMut(f64) -> Result<f64>,
+    ) -> Result<f64> {
+        let (whole, _) = self.on(a, b, f)?;
+        let m = 0.5 * (a + b);
+        let ((l, la), (r, ra)) = (self.on(a, m, f)?, self.on(m, b, f)?);
+        let halves = l + r;
+        if depth >= MAX_HALVINGS || (whole - halves).abs() <= CONVERGED * (la + ra) {
+            return Ok(halves);
+        }
+        Ok(self.adaptive(a, m, depth + 1, f)? + self.adaptive(m, b, depth + 1, f)?)
+    }
+}
+
 /// A monotone-in-u piece of a pcurve: parameters `t0 < t1`, with `u(t0) != u(t1)`.
 struct Piece<'a> {
     curve: &'a Pcurve,
@@ -115,8 +159,42 @@ impl Model {
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
         let (x, w) = gauss_legendre(ORDER);
+        let rule = Rule { x: &x, w: &w };
+        // the integral along the line of constant u through the trimmed domain
+        let line = |u: f64| -> Result<f64> {
+            let mut vs: Vec<f64> = Vec::new();
+            for p in &pieces {
+                let (lo, hi) = if p.u.0 < p.u.1 { p.u } else { (p.u.1, p.u.0) };
+                if u <= lo || u >= hi {
+                    continue;
+                }
+                let g = |s: f64| p.curve.point(s).map(|q| q.x - u).unwrap_or(f64::NAN);
+                let s = bisect_root(g, p.t.0, p.t.1);
+                vs.push(p.curve.point(s)?.y);
+            }
+            vs.sort_by(f64::total_cmp);
+            // valid loops cross a line an even number of times; inside between pairs
+            let mut sum = 0.0;
+            for pair in vs.chunks_exact(2) {
+                // split the interval at the surface's v knots
+                let mut cuts = vec![pair[0]];
+                cuts.extend(
+                    vknots
+                        .iter()
+                        .copied()
+                        .filter(|&k| k > pair[0] && k < pair[1]),
+                );
+                cuts.push(pair[1]);
+                for c in cuts.windows(2) {
+                    sum += rule.adaptive(c[0], c[1], 0, &mut |v| {
+                        let d = surface.derivatives2(u, v)?;
+                        Ok(f(d[0][0], d[1][0], d[0][1]))
+                    })?;
+                }
+            }
+            Ok(sum)
+        };
         let mut total = 0.0;
-        let mut vs: Vec<f64> = Vec::new();
         for span in breaks.windows(2) {
             let (ua, ub) = (span[0], span[1]);
             if ub <= ua {
@@ -125,44 +203,11 @@ impl Model {
             // u = ua + (ub - ua)(1 - cos(pi s)) / 2 clusters nodes at the piece's ends,
             // where a loop turning back in u makes the v-interval vary like a square
             // root; the substitution's derivative cancels that, so Gauss converges fast
-            for (xi, wi) in x.iter().zip(&w) {
-                let sv = 0.5 * (1.0 + xi);
-                let u = ua + (ub - ua) * 0.5 * (1.0 - (std::f64::consts::PI * sv).cos());
-                let jac =
-                    (ub - ua) * 0.5 * std::f64::consts::PI * (std::f64::consts::PI * sv).sin();
-                vs.clear();
-                for p in &pieces {
-                    let (lo, hi) = if p.u.0 < p.u.1 { p.u } else { (p.u.1, p.u.0) };
-                    if u <= lo || u >= hi {
-                        continue;
-                    }
-                    let g = |s: f64| p.curve.point(s).map(|q| q.x - u).unwrap_or(f64::NAN);
-                    let s = bisect_root(g, p.t.0, p.t.1);
-                    vs.push(p.curve.point(s)?.y);
-                }
-                vs.sort_by(f64::total_cmp);
-                // valid loops cross a line an even number of times; inside between pairs
-                let mut line = 0.0;
-                for pair in vs.chunks_exact(2) {
-                    // split the interval at the surface's v knots
-                    let mut cuts = vec![pair[0]];
-                    cuts.extend(
-                        vknots
-                            .iter()
-                            .copied()
-                            .filter(|&k| k > pair[0] && k < pair[1]),
-                    );
-                    cuts.push(pair[1]);
-                    for c in cuts.windows(2) {
-                        let (mv, hv) = (0.5 * (c[0] + c[1]), 0.5 * (c[1] - c[0]));
-                        for (xj, wj) in x.iter().zip(&w) {
-                            let d = surface.derivatives2(u, mv + hv * xj)?;
-                            line += wj * hv * f(d[0][0], d[1][0], d[0][1]);
-                        }
-                    }
-                }
-                total += 0.5 * wi * jac * line; // ds = dx / 2
-            }
+            total += rule.adaptive(0.0, 1.0, 0, &mut |s| {
+                let u = ua + (ub - ua) * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
+                let jac = (ub - ua) * 0.5 * std::f64::consts::PI * (std::f64::consts::PI * s).sin();
+                Ok(jac * line(u)?)
+            })?;
         }
         Ok(total)
     }

@@ -1,0 +1,280 @@
+#!/usr/bin/env python3
+"""STEP reference parts and the live OCCT side of knotwork's STEP round trip (cadquery
+and OCP, pinned in requirements.txt).
+
+usage: step_parts.py OUT_DIR          export the parts as OUT_DIR/step/<name>.step and
+                                      OCCT's numbers as OUT_DIR/step_parts.json
+       step_parts.py --check A B      compare two step_parts.json (1e-9 relative)
+       step_parts.py --import DIR     import every knotwork-written DIR/<name>.step in
+                                      OCCT and check it against DIR/manifest.json: read
+                                      and transferred, zero messages from the checks of
+                                      load and transfer, valid (BRepCheck), area and
+                                      volume equal to 1e-6; exit 1 on a failure
+
+The parts cover planes, cylinders, cones (with and without an apex), spheres (whole
+and cut), tori, fillets (cylinders, spheres and tori between them), holes, B-spline
+faces from a loft and a sweep, extruded and revolved splines.
+"""
+import json
+import math
+import sys
+from pathlib import Path
+
+# OCCT's reader forces every geometrically closed B-spline surface to be periodic and
+# says so (StepToTopoDS_TranslateFace: "pdn to force bsplsurf to be periodic"). It does
+# it to its own files of the same faces too (the fixture nurbs_cut_box records it), so
+# this one warning says nothing about the file; every other message fails the import.
+BENIGN = {"Surface forced to be periodic"}
+
+
+def parts():
+    import cadquery as cq
+
+    out = {}
+    out["plate_holes"] = (
+        cq.Workplane("XY").box(60, 40, 10, centered=False)
+        .faces(">Z").workplane().pushPoints([(-15, 0), (10, 5), (18, -8)]).hole(6)
+    )
+    out["frustum"] = cq.Workplane().add(cq.Solid.makeCone(5, 2, 8))
+    out["cone_apex"] = cq.Workplane().add(cq.Solid.makeCone(4, 0, 6))
+    out["sphere"] = cq.Workplane().sphere(7)
+    out["sphere_cut"] = cq.Workplane().sphere(5).cut(cq.Workplane().box(20, 20, 10).translate((0, 0, 7)))
+    out["torus"] = cq.Workplane().add(cq.Solid.makeTorus(12, 3))
+    out["filleted_box"] = cq.Workplane().box(20, 16, 10).edges().fillet(2)
+    out["loft"] = cq.Workplane("XY").rect(10, 6).workplane(offset=8).circle(4).loft()
+    path = cq.Workplane("XZ").spline([(0, 0), (3, 6), (-2, 12), (1, 18)], includeCurrent=False)
+    out["sweep"] = cq.Workplane("XY").circle(1.5).sweep(path)
+    out["extruded_spline"] = (
+        cq.Workplane("XY").spline([(0, 0), (10, 2), (12, 10), (3, 12), (-2, 6)], periodic=True)
+        .close().extrude(5)
+    )
+    out["revolved_spline"] = (
+        cq.Workplane("XZ").moveTo(0, 0).lineTo(4, 0)
+        .spline([(5, 3), (3, 6), (4, 9)], includeCurrent=True).lineTo(0, 9).close()
+        .revolve(360, (0, 0, 0), (0, 1, 0))
+    )
+    shapes = {k: v.val() for k, v in out.items()}
+    # OCCT's own B-spline faces (a hole's closed one among them): its reader warns on
+    # them too, which is why BENIGN holds that one message
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_NurbsConvert
+
+    cut = cq.Workplane().box(20, 20, 10).faces(">Z").workplane().hole(6).val()
+    shapes["nurbs_cut_box"] = cq.Shape.cast(BRepBuilderAPI_NurbsConvert(cut.wrapped, True).Shape())
+    return shapes
+
+
+def counts(shape):
+    from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_SOLID, TopAbs_VERTEX
+    from OCP.TopExp import TopExp
+    from OCP.TopTools import TopTools_IndexedMapOfShape
+
+    n = {}
+    for key, t in (("solids", TopAbs_SOLID), ("faces", TopAbs_FACE), ("edges", TopAbs_EDGE),
+                   ("vertices", TopAbs_VERTEX)):
+        m = TopTools_IndexedMapOfShape()
+        TopExp.MapShapes_s(shape, t, m)
+        n[key] = m.Extent()
+    return n
+
+
+def props(shape):
+    from OCP import Bnd, BRepBndLib, BRepGProp, GProp
+
+    rec = {}
+    p = GProp.GProp_GProps()
+    BRepGProp.BRepGProp.SurfaceProperties_s(shape, p, 1e-12)
+    rec["area"] = p.Mass()
+    q = GProp.GProp_GProps()
+    BRepGProp.BRepGProp.VolumeProperties_s(shape, q, 1e-12)
+    rec["volume"] = q.Mass()
+    b = Bnd.Bnd_Box()
+    BRepBndLib.BRepBndLib.AddOptimal_s(shape, b, False, False)
+    rec["bbox"] = [list(b.CornerMin().Coord()), list(b.CornerMax().Coord())]
+    return rec
+
+
+def swept(shape):
+    """True when a face lies on a surface of extrusion or revolution."""
+    from OCP.BRepAdaptor import BRepAdaptor_Surface
+    from OCP.GeomAbs import GeomAbs_SurfaceOfExtrusion, GeomAbs_SurfaceOfRevolution
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    e = TopExp_Explorer(shape, TopAbs_FACE)
+    while e.More():
+        t = BRepAdaptor_Surface(TopoDS.Face_s(e.Current())).GetType()
+        if t in (GeomAbs_SurfaceOfExtrusion, GeomAbs_SurfaceOfRevolution):
+            return True
+        e.Next()
+    return False
+
+
+def natural_faces_area(shape):
+    """The area of a shape whose faces all cover their surfaces' whole parameter boxes,
+    by 16-point Gauss on a 16 x 16 grid of cells per face (None for other shapes): a
+    second opinion where BRepGProp is unreliable, at poles (the teapot's area moves by
+    6e-5 between eps 1e-9, 1e-12 and 1e-14, with error estimates far below that)."""
+    import numpy as np
+    from OCP.BRep import BRep_Tool
+    from OCP.BRepTools import BRepTools
+    from OCP.gp import gp_Pnt, gp_Vec
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    x, w = np.polynomial.legendre.leggauss(16)
+    total = 0.0
+    e = TopExp_Explorer(shape, TopAbs_FACE)
+    while e.More():
+        f = TopoDS.Face_s(e.Current())
+        srf = BRep_Tool.Surface_s(f)
+        box = srf.Bounds()
+        uv = BRepTools.UVBounds_s(f)
+        if any(not math.isfinite(b) or abs(b - c) > 1e-9 * (1 + abs(b)) for b, c in zip(box, uv)):
+            return None
+        u0, u1, v0, v1 = box
+        us, vs = np.linspace(u0, u1, 17), np.linspace(v0, v1, 17)
+        p, du, dv = gp_Pnt(), gp_Vec(), gp_Vec()
+        for ua, ub in zip(us[:-1], us[1:]):
+            for va, vb in zip(vs[:-1], vs[1:]):
+                for xi, wi in zip(x, w):
+                    u = 0.5 * (ua + ub) + 0.5 * (ub - ua) * xi
+                    for xj, wj in zip(x, w):
+                        v = 0.5 * (va + vb) + 0.5 * (vb - va) * xj
+                        srf.D1(u, v, p, du, dv)
+                        total += wi * wj * 0.25 * (ub - ua) * (vb - va) * du.Crossed(dv).Magnitude()
+        e.Next()
+    return float(total)
+
+
+def messages(it):
+    out = []
+    it.Start()
+    while it.More():
+        c = it.Value()
+        out += ["fail: " + str(c.CFail(k)) for k in range(1, c.NbFails() + 1)]
+        out += ["warning: " + str(c.CWarning(k)) for k in range(1, c.NbWarnings() + 1)]
+        it.Next()
+    return out
+
+
+def import_step(path):
+    """OCCT's reading of a STEP file: the shape and every message of its checks."""
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPControl import STEPControl_Reader
+
+    r = STEPControl_Reader()
+    status = r.ReadFile(str(path))
+    if status != IFSelect_RetDone:
+        return None, [f"fail: ReadFile returned {status}"]
+    msgs = messages(r.WS().ModelCheckList())
+    if r.TransferRoots() < 1:
+        msgs.append("fail: nothing transferred")
+    msgs += messages(r.WS().TransferReader().TransientProcess().CheckList(False))
+    return r.OneShape(), msgs
+
+
+def write(out):
+    import cadquery as cq
+
+    out = Path(out)
+    (out / "step").mkdir(parents=True, exist_ok=True)
+    cases = []
+    for name, shape in parts().items():
+        path = out / "step" / f"{name}.step"
+        cq.exporters.export(cq.Workplane().add(shape), str(path))
+        # the numbers are OCCT's for the file as it reads it back
+        back, msgs = import_step(path)
+        rec = {"name": name}
+        rec.update(counts(back))
+        rec.update(props(back))
+        if swept(back):
+            # BRepGProp integrates surfaces of extrusion poorly (the extruded spline's
+            # side comes out 1.7e-3 short of its arc length times its height, both
+            # from OCCT); the same faces as B-splines integrate right
+            from OCP.BRepBuilderAPI import BRepBuilderAPI_NurbsConvert
+
+            as_bspline = props(BRepBuilderAPI_NurbsConvert(back, True).Shape())
+            rec["area"], rec["volume"] = as_bspline["area"], as_bspline["volume"]
+            rec["integrated_as"] = "bspline"
+        rec["messages"] = msgs
+        cases.append(rec)
+        print(f"wrote {path}")
+    with open(out / "step_parts.json", "w") as f:
+        f.write('{"generator": "tests/reference/step_parts.py", "cases": [\n')
+        f.write(",\n".join(json.dumps(c, separators=(",", ":")) for c in cases))
+        f.write("\n]}\n")
+
+
+def close(a, b, rel):
+    if isinstance(a, float) or isinstance(b, float):
+        return abs(a - b) <= rel * max(1.0, abs(a), abs(b))
+    if isinstance(a, list):
+        return len(a) == len(b) and all(close(x, y, rel) for x, y in zip(a, b))
+    return a == b
+
+
+def check(a, b):
+    x = {c["name"]: c for c in json.load(open(Path(a) / "step_parts.json"))["cases"]}
+    y = {c["name"]: c for c in json.load(open(Path(b) / "step_parts.json"))["cases"]}
+    errs = []
+    if x.keys() != y.keys():
+        errs.append(f"parts differ: {sorted(x)} vs {sorted(y)}")
+    for name in x.keys() & y.keys():
+        for k in x[name]:
+            if not close(x[name][k], y[name].get(k), 1e-9):
+                errs.append(f"{name}.{k}: {x[name][k]!r} vs {y[name].get(k)!r}")
+    for e in errs:
+        print("DIFFERS", e)
+    print(f"{len(errs)} differences between {a} and {b} (step parts)")
+    return 1 if errs else 0
+
+
+def import_check(d):
+    """OCCT imports knotwork's files: the live half of the round trip."""
+    from OCP.BRepCheck import BRepCheck_Analyzer
+
+    d = Path(d)
+    manifest = json.load(open(d / "manifest.json"))
+    bad = 0
+    for case in manifest["cases"]:
+        name = case["name"]
+        shape, msgs = import_step(d / f"{name}.step")
+        problems = [m for m in msgs if m.split(": ", 1)[-1] not in BENIGN]
+        if shape is not None:
+            if not BRepCheck_Analyzer(shape).IsValid():
+                problems.append("BRepCheck: not valid")
+            p = props(shape)
+            n = counts(shape)
+            if n["faces"] != case["faces"] or n["solids"] != case["solids"]:
+                problems.append(f"counts {n} vs knotwork's {case}")
+            off = lambda got, want: abs(got - want) > 1e-6 * max(abs(want), 1e-300)  # noqa: E731
+            if off(p["area"], case["area"]):
+                dense = natural_faces_area(shape)
+                if dense is None or off(dense, case["area"]):
+                    problems.append(f"area {p['area']!r} (second opinion {dense!r}) vs knotwork's {case['area']!r}")
+                else:
+                    print(f"       {name}: BRepGProp's area {p['area']!r}, Gauss on the faces {dense!r}")
+            if case["volume"] is not None and off(p["volume"], case["volume"]):
+                problems.append(f"volume {p['volume']!r} vs knotwork's {case['volume']!r}")
+        else:
+            problems.append("no shape")
+        benign = len(msgs) - len([m for m in msgs if m.split(": ", 1)[-1] not in BENIGN])
+        status = "ok" if not problems else "FAILED"
+        note = f" ({benign} x '{next(iter(BENIGN))}')" if benign else ""
+        print(f"{status:6} {name}{note}" + "".join(f"\n       {m}" for m in problems))
+        bad += bool(problems)
+    print(f"{len(manifest['cases']) - bad} of {len(manifest['cases'])} knotwork files import clean in OCCT")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 4 and sys.argv[1] == "--check":
+        sys.exit(check(sys.argv[2], sys.argv[3]))
+    if len(sys.argv) == 3 and sys.argv[1] == "--import":
+        sys.exit(import_check(sys.argv[2]))
+    if len(sys.argv) != 2:
+        print(__doc__)
+        sys.exit(2)
+    write(sys.argv[1])

@@ -1,0 +1,86 @@
+//! cadquery parts exported by OCCT (`tests/reference/fixtures/step`, written with
+//! OCCT's own numbers by `tests/reference/step_parts.py`) read by knotwork: the same
+//! face, edge and vertex counts, area and volume within 1e-6, the same box.
+
+use knotwork::topology::{FaceId, Model};
+use knotwork_io::step::read::read_step;
+use serde_json::Value;
+
+fn fixtures() -> String {
+    format!("{}/reference/fixtures", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Vertices and edges the faces use.
+fn used(m: &Model) -> (usize, usize) {
+    let mut vs = std::collections::BTreeSet::new();
+    let mut es = std::collections::BTreeSet::new();
+    for f in 0..m.counts().2 {
+        let f = m.face(FaceId::from_index(f)).unwrap();
+        for l in std::iter::once(&f.outer).chain(&f.holes) {
+            for c in &m.loop_(*l).unwrap().coedges {
+                let e = m.edge(c.edge).unwrap();
+                es.insert(c.edge);
+                vs.insert(e.start);
+                vs.insert(e.end);
+            }
+        }
+    }
+    (vs.len(), es.len())
+}
+
+#[test]
+fn occt_parts_read_with_occts_counts_area_volume_and_box() {
+    let doc: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{}/step_parts.json", fixtures())).unwrap(),
+    )
+    .unwrap();
+    let cases = doc["cases"].as_array().unwrap();
+    assert!(cases.len() >= 12);
+    for c in cases {
+        let name = c["name"].as_str().unwrap();
+        let path = format!("{}/step/{name}.step", fixtures());
+        let text = std::fs::read_to_string(&path).unwrap();
+        let r = read_step(name, &text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(r.unsupported.is_empty(), "{name}: {:?}", r.unsupported);
+        let m = &r.model;
+        let n = |k: &str| c[k].as_u64().unwrap() as usize;
+        assert_eq!(r.solids.len(), n("solids"), "{name}: solids");
+        assert_eq!(m.counts().2, n("faces"), "{name}: faces");
+        assert_eq!(
+            used(m),
+            (n("vertices"), n("edges")),
+            "{name}: vertices, edges"
+        );
+        let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+        let area: f64 = faces.iter().map(|&f| m.face_area(f).unwrap()).sum();
+        let mut volume = 0.0;
+        for &s in &r.solids {
+            for &sh in &m.solid(s).unwrap().shells {
+                assert!(m.check_closed_shell(sh).unwrap().is_empty(), "{name}");
+                volume += m.shell_volume(sh).unwrap();
+            }
+        }
+        let (a, v) = (c["area"].as_f64().unwrap(), c["volume"].as_f64().unwrap());
+        assert!(
+            (area - a).abs() <= 1e-6 * a,
+            "{name}: area {area} vs OCCT {a}"
+        );
+        assert!(
+            (volume - v).abs() <= 1e-6 * v,
+            "{name}: volume {volume} vs OCCT {v}"
+        );
+        let b = m.bounding_box(&faces).unwrap();
+        let lo = &c["bbox"][0];
+        let hi = &c["bbox"][1];
+        let size = (b.max - b.min).length();
+        for k in 0..3 {
+            let (l, h) = (lo[k].as_f64().unwrap(), hi[k].as_f64().unwrap());
+            assert!(
+                (b.min[k] - l).abs() <= 1e-6 * size && (b.max[k] - h).abs() <= 1e-6 * size,
+                "{name}: box {:?}..{:?} vs OCCT {lo}..{hi}",
+                b.min,
+                b.max
+            );
+        }
+    }
+}
