@@ -97,6 +97,7 @@ pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
             "bbox": s.bbox.map(|(lo, hi)| vec![lo, hi]),
             "valid": s.problems.is_empty(),
             "problems": s.problems,
+            "skipped": l.unsupported.iter().map(|(n, c)| (n.clone(), json!(c))).collect::<serde_json::Map<_, _>>(),
         });
         print(&format!("{doc:#}\n"));
     } else {
@@ -113,6 +114,9 @@ pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
                 "  bbox [{:.6}, {:.6}, {:.6}] .. [{:.6}, {:.6}, {:.6}]\n",
                 lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
             ));
+        }
+        for (name, n) in &l.unsupported {
+            t.push_str(&format!("  skipped {n} x {name} (not supported)\n"));
         }
         if s.problems.is_empty() {
             t.push_str("  valid\n");

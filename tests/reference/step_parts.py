@@ -13,7 +13,8 @@ usage: step_parts.py OUT_DIR          export the parts as OUT_DIR/step/<name>.st
 
 The parts cover planes, cylinders, cones (with and without an apex), spheres (whole
 and cut), tori, fillets (cylinders, spheres and tori between them), holes, B-spline
-faces from a loft and a sweep, extruded and revolved splines.
+faces from a loft and a sweep, extruded and revolved splines, and an assembly (one part
+placed twice, turned).
 """
 import json
 import math
@@ -54,6 +55,14 @@ def parts():
         .revolve(360, (0, 0, 0), (0, 1, 0))
     )
     shapes = {k: v.val() for k, v in out.items()}
+    # an assembly: a plate and one pin part placed twice (moved, and turned about y)
+    box = cq.Workplane().box(10, 10, 2)
+    pin = cq.Workplane().cylinder(6, 1)
+    a = cq.Assembly(name="top")
+    a.add(box, name="base")
+    a.add(pin, name="pin1", loc=cq.Location((3, 3, 4)))
+    a.add(pin, name="pin2", loc=cq.Location((-3, -3, 4), (0, 1, 0), 90))
+    shapes["assembly"] = a
     # OCCT's own B-spline faces (a hole's closed one among them): its reader warns on
     # them too, which is why BENIGN holds that one message
     from OCP.BRepBuilderAPI import BRepBuilderAPI_NurbsConvert
@@ -183,7 +192,10 @@ def write(out):
     cases = []
     for name, shape in parts().items():
         path = out / "step" / f"{name}.step"
-        cq.exporters.export(cq.Workplane().add(shape), str(path))
+        if isinstance(shape, cq.Assembly):
+            shape.export(str(path))
+        else:
+            cq.exporters.export(cq.Workplane().add(shape), str(path))
         # the numbers are OCCT's for the file as it reads it back
         back, msgs = import_step(path)
         rec = {"name": name}

@@ -8,6 +8,7 @@ mod conic;
 mod continuity;
 mod differential;
 mod frame;
+mod placement;
 
 pub use analytic::{
     Circle, Cone, Cylinder, Ellipse, Line, ParametricSurface, Plane, Sphere, Torus,
@@ -17,3 +18,4 @@ pub use conic::{circle, circle_uv, circular_arc, ellipse, ellipse_arc, line_segm
 pub use continuity::{classify_joint, Continuity};
 pub use differential::{CurveFrame, SurfaceCurvature};
 pub use frame::Frame;
+pub use placement::Placement;

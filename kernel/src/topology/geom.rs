@@ -157,3 +157,80 @@ impl CurveGeom {
         }
     }
 }
+
+impl SurfaceGeom {
+    /// The surface moved by `m`, parametrized as before (a NURBS net's points moved, an
+    /// analytic surface's frame).
+    pub fn placed(&self, m: &crate::geometry::Placement) -> Result<SurfaceGeom> {
+        Ok(match self {
+            SurfaceGeom::Nurbs(n) => {
+                let pts: Vec<DVec3> = (0..n.count_u())
+                    .flat_map(|i| (0..n.count_v()).map(move |j| (i, j)))
+                    .map(|(i, j)| m.point(n.control_point(i, j)))
+                    .collect();
+                let w = n.is_rational().then(|| {
+                    (0..n.count_u())
+                        .flat_map(|i| (0..n.count_v()).map(move |j| (i, j)))
+                        .map(|(i, j)| n.weight(i, j))
+                        .collect()
+                });
+                SurfaceGeom::Nurbs(NurbsSurface3::new(
+                    n.degree_u(),
+                    n.degree_v(),
+                    n.knots_u().as_slice().to_vec(),
+                    n.knots_v().as_slice().to_vec(),
+                    n.count_u(),
+                    n.count_v(),
+                    pts,
+                    w,
+                )?)
+            }
+            SurfaceGeom::Plane(p) => SurfaceGeom::Plane(Plane {
+                frame: m.frame(&p.frame)?,
+            }),
+            SurfaceGeom::Cylinder(c) => {
+                SurfaceGeom::Cylinder(Cylinder::new(m.frame(c.frame())?, c.radius())?)
+            }
+            SurfaceGeom::Cone(c) => {
+                SurfaceGeom::Cone(Cone::new(m.frame(c.frame())?, c.radius(), c.semi_angle())?)
+            }
+            SurfaceGeom::Sphere(s) => {
+                SurfaceGeom::Sphere(Sphere::new(m.frame(s.frame())?, s.radius())?)
+            }
+            SurfaceGeom::Torus(t) => SurfaceGeom::Torus(Torus::new(
+                m.frame(t.frame())?,
+                t.major_radius(),
+                t.minor_radius(),
+            )?),
+        })
+    }
+}
+
+impl CurveGeom {
+    /// The curve moved by `m`, parametrized as before.
+    pub fn placed(&self, m: &crate::geometry::Placement) -> Result<CurveGeom> {
+        Ok(match self {
+            CurveGeom::Nurbs(c) => {
+                let pts = c.control_points().iter().map(|&p| m.point(p)).collect();
+                let w = c.is_rational().then(|| c.weights());
+                CurveGeom::Nurbs(NurbsCurve3::new(
+                    c.degree(),
+                    c.knots().as_slice().to_vec(),
+                    pts,
+                    w,
+                )?)
+            }
+            CurveGeom::Line(l) => {
+                CurveGeom::Line(Line::new(m.point(l.origin()), m.vector(l.direction()))?)
+            }
+            CurveGeom::Ellipse(e) => {
+                let (a, b) = e.radii();
+                CurveGeom::Ellipse(Ellipse::new(m.frame(e.frame())?, a, b)?)
+            }
+            CurveGeom::OnSurface(c) => CurveGeom::OnSurface(Box::new(CurveOnSurface {
+                surface: c.surface.placed(m)?,
+                pcurve: c.pcurve.clone(),
+            })),
+        })
+    }
+}

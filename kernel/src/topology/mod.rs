@@ -14,6 +14,7 @@ mod ids;
 mod mass;
 mod model;
 mod pcurve;
+mod placed;
 mod profile_solids;
 mod sew;
 mod trim;
