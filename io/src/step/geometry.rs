@@ -301,7 +301,7 @@ impl<'a> StepGeometry<'a> {
     }
 
     /// A pcurve's 2D curve, in the file's parameters: `LINE`, `CIRCLE` (as an
-    /// angle-parametrized [`Pcurve`] over `domain`), a B-spline curve, or the basis of a
+    /// angle-parametrized [`knotwork::topology::Pcurve`] over `domain`), a B-spline curve, or the basis of a
     /// `TRIMMED_CURVE`. `None` for 2D curves a pcurve cannot hold (ellipses, ...).
     pub fn curve2(
         &self,

@@ -1,8 +1,8 @@
-//! STEP (ISO 10303-21) files. This first part is the exchange structure: [`part21`]
-//! parses a file into entity instances (header and data), each kept with its line.
-//! [`geometry`] maps geometry entities to kernel curves and surfaces; [`read`] builds the
-//! B-rep (units, uncertainty, topology, exact pcurves on planes and cylinders so far);
-//! [`write`] writes a model as an AP214 file.
+//! STEP (ISO 10303-21) files, `docs/step.md`. [`part21`] parses a file into entity
+//! instances (header and data), each kept with its line; [`geometry`] maps geometry
+//! entities to kernel curves and surfaces; [`pcurves`] finds curves in a face's
+//! parameter plane; [`read`] builds the B-rep; [`mod@write`] writes a model as an AP214
+//! file.
 
 pub mod geometry;
 pub mod part21;

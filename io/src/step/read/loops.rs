@@ -1,0 +1,334 @@
+//! Loops as files leave them, made whole: a seam's two pcurves told apart, pcurves on
+//! periodic surfaces shifted by whole turns to join up, the degenerate edges STEP leaves
+//! out at poles put back, and loops placed in the surface's domain.
+
+use super::Reader;
+use crate::step::part21::Instance;
+use crate::step::pcurves;
+use crate::IoError;
+use knotwork::math::DVec2;
+use knotwork::topology::{Coedge, CurveGeom, EdgeId, Pcurve, SurfaceGeom};
+
+impl Reader<'_> {
+    /// A loop's ends in uv, in the loop's direction.
+    pub(super) fn ends(
+        &self,
+        edge: EdgeId,
+        reversed: bool,
+        p: &Pcurve,
+        i: &Instance,
+    ) -> Result<(DVec2, DVec2), IoError> {
+        let r = self.model.edge(edge).map_err(self.kerr(i))?.range;
+        let (a, b) = (
+            p.point(r.0).map_err(self.kerr(i))?,
+            p.point(r.1).map_err(self.kerr(i))?,
+        );
+        Ok(if reversed { (b, a) } else { (a, b) })
+    }
+
+    /// How far apart two loop points are in uv, 0 where the surface is one point all
+    /// along the segment between them (a pole, which a degenerate edge will bridge).
+    pub(super) fn junction(&self, surface: &SurfaceGeom, a: DVec2, b: DVec2) -> f64 {
+        let tol = self.model.tolerance().get();
+        let p = |q: DVec2| surface.derivatives1_clamped(q.x, q.y)[0][0];
+        let (pa, pb, pm) = (p(a), p(b), p((a + b) * 0.5));
+        if (pa - pb).length() <= tol && (pa - pm).length() <= tol && (a - b).length() > 0.0 {
+            0.0
+        } else {
+            (a - b).length()
+        }
+    }
+
+    /// Picks one pcurve per coedge: a seam's two candidates are told apart by which
+    /// one continues from the coedge before and leads into the one after (junctions at
+    /// a pole tell nothing).
+    pub(super) fn resolve(
+        &self,
+        uses: Vec<(EdgeId, bool, Vec<Pcurve>)>,
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<Vec<Coedge>, IoError> {
+        let n = uses.len();
+        let mut chosen: Vec<Option<Pcurve>> = uses
+            .iter()
+            .map(|(_, _, c)| (c.len() == 1).then(|| c[0].clone()))
+            .collect();
+        // a pass that decides only where the neighbours tell the candidates apart, then
+        // one that takes the best even on a tie
+        let mut decisive = true;
+        loop {
+            let mut progress = false;
+            for k in 0..n {
+                if chosen[k].is_some() {
+                    continue;
+                }
+                let (e, rev, cands) = &uses[k];
+                let (prev, next) = ((k + n - 1) % n, (k + 1) % n);
+                let before = match &chosen[prev] {
+                    Some(p) => Some(self.ends(uses[prev].0, uses[prev].1, p, i)?.1),
+                    None => None,
+                };
+                let after = match &chosen[next] {
+                    Some(q) => Some(self.ends(uses[next].0, uses[next].1, q, i)?.0),
+                    None => None,
+                };
+                if before.is_none() && after.is_none() && decisive {
+                    continue;
+                }
+                let mut scores = Vec::with_capacity(cands.len());
+                for c in cands {
+                    let (s, t) = self.ends(*e, *rev, c, i)?;
+                    let mut score = 0.0;
+                    if let Some(b) = before {
+                        score += self.junction(surface, b, s);
+                    }
+                    if let Some(a) = after {
+                        score += self.junction(surface, t, a);
+                    }
+                    scores.push(score);
+                }
+                let best = (0..cands.len())
+                    .min_by(|&x, &y| scores[x].total_cmp(&scores[y]))
+                    .unwrap_or(0);
+                let tie = scores
+                    .iter()
+                    .enumerate()
+                    .any(|(j, &sc)| j != best && sc <= scores[best] + 1e-12);
+                if tie && decisive {
+                    continue;
+                }
+                chosen[k] = Some(cands[best].clone());
+                progress = true;
+            }
+            if chosen.iter().all(Option::is_some) {
+                break;
+            }
+            if !progress {
+                if !decisive {
+                    break;
+                }
+                decisive = false;
+            }
+        }
+        uses.into_iter()
+            .zip(chosen)
+            .map(|((edge, reversed, cands), c)| {
+                let pcurve = c
+                    .or_else(|| cands.into_iter().next())
+                    .ok_or_else(|| self.g.error(i, "an edge without a pcurve"))?;
+                Ok(Coedge {
+                    edge,
+                    reversed,
+                    pcurve,
+                })
+            })
+            .collect()
+    }
+
+    /// Inserts the degenerate edges STEP leaves out: where consecutive coedges meet in
+    /// 3D but not in uv, and the surface is one point all along the gap (a pole), an
+    /// edge along the pole joins them.
+    pub(super) fn insert_poles(
+        &mut self,
+        coedges: Vec<Coedge>,
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<Vec<Coedge>, IoError> {
+        if matches!(surface, SurfaceGeom::Plane(_)) {
+            return Ok(coedges);
+        }
+        let n = coedges.len();
+        let mut out = Vec::with_capacity(n + 2);
+        let tol = self.model.tolerance().get();
+        for k in 0..n {
+            let c = &coedges[k];
+            let next = &coedges[(k + 1) % n];
+            let (_, end) = self.ends(c.edge, c.reversed, &c.pcurve, i)?;
+            let (start, _) = self.ends(next.edge, next.reversed, &next.pcurve, i)?;
+            out.push(c.clone());
+            if (end - start).length() <= 1e-9 * (1.0 + end.length()) {
+                continue;
+            }
+            let (pa, pb, pm) = (
+                surface.point(end.x, end.y).map_err(self.kerr(i))?,
+                surface.point(start.x, start.y).map_err(self.kerr(i))?,
+                surface
+                    .point(0.5 * (end.x + start.x), 0.5 * (end.y + start.y))
+                    .map_err(self.kerr(i))?,
+            );
+            if (pa - pb).length() > tol || (pa - pm).length() > tol {
+                continue;
+            }
+            let edge = self.model.edge(c.edge).map_err(self.kerr(i))?;
+            let v = if c.reversed { edge.start } else { edge.end };
+            let len = (start - end).length();
+            let pcurve =
+                Pcurve::line(end, (start - end) / len, (0.0, len)).map_err(self.kerr(i))?;
+            let cid = self.model.add_curve(CurveGeom::OnSurface(Box::new(
+                knotwork::topology::CurveOnSurface {
+                    surface: surface.clone(),
+                    pcurve: pcurve.clone(),
+                },
+            )));
+            let e = self
+                .model
+                .add_edge(cid, (0.0, len), v, v)
+                .map_err(self.kerr(i))?;
+            out.push(Coedge {
+                edge: e,
+                reversed: false,
+                pcurve,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Shifts a loop by whole periods so that its smallest u (and v) lies in
+    /// `[0, period)`, or, with `near`, so that its middle is nearest `near`'s middle.
+    pub(super) fn shift_loop(
+        &self,
+        coedges: &mut [Coedge],
+        periods: (Option<f64>, Option<f64>),
+        near: Option<(DVec2, DVec2)>,
+        i: &Instance,
+    ) -> Result<(DVec2, DVec2), IoError> {
+        let (lo, hi) = self.uv_box(coedges, i)?;
+        let shift = |lo: f64, hi: f64, p: Option<f64>, target: Option<(f64, f64)>| match p {
+            None => 0.0,
+            Some(p) => match target {
+                None => -((lo + 1e-9) / p).floor() * p,
+                Some((a, b)) => ((0.5 * (a + b) - 0.5 * (lo + hi)) / p).round() * p,
+            },
+        };
+        let d = DVec2::new(
+            shift(lo.x, hi.x, periods.0, near.map(|(a, b)| (a.x, b.x))),
+            shift(lo.y, hi.y, periods.1, near.map(|(a, b)| (a.y, b.y))),
+        );
+        if d != DVec2::ZERO {
+            for c in coedges.iter_mut() {
+                c.pcurve = c.pcurve.translated(d).map_err(self.kerr(i))?;
+            }
+        }
+        Ok((lo + d, hi + d))
+    }
+
+    /// The box of a loop's pcurves, sampled.
+    pub(super) fn uv_box(
+        &self,
+        coedges: &[Coedge],
+        i: &Instance,
+    ) -> Result<(DVec2, DVec2), IoError> {
+        let mut lo = DVec2::splat(f64::INFINITY);
+        let mut hi = DVec2::splat(f64::NEG_INFINITY);
+        for c in coedges {
+            let r = self.model.edge(c.edge).map_err(self.kerr(i))?.range;
+            for k in 0..=8 {
+                let q = c
+                    .pcurve
+                    .point(r.0 + (r.1 - r.0) * k as f64 / 8.0)
+                    .map_err(self.kerr(i))?;
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+        }
+        Ok((lo, hi))
+    }
+
+    /// Shifts pcurves by whole periods so that each starts where the one before ends
+    /// (a seam's two uses then sit a period apart). At a pole, where the angle means
+    /// nothing, the loop is cut into chains (the degenerate edge inserted there bridges
+    /// them); each chain after the first takes the shift, by a whole turn or none, that
+    /// encloses the most area, the way a face wrapping round the pole does.
+    pub(super) fn close_periodic(
+        &self,
+        coedges: &mut [Coedge],
+        surface: &SurfaceGeom,
+        i: &Instance,
+    ) -> Result<(), IoError> {
+        let (pu, pv) = pcurves::periods(surface);
+        let tol = self.model.tolerance().get();
+        let n = coedges.len();
+        let mut at_pole = Vec::with_capacity(n);
+        for k in 0..n {
+            let prev = &coedges[(k + n - 1) % n];
+            let (_, end) = self.ends(prev.edge, prev.reversed, &prev.pcurve, i)?;
+            at_pole.push(pcurves::near_pole(surface, end, tol));
+        }
+        if let Some(k0) = at_pole.iter().position(|&p| p) {
+            coedges.rotate_left(k0);
+            at_pole.rotate_left(k0);
+        }
+        let mut chains = vec![0];
+        for k in 1..n {
+            if at_pole[k] {
+                chains.push(k);
+                continue;
+            }
+            let prev = &coedges[k - 1];
+            let (_, prev_end) = self.ends(prev.edge, prev.reversed, &prev.pcurve, i)?;
+            let c = &coedges[k];
+            let (start, _) = self.ends(c.edge, c.reversed, &c.pcurve, i)?;
+            let d = DVec2::new(
+                pcurves::unwrap(start.x, prev_end.x, pu) - start.x,
+                pcurves::unwrap(start.y, prev_end.y, pv) - start.y,
+            );
+            if d != DVec2::ZERO {
+                coedges[k].pcurve = coedges[k].pcurve.translated(d).map_err(self.kerr(i))?;
+            }
+        }
+        let Some(period) = pu else {
+            return Ok(());
+        };
+        chains.push(n);
+        for w in 1..chains.len() - 1 {
+            let (a, b) = (chains[w], chains[w + 1]);
+            let mut best = (f64::NEG_INFINITY, 0.0);
+            for shift in [0.0, period, -period] {
+                let mut trial = coedges.to_vec();
+                for c in trial[a..b].iter_mut() {
+                    c.pcurve = c
+                        .pcurve
+                        .translated(DVec2::new(shift, 0.0))
+                        .map_err(self.kerr(i))?;
+                }
+                let area = self.area_u_dv(&trial, i)?.abs();
+                if area > best.0 + 1e-9 {
+                    best = (area, shift);
+                }
+            }
+            if best.1 != 0.0 {
+                for c in coedges[a..b].iter_mut() {
+                    c.pcurve = c
+                        .pcurve
+                        .translated(DVec2::new(best.1, 0.0))
+                        .map_err(self.kerr(i))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The integral of u dv round a loop, sampled: its enclosed area, which gaps along
+    /// u at a pole (constant v) do not change.
+    pub(super) fn area_u_dv(&self, coedges: &[Coedge], i: &Instance) -> Result<f64, IoError> {
+        let mut area = 0.0;
+        for c in coedges {
+            let r = self.model.edge(c.edge).map_err(self.kerr(i))?.range;
+            let mut seg = 0.0;
+            let mut prev: Option<DVec2> = None;
+            for k in 0..=16 {
+                let q = c
+                    .pcurve
+                    .point(r.0 + (r.1 - r.0) * k as f64 / 16.0)
+                    .map_err(self.kerr(i))?;
+                if let Some(p) = prev {
+                    seg += 0.5 * (p.x + q.x) * (q.y - p.y);
+                }
+                prev = Some(q);
+            }
+            // sampled forwards; a reversed use runs it backwards
+            area += if c.reversed { -seg } else { seg };
+        }
+        Ok(area)
+    }
+}
