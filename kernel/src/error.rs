@@ -118,6 +118,14 @@ pub enum Error {
     CoincidentPoints { first: usize, second: usize },
     #[error("the linear system of {what} is singular")]
     SingularSystem { what: &'static str },
+    #[error(
+        "the edge's curve ends {gap:.3e} from its {end} vertex, beyond the vertex's tolerance {tolerance:.1e}"
+    )]
+    EdgeMissesVertex {
+        end: &'static str,
+        gap: f64,
+        tolerance: f64,
+    },
     #[error("{what} is degenerate: {why}")]
     Degenerate {
         what: &'static str,

@@ -204,13 +204,14 @@ impl Model {
     ) -> Result<EdgeId> {
         let c = self.curve(curve)?;
         let (a, b) = (c.point(range.0)?, c.point(range.1)?);
-        for (p, v) in [(a, start), (b, end)] {
+        for (p, v, which) in [(a, start, "start"), (b, end, "end")] {
             let vx = self.vertex(v)?;
             let gap = (p - vx.point).length();
-            if gap > vx.tolerance {
-                return Err(Error::Degenerate {
-                    what: "edge",
-                    why: "its curve does not end at its vertex",
+            if gap.is_nan() || gap > vx.tolerance {
+                return Err(Error::EdgeMissesVertex {
+                    end: which,
+                    gap,
+                    tolerance: vx.tolerance,
                 });
             }
         }

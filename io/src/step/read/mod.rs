@@ -495,7 +495,7 @@ impl<'a> Reader<'a> {
             SurfaceGeom::Sphere(_) | SurfaceGeom::Torus(_) => (au, au),
         };
         let map = |q: DVec2| DVec2::new(q.x * su, q.y * sv);
-        let tol = self.accept_tolerance(surface);
+        let tol = self.accept_tolerance();
         let mut out = Vec::new();
         for g in self.g.list(sc, &p[2], "the associated geometry")? {
             let pi = self.g.get(sc, self.g.reference(sc, g, "a pcurve")?)?;
@@ -560,7 +560,7 @@ impl<'a> Reader<'a> {
 
     /// How far a pcurve read or fitted may stray from its edge: the model tolerance (the
     /// kernel checks every pcurve against it).
-    fn accept_tolerance(&self, _surface: &SurfaceGeom) -> f64 {
+    fn accept_tolerance(&self) -> f64 {
         self.model.tolerance().get()
     }
 
@@ -576,7 +576,7 @@ impl<'a> Reader<'a> {
         let edge = self.model.edge(e.edge).map_err(self.kerr(i))?;
         let curve = self.model.curve(edge.curve).map_err(self.kerr(i))?;
         let range = edge.range;
-        let tol = self.accept_tolerance(surface);
+        let tol = self.accept_tolerance();
         let exact = pcurves::affine_pcurve(surface, curve, range, tol)
             .or_else(|| pcurves::plane_circle(surface, curve, range))
             .or_else(|| pcurves::plane_nurbs(surface, curve))
