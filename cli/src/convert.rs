@@ -81,6 +81,9 @@ pub fn run(a: ConvertArgs) -> Result<(), Failure> {
     for (name, n) in &l.unsupported {
         msg.push_str(&format!("skipped {n} x {name} (not supported)\n"));
     }
+    if let Some(note) = l.tolerance_note() {
+        msg.push_str(&format!("{note}\n"));
+    }
     print(&msg);
     Ok(())
 }

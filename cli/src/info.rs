@@ -97,6 +97,8 @@ pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
             "bbox": s.bbox.map(|(lo, hi)| vec![lo, hi]),
             "valid": s.problems.is_empty(),
             "problems": s.problems,
+            "tolerance": l.model.tolerance().get(),
+            "file_uncertainty": l.widened_from,
             "skipped": l.unsupported.iter().map(|(n, c)| (n.clone(), json!(c))).collect::<serde_json::Map<_, _>>(),
         });
         print(&format!("{doc:#}\n"));
@@ -117,6 +119,9 @@ pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
         }
         for (name, n) in &l.unsupported {
             t.push_str(&format!("  skipped {n} x {name} (not supported)\n"));
+        }
+        if let Some(note) = l.tolerance_note() {
+            t.push_str(&format!("  {note}\n"));
         }
         if s.problems.is_empty() {
             t.push_str("  valid\n");

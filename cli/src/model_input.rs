@@ -19,6 +19,9 @@ pub struct Loaded {
     pub units: Units,
     /// STEP entity types the reader skipped, with counts (empty for JSON).
     pub unsupported: Vec<(String, usize)>,
+    /// The uncertainty a STEP file states, when the reader had to widen the tolerance
+    /// past it for the file's geometry to meet.
+    pub widened_from: Option<f64>,
 }
 
 /// True for a path ending in `.step` or `.stp` (any case).
@@ -29,6 +32,16 @@ pub fn is_step(p: &Path) -> bool {
 }
 
 impl Loaded {
+    /// A line saying the tolerance was widened past the file's, if it was.
+    pub fn tolerance_note(&self) -> Option<String> {
+        self.widened_from.map(|f| {
+            format!(
+                "tolerance {:.1e}: the file states {f:.1e}, but its geometry meets only within the wider one",
+                self.model.tolerance().get()
+            )
+        })
+    }
+
     /// All faces, in arena order.
     pub fn faces(&self) -> Vec<FaceId> {
         (0..self.model.counts().2).map(FaceId::from_index).collect()
@@ -50,11 +63,14 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
     if file.is_some_and(is_step) || text.trim_start().starts_with("ISO-10303-21") {
         let r = knotwork_io::step::read::read_step(&name, &text)
             .map_err(|e| Failure::Input(e.to_string()))?;
+        let widened_from =
+            (r.model.tolerance().get() != r.file_uncertainty).then_some(r.file_uncertainty);
         return Ok(Loaded {
             model: r.model,
             name,
             units: r.units,
             unsupported: r.unsupported.into_iter().collect(),
+            widened_from,
         });
     }
     let ty = serde_json::from_str::<serde_json::Value>(&text)
@@ -69,6 +85,7 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
             name,
             units,
             unsupported: Vec::new(),
+            widened_from: None,
         });
     }
     match parse_geometry(&text, &name).map_err(|e| Failure::Input(e.to_string()))? {
@@ -83,6 +100,7 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
                 name,
                 units: Units::Mm,
                 unsupported: Vec::new(),
+                widened_from: None,
             })
         }
         _ => Err(Failure::Input(format!(

@@ -34,7 +34,7 @@ def parts():
     out = {}
     out["plate_holes"] = (
         cq.Workplane("XY").box(60, 40, 10, centered=False)
-        .faces(">Z").workplane().pushPoints([(-15, 0), (10, 5), (18, -8)]).hole(6)
+        .faces(">Z").workplane(centerOption="ProjectedOrigin").pushPoints([(15, 20), (40, 25), (48, 12)]).hole(6)
     )
     out["frustum"] = cq.Workplane().add(cq.Solid.makeCone(5, 2, 8))
     out["cone_apex"] = cq.Workplane().add(cq.Solid.makeCone(4, 0, 6))

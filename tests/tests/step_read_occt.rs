@@ -60,3 +60,48 @@ fn b_spline_faces_use_the_files_pcurves() {
     let area = 2.0 * (400.0 - 9.0 * PI) + 4.0 * 200.0 + 60.0 * PI;
     check("nurbs_cut_box.step", 7, area, 4000.0 - 90.0 * PI);
 }
+
+/// The OCCT plate with one vertex moved by `by` along x.
+fn plate_with_a_vertex_moved(by: f64) -> String {
+    let path = format!(
+        "{}/reference/fixtures/step/plate_holes.step",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let t = std::fs::read_to_string(path).unwrap();
+    let v = t.find("VERTEX_POINT").unwrap();
+    let p = v + t[v..].find("CARTESIAN_POINT").unwrap();
+    // CARTESIAN_POINT('',(x,y,z)): x starts after "',("
+    let open = p + t[p..].find("',(").unwrap() + 3;
+    let comma = open + t[open..].find(',').unwrap();
+    let x: f64 = t[open..comma].parse().unwrap();
+    // a STEP real: digits, a point, an exponent with a capital E
+    let moved = format!("{:.6E}", x + by)
+        .replace('E', ".E")
+        .replacen(".E", "E", 1);
+    format!("{}{moved}{}", &t[..open], &t[comma..])
+}
+
+#[test]
+fn geometry_meeting_only_within_a_wider_tolerance_reads_with_it() {
+    let r = read_step("gap.step", &plate_with_a_vertex_moved(1e-5)).unwrap();
+    assert_eq!(r.file_uncertainty, 1e-7);
+    let tol = r.model.tolerance().get();
+    assert!(tol > 1e-5 && tol <= 1e-4, "widened to {tol}");
+    let shell = r.model.solid(r.solids[0]).unwrap().shells[0];
+    assert!(r.model.check_closed_shell(shell).unwrap().is_empty());
+    let exact = 60.0 * 40.0 * 10.0 - 3.0 * 90.0 * PI; // three holes of radius 3 through it
+    assert!((r.model.shell_volume(shell).unwrap() - exact).abs() <= 1e-6 * exact);
+    // a file that meets within its own uncertainty keeps it
+    let ok = read_step("plate.step", &plate_with_a_vertex_moved(0.0)).unwrap();
+    assert_eq!(ok.model.tolerance().get(), 1e-7);
+}
+
+#[test]
+fn geometry_too_far_apart_is_refused_with_the_gap() {
+    let e = read_step("gap.step", &plate_with_a_vertex_moved(0.01)).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        m.contains("gap.step: line ") && m.contains("1.000e-2"),
+        "{m}"
+    );
+}

@@ -34,7 +34,16 @@ pub struct StepModel {
     pub shells: Vec<ShellId>,
     /// Entity types the reader skipped, with their counts (never silently dropped).
     pub unsupported: BTreeMap<String, usize>,
+    /// The uncertainty the file states (or [`DEFAULT_UNCERTAINTY`]). The model's
+    /// tolerance is larger when the file's geometry does not meet within it (see
+    /// [`read_step`]).
+    pub file_uncertainty: f64,
 }
+
+/// How many times, and by what factor, the reader widens the tolerance of a file whose
+/// edges miss their vertices or surfaces by more than its stated uncertainty.
+const WIDENINGS: usize = 3;
+const WIDEN_BY: f64 = 10.0;
 
 /// Entity types the reader uses or knows to carry nothing for the B-rep.
 const KNOWN: &[&str] = &[
@@ -133,9 +142,34 @@ const KNOWN: &[&str] = &[
 ];
 
 /// Reads a STEP file's text into a model.
+///
+/// A file whose geometry does not meet within its stated uncertainty (an edge's curve
+/// missing its vertex, a pcurve off its edge: writers that keep tolerances per edge,
+/// as OCCT does, produce them) is read again with the tolerance widened tenfold, up to
+/// three times; [`StepModel::file_uncertainty`] keeps what the file said. Past that the
+/// first error is returned, naming the gap.
 pub fn read_step(path: &str, text: &str) -> Result<StepModel, IoError> {
     let x = parse(path, text)?;
-    Reader::new(&x, path)?.read()
+    let first = Reader::new(&x, path, None)?;
+    let stated = first.model.tolerance().get();
+    let failed = first.tolerance_failure.clone();
+    let err = match first.read() {
+        Ok(m) => return Ok(m),
+        Err(e) if failed.get() => e,
+        Err(e) => return Err(e),
+    };
+    let mut tolerance = stated;
+    for _ in 0..WIDENINGS {
+        tolerance *= WIDEN_BY;
+        let r = Reader::new(&x, path, Some(tolerance))?;
+        let failed = r.tolerance_failure.clone();
+        match r.read() {
+            Ok(m) => return Ok(m),
+            Err(_) if failed.get() => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Err(err)
 }
 
 struct Reader<'a> {
@@ -147,6 +181,9 @@ struct Reader<'a> {
     /// Per EDGE_CURVE: the edge as read.
     edges: HashMap<u64, ReadEdge>,
     unsupported: BTreeMap<String, usize>,
+    file_uncertainty: f64,
+    /// Set when a kernel check failed on a distance (the tolerance may be too tight).
+    tolerance_failure: std::rc::Rc<std::cell::Cell<bool>>,
 }
 
 fn si_scale(prefix: &Param) -> Option<f64> {
@@ -166,7 +203,9 @@ fn si_scale(prefix: &Param) -> Option<f64> {
 }
 
 impl<'a> Reader<'a> {
-    fn new(x: &'a Exchange, path: &'a str) -> Result<Self, IoError> {
+    /// A reader with the file's units and uncertainty; `widened` overrides the model's
+    /// tolerance (a retry, see [`read_step`]).
+    fn new(x: &'a Exchange, path: &'a str, widened: Option<f64>) -> Result<Self, IoError> {
         let mut g = StepGeometry::new(x, path);
         let mut units = Units::Mm;
         let mut tolerance = f64::INFINITY;
@@ -206,10 +245,13 @@ impl<'a> Reader<'a> {
         if !tolerance.is_finite() {
             tolerance = DEFAULT_UNCERTAINTY;
         }
-        let model = Model::new(Tolerance::new(tolerance).map_err(|e| IoError::Field {
-            path: path.into(),
-            field: "UNCERTAINTY_MEASURE_WITH_UNIT".into(),
-            source: e,
+        let file_uncertainty = tolerance;
+        let model = Model::new(Tolerance::new(widened.unwrap_or(tolerance)).map_err(|e| {
+            IoError::Field {
+                path: path.into(),
+                field: "UNCERTAINTY_MEASURE_WITH_UNIT".into(),
+                source: e,
+            }
         })?);
         Ok(Reader {
             g,
@@ -219,16 +261,29 @@ impl<'a> Reader<'a> {
             vertices: HashMap::new(),
             edges: HashMap::new(),
             unsupported: BTreeMap::new(),
+            file_uncertainty,
+            tolerance_failure: Default::default(),
         })
     }
 
     fn kerr(&self, i: &Instance) -> impl Fn(knotwork::Error) -> IoError + '_ {
         let (id, line) = (i.id, i.line);
-        move |e| IoError::Entity {
-            path: self.g.path.to_string(),
-            id,
-            line,
-            message: e.to_string(),
+        move |e| {
+            use knotwork::topology::TrimError;
+            if matches!(
+                e,
+                knotwork::Error::EdgeMissesVertex { .. }
+                    | knotwork::Error::Trim(TrimError::PcurveMismatch { .. })
+                    | knotwork::Error::Trim(TrimError::LoopNotClosed { .. })
+            ) {
+                self.tolerance_failure.set(true);
+            }
+            IoError::Entity {
+                path: self.g.path.to_string(),
+                id,
+                line,
+                message: e.to_string(),
+            }
         }
     }
 
@@ -287,6 +342,7 @@ impl<'a> Reader<'a> {
                 solids,
                 shells,
                 unsupported: self.unsupported,
+                file_uncertainty: self.file_uncertainty,
             });
         }
         // an assembly: each body as often, and where, its representation is placed
@@ -319,6 +375,7 @@ impl<'a> Reader<'a> {
             solids,
             shells,
             unsupported: self.unsupported,
+            file_uncertainty: self.file_uncertainty,
         })
     }
 
@@ -588,8 +645,11 @@ impl<'a> Reader<'a> {
         if !from_file.is_empty() {
             return Ok(from_file);
         }
-        let p = pcurves::projected_pcurve(surface, curve, range, 0.5 * tol)
-            .map_err(|why| self.g.error(i, format!("no pcurve for the edge: {why}")))?;
+        let p = pcurves::projected_pcurve(surface, curve, range, 0.5 * tol).map_err(|why| {
+            // an edge off its surface by more than the tolerance, most likely
+            self.tolerance_failure.set(true);
+            self.g.error(i, format!("no pcurve for the edge: {why}"))
+        })?;
         // on a closed B-spline surface, a pcurve along the seam has a twin a "period"
         // over: both are candidates, and the loop picks
         let mut out = vec![p.clone()];
