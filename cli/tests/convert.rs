@@ -2,19 +2,9 @@
 //! JSON with the same figures, OCCT's parts in through every command, skipped entities
 //! reported, bad paths and files refused (exit 2) with nothing left behind.
 
-use std::process::Command;
+mod common;
 
-fn knotwork(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_knotwork"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::knotwork;
 
 fn dir(tag: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("kw-convert-{tag}-{}", std::process::id()));

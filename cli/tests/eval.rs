@@ -1,18 +1,8 @@
 //! `knotwork eval` end to end: the embedded examples, files, JSON output, bad input.
 
-use std::process::Command;
+mod common;
 
-fn knotwork(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_knotwork"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::knotwork;
 
 fn temp(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("kw-cli-{}", std::process::id()));

@@ -1,19 +1,9 @@
 //! `knotwork info`, `check` and `mesh` end to end: the embedded default model, model
 //! files, every mesh format, invalid models (exit 1) and bad input (exit 2).
 
-use std::process::Command;
+mod common;
 
-fn knotwork(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_knotwork"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::knotwork;
 
 fn dir() -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("kw-model-{}", std::process::id()));

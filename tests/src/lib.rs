@@ -201,3 +201,57 @@ pub fn bumpy_sheet() -> NurbsSurface3 {
 pub fn rectangle_loop(lo: glam::DVec2, hi: glam::DVec2) -> Vec<knotwork::nurbs::NurbsCurve2> {
     knotwork_benches::rectangle_loop(lo, hi).expect("a rectangle's sides are valid curves")
 }
+
+/// The 60 x 40 plate with round holes `(x, y, r)` (clockwise circles about +z),
+/// extruded 10 up: the reference plate of the B-rep and STEP tests.
+pub fn plate_with_holes(
+    m: &mut knotwork::topology::Model,
+    holes: &[(f64, f64, f64)],
+) -> knotwork::topology::SolidId {
+    use knotwork::geometry::{circle, line_segment, Frame};
+    let c = [
+        DVec3::ZERO,
+        DVec3::new(60.0, 0.0, 0.0),
+        DVec3::new(60.0, 40.0, 0.0),
+        DVec3::new(0.0, 40.0, 0.0),
+    ];
+    let outer = (0..4)
+        .map(|k| line_segment(c[k], c[(k + 1) % 4]).expect("the plate's sides are segments"))
+        .collect();
+    let mut loops = vec![outer];
+    for &(x, y, r) in holes {
+        let f = Frame::new(DVec3::new(x, y, 0.0), -DVec3::Z, DVec3::X).expect("a valid frame");
+        loops.push(vec![circle(&f, r).expect("a positive radius")]);
+    }
+    m.add_extruded_solid(&loops, DVec3::new(0.0, 0.0, 10.0))
+        .expect("the plate extrudes")
+}
+
+/// Vertices and edges that the faces' loops use (sewing leaves merged ones unused in
+/// the arena, so the arena's counts are not the model's).
+pub fn used_vertices_and_edges(m: &knotwork::topology::Model) -> (usize, usize) {
+    let es = used_edges(m);
+    let mut vs = std::collections::BTreeSet::new();
+    for &e in &es {
+        let e = m.edge(e).expect("a used edge exists");
+        vs.insert(e.start);
+        vs.insert(e.end);
+    }
+    (vs.len(), es.len())
+}
+
+/// The edges the faces' loops use, in id order.
+pub fn used_edges(m: &knotwork::topology::Model) -> Vec<knotwork::topology::EdgeId> {
+    let mut es = std::collections::BTreeSet::new();
+    for f in 0..m.counts().2 {
+        let f = m
+            .face(knotwork::topology::FaceId::from_index(f))
+            .expect("faces are numbered densely");
+        for l in std::iter::once(&f.outer).chain(&f.holes) {
+            for c in &m.loop_(*l).expect("a face's loop exists").coedges {
+                es.insert(c.edge);
+            }
+        }
+    }
+    es.into_iter().collect()
+}

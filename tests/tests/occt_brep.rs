@@ -2,7 +2,7 @@
 //! BRepBndLib's optimal box of the same shapes (fixture `brep.json`, written by
 //! `tests/reference/generate.py`), and closed forms where there are any.
 
-use knotwork::geometry::{circle, circle_uv, line_segment, Frame};
+use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::topology::{FaceId, Model, SolidId, SurfaceGeom};
 use serde_json::Value;
@@ -39,23 +39,17 @@ fn sheet(m: &mut Model, holes: &[Value]) -> FaceId {
 }
 
 fn plate(m: &mut Model, holes: &[Value]) -> SolidId {
-    let c = [
-        DVec3::ZERO,
-        DVec3::new(60.0, 0.0, 0.0),
-        DVec3::new(60.0, 40.0, 0.0),
-        DVec3::new(0.0, 40.0, 0.0),
-    ];
-    let outer = (0..4)
-        .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
+    let holes: Vec<(f64, f64, f64)> = holes
+        .iter()
+        .map(|h| {
+            (
+                h[0].as_f64().unwrap(),
+                h[1].as_f64().unwrap(),
+                h[2].as_f64().unwrap(),
+            )
+        })
         .collect();
-    let mut loops = vec![outer];
-    for h in holes {
-        let centre = DVec3::new(h[0].as_f64().unwrap(), h[1].as_f64().unwrap(), 0.0);
-        let f = Frame::new(centre, -DVec3::Z, DVec3::X).unwrap();
-        loops.push(vec![circle(&f, h[2].as_f64().unwrap()).unwrap()]);
-    }
-    m.add_extruded_solid(&loops, DVec3::new(0.0, 0.0, 10.0))
-        .unwrap()
+    knotwork_tests::plate_with_holes(m, &holes)
 }
 
 fn rel(a: f64, b: f64) -> f64 {

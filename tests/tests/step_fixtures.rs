@@ -2,30 +2,12 @@
 //! OCCT's own numbers by `tests/reference/step_parts.py`) read by knotwork: the same
 //! face, edge and vertex counts, area and volume within 1e-6, the same box.
 
-use knotwork::topology::{FaceId, Model};
+use knotwork::topology::FaceId;
 use knotwork_io::step::read::read_step;
 use serde_json::Value;
 
 fn fixtures() -> String {
     format!("{}/reference/fixtures", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Vertices and edges the faces use.
-fn used(m: &Model) -> (usize, usize) {
-    let mut vs = std::collections::BTreeSet::new();
-    let mut es = std::collections::BTreeSet::new();
-    for f in 0..m.counts().2 {
-        let f = m.face(FaceId::from_index(f)).unwrap();
-        for l in std::iter::once(&f.outer).chain(&f.holes) {
-            for c in &m.loop_(*l).unwrap().coedges {
-                let e = m.edge(c.edge).unwrap();
-                es.insert(c.edge);
-                vs.insert(e.start);
-                vs.insert(e.end);
-            }
-        }
-    }
-    (vs.len(), es.len())
 }
 
 #[test]
@@ -47,7 +29,7 @@ fn occt_parts_read_with_occts_counts_area_volume_and_box() {
         assert_eq!(r.solids.len(), n("solids"), "{name}: solids");
         assert_eq!(m.counts().2, n("faces"), "{name}: faces");
         assert_eq!(
-            used(m),
+            knotwork_tests::used_vertices_and_edges(m),
             (n("vertices"), n("edges")),
             "{name}: vertices, edges"
         );

@@ -4,7 +4,7 @@
 //! `tests/reference/generate.py` (`scripts/reference-check`).
 
 use knotwork::construct::Axis;
-use knotwork::geometry::{circle, circle_uv, line_segment, Frame};
+use knotwork::geometry::{circle_uv, line_segment, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve3;
 use knotwork::topology::{CurveGeom, FaceId, Model, SurfaceGeom};
@@ -88,22 +88,10 @@ fn cases() -> Vec<(&'static str, Model)> {
     out.push(("lofted", m));
     // a plate with holes (circle edges on planes, clockwise on the bottom cap)
     let mut m = new_model();
-    let c = [
-        DVec3::ZERO,
-        DVec3::new(60.0, 0.0, 0.0),
-        DVec3::new(60.0, 40.0, 0.0),
-        DVec3::new(0.0, 40.0, 0.0),
-    ];
-    let outer = (0..4)
-        .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
-        .collect();
-    let mut loops = vec![outer];
-    for (x, y, r) in [(15.0, 20.0, 5.0), (40.0, 12.0, 4.0), (45.0, 30.0, 6.0)] {
-        let f = Frame::new(DVec3::new(x, y, 0.0), -DVec3::Z, DVec3::X).unwrap();
-        loops.push(vec![circle(&f, r).unwrap()]);
-    }
-    m.add_extruded_solid(&loops, DVec3::new(0.0, 0.0, 10.0))
-        .unwrap();
+    knotwork_tests::plate_with_holes(
+        &mut m,
+        &[(15.0, 20.0, 5.0), (40.0, 12.0, 4.0), (45.0, 30.0, 6.0)],
+    );
     out.push(("plate_with_holes", m));
     // the CLI's default bracket (lines, arcs and a B-spline edge, three holes)
     let text = include_str!("../../cli/src/defaults/bracket.json");
@@ -129,32 +117,6 @@ fn cases() -> Vec<(&'static str, Model)> {
 
 fn faces(m: &Model) -> Vec<FaceId> {
     (0..m.counts().2).map(FaceId::from_index).collect()
-}
-
-/// The edges the faces use (sewing leaves merged ones in the arena unused).
-fn used_edges(m: &Model) -> Vec<knotwork::topology::EdgeId> {
-    let mut es = std::collections::BTreeSet::new();
-    for f in faces(m) {
-        let f = m.face(f).unwrap();
-        for l in std::iter::once(&f.outer).chain(&f.holes) {
-            for c in &m.loop_(*l).unwrap().coedges {
-                es.insert(c.edge);
-            }
-        }
-    }
-    es.into_iter().collect()
-}
-
-/// Vertices and edges in use.
-fn used(m: &Model) -> (usize, usize) {
-    let es = used_edges(m);
-    let mut vs = std::collections::BTreeSet::new();
-    for &e in &es {
-        let e = m.edge(e).unwrap();
-        vs.insert(e.start);
-        vs.insert(e.end);
-    }
-    (vs.len(), es.len())
 }
 
 fn area(m: &Model) -> f64 {
@@ -198,7 +160,11 @@ fn every_model_reads_back_with_the_same_counts_area_and_volume() {
         let (_, _, f0, _, s0) = m.counts();
         let (_, _, f1, _, s1) = r.counts();
         assert_eq!((f1, s1), (f0, s0), "{name}: faces and solids");
-        assert_eq!(used(r), used(&m), "{name}: vertices and edges in use");
+        assert_eq!(
+            knotwork_tests::used_vertices_and_edges(r),
+            knotwork_tests::used_vertices_and_edges(&m),
+            "{name}: vertices and edges in use"
+        );
         assert!(
             back.unsupported.is_empty(),
             "{name}: {:?}",
@@ -247,7 +213,7 @@ fn nurbs_geometry_reads_back_bit_for_bit() {
                 }
             })
             .collect();
-        for e in used_edges(&m) {
+        for e in knotwork_tests::used_edges(&m) {
             let e = m.edge(e).unwrap();
             if let CurveGeom::Nurbs(c) = m.curve(e.curve).unwrap() {
                 let p = c.control_points();

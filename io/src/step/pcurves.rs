@@ -50,6 +50,18 @@ pub fn analytic_uv(s: &SurfaceGeom, p: DVec3) -> Option<DVec2> {
     })
 }
 
+/// The box of a pcurve over `range`, from 9 samples.
+pub fn pcurve_box(p: &Pcurve, (a, b): (f64, f64)) -> knotwork::Result<(DVec2, DVec2)> {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for k in 0..=8 {
+        let q = p.point(a + (b - a) * k as f64 / 8.0)?;
+        lo = lo.min(q);
+        hi = hi.max(q);
+    }
+    Ok((lo, hi))
+}
+
 /// The periods of the surface's parameters (`None`: not periodic).
 pub fn periods(s: &SurfaceGeom) -> (Option<f64>, Option<f64>) {
     match s {

@@ -20,8 +20,9 @@ use crate::json::Units;
 use crate::IoError;
 use knotwork::construct::approximate_curve;
 use knotwork::geometry::{Ellipse, Frame};
+use knotwork::math::Homogeneous;
 use knotwork::math::{DVec2, DVec3, Tolerance};
-use knotwork::nurbs::{NurbsCurve2, NurbsCurve3, NurbsSurface3};
+use knotwork::nurbs::{NurbsCurve, NurbsCurve2, NurbsCurve3, NurbsSurface3};
 use knotwork::topology::{
     CurveGeom, CurveOnSurface, EdgeId, FaceId, Model, Pcurve, ShellId, SolidId, SurfaceGeom,
     SurfaceId, VertexId,
@@ -201,6 +202,8 @@ struct Writer<'m> {
     vertices: HashMap<VertexId, u64>,
     edges: HashMap<EdgeId, u64>,
     uses: HashMap<EdgeId, Vec<EdgeUse>>,
+    /// Whether each edge asked about is a pole (asked once per use otherwise).
+    degenerate: HashMap<EdgeId, bool>,
     ctx2d: u64,
 }
 
@@ -267,6 +270,7 @@ impl<'m> Writer<'m> {
             vertices: HashMap::new(),
             edges: HashMap::new(),
             uses: HashMap::new(),
+            degenerate: HashMap::new(),
             ctx2d: 0,
         }
     }
@@ -446,17 +450,14 @@ impl<'m> Writer<'m> {
         id
     }
 
-    fn nurbs3(&mut self, c: &NurbsCurve3) -> u64 {
-        let pts: Vec<u64> = c.control_points().iter().map(|&p| self.point3(p)).collect();
+    /// A NURBS curve in 3D or 2D (`point` writes its control points).
+    fn nurbs<H: Homogeneous>(
+        &mut self,
+        c: &NurbsCurve<H>,
+        point: fn(&mut Self, H::Point) -> u64,
+    ) -> u64 {
         let cp = c.control_points();
-        let closed = cp.first() == cp.last();
-        let w = c.is_rational().then(|| c.weights());
-        self.bspline_curve(c.degree(), c.knots().as_slice(), &pts, closed, w)
-    }
-
-    fn nurbs2(&mut self, c: &NurbsCurve2) -> u64 {
-        let pts: Vec<u64> = c.control_points().iter().map(|&p| self.point2(p)).collect();
-        let cp = c.control_points();
+        let pts: Vec<u64> = cp.iter().map(|&p| point(self, p)).collect();
         let closed = cp.first() == cp.last();
         let w = c.is_rational().then(|| c.weights());
         self.bspline_curve(c.degree(), c.knots().as_slice(), &pts, closed, w)
@@ -601,7 +602,16 @@ impl<'m> Writer<'m> {
 
     /// True when the edge is a point (a pole): closed on one vertex and nowhere away
     /// from it.
-    fn degenerate(&self, e: EdgeId) -> Result<bool, IoError> {
+    fn degenerate(&mut self, e: EdgeId) -> Result<bool, IoError> {
+        if let Some(&d) = self.degenerate.get(&e) {
+            return Ok(d);
+        }
+        let d = self.is_pole(e)?;
+        self.degenerate.insert(e, d);
+        Ok(d)
+    }
+
+    fn is_pole(&self, e: EdgeId) -> Result<bool, IoError> {
         let what = || format!("edge {}", e.index());
         let edge = self.m.edge(e).map_err(kernel(what()))?;
         if edge.start != edge.end {
@@ -757,7 +767,7 @@ impl<'m> Writer<'m> {
                 if flip {
                     return Err(unwritable(&what, "a B-spline edge with a circle pcurve"));
                 }
-                self.nurbs3(n)
+                self.nurbs(n, Self::point3)
             }
         };
         let mut pcurves = Vec::with_capacity(uses.len());
@@ -832,14 +842,14 @@ impl<'m> Writer<'m> {
             }
             Pcurve::Nurbs(n) => {
                 if map.su == 1.0 && map.sv == 1.0 {
-                    self.nurbs2(n)
+                    self.nurbs(n, Self::point2)
                 } else {
                     let pts: Vec<DVec2> =
                         n.control_points().iter().map(|&q| map.apply(q)).collect();
                     let w = n.is_rational().then(|| n.weights());
                     let c = NurbsCurve2::new(n.degree(), n.knots().as_slice().to_vec(), pts, w)
                         .map_err(kernel(what.to_string()))?;
-                    self.nurbs2(&c)
+                    self.nurbs(&c, Self::point2)
                 }
             }
         })

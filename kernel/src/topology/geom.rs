@@ -1,7 +1,7 @@
 //! The geometry topology sits on: analytic or NURBS, behind one evaluation interface.
 
 use crate::geometry::{Cone, Cylinder, Ellipse, Line, ParametricSurface, Plane, Sphere, Torus};
-use crate::math::DVec3;
+use crate::math::{DVec3, Homogeneous};
 use crate::nurbs::{NurbsCurve3, NurbsSurface3};
 use crate::Result;
 
@@ -164,16 +164,10 @@ impl SurfaceGeom {
     pub fn placed(&self, m: &crate::geometry::Placement) -> Result<SurfaceGeom> {
         Ok(match self {
             SurfaceGeom::Nurbs(n) => {
-                let pts: Vec<DVec3> = (0..n.count_u())
-                    .flat_map(|i| (0..n.count_v()).map(move |j| (i, j)))
-                    .map(|(i, j)| m.point(n.control_point(i, j)))
-                    .collect();
-                let w = n.is_rational().then(|| {
-                    (0..n.count_u())
-                        .flat_map(|i| (0..n.count_v()).map(move |j| (i, j)))
-                        .map(|(i, j)| n.weight(i, j))
-                        .collect()
-                });
+                let pts = n.cartesian_net().iter().map(|&p| m.point(p)).collect();
+                let w = n
+                    .is_rational()
+                    .then(|| n.homogeneous_points().iter().map(|h| h.weight()).collect());
                 SurfaceGeom::Nurbs(NurbsSurface3::new(
                     n.degree_u(),
                     n.degree_v(),

@@ -44,21 +44,28 @@ impl Rule<'_> {
     }
 
     /// `∫ f` over `[a, b]`, halving the interval until the whole and the halves agree.
-    fn adaptive(
+    fn adaptive(&self, a: f64, b: f64, f: &mut impl FnMut(f64) -> Result<f64>) -> Result<f64> {
+        let (whole, _) = self.on(a, b, f)?;
+        self.refine(a, b, whole, 0, f)
+    }
+
+    /// [`Rule::adaptive`] given the interval's sum already (each half's sum is its
+    /// child's whole, computed once).
+    fn refine(
         &self,
         a: f64,
         b: f64,
+        whole: f64,
         depth: usize,
         f: &mut impl FnMut(f64) -> Result<f64>,
     ) -> Result<f64> {
-        let (whole, _) = self.on(a, b, f)?;
         let m = 0.5 * (a + b);
         let ((l, la), (r, ra)) = (self.on(a, m, f)?, self.on(m, b, f)?);
         let halves = l + r;
         if depth >= MAX_HALVINGS || (whole - halves).abs() <= CONVERGED * (la + ra) {
             return Ok(halves);
         }
-        Ok(self.adaptive(a, m, depth + 1, f)? + self.adaptive(m, b, depth + 1, f)?)
+        Ok(self.refine(a, m, l, depth + 1, f)? + self.refine(m, b, r, depth + 1, f)?)
     }
 }
 
@@ -186,7 +193,7 @@ impl Model {
                 );
                 cuts.push(pair[1]);
                 for c in cuts.windows(2) {
-                    sum += rule.adaptive(c[0], c[1], 0, &mut |v| {
+                    sum += rule.adaptive(c[0], c[1], &mut |v| {
                         let d = surface.derivatives2(u, v)?;
                         Ok(f(d[0][0], d[1][0], d[0][1]))
                     })?;
@@ -203,7 +210,7 @@ impl Model {
             // u = ua + (ub - ua)(1 - cos(pi s)) / 2 clusters nodes at the piece's ends,
             // where a loop turning back in u makes the v-interval vary like a square
             // root; the substitution's derivative cancels that, so Gauss converges fast
-            total += rule.adaptive(0.0, 1.0, 0, &mut |s| {
+            total += rule.adaptive(0.0, 1.0, &mut |s| {
                 let u = ua + (ub - ua) * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
                 let jac = (ub - ua) * 0.5 * std::f64::consts::PI * (std::f64::consts::PI * s).sin();
                 Ok(jac * line(u)?)

@@ -222,14 +222,9 @@ impl Reader<'_> {
         let mut hi = DVec2::splat(f64::NEG_INFINITY);
         for c in coedges {
             let r = self.model.edge(c.edge).map_err(self.kerr(i))?.range;
-            for k in 0..=8 {
-                let q = c
-                    .pcurve
-                    .point(r.0 + (r.1 - r.0) * k as f64 / 8.0)
-                    .map_err(self.kerr(i))?;
-                lo = lo.min(q);
-                hi = hi.max(q);
-            }
+            let (a, b) = pcurves::pcurve_box(&c.pcurve, r).map_err(self.kerr(i))?;
+            lo = lo.min(a);
+            hi = hi.max(b);
         }
         Ok((lo, hi))
     }

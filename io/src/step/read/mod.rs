@@ -8,7 +8,7 @@
 mod assembly;
 mod loops;
 
-use super::geometry::{StepCurve, StepGeometry};
+use super::geometry::StepGeometry;
 use super::part21::{parse, Exchange, Instance, Param};
 use super::pcurves;
 use crate::json::Units;
@@ -467,7 +467,7 @@ impl<'a> Reader<'a> {
 
     fn edge(&mut self, id: u64, from: &Instance) -> Result<ReadEdge, IoError> {
         if let Some(e) = self.edges.get(&id) {
-            return Ok(e.clone());
+            return Ok(*e);
         }
         let i = self.g.get(from, id)?;
         let p = self.g.simple(i, "EDGE_CURVE", 5)?;
@@ -509,18 +509,19 @@ impl<'a> Reader<'a> {
                 "the edge's vertices are in the wrong order along its curve",
             ));
         }
-        let cid = self.model.add_curve(curve.geom.clone());
+        let scale = curve.scale;
+        let cid = self.model.add_curve(curve.geom);
         let e = self
             .model
             .add_edge(cid, (t1, t2), start, end)
             .map_err(self.kerr(i))?;
         let r = ReadEdge {
             edge: e,
-            curve,
+            scale,
             forward: same,
             curve_entity,
         };
-        self.edges.insert(id, r.clone());
+        self.edges.insert(id, r);
         Ok(r)
     }
 
@@ -543,7 +544,7 @@ impl<'a> Reader<'a> {
         let edge = self.model.edge(e.edge).map_err(self.kerr(i))?;
         let curve = self.model.curve(edge.curve).map_err(self.kerr(i))?;
         let range = edge.range;
-        let scale = e.curve.scale;
+        let scale = e.scale;
         let au = self.g.angle_unit;
         let (su, sv) = match surface {
             SurfaceGeom::Plane(_) | SurfaceGeom::Nurbs(_) => (1.0, 1.0),
@@ -656,14 +657,7 @@ impl<'a> Reader<'a> {
         if let SurfaceGeom::Nurbs(n) = surface {
             let ((u0, u1), (v0, v1)) = n.domain();
             let (pu, pv) = pcurves::closed_periods(surface, tol);
-            let (lo, hi) = self.uv_box(
-                &[Coedge {
-                    edge: e.edge,
-                    reversed: false,
-                    pcurve: p.clone(),
-                }],
-                i,
-            )?;
+            let (lo, hi) = pcurves::pcurve_box(&p, range).map_err(self.kerr(i))?;
             let on = |a: f64, b: f64, x: f64, span: f64| {
                 (a - x).abs() <= 1e-9 * span && (b - x).abs() <= 1e-9 * span
             };
@@ -851,10 +845,10 @@ enum Body {
 /// An edge as read: the kernel edge, its curve's parameter scale, whether the kernel
 /// edge runs like the file's (from its first vertex to its second), and the file's
 /// curve entity (whose `SURFACE_CURVE` lists the pcurves).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 struct ReadEdge {
     edge: EdgeId,
-    curve: StepCurve,
+    scale: f64,
     forward: bool,
     curve_entity: u64,
 }
