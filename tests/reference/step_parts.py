@@ -254,6 +254,21 @@ def check(a, b, file="step_parts.json", what="step parts"):
     return 1 if errs else 0
 
 
+# knotwork's files whose OCCT reading is known to differ from knotwork's, and why; each
+# must still differ (a file that now imports clean comes off the list)
+KNOWN_DIFFERENCES = {
+    # OCCT reads its own file of this union to 886.90 (its shell "incorrectly oriented,
+    # corrected"), knotwork to the closed form 1791.68 (tests/tests/step_deviations.rs),
+    # and OCCT reads knotwork's file of it the way it reads its own
+    "data_sphere_union_box": "OCCT misreads the sphere's face round both poles",
+    # faces bounded by B-splines up to 0.08 mm off their surfaces (the model tolerance
+    # is widened to 0.02 in for them): the areas agree, OCCT's volume is 2.6e-4 lower
+    "corpus_catia5r19_s1_head_back": "volume of faces whose edges are off their surfaces",
+    # its volume is 8e-6 off OCCT's reading of the original file too (step_corpus.rs)
+    "corpus_catia5r19_s1_tail_turbine": "volume 8e-6 off, as for the original file",
+}
+
+
 def import_check(d):
     """OCCT imports knotwork's files: the live half of the round trip."""
     from OCP.BRepCheck import BRepCheck_Analyzer
@@ -284,11 +299,21 @@ def import_check(d):
         else:
             problems.append("no shape")
         benign = len(msgs) - len([m for m in msgs if m.split(": ", 1)[-1] not in BENIGN])
+        known = KNOWN_DIFFERENCES.get(name)
+        if known is not None:
+            if problems:
+                print(f"known  {name}: {known}" + "".join(f"\n       {m}" for m in problems))
+            else:
+                print(f"FAILED {name} now imports clean: take it off KNOWN_DIFFERENCES")
+                bad += 1
+            continue
         status = "ok" if not problems else "FAILED"
         note = f" ({benign} x '{next(iter(BENIGN))}')" if benign else ""
         print(f"{status:6} {name}{note}" + "".join(f"\n       {m}" for m in problems))
         bad += bool(problems)
-    print(f"{len(manifest['cases']) - bad} of {len(manifest['cases'])} knotwork files import clean in OCCT")
+    total = len(manifest["cases"])
+    known = sum(c["name"] in KNOWN_DIFFERENCES for c in manifest["cases"])
+    print(f"{total - bad - known} of {total} knotwork files import clean in OCCT, {known} known to differ")
     return 1 if bad else 0
 
 

@@ -255,3 +255,34 @@ pub fn used_edges(m: &knotwork::topology::Model) -> Vec<knotwork::topology::Edge
     }
     es.into_iter().collect()
 }
+
+/// The directory of the STEP corpus of other exporters' files (listed in
+/// `tests/reference/step_corpus_sources.tsv`): `KNOTWORK_STEP_CORPUS`, else
+/// `../shared/data/step-corpus`; `None` where neither is on this machine.
+pub fn step_corpus_dir() -> Option<std::path::PathBuf> {
+    let dir = std::env::var_os("KNOTWORK_STEP_CORPUS")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/step-corpus")
+        });
+    dir.is_dir().then_some(dir)
+}
+
+/// The corpus's files (name and bytes), sorted by name; none without the corpus.
+pub fn step_corpus_files() -> Vec<(String, Vec<u8>)> {
+    let Some(dir) = step_corpus_dir() else {
+        return Vec::new();
+    };
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "step"))
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            std::fs::read(e.path()).ok().map(|b| (name, b))
+        })
+        .collect();
+    files.sort();
+    files
+}

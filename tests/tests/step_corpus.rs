@@ -21,8 +21,9 @@ use serde_json::Value;
 /// Files not read right yet: the name and a part of the error (or `FIGURES` for a file
 /// that reads, but not to OCCT's figures).
 const NOT_YET: &[(&str, &str)] = &[
-    ("catia5r19_s1_head_back.step", "passes through a pole"),
-    ("catia5r19_s1_head_front.step", "passes through a pole"),
+    // reads, as its loops say; OCCT takes a face for its complement (see
+    // catia_head_back_reads_its_quarter_spheres_as_its_loops_bound_them)
+    ("catia5r19_s1_head_back.step", FIGURES),
     (
         "catia5r19_s1_mainbody_back.step",
         "did not converge within its budget",
@@ -39,12 +40,7 @@ const NOT_YET: &[(&str, &str)] = &[
 const FIGURES: &str = "(figures)";
 
 fn corpus() -> Option<std::path::PathBuf> {
-    let dir = std::env::var_os("KNOTWORK_STEP_CORPUS")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| {
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/step-corpus")
-        });
-    dir.is_dir().then_some(dir)
+    knotwork_tests::step_corpus_dir()
 }
 
 fn sources() -> String {
@@ -240,4 +236,71 @@ fn every_reference_file_has_its_origin_licence_and_a_line_in_not_yet_at_most() {
     for (n, _) in NOT_YET {
         assert!(cases.iter().any(|c| c["name"] == *n), "{n}");
     }
+}
+
+/// CATIA's head_back: a half spherical shell (outer radius 60 mm, inner 59 mm, centre
+/// at x = 250 mm, on the side x < 250) with a neck: a cylinder of radius 18 mm cuts a
+/// cap off the outer sphere. Each hemisphere is split at y = 0 into two faces bounded by
+/// a meridian from pole to pole; OCCT takes one of the two outer faces (mirror images of
+/// each other, 10,786 mm^2 and 34,439 mm^2 in its reading) for its complement on the
+/// sphere, so its area, volume and box (reaching x = 310 mm, past the centre) are not
+/// the part's. Read as the standard says (each loop counter-clockwise seen from
+/// outside), the inner faces are quarter spheres and the outer ones quarter spheres
+/// less half the cap. The outer faces are bounded by the file's B-spline of the cut,
+/// which is up to 0.08 mm off the exact circle: their area can be off the closed form
+/// by that much times the half circle's length.
+#[test]
+fn catia_head_back_reads_its_quarter_spheres_as_its_loops_bound_them() {
+    let Some(dir) = corpus() else {
+        eprintln!("no STEP corpus: not read");
+        return;
+    };
+    let name = "catia5r19_s1_head_back.step";
+    let r = read_step(name, std::fs::read(dir.join(name)).unwrap()).unwrap();
+    let m = &r.model;
+    let k = r.units.mm();
+    let pi = std::f64::consts::PI;
+    let (outer, inner, neck, centre): (f64, f64, f64, f64) = (60.0, 59.0, 18.0, 250.0);
+    let cap = outer - (outer * outer - neck * neck).sqrt();
+    let outer_quarter = pi * outer * outer - pi * outer * cap;
+    let cut_offset = 0.08;
+    let (mut outer_faces, mut inner_faces) = (Vec::new(), Vec::new());
+    for fid in (0..m.counts().2).map(FaceId::from_index) {
+        let f = m.face(fid).unwrap();
+        if let knotwork::topology::SurfaceGeom::Sphere(s) = m.surface(f.surface).unwrap() {
+            let a = m.face_area(fid).unwrap() * k * k;
+            let b = m.bounding_box(&[fid]).unwrap();
+            // the quarters span a whole half turn in z; the neck's little caps do not
+            if (b.max.z - b.min.z) * k < outer {
+                continue;
+            }
+            assert!(
+                b.max.x * k <= centre + 1e-6,
+                "{name}: a face past the centre: {b:?}"
+            );
+            if (s.radius() * k - outer).abs() < 1e-6 {
+                outer_faces.push(a);
+            } else {
+                inner_faces.push(a);
+            }
+        }
+    }
+    assert_eq!((outer_faces.len(), inner_faces.len()), (2, 2), "{name}");
+    for a in inner_faces {
+        let exact = pi * inner * inner;
+        assert!(
+            (a - exact).abs() <= 1e-9 * exact,
+            "{name}: inner {a}, exact {exact}"
+        );
+    }
+    for a in outer_faces {
+        let bound = cut_offset * pi * neck;
+        assert!(
+            (a - outer_quarter).abs() <= bound,
+            "{name}: outer {a}, exact {outer_quarter} (within {bound})"
+        );
+    }
+    let f = figures(&r).unwrap();
+    assert!(f.valid, "{name}");
+    assert!(f.bbox.1.x * k <= centre + 1e-6, "{name}: {:?}", f.bbox);
 }

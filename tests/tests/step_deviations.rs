@@ -358,6 +358,22 @@ fn a_face_between_two_meridians_goes_the_way_its_orientation_says() {
 }
 
 #[test]
+fn a_face_bounded_by_b_spline_meridians_ending_at_the_poles_reads_with_them() {
+    // the wedge above as CATIA writes it (tests/data/step/bspline_wedge.step, made by
+    // hand): the meridians are B-spline curves (here exact rational half circles) ending
+    // at the poles, one of them along the sphere's seam; the pcurves meet each pole at
+    // the angle the curve comes in from
+    let text = include_str!("../data/step/bspline_wedge.step");
+    let r = read_step("bspline_wedge.step", text).unwrap_or_else(|e| panic!("{e}"));
+    let (a, v) = area_volume(&r);
+    let (ea, ev) = (2.0 * PI * 9.0, PI * 27.0 / 3.0);
+    // the pcurves are fitted within half the tolerance, the boundary is 3 pi long
+    let tol = r.model.tolerance().get();
+    assert!((a - ea).abs() <= 3.0 * PI * tol, "area {a} vs {ea}");
+    assert!((v - ev).abs() <= 9.0 * 3.0 * PI * tol, "volume {v} vs {ev}");
+}
+
+#[test]
 fn an_assembly_places_each_instance_once_whichever_way_its_relationships_point() {
     // two instances of the cylinder, the way SolidWorks writes them: the assembly is
     // rep_1 of each relationship (the product structure says so), the transformation's
@@ -458,6 +474,31 @@ END-ISO-10303-21;
 ",
         low[0], low[1], high[0], high[1]
     )
+}
+
+#[test]
+fn a_fillet_band_bounded_as_occt_writes_it_is_the_band() {
+    // the disc of make_filleted_disc.py: radius 10, height 4, both rims filleted with
+    // radius 1.5. Its section (r, z) is the rectangle [0, 10] x [-2, 2] less two corners
+    // (a square of side 1.5 less a quarter disc); area and volume by Pappus' theorems
+    let text = include_str!("../data/step/filleted_disc.step");
+    let r = read_step("filleted_disc.step", text).unwrap_or_else(|e| panic!("{e}"));
+    let (big, half, f) = (10.0f64, 2.0f64, 1.5f64);
+    let c = big - f;
+    // the profile's moment about the axis, the integral of r ds along it
+    let arc = c * f * PI / 2.0 + f * f;
+    let ea = 2.0 * PI * (2.0 * c * c / 2.0 + big * (2.0 * (half - f)) + 2.0 * arc);
+    // the section's moment about the axis, the integral of r dA
+    let corner = f * (big * big - c * c) / 2.0 - (PI * f * f / 4.0) * (c + 4.0 * f / (3.0 * PI));
+    let ev = 2.0 * PI * (big * big / 2.0 * 2.0 * half - 2.0 * corner);
+    let (a, v) = area_volume(&r);
+    assert!((a - ea).abs() <= 1e-9 * ea, "area {a} vs {ea}");
+    assert!((v - ev).abs() <= 1e-9 * ev, "volume {v} vs {ev}");
+    assert!(
+        r.repairs.iter().any(|x| x.what.contains("band")),
+        "{:?}",
+        r.repairs
+    );
 }
 
 #[test]

@@ -316,8 +316,9 @@ fn writing_nothing_is_an_error() {
     assert!(e.to_string().contains("nothing to write"), "{e}");
 }
 
-/// The knotwork side of the live OCCT round trip: every model above and every OCCT
-/// fixture part, written by knotwork into `$KNOTWORK_STEP_OUT` (a temp dir without it)
+/// The knotwork side of the live OCCT round trip: every model above, every OCCT fixture
+/// part, every file in `tests/data/step` and every file of the corpus of other
+/// exporters that reads (where the corpus is on this machine), written by knotwork into `$KNOTWORK_STEP_OUT` (a temp dir without it)
 /// with `manifest.json` holding knotwork's counts, area and volume of each;
 /// `tests/reference/step_parts.py --import DIR` then imports them in OCCT.
 #[test]
@@ -327,38 +328,61 @@ fn export_for_occt() {
         None => std::env::temp_dir().join(format!("knotwork-step-out-{}", std::process::id())),
     };
     std::fs::create_dir_all(&dir).unwrap();
-    let mut models: Vec<(String, Model)> = cases()
+    // each model with the unit it is in
+    let mut models: Vec<(String, Model, Units)> = cases()
         .into_iter()
-        .map(|(n, m)| (n.to_string(), m))
+        .map(|(n, m)| (n.to_string(), m, Units::Mm))
         .collect();
-    let fixtures = format!("{}/reference/fixtures/step", env!("CARGO_MANIFEST_DIR"));
-    let mut names: Vec<_> = std::fs::read_dir(&fixtures)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "step"))
-        .collect();
-    names.sort();
-    for p in names {
-        let text = std::fs::read_to_string(&p).unwrap();
-        let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
-        let r = read_step(&stem, &text).unwrap();
-        models.push((format!("occt_{stem}"), r.model));
+    // OCCT's parts, and the files made by hand or by OCCT in tests/data/step
+    for (folder, prefix) in [("reference/fixtures/step", "occt"), ("data/step", "data")] {
+        let folder = format!("{}/{folder}", env!("CARGO_MANIFEST_DIR"));
+        let mut names: Vec<_> = std::fs::read_dir(&folder)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "step"))
+            .collect();
+        names.sort();
+        for p in names {
+            let text = std::fs::read(&p).unwrap();
+            let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
+            let r = read_step(&stem, &text).unwrap();
+            models.push((format!("{prefix}_{stem}"), r.model, r.units));
+        }
+    }
+    // the files of other exporters that read (where the corpus is on this machine):
+    // `convert`'s half of their live check
+    for (name, bytes) in knotwork_tests::step_corpus_files() {
+        // (a file that reads but whose figures do not compute is the corpus test's)
+        let figured = |m: &Model| {
+            faces(m).iter().all(|&f| m.face_area(f).is_ok())
+                && (0..m.counts().3).all(|s| {
+                    m.shell_volume(knotwork::topology::ShellId::from_index(s))
+                        .is_ok()
+                })
+        };
+        if let Some(r) = read_step(&name, &bytes).ok().filter(|r| figured(&r.model)) {
+            let stem = name.trim_end_matches(".step");
+            models.push((format!("corpus_{stem}"), r.model, r.units));
+        }
     }
     let mut manifest = Vec::new();
-    for (name, m) in &models {
+    for (name, m, units) in &models {
         let options = WriteOptions {
             name: name.clone(),
+            units: *units,
             ..WriteOptions::default()
         };
         let path = dir.join(format!("{name}.step"));
         knotwork_io::step::write::write_step_file(&path, m, &Bodies::all(m), &options).unwrap();
         let solids = m.counts().4;
+        // in mm, as OCCT reads every file
+        let k = units.mm();
         manifest.push(serde_json::json!({
             "name": name,
             "solids": solids,
             "faces": m.counts().2,
-            "area": area(m),
-            "volume": if solids > 0 { Some(volume(m)) } else { None },
+            "area": area(m) * k * k,
+            "volume": if solids > 0 { Some(volume(m) * k * k * k) } else { None },
         }));
     }
     let doc = serde_json::json!({ "cases": manifest });

@@ -320,15 +320,61 @@ const OFF_SURFACE: f64 = 100.0;
 /// The projection's fit stops refining at this many cubic pieces.
 const MAX_SEGMENTS: usize = 4096;
 
+/// The uv and uv velocity where a curve ends at a pole, where the angle round the axis
+/// has no value of its own: the limit of the curve's angle as it comes in (the pcurve
+/// meets the pole at the angle the curve arrives from), taken from two points just
+/// inside, and the velocity along the meridian from the surface's regular direction.
+/// `step` is the parameter step towards the curve's inside.
+fn pole_end(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    t: f64,
+    step: f64,
+    at: DVec2,
+    pu: Option<f64>,
+    tol: f64,
+) -> Result<(DVec2, DVec2), String> {
+    // close enough that the limit is near, far enough from the pole that the angle is
+    // well defined
+    let mut h = 1e-3 * step;
+    let uv_at = |dt: f64| -> Result<DVec2, String> {
+        let q = c.point(t + dt).map_err(|e| e.to_string())?;
+        project(s, q, Some(at)).ok_or_else(|| "the curve does not project onto the surface".into())
+    };
+    let (a, b) = loop {
+        let (a, b) = (uv_at(h)?, uv_at(2.0 * h)?);
+        if !near_pole(s, a, 10.0 * tol) || h.abs() >= 0.25 * step.abs() {
+            break (a, b);
+        }
+        h *= 4.0;
+    };
+    let b = DVec2::new(unwrap(b.x, a.x, pu), b.y);
+    let u = unwrap(2.0 * a.x - b.x, at.x, pu);
+    let du = (a.x - b.x) / -h;
+    let sd = s.derivatives1_clamped(u, at.y);
+    let sv = sd[0][1];
+    let d = c.derivatives2(t).map_err(|e| e.to_string())?;
+    let dv = sv.dot(d[1]) / sv.length_squared();
+    if !dv.is_finite() {
+        return Err("the surface is singular along the curve".into());
+    }
+    Ok((DVec2::new(u, at.y), DVec2::new(du, dv)))
+}
+
 /// A pcurve by projecting the curve onto the surface: uv and its derivative at evenly
 /// spaced parameters (periodic parameters kept continuous), a C1 cubic through them,
-/// the spacing halved until the surface along it is within `tol` of the curve.
+/// the spacing halved until the surface along it is within `fit` of the curve's foot
+/// points on the surface. The fit's accuracy is its own: a curve the file puts off its
+/// surface (within `accept`, which may be wider) still gets a pcurve as close as `fit`
+/// to where the curve projects.
 pub fn projected_pcurve(
     s: &SurfaceGeom,
     c: &CurveGeom,
     (t0, t1): (f64, f64),
-    tol: f64,
+    fit: f64,
+    accept: f64,
 ) -> Result<Pcurve, String> {
+    let tol = accept;
     let (pu, pv) = match s {
         SurfaceGeom::Nurbs(_) => closed_periods(s, tol),
         _ => periods(s),
@@ -372,7 +418,17 @@ pub fn projected_pcurve(
                 seam_copy(&mut pts, &mut uv, 1, (v0, v1), pv);
             }
             if near_pole(s, uv, tol) {
-                return Err("the curve passes through a pole of the surface".into());
+                let inward = match k {
+                    0 => 1.0,
+                    _ if k == segments => -1.0,
+                    _ => return Err("the curve passes through a pole of the surface".into()),
+                };
+                let (uv, tan) =
+                    pole_end(s, c, t, inward * (t1 - t0) / segments as f64, uv, pu, tol)?;
+                pts.push(uv);
+                tans.push(tan);
+                ts.push(t);
+                continue;
             }
             let sd = s.derivatives2_clamped(uv.x, uv.y);
             // a curve that is not on the surface has no pcurve: say so at once
@@ -395,29 +451,45 @@ pub fn projected_pcurve(
             pts.push(uv);
             ts.push(t);
         }
-        let fit = hermite_spline::<DVec3>(&pts, &tans, Some(&ts)).map_err(|e| e.to_string())?;
-        let fit = match s {
-            SurfaceGeom::Nurbs(n) => inside_domain(fit, n.domain()).map_err(|e| e.to_string())?,
-            _ => fit,
-        };
-        let p = Pcurve::Nurbs(fit);
-        let err = deviation(s, c, &p, (t0, t1)).max({
-            // and between the samples, where the fit is least constrained
-            let mut worst: f64 = 0.0;
-            for w in ts.windows(2) {
-                let t = 0.5 * (w[0] + w[1]);
-                let uv = p.point(t).map_err(|e| e.to_string())?;
-                let q = c.point(t).map_err(|e| e.to_string())?;
-                worst = worst.max((s.point(uv.x, uv.y).map_err(|e| e.to_string())? - q).length());
+        let fitted = hermite_spline::<DVec3>(&pts, &tans, Some(&ts)).map_err(|e| e.to_string())?;
+        let fitted = match s {
+            SurfaceGeom::Nurbs(n) => {
+                inside_domain(fitted, n.domain()).map_err(|e| e.to_string())?
             }
-            worst
-        });
-        if err <= tol {
+            _ => fitted,
+        };
+        let p = Pcurve::Nurbs(fitted);
+        // off the foot points at evenly spaced parameters and between the samples,
+        // where the fit is least constrained
+        let (d0, d1) = p.domain();
+        let mut err: f64 = 0.0;
+        let checks = (0..=16)
+            .map(|k| knotwork::math::sample_param(t0, t1, k, 16))
+            .chain(ts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        for t in checks {
+            let uv = p.point(t.clamp(d0, d1)).map_err(|e| e.to_string())?;
+            let q = c.point(t).map_err(|e| e.to_string())?;
+            let on = s.derivatives1_clamped(uv.x, uv.y)[0][0];
+            let d = match project(s, q, Some(uv)) {
+                Some(f) if inside(s, uv) => {
+                    let foot = s.derivatives1_clamped(f.x, f.y)[0][0];
+                    // the foot point is where the curve is, within `accept`
+                    if (foot - q).length() > OFF_SURFACE * accept {
+                        (on - q).length()
+                    } else {
+                        (on - foot).length()
+                    }
+                }
+                _ => f64::INFINITY,
+            };
+            err = err.max(if d.is_nan() { f64::INFINITY } else { d });
+        }
+        if err <= fit {
             return Ok(p);
         }
         if segments >= MAX_SEGMENTS {
             return Err(format!(
-                "projecting it onto the surface came within {err:.3e} only (tolerance {tol:.1e})"
+                "projecting it onto the surface came within {err:.3e} only (tolerance {fit:.1e})"
             ));
         }
         segments *= 2;

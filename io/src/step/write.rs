@@ -166,16 +166,25 @@ pub fn push_string(out: &mut String, s: &str) {
 /// How a surface's kernel parameters map to its STEP parameters: `(su u, sv v)`. STEP's
 /// cone runs v along the axis where the kernel's runs along the generatrix, and STEP's
 /// semi-angle is positive (a negative one is written with the axis flipped).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct UvMap {
     su: f64,
     sv: f64,
+    /// Added to u after scaling: where the written surface's seam is turned.
+    du: f64,
 }
 
 impl UvMap {
-    const IDENTITY: UvMap = UvMap { su: 1.0, sv: 1.0 };
+    const IDENTITY: UvMap = UvMap {
+        su: 1.0,
+        sv: 1.0,
+        du: 0.0,
+    };
     fn apply(&self, p: DVec2) -> DVec2 {
-        DVec2::new(self.su * p.x, self.sv * p.y)
+        DVec2::new(self.su * p.x + self.du, self.sv * p.y)
+    }
+    fn scales(&self) -> bool {
+        self.su != 1.0 || self.sv != 1.0
     }
 }
 
@@ -548,6 +557,7 @@ impl<'m> Writer<'m> {
                 map = UvMap {
                     su: flip,
                     sv: flip * a.cos(),
+                    du: 0.0,
                 };
                 let f = self.placement3(fr.origin(), fr.z() * flip, fr.x());
                 let id = self.begin();
@@ -560,7 +570,15 @@ impl<'m> Writer<'m> {
                 id
             }
             SurfaceGeom::Sphere(sp) => {
-                let f = self.frame(sp.frame());
+                let fr = sp.frame();
+                let f = match self.sphere_seam(sid)? {
+                    Some(turn) => {
+                        map.du = std::f64::consts::TAU - turn;
+                        let x = fr.x() * turn.cos() + fr.y() * turn.sin();
+                        self.placement3(fr.origin(), fr.z(), x)
+                    }
+                    None => self.frame(fr),
+                };
                 let id = self.begin();
                 let _ = write!(self.out, "SPHERICAL_SURFACE('',#{f},");
                 self.real(sp.radius());
@@ -583,6 +601,73 @@ impl<'m> Writer<'m> {
         };
         self.surfaces.insert(sid, (id, map));
         Ok((id, map))
+    }
+
+    /// Where to turn a sphere's seam, about its axis, when an edge of a face on it lies
+    /// along the seam: to the middle of the widest span of angles no face on the sphere
+    /// covers. OCCT's reader takes such a face (bounded by the seam from pole to pole)
+    /// for its complement on the sphere; a seam away from every face reads as written.
+    /// `None` keeps the seam where it is (no edge on it, or faces all round).
+    fn sphere_seam(&self, sid: SurfaceId) -> Result<Option<f64>, IoError> {
+        let m = self.m;
+        let what = || format!("surface {}", sid.index());
+        let turn = std::f64::consts::TAU;
+        let on_seam = |x: f64| {
+            let r = x.rem_euclid(turn);
+            r.min(turn - r) <= 1e-9
+        };
+        let mut spans: Vec<(f64, f64)> = Vec::new();
+        let mut seam_edge = false;
+        for k in 0..m.counts().2 {
+            let f = m.face(FaceId::from_index(k)).map_err(kernel(what()))?;
+            if f.surface != sid {
+                continue;
+            }
+            for &lid in std::iter::once(&f.outer).chain(&f.holes) {
+                let l = m.loop_(lid).map_err(kernel(what()))?;
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for c in &l.coedges {
+                    let r = m.edge(c.edge).map_err(kernel(what()))?.range;
+                    let (a, b) =
+                        crate::step::pcurves::pcurve_box(&c.pcurve, r).map_err(kernel(what()))?;
+                    lo = lo.min(a.x);
+                    hi = hi.max(b.x);
+                    let along_u = matches!(&c.pcurve, Pcurve::Line { direction, .. } if direction.x == 0.0)
+                        || matches!(&c.pcurve, Pcurve::Nurbs(n) if n.control_points().iter().all(|q| on_seam(q.x)));
+                    seam_edge |= along_u && on_seam(a.x) && !self.is_pole(c.edge)?;
+                }
+                spans.push((lo, hi));
+            }
+        }
+        if !seam_edge {
+            return Ok(None);
+        }
+        // the covered angles, each span taken round the circle from its start
+        let mut covered: Vec<(f64, f64)> = Vec::new();
+        for (lo, hi) in spans {
+            if hi - lo >= turn - 1e-9 {
+                return Ok(None);
+            }
+            let a = lo.rem_euclid(turn);
+            covered.push((a, a + (hi - lo)));
+        }
+        covered.sort_by(|x, y| x.0.total_cmp(&y.0));
+        // the widest gap between covered runs, the last run wrapping to the first
+        let mut best: Option<(f64, f64)> = None;
+        let mut end = covered.first().map_or(0.0, |c| c.1);
+        let start = covered.first().map_or(0.0, |c| c.0);
+        for &(a, b) in covered.iter().skip(1) {
+            if a > end && best.is_none_or(|(g0, g1)| a - end > g1 - g0) {
+                best = Some((end, a));
+            }
+            end = end.max(b);
+        }
+        if start + turn > end && best.is_none_or(|(g0, g1)| start + turn - end > g1 - g0) {
+            best = Some((end, start + turn));
+        }
+        Ok(best
+            .filter(|(g0, g1)| g1 - g0 > 1e-6)
+            .map(|(g0, g1)| (0.5 * (g0 + g1)).rem_euclid(turn)))
     }
 
     fn vertex(&mut self, v: VertexId) -> Result<u64, IoError> {
@@ -824,13 +909,13 @@ impl<'m> Writer<'m> {
                 rate,
                 ..
             } => {
-                if (rate - 1.0).abs() > 1e-12 || map.su != 1.0 || map.sv != 1.0 {
+                if (rate - 1.0).abs() > 1e-12 || map.scales() {
                     return Err(unwritable(
                         what,
                         "a circle pcurve not at unit angular rate, or on a scaled parameter plane",
                     ));
                 }
-                let c = self.point2(*center);
+                let c = self.point2(map.apply(*center));
                 let d = self.direction2(DVec2::new(phase.cos(), phase.sin()));
                 let ax = self.entity(&format!("AXIS2_PLACEMENT_2D('',#{c},#{d})"));
                 let id = self.begin();
@@ -841,7 +926,7 @@ impl<'m> Writer<'m> {
                 id
             }
             Pcurve::Nurbs(n) => {
-                if map.su == 1.0 && map.sv == 1.0 {
+                if map == UvMap::IDENTITY {
                     self.nurbs(n, Self::point2)
                 } else {
                     let pts: Vec<DVec2> =

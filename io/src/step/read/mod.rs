@@ -72,6 +72,7 @@ pub const CLOSED_SURFACE_MODEL: &str =
     "a closed shell in a surface model: it encloses a volume, but is read as the shell the file says";
 pub const SHELL_SPLIT: &str =
     "a closed shell of several bodies that share no edge, read as one solid each";
+pub const BAND_FLAG_IGNORED: &str = "a band round a periodic surface bounded as listed, its bound's reversed flag ignored (the seam's pcurves pair with the listed uses)";
 pub const HOLE_REVERSED: &str = "a hole wound like its face's outer loop, read the other way round";
 pub const SEAM_CROSSED: &str =
     "an edge on a closed B-spline curve that runs through the curve's seam, made one curve";
@@ -217,7 +218,8 @@ pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoErro
     let mut tolerance = start;
     for _ in 0..WIDENINGS {
         tolerance *= WIDEN_BY;
-        let r = Reader::new(&x, path, Some(tolerance))?;
+        let mut r = Reader::new(&x, path, Some(tolerance))?;
+        r.fit_tolerance = Some(start);
         let failed = r.tolerance_failure.clone();
         match r.read() {
             Ok(m) => return Ok(m),
@@ -281,6 +283,9 @@ struct Reader<'a> {
     file_uncertainty: f64,
     /// Set when a kernel check failed on a distance (the tolerance may be too tight).
     tolerance_failure: std::rc::Rc<std::cell::Cell<bool>>,
+    /// What projected pcurves are fitted to, where the model's tolerance was widened
+    /// (a few edges off their faces): the tolerance the reading started at.
+    fit_tolerance: Option<f64>,
     /// Repairs made, by kind: count and the first entities.
     repairs: RefCell<BTreeMap<&'static str, (usize, Vec<u64>)>>,
 }
@@ -350,6 +355,7 @@ impl<'a> Reader<'a> {
             unsupported: BTreeMap::new(),
             file_uncertainty,
             tolerance_failure: Default::default(),
+            fit_tolerance: None,
             repairs: Default::default(),
         })
     }
@@ -938,7 +944,8 @@ impl<'a> Reader<'a> {
         if !from_file.is_empty() {
             return Ok(from_file);
         }
-        let p = pcurves::projected_pcurve(surface, curve, range, 0.5 * tol).map_err(|why| {
+        let fit = 0.5 * self.fit_tolerance.unwrap_or(tol).min(tol);
+        let p = pcurves::projected_pcurve(surface, curve, range, fit, tol).map_err(|why| {
             // an edge off its surface by more than the tolerance, most likely
             self.tolerance_failure.set(true);
             self.g.error(i, format!("no pcurve for the edge: {why}"))
@@ -1061,15 +1068,40 @@ impl<'a> Reader<'a> {
             }
             // loops run counter-clockwise about the face's normal (outer); in the
             // surface's uv that is reversed when the face is
-            if bound_forward != same {
+            let flip = |uses: &mut Vec<(EdgeId, bool, Vec<Pcurve>)>| {
                 uses.reverse();
                 for u in uses.iter_mut() {
                     u.1 = !u.1;
                 }
+            };
+            let as_written = (bound_forward != same && periods.0.is_some()).then(|| uses.clone());
+            if bound_forward != same {
+                flip(&mut uses);
             }
             let mut coedges = self.resolve(uses, &surface, li)?;
             if periods != (None, None) {
                 self.close_periodic(&mut coedges, &surface, li)?;
+            }
+            // a band round a periodic surface (a seam used twice) whose bound is marked
+            // reversed and then runs clockwise: the bound's flag was written for a
+            // reversed wire whose seam uses swap pcurves with it (OCCT's writer), so the
+            // loop as listed is the band's, and the flag would make it the rest of the
+            // surface; read as listed
+            if let Some(mut listed) = as_written {
+                let twice = coedges
+                    .iter()
+                    .any(|c| coedges.iter().filter(|d| d.edge == c.edge).count() == 2);
+                if twice && self.area_u_dv(&coedges, li)? < 0.0 {
+                    if bound_forward == same {
+                        flip(&mut listed);
+                    }
+                    let mut again = self.resolve(listed, &surface, li)?;
+                    self.close_periodic(&mut again, &surface, li)?;
+                    if self.area_u_dv(&again, li)? > 0.0 {
+                        coedges = again;
+                        self.repaired(BAND_FLAG_IGNORED, li.id);
+                    }
+                }
             }
             let coedges = self.insert_poles(coedges, &surface, li)?;
             loops.push((kind == "FACE_OUTER_BOUND", coedges));
