@@ -39,10 +39,6 @@ const NOT_YET: &[(&str, &str)] = &[
 ];
 const FIGURES: &str = "(figures)";
 
-fn corpus() -> Option<std::path::PathBuf> {
-    knotwork_tests::step_corpus_dir()
-}
-
 fn sources() -> String {
     std::fs::read_to_string(format!(
         "{}/reference/step_corpus_sources.tsv",
@@ -153,7 +149,7 @@ fn compare(f: &Figures, units: Units, c: &Value) -> Result<(), String> {
 fn files_of_other_exporters_read_with_occts_unit_counts_area_and_volume() {
     let cases = reference();
     assert!(cases.len() >= 25);
-    let Some(dir) = corpus() else {
+    let Some(dir) = knotwork_tests::step_corpus_dir() else {
         eprintln!("no STEP corpus (KNOTWORK_STEP_CORPUS or ../shared/data/step-corpus): not read");
         return;
     };
@@ -229,7 +225,7 @@ fn every_reference_file_has_its_origin_licence_and_a_line_in_not_yet_at_most() {
         assert_eq!(row.len(), 6, "{name}: {row:?}");
         assert_eq!(row[3].len(), 40, "{name}: a commit");
         assert!(!row[5].is_empty(), "{name}: a licence");
-        if let Some(dir) = corpus() {
+        if let Some(dir) = knotwork_tests::step_corpus_dir() {
             assert!(dir.join(name).exists(), "{name}");
         }
     }
@@ -251,7 +247,7 @@ fn every_reference_file_has_its_origin_licence_and_a_line_in_not_yet_at_most() {
 /// by that much times the half circle's length.
 #[test]
 fn catia_head_back_reads_its_quarter_spheres_as_its_loops_bound_them() {
-    let Some(dir) = corpus() else {
+    let Some(dir) = knotwork_tests::step_corpus_dir() else {
         eprintln!("no STEP corpus: not read");
         return;
     };

@@ -213,6 +213,8 @@ struct Writer<'m> {
     uses: HashMap<EdgeId, Vec<EdgeUse>>,
     /// Whether each edge asked about is a pole (asked once per use otherwise).
     degenerate: HashMap<EdgeId, bool>,
+    /// The model's faces on each surface, gathered when a sphere's seam is placed.
+    faces_on: Option<HashMap<SurfaceId, Vec<FaceId>>>,
     ctx2d: u64,
 }
 
@@ -280,6 +282,7 @@ impl<'m> Writer<'m> {
             edges: HashMap::new(),
             uses: HashMap::new(),
             degenerate: HashMap::new(),
+            faces_on: None,
             ctx2d: 0,
         }
     }
@@ -573,6 +576,7 @@ impl<'m> Writer<'m> {
                 let fr = sp.frame();
                 let f = match self.sphere_seam(sid)? {
                     Some(turn) => {
+                        // a turn added keeps the faces' u positive, as OCCT reads best
                         map.du = std::f64::consts::TAU - turn;
                         let x = fr.x() * turn.cos() + fr.y() * turn.sin();
                         self.placement3(fr.origin(), fr.z(), x)
@@ -608,9 +612,20 @@ impl<'m> Writer<'m> {
     /// covers. OCCT's reader takes such a face (bounded by the seam from pole to pole)
     /// for its complement on the sphere; a seam away from every face reads as written.
     /// `None` keeps the seam where it is (no edge on it, or faces all round).
-    fn sphere_seam(&self, sid: SurfaceId) -> Result<Option<f64>, IoError> {
+    fn sphere_seam(&mut self, sid: SurfaceId) -> Result<Option<f64>, IoError> {
         let m = self.m;
         let what = || format!("surface {}", sid.index());
+        let faces_on = self.faces_on.get_or_insert_with(|| {
+            let mut by: HashMap<SurfaceId, Vec<FaceId>> = HashMap::new();
+            for k in 0..m.counts().2 {
+                let f = FaceId::from_index(k);
+                if let Ok(face) = m.face(f) {
+                    by.entry(face.surface).or_default().push(f);
+                }
+            }
+            by
+        });
+        let faces = faces_on.get(&sid).cloned().unwrap_or_default();
         let turn = std::f64::consts::TAU;
         let on_seam = |x: f64| {
             let r = x.rem_euclid(turn);
@@ -618,11 +633,8 @@ impl<'m> Writer<'m> {
         };
         let mut spans: Vec<(f64, f64)> = Vec::new();
         let mut seam_edge = false;
-        for k in 0..m.counts().2 {
-            let f = m.face(FaceId::from_index(k)).map_err(kernel(what()))?;
-            if f.surface != sid {
-                continue;
-            }
+        for fid in faces {
+            let f = m.face(fid).map_err(kernel(what()))?;
             for &lid in std::iter::once(&f.outer).chain(&f.holes) {
                 let l = m.loop_(lid).map_err(kernel(what()))?;
                 let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);

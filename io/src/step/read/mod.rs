@@ -1074,7 +1074,16 @@ impl<'a> Reader<'a> {
                     u.1 = !u.1;
                 }
             };
-            let as_written = (bound_forward != same && periods.0.is_some()).then(|| uses.clone());
+            // a band round a periodic surface (a seam used twice) whose bound is marked
+            // reversed may be OCCT's: its flag was written for a reversed wire whose
+            // seam uses swap pcurves with it, so the loop as listed is the band's, and
+            // the flag would make it the rest of the surface (kept to try below)
+            let band_as_listed = (bound_forward != same
+                && periods.0.is_some()
+                && uses
+                    .iter()
+                    .any(|u| uses.iter().filter(|w| w.0 == u.0).count() == 2))
+            .then(|| uses.clone());
             if bound_forward != same {
                 flip(&mut uses);
             }
@@ -1082,19 +1091,9 @@ impl<'a> Reader<'a> {
             if periods != (None, None) {
                 self.close_periodic(&mut coedges, &surface, li)?;
             }
-            // a band round a periodic surface (a seam used twice) whose bound is marked
-            // reversed and then runs clockwise: the bound's flag was written for a
-            // reversed wire whose seam uses swap pcurves with it (OCCT's writer), so the
-            // loop as listed is the band's, and the flag would make it the rest of the
-            // surface; read as listed
-            if let Some(mut listed) = as_written {
-                let twice = coedges
-                    .iter()
-                    .any(|c| coedges.iter().filter(|d| d.edge == c.edge).count() == 2);
-                if twice && self.area_u_dv(&coedges, li)? < 0.0 {
-                    if bound_forward == same {
-                        flip(&mut listed);
-                    }
+            // such a band that runs clockwise with the flag is read as listed
+            if let Some(listed) = band_as_listed {
+                if self.area_u_dv(&coedges, li)? < 0.0 {
                     let mut again = self.resolve(listed, &surface, li)?;
                     self.close_periodic(&mut again, &surface, li)?;
                     if self.area_u_dv(&again, li)? > 0.0 {
