@@ -262,10 +262,15 @@ KNOWN_DIFFERENCES = {
     # and OCCT reads knotwork's file of it the way it reads its own
     "data_sphere_union_box": "OCCT misreads the sphere's face round both poles",
     # faces bounded by B-splines up to 0.08 mm off their surfaces (the model tolerance
-    # is widened to 0.02 in for them): the areas agree, OCCT's volume is 2.6e-4 lower
+    # is widened to 0.02 in for them): the areas agree, OCCT's volume is 1.6e-6 lower
     "corpus_catia5r19_s1_head_back": "volume of faces whose edges are off their surfaces",
-    # its volume is 8e-6 off OCCT's reading of the original file too (step_corpus.rs)
-    "corpus_catia5r19_s1_tail_turbine": "volume 8e-6 off, as for the original file",
+    # edges up to 6e-3 mm off their faces (the file states 5e-3 mm) and no pcurves: OCCT
+    # projects knotwork's edges again, and its area and volume come out 2e-6 off
+    "corpus_catia5r19_s1_mainbody_back": "area and volume 2e-6 off: edges off their faces",
+    "corpus_catia5r19_s1_mainbody_front": "area and volume 2e-6 off: edges off their faces",
+    # area and volume agree; OCCT's shape healing reports intersecting edges in a loop
+    # whose pcurves knotwork fitted to the file's 0.005 mm
+    "corpus_catia5r19_s1_tail_turbine": "OCCT heals edges it finds intersecting",
 }
 
 

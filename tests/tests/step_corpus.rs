@@ -24,17 +24,13 @@ const NOT_YET: &[(&str, &str)] = &[
     // reads, as its loops say; OCCT takes a face for its complement (see
     // catia_head_back_reads_its_quarter_spheres_as_its_loops_bound_them)
     ("catia5r19_s1_head_back.step", FIGURES),
-    (
-        "catia5r19_s1_mainbody_back.step",
-        "did not converge within its budget",
-    ),
-    (
-        "catia5r19_s1_mainbody_front.step",
-        "did not converge within its budget",
-    ),
-    // reads, but its volume is 8e-6 off OCCT's: its tolerance is 0.005 mm, and fitting
-    // its pcurves a hundred times closer moved the volume further from OCCT's, not nearer
-    ("catia5r19_s1_tail_turbine.step", FIGURES),
+    // read, valid and closed; the area is 1.2e-6 (1.3e-6) off OCCT's and the volume
+    // 1.1e-5 (7.6e-6): no pcurves in the file, and edges off their faces by up to 6e-3 mm
+    // (the file states 5e-3 mm), so each kernel's projection bounds the faces a little
+    // differently (the plane and B-spline faces along those edges differ, their mirror
+    // images agree to 1e-9)
+    ("catia5r19_s1_mainbody_back.step", FIGURES),
+    ("catia5r19_s1_mainbody_front.step", FIGURES),
     ("euclid_linkrods.step", "intersects itself"),
 ];
 const FIGURES: &str = "(figures)";

@@ -724,3 +724,78 @@ fn a_loop_back_at_its_own_vertex_within_the_gap_touches_but_a_real_crossing_is_r
         "{e}"
     );
 }
+
+/// A face whose right side is a fitted-looking cubic B-spline of many spans running up the
+/// line u = 1/2 and wobbling about it (as pcurves projected onto wavy surfaces
+/// do): its area is exact, in a bounded number of surface evaluations.
+#[test]
+fn a_side_that_wobbles_about_a_line_of_constant_u_bounds_its_exact_area() {
+    let (spans, eps) = (1500usize, 1e-5);
+    let p = 3;
+    let n = spans + p;
+    // a clamped uniform knot vector on [0, 1]; v at the Greville abscissae makes v(t) = t
+    let mut knots = vec![0.0; p + 1];
+    knots.extend((1..spans).map(|k| k as f64 / spans as f64));
+    knots.extend(vec![1.0; p + 1]);
+    let greville = |i: usize| knots[i + 1..=i + p].iter().sum::<f64>() / p as f64;
+    let wobble = |i: usize| {
+        if i == 0 || i == n - 1 {
+            0.0
+        } else if i.is_multiple_of(2) {
+            eps
+        } else {
+            -eps
+        }
+    };
+    let pts: Vec<DVec2> = (0..n)
+        .map(|i| DVec2::new(0.5 + wobble(i), greville(i)))
+        .collect();
+    let right = NurbsCurve2::new(p, knots.clone(), pts, None).unwrap();
+    // ∫ (u - 1) dv = Σ wobble_i ∫ N_i = Σ wobble_i (t_{i+p+1} - t_i) / (p + 1)
+    let exact = 0.5
+        + (0..n)
+            .map(|i| wobble(i) * (knots[i + p + 1] - knots[i]) / (p + 1) as f64)
+            .sum::<f64>();
+    let sides = vec![
+        segment(DVec2::new(0.0, 0.0), DVec2::new(0.5, 0.0)),
+        right,
+        segment(DVec2::new(0.5, 1.0), DVec2::new(0.0, 1.0)),
+        segment(DVec2::new(0.0, 1.0), DVec2::new(0.0, 0.0)),
+    ];
+    let mut m = model();
+    let surface = bilinear(
+        DVec3::ZERO,
+        DVec3::new(2.0, 0.0, 0.0),
+        DVec3::new(0.0, 2.0, 0.0),
+        DVec3::new(2.0, 2.0, 0.0),
+    )
+    .unwrap();
+    let f = m
+        .add_trimmed_face(SurfaceGeom::Nurbs(surface), &[sides])
+        .unwrap();
+    // the surface is (2u, 2v, 0): areas four times the uv area
+    let area = m.face_area(f).unwrap();
+    assert!(
+        (area - 4.0 * exact).abs() <= 1e-12,
+        "{area} vs {}",
+        4.0 * exact
+    );
+}
+
+/// Far from the origin the divergence theorem's terms are large and cancel; taken about
+/// a point of the shell they stay the size of the body, so its volume keeps its digits.
+#[test]
+fn a_box_far_from_the_origin_keeps_its_volume_to_rounding() {
+    let mut m = model();
+    let far = DVec3::new(1e7, -3e7, 2e7);
+    let s = m.add_box(far, far + DVec3::new(1.0, 2.0, 3.0)).unwrap();
+    let shell = m.solid(s).unwrap().shells[0];
+    let volume = m.shell_volume(shell).unwrap();
+    assert!((volume - 6.0).abs() <= 1e-12, "{volume}");
+    let centroid = m.shell_centroid(shell).unwrap();
+    let expected = far + DVec3::new(0.5, 1.0, 1.5);
+    assert!(
+        (centroid - expected).length() <= 1e-8,
+        "{centroid} vs {expected}"
+    );
+}

@@ -104,21 +104,24 @@ impl Model {
         Ok(true)
     }
 
-    /// The volume enclosed by a closed shell (divergence theorem over its faces).
+    /// The volume enclosed by a closed shell (divergence theorem over its faces, about
+    /// [`Model::shell_reference_point`]).
     pub fn shell_volume(&self, shell: ShellId) -> Result<f64> {
+        let about = self.shell_reference_point(shell)?;
         let mut v = 0.0;
         for &f in &self.shell(shell)?.faces {
-            v += self.face_volume_term(f)?;
+            v += self.face_volume_term(f, about)?;
         }
         Ok(v)
     }
 
     /// The centroid of the volume a closed shell encloses (divergence theorem).
     pub fn shell_centroid(&self, shell: ShellId) -> Result<crate::math::DVec3> {
+        let about = self.shell_reference_point(shell)?;
         let (mut m, mut v) = (crate::math::DVec3::ZERO, 0.0);
         for &f in &self.shell(shell)?.faces {
-            m += self.face_moment_term(f)?;
-            v += self.face_volume_term(f)?;
+            m += self.face_moment_term(f, about)?;
+            v += self.face_volume_term(f, about)?;
         }
         if v == 0.0 || !v.is_finite() {
             return Err(crate::Error::Degenerate {
@@ -126,7 +129,28 @@ impl Model {
                 why: "it encloses no volume",
             });
         }
-        Ok(m / v)
+        Ok(about + m / v)
+    }
+
+    /// The point the volume integrals of a shell are taken about: the mean of its edge
+    /// uses' end vertices (each vertex as often as a loop's edge use ends at it, as OCCT
+    /// weighs them). On a shell whose faces meet exactly any point gives the same volume;
+    /// where they meet only within the tolerance, the gaps make the divergence integral
+    /// depend on the point, and a point inside the body keeps that term small, the same
+    /// wherever the body is placed, and equal to OCCT's convention.
+    pub fn shell_reference_point(&self, shell: ShellId) -> Result<crate::math::DVec3> {
+        let (mut sum, mut n) = (crate::math::DVec3::ZERO, 0usize);
+        for &f in &self.shell(shell)?.faces {
+            let face = self.face(f)?;
+            for &l in std::iter::once(&face.outer).chain(&face.holes) {
+                for c in &self.loop_(l)?.coedges {
+                    let e = self.edge(c.edge)?;
+                    sum += self.vertex(e.start)?.point + self.vertex(e.end)?.point;
+                    n += 2;
+                }
+            }
+        }
+        Ok(if n == 0 { sum } else { sum / n as f64 })
     }
 
     /// The total area of a shell's faces.

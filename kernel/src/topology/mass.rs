@@ -1,44 +1,40 @@
-//! Integrals over trimmed faces without meshing: the trimmed uv domain is cut by lines
-//! of constant u at Gauss nodes; each line meets the trim loops at points found on
-//! monotone pieces of the pcurves, and the v-intervals inside are integrated with Gauss
-//! nodes too. The u range is split at every loop vertex and every u-extremum of a
-//! pcurve, so on each piece the interval ends vary smoothly with u (up to square-root
-//! behaviour at the ends, which a cosine change of variable absorbs).
+//! Integrals over trimmed faces without meshing, by Green's theorem in the parameter
+//! plane: `∫∫_D f du dv = ∮_∂D F dv` with `F(u, v) = ∫_{u0}^{u} f(s, v) ds`. The
+//! boundary integral runs along each pcurve, cut at its knots and wherever it crosses a
+//! knot line of the surface, so on every piece the integrand is smooth; the inner
+//! integral is cut at the surface's u knots. Nothing depends on the shape of the loops
+//! (how often they turn back in u, how close to a line of constant u they run), only on
+//! their being closed, which trim validation guarantees up to a small gap that is closed
+//! here by a straight segment.
 
 use super::geom::SurfaceGeom;
 use super::ids::FaceId;
 use super::model::Model;
 use super::pcurve::Pcurve;
 use super::trim::Traversal;
-use crate::math::{gauss_legendre, DVec3};
-use crate::Result;
+use crate::math::{gauss_legendre, DVec2, DVec3};
+use crate::{Error, Result};
 
-/// Gauss points in u per piece and in v per interval.
-const ORDER: usize = 24;
-/// Gauss points where the domain is cut into more than `MANY_PIECES` spans in u (a
-/// boundary of fitted pcurves, cut at each of their knots): each span is then short,
-/// the integrand smooth across it, and the adaptive rule still checks convergence.
-const ORDER_MANY: usize = 8;
-const MANY_PIECES: usize = 64;
-/// Samples per knot span when looking for monotone pieces of a pcurve.
-const SCAN: usize = 32;
+/// Gauss points per interval, in both integrals.
+const ORDER: usize = 16;
+/// Samples per knot span of a pcurve when looking for its crossings of surface knots.
+const SCAN: usize = 16;
 
 /// Agreement, relative to the integral of the absolute value, at which an interval's
 /// Gauss sum is taken as converged (the whole interval against its two halves).
 const CONVERGED: f64 = 1e-13;
-/// Strips of the trimmed domain narrower than this, relative to its extent in u, are
-/// left out of the integral (see `face_integral`).
-const SLIVER: f64 = 1e-11;
 /// How many times an interval may be halved.
-const MAX_HALVINGS: usize = 6;
+const MAX_HALVINGS: usize = 8;
 /// Surface evaluations one face's integral may take (a few seconds' work): a face the
 /// adaptive rule cannot settle is an error, never a computation without end.
-const MAX_EVALUATIONS: usize = 10_000_000;
+const MAX_EVALUATIONS: usize = 20_000_000;
 
 /// A Gauss-Legendre rule on [-1, 1], applied adaptively.
 struct Rule<'a> {
     x: &'a [f64],
     w: &'a [f64],
+    /// An absolute error below which any interval is converged.
+    floor: f64,
 }
 
 impl Rule<'_> {
@@ -73,31 +69,25 @@ impl Rule<'_> {
         let m = 0.5 * (a + b);
         let ((l, la), (r, ra)) = (self.on(a, m, f)?, self.on(m, b, f)?);
         let halves = l + r;
-        if depth >= MAX_HALVINGS || (whole - halves).abs() <= CONVERGED * (la + ra) {
+        if depth >= MAX_HALVINGS
+            || (whole - halves).abs() <= (CONVERGED * (la + ra)).max(self.floor)
+        {
             return Ok(halves);
         }
         Ok(self.refine(a, m, l, depth + 1, f)? + self.refine(m, b, r, depth + 1, f)?)
     }
 }
 
-/// A monotone-in-u piece of a pcurve: parameters `t0 < t1`, with `u(t0) != u(t1)`.
-struct Piece<'a> {
-    curve: &'a Pcurve,
-    t: (f64, f64),
-    u: (f64, f64),
-}
-
-fn bisect_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let (mut fa, _) = (f(a), f(b));
+/// Where `g` changes sign in `(a, b)`, by bisection.
+fn bisect_root(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let ga = g(a);
     for _ in 0..200 {
         let m = 0.5 * (a + b);
         if m == a || m == b {
             break;
         }
-        let fm = f(m);
-        if (fm < 0.0) == (fa < 0.0) {
+        if (g(m) < 0.0) == (ga < 0.0) {
             a = m;
-            fa = fm;
         } else {
             b = m;
         }
@@ -105,50 +95,63 @@ fn bisect_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     0.5 * (a + b)
 }
 
-fn monotone_pieces<'a>(t: &Traversal<'a>, out: &mut Vec<Piece<'a>>, breaks: &mut Vec<f64>) {
-    let c = t.curve;
-    let (a, b) = t.range;
-    let mut cuts = vec![a];
-    cuts.extend(c.breakpoints().into_iter().filter(|&k| k > a && k < b));
-    cuts.push(b);
-    let du = |s: f64| c.derivatives(s, 1).map(|d| d[1].x).unwrap_or(0.0);
-    let mut ts = vec![a];
-    for w in cuts.windows(2) {
-        // u-extrema inside the span: sign changes of du/dt on a fine scan
-        // (a zero at a sample is no sign change by itself: the last nonzero sample
-        // before it and the next one after tell)
-        let n = SCAN;
-        let mut prev = (w[0], du(w[0] + (w[1] - w[0]) * 1e-9));
-        for k in 1..=n {
-            let s = w[0] + (w[1] - w[0]) * k as f64 / n as f64;
-            let s_in = if k == n { s - (w[1] - w[0]) * 1e-9 } else { s };
-            let d = du(s_in);
-            if d == 0.0 {
-                continue;
-            }
-            if prev.1 != 0.0 && (d < 0.0) != (prev.1 < 0.0) {
-                ts.push(bisect_root(du, prev.0, s_in));
-            }
-            prev = (s, d);
-        }
-        ts.push(w[1]);
+/// The parameters of `[a, b]` (one knot span of a pcurve) where it crosses a knot line
+/// of the surface, `u = k` for `k` in `uknots` or `v = k` in `vknots`, found as sign
+/// changes on a scan: across those the boundary integrand is only piecewise smooth.
+fn knot_crossings(
+    point: &impl Fn(f64) -> DVec2,
+    (a, b): (f64, f64),
+    uknots: &[f64],
+    vknots: &[f64],
+    out: &mut Vec<f64>,
+) {
+    if uknots.is_empty() && vknots.is_empty() {
+        return;
     }
-    ts.dedup();
-    for w in ts.windows(2) {
-        let (u0, u1) = (
-            c.point(w[0]).map(|p| p.x).unwrap_or(f64::NAN),
-            c.point(w[1]).map(|p| p.x).unwrap_or(f64::NAN),
-        );
-        breaks.push(u0);
-        breaks.push(u1);
-        if u0 != u1 {
-            out.push(Piece {
-                curve: c,
-                t: (w[0], w[1]),
-                u: (u0, u1),
-            });
+    let mut prev = (a, point(a));
+    for k in 1..=SCAN {
+        let t = crate::math::sample_param(a, b, k, SCAN);
+        let p = point(t);
+        for (knots, coord) in [(uknots, 0), (vknots, 1)] {
+            for &knot in knots {
+                let (g0, g1) = (prev.1[coord] - knot, p[coord] - knot);
+                if g0 != 0.0 && g1 != 0.0 && (g0 < 0.0) != (g1 < 0.0) {
+                    out.push(bisect_root(|s| point(s)[coord] - knot, prev.0, t));
+                }
+            }
+        }
+        prev = (t, p);
+    }
+}
+
+/// A piece of a face's boundary in its parameter plane.
+enum BoundaryPiece<'a> {
+    /// A pcurve over `t`, run forwards (`sign` 1) or backwards (-1).
+    Pcurve {
+        curve: &'a Pcurve,
+        t: (f64, f64),
+        sign: f64,
+    },
+    /// A straight segment, over [0, 1].
+    Segment(DVec2, DVec2),
+}
+
+impl BoundaryPiece<'_> {
+    fn range(&self) -> (f64, f64) {
+        match self {
+            BoundaryPiece::Pcurve { t, .. } => *t,
+            BoundaryPiece::Segment(..) => (0.0, 1.0),
         }
     }
+}
+
+/// Where the inner integral is cut, whatever its ends: the surface's knots and the
+/// middles of its knot spans, multiples of an eighth of a turn where u is an angle, or
+/// nowhere (a plane, whose integrands are polynomials in u of low degree).
+enum InnerCuts {
+    Knots(Vec<f64>),
+    Angle,
+    None,
 }
 
 impl Model {
@@ -156,14 +159,10 @@ impl Model {
     fn face_integral(&self, face: FaceId, f: impl Fn(DVec3, DVec3, DVec3) -> f64) -> Result<f64> {
         let fc = self.face(face)?;
         let surface: &SurfaceGeom = self.surface(fc.surface)?;
-        let mut pieces = Vec::new();
-        let mut breaks = Vec::new();
+        let mut loops: Vec<Vec<Traversal>> = Vec::new();
         for &l in std::iter::once(&fc.outer).chain(&fc.holes) {
-            for t in self.traversals_of(l)? {
-                monotone_pieces(&t, &mut pieces, &mut breaks);
-            }
+            loops.push(self.traversals_of(l)?);
         }
-        // the surface's own knots: the integrand is only piecewise smooth across them
         let (uknots, vknots) = match surface {
             SurfaceGeom::Nurbs(n) => (
                 n.knots_u().interior_breakpoints(),
@@ -171,94 +170,149 @@ impl Model {
             ),
             _ => (Vec::new(), Vec::new()),
         };
-        let (umin, umax) = breaks
+        // the inner integrals start from the middle of the loops' u range, so that F stays
+        // as small as the face allows and the boundary integral cancels little
+        let (umin, umax) = loops
             .iter()
+            .flatten()
+            .flat_map(|t| [t.start().x, t.end().x])
             .filter(|u| u.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &u| {
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), u| {
                 (a.min(u), b.max(u))
             });
-        breaks.extend(uknots.into_iter().filter(|&k| k > umin && k < umax));
-        breaks.retain(|u| u.is_finite());
-        breaks.sort_by(f64::total_cmp);
-        // a pcurve along a line of constant u, fitted or rounded, wobbles in u by a few
-        // ulps: pieces and spans that narrow carry no area worth a Gauss rule (they
-        // bound strips of relative width SLIVER), and integrating them would split the
-        // domain at every wobble
-        let sliver = SLIVER * (umax - umin);
-        pieces.retain(|p| (p.u.1 - p.u.0).abs() > sliver);
-        let mut kept: Vec<f64> = Vec::with_capacity(breaks.len());
-        for u in breaks {
-            if kept.last().is_none_or(|&k| u > k + sliver) {
-                kept.push(u);
+        if umin > umax {
+            return Ok(0.0);
+        }
+        let u0 = 0.5 * (umin + umax);
+        // analytic surfaces evaluate anywhere (loops on periodic ones may run past the
+        // first period); a NURBS surface only on its domain, up to rounding
+        let bounded = matches!(surface, SurfaceGeom::Nurbs(_));
+        let ((du0, du1), (dv0, dv1)) = surface.domain();
+        let slack = self.uv_gap(surface);
+        let inner_cuts = match surface {
+            SurfaceGeom::Nurbs(n) => {
+                let mut k = n.knots_u().interior_breakpoints();
+                let mut ends = vec![du0];
+                ends.extend(k.iter().copied());
+                ends.push(du1);
+                k.extend(ends.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+                k.sort_by(f64::total_cmp);
+                InnerCuts::Knots(k)
             }
-        }
-        // the last span ends at the domain's end, not at a wobble before it
-        if let Some(last) = kept.last_mut() {
-            *last = last.max(umax);
-        }
-        let breaks = kept;
-        let (x, w) = gauss_legendre(if breaks.len() > MANY_PIECES + 1 {
-            ORDER_MANY
-        } else {
-            ORDER
-        });
-        let rule = Rule { x: &x, w: &w };
+            SurfaceGeom::Plane(_) => InnerCuts::None,
+            _ => InnerCuts::Angle,
+        };
+        let (x, w) = gauss_legendre(ORDER);
+        let rule = Rule {
+            x: &x,
+            w: &w,
+            floor: 0.0,
+        };
         let evaluations = std::cell::Cell::new(0usize);
-        // the integral along the line of constant u through the trimmed domain
-        let line = |u: f64| -> Result<f64> {
-            let mut vs: Vec<f64> = Vec::new();
-            for p in &pieces {
-                let (lo, hi) = if p.u.0 < p.u.1 { p.u } else { (p.u.1, p.u.0) };
-                if u <= lo || u >= hi {
-                    continue;
-                }
-                let g = |s: f64| p.curve.point(s).map(|q| q.x - u).unwrap_or(f64::NAN);
-                let s = bisect_root(g, p.t.0, p.t.1);
-                vs.push(p.curve.point(s)?.y);
+        let integrand = |u: f64, v: f64| -> Result<f64> {
+            evaluations.set(evaluations.get() + 1);
+            if evaluations.get() > MAX_EVALUATIONS {
+                return Err(Error::BudgetExceeded {
+                    what: "a face's integral",
+                    budget: MAX_EVALUATIONS,
+                });
             }
-            vs.sort_by(f64::total_cmp);
-            // valid loops cross a line an even number of times; inside between pairs
+            let d = surface.derivatives1_clamped(u, v);
+            Ok(f(d[0][0], d[1][0], d[0][1]))
+        };
+        // F(u, v): the integral from u0 along the line of constant v, by a fixed rule on
+        // fixed pieces (halves of the surface's knot spans, eighths of a turn of an
+        // angle), so that F is a smooth function of u and v and the boundary integral
+        // converges like the integral of a smooth function
+        let inner = |u: f64, v: f64| -> Result<f64> {
+            for (value, start, end) in [(u, du0, du1), (v, dv0, dv1)] {
+                if bounded && !(value >= start - slack && value <= end + slack) {
+                    return Err(Error::ParameterOutOfDomain { value, start, end });
+                }
+            }
+            let (lo, hi, sign) = if u >= u0 { (u0, u, 1.0) } else { (u, u0, -1.0) };
+            let mut cuts = vec![lo];
+            match &inner_cuts {
+                InnerCuts::Knots(k) => cuts.extend(k.iter().copied().filter(|&k| k > lo && k < hi)),
+                InnerCuts::Angle => {
+                    let step = std::f64::consts::FRAC_PI_4;
+                    let first = (lo / step).floor() as i64 + 1;
+                    let last = (hi / step).ceil() as i64 - 1;
+                    cuts.extend(
+                        (first..=last)
+                            .map(|k| k as f64 * step)
+                            .filter(|&k| k > lo && k < hi),
+                    );
+                }
+                InnerCuts::None => {}
+            }
+            cuts.push(hi);
             let mut sum = 0.0;
-            for pair in vs.chunks_exact(2) {
-                // split the interval at the surface's v knots
-                let mut cuts = vec![pair[0]];
-                cuts.extend(
-                    vknots
-                        .iter()
-                        .copied()
-                        .filter(|&k| k > pair[0] && k < pair[1]),
-                );
-                cuts.push(pair[1]);
-                for c in cuts.windows(2) {
-                    sum += rule.adaptive(c[0], c[1], &mut |v| {
-                        evaluations.set(evaluations.get() + 1);
-                        if evaluations.get() > MAX_EVALUATIONS {
-                            return Err(crate::Error::BudgetExceeded {
-                                what: "a face's integral",
-                                budget: MAX_EVALUATIONS,
-                            });
-                        }
-                        let d = surface.derivatives2(u, v)?;
-                        Ok(f(d[0][0], d[1][0], d[0][1]))
-                    })?;
+            for c in cuts.windows(2) {
+                sum += rule.on(c[0], c[1], &mut |s| integrand(s, v))?.0;
+            }
+            Ok(sign * sum)
+        };
+        // the boundary, as pieces on which the integrand is smooth: spans of pcurves
+        // between their knots and crossings of the surface's knot lines, and the straight
+        // segments that close the gaps between consecutive uses (within the loop's
+        // closing tolerance)
+        let mut pieces: Vec<BoundaryPiece> = Vec::new();
+        for traversals in &loops {
+            for (i, t) in traversals.iter().enumerate() {
+                let c = t.curve;
+                let (a, b) = t.range;
+                let point = |s: f64| c.point(s).unwrap_or(DVec2::NAN);
+                let mut cuts = vec![a];
+                cuts.extend(c.breakpoints().into_iter().filter(|&k| k > a && k < b));
+                cuts.push(b);
+                let mut ts = vec![a];
+                for span in cuts.windows(2) {
+                    knot_crossings(&point, (span[0], span[1]), &uknots, &vknots, &mut ts);
+                    ts.push(span[1]);
+                }
+                ts.sort_by(f64::total_cmp);
+                ts.dedup();
+                let sign = if t.reversed { -1.0 } else { 1.0 };
+                pieces.extend(ts.windows(2).map(|w| BoundaryPiece::Pcurve {
+                    curve: c,
+                    t: (w[0], w[1]),
+                    sign,
+                }));
+                let (end, next) = (t.end(), traversals[(i + 1) % traversals.len()].start());
+                if end != next && end.is_finite() && next.is_finite() {
+                    pieces.push(BoundaryPiece::Segment(end, next));
                 }
             }
-            Ok(sum)
+        }
+        let integrand_along = |piece: &BoundaryPiece, s: f64| -> Result<f64> {
+            match *piece {
+                BoundaryPiece::Pcurve { curve, sign, .. } => {
+                    let d = curve.derivatives(s, 1)?;
+                    Ok(sign * inner(d[0].x, d[0].y)? * d[1].y)
+                }
+                BoundaryPiece::Segment(from, to) => {
+                    let q = from.lerp(to, s);
+                    Ok(inner(q.x, q.y)? * (to.y - from.y))
+                }
+            }
+        };
+        // one pass of the plain rule gives the scale below which a piece's error is
+        // rounding: a piece along which v hardly changes (a pcurve at constant v, fitted
+        // to rounding) contributes noise the adaptive rule must not chase
+        let mut scale = 0.0;
+        for piece in &pieces {
+            let (a, b) = piece.range();
+            scale += rule.on(a, b, &mut |s| integrand_along(piece, s))?.1;
+        }
+        let rule = Rule {
+            floor: CONVERGED * scale,
+            ..rule
         };
         let mut total = 0.0;
-        for span in breaks.windows(2) {
-            let (ua, ub) = (span[0], span[1]);
-            if ub <= ua {
-                continue;
-            }
-            // u = ua + (ub - ua)(1 - cos(pi s)) / 2 clusters nodes at the piece's ends,
-            // where a loop turning back in u makes the v-interval vary like a square
-            // root; the substitution's derivative cancels that, so Gauss converges fast
-            total += rule.adaptive(0.0, 1.0, &mut |s| {
-                let u = ua + (ub - ua) * 0.5 * (1.0 - (std::f64::consts::PI * s).cos());
-                let jac = (ub - ua) * 0.5 * std::f64::consts::PI * (std::f64::consts::PI * s).sin();
-                Ok(jac * line(u)?)
-            })?;
+        for piece in &pieces {
+            let (a, b) = piece.range();
+            total += rule.adaptive(a, b, &mut |s| integrand_along(piece, s))?;
         }
         Ok(total)
     }
@@ -268,20 +322,25 @@ impl Model {
         self.face_integral(face, |_, su, sv| su.cross(sv).length())
     }
 
-    /// The face's divergence-theorem volume term `(1/3) ∫∫ S . n dA` with the face's
-    /// orientation (its normal `S_u x S_v`, negated for a reversed face).
-    pub fn face_volume_term(&self, face: FaceId) -> Result<f64> {
+    /// The face's divergence-theorem volume term `(1/3) ∫∫ (S - about) . n dA` with the
+    /// face's orientation (its normal `S_u x S_v`, negated for a reversed face): summed
+    /// over a closed shell, its volume, for any point `about`.
+    pub fn face_volume_term(&self, face: FaceId, about: DVec3) -> Result<f64> {
         let sign = if self.face(face)?.reversed { -1.0 } else { 1.0 };
-        Ok(sign * self.face_integral(face, |p, su, sv| p.dot(su.cross(sv)) / 3.0)?)
+        Ok(sign * self.face_integral(face, |p, su, sv| (p - about).dot(su.cross(sv)) / 3.0)?)
     }
 
     /// The face's divergence-theorem first-moment terms `∫∫ (x² n_x, y² n_y, z² n_z) / 2
-    /// dA` (oriented like [`Model::face_volume_term`]): summed over a closed shell they
-    /// are `∫ (x, y, z) dV`.
-    pub fn face_moment_term(&self, face: FaceId) -> Result<DVec3> {
+    /// dA` in coordinates relative to `about` (oriented like
+    /// [`Model::face_volume_term`]): summed over a closed shell they are
+    /// `∫ (x, y, z) - about dV`.
+    pub fn face_moment_term(&self, face: FaceId, about: DVec3) -> Result<DVec3> {
         let sign = if self.face(face)?.reversed { -1.0 } else { 1.0 };
         let term = |k: usize| {
-            self.face_integral(face, move |p, su, sv| 0.5 * p[k] * p[k] * su.cross(sv)[k])
+            self.face_integral(face, move |p, su, sv| {
+                let x = p[k] - about[k];
+                0.5 * x * x * su.cross(sv)[k]
+            })
         };
         Ok(DVec3::new(term(0)?, term(1)?, term(2)?) * sign)
     }
