@@ -31,7 +31,6 @@ const NOT_YET: &[(&str, &str)] = &[
     // images agree to 1e-9)
     ("catia5r19_s1_mainbody_back.step", FIGURES),
     ("catia5r19_s1_mainbody_front.step", FIGURES),
-    ("euclid_linkrods.step", "intersects itself"),
 ];
 const FIGURES: &str = "(figures)";
 

@@ -736,3 +736,59 @@ fn a_closed_shell_in_a_surface_model_stays_a_shell_and_is_reported() {
         .iter()
         .any(|x| x.what.contains("encloses a volume") && x.entities == [34]));
 }
+
+#[test]
+fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_files() {
+    // the top plane 5e-7 above the circle that bounds it (five times the stated 1e-7):
+    // that edge alone is widened, as the writer's kernel kept it; the file's tolerance
+    // still holds everywhere else
+    let text = cylinder(
+        MM,
+        "#200=CARTESIAN_POINT('',(0.,0.,10.0000005));
+#201=AXIS2_PLACEMENT_3D('',#200,#3,#4);",
+        "lifted",
+    )
+    .replace("#16=PLANE('',#6);", "#16=PLANE('',#201);");
+    let r = read_step("lifted.step", text).unwrap();
+    assert_eq!(r.model.tolerance().get(), 1e-7);
+    let widened = r
+        .repairs
+        .iter()
+        .find(|x| x.what == knotwork_io::step::read::EDGE_TOLERANCE_WIDENED)
+        .expect("the widening is reported");
+    assert_eq!(
+        (widened.count, widened.entities.as_slice()),
+        (1, &[14u64][..])
+    );
+    let m = &r.model;
+    let tolerances: Vec<f64> = (0..m.counts().1)
+        .map(|e| {
+            m.edge(knotwork::topology::EdgeId::from_index(e))
+                .unwrap()
+                .tolerance
+        })
+        .collect();
+    let wide: Vec<f64> = tolerances.iter().copied().filter(|&t| t > 1e-7).collect();
+    assert_eq!(wide.len(), 1, "{tolerances:?}");
+    assert!(wide[0] >= 5e-7 && wide[0] <= 1e-6, "{}", wide[0]);
+    // the disc keeps its radius; the volume gains at most the lift times the disc
+    let (a, v) = area_volume(&r);
+    assert!((a - AREA).abs() <= 1e-8 * AREA, "area {a} vs {AREA}");
+    assert!(
+        (v - VOLUME).abs() <= 25.0 * PI * 5e-7,
+        "volume {v} vs {VOLUME}"
+    );
+    // the edge's tolerance survives the JSON model format
+    let json = knotwork_io::json::model_to_json(m, r.units).unwrap();
+    assert!(json.contains("\"tolerance\""));
+    let (back, _) = knotwork_io::json::parse_model(&json, "lifted.json").unwrap();
+    let back_tolerances: Vec<f64> = (0..back.counts().1)
+        .map(|e| {
+            back.edge(knotwork::topology::EdgeId::from_index(e))
+                .unwrap()
+                .tolerance
+        })
+        .collect();
+    assert_eq!(back_tolerances, tolerances);
+    assert_eq!(back.counts(), m.counts());
+}

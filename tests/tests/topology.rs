@@ -799,3 +799,59 @@ fn a_box_far_from_the_origin_keeps_its_volume_to_rounding() {
         "{centroid} vs {expected}"
     );
 }
+
+#[test]
+fn an_edge_with_a_tolerance_of_its_own_may_lie_off_its_face_by_that_much_and_no_more() {
+    // a hole whose edge is its pcurve lifted 3e-7 off the plane (three model
+    // tolerances), in a square whose edges lie on it
+    let hole = |m: &mut Model, lift_by: f64| {
+        let pc = circle2(DVec2::new(5.0, 5.0), 1.0, true);
+        let off = lift(&pc)
+            .map_points(|p| p + DVec3::new(0.0, 0.0, lift_by))
+            .unwrap();
+        let (a, b) = pc.domain();
+        let va = m.add_vertex(off.point(a).unwrap()).unwrap();
+        let cid = m.add_curve(CurveGeom::Nurbs(off));
+        let e = m.add_edge(cid, (a, b), va, va).unwrap();
+        let l = m
+            .add_loop(vec![Coedge {
+                edge: e,
+                reversed: false,
+                pcurve: pc.into(),
+            }])
+            .unwrap();
+        (e, l)
+    };
+    let mut m = model();
+    let s = plane_surface(&mut m);
+    let (e, l) = hole(&mut m, 3e-7);
+    assert_eq!(m.edge(e).unwrap().tolerance, 1e-7);
+    let outer = add_loop(&mut m, &square(0.0, 10.0, true));
+    assert!(matches!(
+        m.add_face(s, outer, vec![l], false),
+        Err(Error::Trim(TrimError::PcurveMismatch { .. }))
+    ));
+    // widened to cover the distance, the edge passes; narrowing is never done, and a
+    // tolerance below the model's or of an edge that does not exist is an error
+    m.widen_edge_tolerance(e, 4e-7).unwrap();
+    m.widen_edge_tolerance(e, 2e-7).unwrap();
+    assert_eq!(m.edge(e).unwrap().tolerance, 4e-7);
+    assert!(m.widen_edge_tolerance(e, 1e-8).is_err());
+    assert!(m.widen_edge_tolerance(e, f64::NAN).is_err());
+    assert!(m
+        .widen_edge_tolerance(EdgeId::from_index(999), 1e-6)
+        .is_err());
+    let f = m.add_face(s, outer, vec![l], false).unwrap();
+    assert!((m.face_area(f).unwrap() - (100.0 - PI)).abs() < 1e-9);
+    // the square's edges keep the model's tolerance: one of them off by as much is
+    // still refused
+    for c in &m.loop_(outer).unwrap().coedges {
+        assert_eq!(m.edge(c.edge).unwrap().tolerance, 1e-7);
+    }
+    let (_, far) = hole(&mut m, 5e-7);
+    let outer2 = add_loop(&mut m, &square(0.0, 10.0, true));
+    assert!(matches!(
+        m.add_face(s, outer2, vec![far], false),
+        Err(Error::Trim(TrimError::PcurveMismatch { .. }))
+    ));
+}

@@ -139,6 +139,9 @@ pub struct EdgeDoc {
     pub range: [f64; 2],
     pub start: usize,
     pub end: usize,
+    /// The edge's own tolerance, where it is wider than the model's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
 }
 
 /// A use of an edge by a loop, with the edge's curve in the face's parameter plane.
@@ -593,6 +596,7 @@ pub fn model_doc(m: &Model, units: Units) -> Result<ModelDoc, IoError> {
             range: [e.range.0, e.range.1],
             start: e.start.index(),
             end: e.end.index(),
+            tolerance: (e.tolerance > m.tolerance().get()).then_some(e.tolerance),
         });
     }
     let mut loops = Vec::with_capacity(nl);
@@ -731,13 +735,18 @@ impl ModelDoc {
             let c = cx.index(f("curve"), e.curve, nc, "curve")?;
             let s = cx.index(f("start"), e.start, nv, "vertex")?;
             let t = cx.index(f("end"), e.end, nv, "vertex")?;
-            m.add_edge(
-                CurveId::from_index(c as usize),
-                (e.range[0], e.range[1]),
-                VertexId::from_index(s as usize),
-                VertexId::from_index(t as usize),
-            )
-            .map_err(cx.field(format!("edges[{i}]")))?;
+            let id = m
+                .add_edge(
+                    CurveId::from_index(c as usize),
+                    (e.range[0], e.range[1]),
+                    VertexId::from_index(s as usize),
+                    VertexId::from_index(t as usize),
+                )
+                .map_err(cx.field(format!("edges[{i}]")))?;
+            if let Some(tol) = e.tolerance {
+                m.widen_edge_tolerance(id, tol)
+                    .map_err(cx.field(f("tolerance")))?;
+            }
         }
         let ne = self.edges.len();
         for (i, l) in self.loops.iter().enumerate() {

@@ -383,6 +383,9 @@ pub fn projected_pcurve(
     // each round seeds its projections from the last round's fit; only the very first
     // point needs a global search
     let mut previous: Option<Pcurve> = None;
+    // how far the curve runs from the surface, the most seen so far (in this round and
+    // the ones before)
+    let mut runs_off: f64 = 0.0;
     loop {
         let mut pts: Vec<DVec2> = Vec::with_capacity(segments + 1);
         let mut tans: Vec<DVec2> = Vec::with_capacity(segments + 1);
@@ -397,8 +400,11 @@ pub fn projected_pcurve(
             let mut uv =
                 project(s, d[0], seed).ok_or("the curve does not project onto the surface")?;
             // a seed far from the point can lead Newton to another valley of a wavy
-            // surface: where it lands off the curve, search the whole surface
-            if seed.is_some() && (s.derivatives1_clamped(uv.x, uv.y)[0][0] - d[0]).length() > tol {
+            // surface: where it lands further off the curve than the curve runs from the
+            // surface (twice the fit, the tolerance, or twice as far as anywhere before,
+            // for a curve the file puts off it), search the whole surface
+            let off_here = (s.derivatives1_clamped(uv.x, uv.y)[0][0] - d[0]).length();
+            if seed.is_some() && off_here > (2.0 * runs_off).max(2.0 * fit) {
                 if let Some(q) = project(s, d[0], None) {
                     if (s.derivatives1_clamped(q.x, q.y)[0][0] - d[0]).length()
                         < (s.derivatives1_clamped(uv.x, uv.y)[0][0] - d[0]).length()
@@ -433,20 +439,36 @@ pub fn projected_pcurve(
             let sd = s.derivatives2_clamped(uv.x, uv.y);
             // a curve that is not on the surface has no pcurve: say so at once
             let off = (sd[0][0] - d[0]).length();
+            runs_off = runs_off.max(off);
             if off > OFF_SURFACE * tol {
                 return Err(format!("the curve is {off:.3e} away from the surface"));
             }
-            // C'(t) = S_u u' + S_v v': the least-squares uv velocity
+            // the foot point's velocity: differentiating (S - C) . S_u = (S - C) . S_v = 0
+            // gives J (u', v') = (C' . S_u, C' . S_v) with J the distance's Hessian; on
+            // the surface (S = C) that is the least-squares velocity of C' = S_u u' + S_v v',
+            // off it the offset's curvature terms keep the tangent the foot curve's
             let (su, sv) = (sd[1][0], sd[0][1]);
             let (a, b, cc) = (su.dot(su), su.dot(sv), sv.dot(sv));
             let det = a * cc - b * b;
             if det.abs() <= f64::EPSILON * a * cc {
                 return Err("the surface is singular along the curve".into());
             }
+            let r = sd[0][0] - d[0];
+            let (ja, jb, jc) = (
+                a + r.dot(sd[2][0]),
+                b + r.dot(sd[1][1]),
+                cc + r.dot(sd[0][2]),
+            );
+            let jdet = ja * jc - jb * jb;
+            let (ja, jb, jc, jdet) = if jdet > 0.0 && ja > 0.0 && jdet.is_finite() {
+                (ja, jb, jc, jdet)
+            } else {
+                (a, b, cc, det)
+            };
             let (r1, r2) = (su.dot(d[1]), sv.dot(d[1]));
             tans.push(DVec2::new(
-                (cc * r1 - b * r2) / det,
-                (a * r2 - b * r1) / det,
+                (jc * r1 - jb * r2) / jdet,
+                (ja * r2 - jb * r1) / jdet,
             ));
             pts.push(uv);
             ts.push(t);

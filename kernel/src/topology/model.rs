@@ -14,13 +14,15 @@ pub struct Vertex {
     pub tolerance: f64,
 }
 
-/// An edge: a piece `[range.0, range.1]` of a 3D curve between two vertices.
+/// An edge: a piece `[range.0, range.1]` of a 3D curve between two vertices, and the
+/// tolerance within which its pcurves follow it (at least the model's).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Edge {
     pub curve: CurveId,
     pub range: (f64, f64),
     pub start: VertexId,
     pub end: VertexId,
+    pub tolerance: f64,
 }
 
 /// A use of an edge by a loop. The pcurve is the edge in the face's parameter plane,
@@ -220,8 +222,24 @@ impl Model {
             range,
             start,
             end,
+            tolerance: self.tolerance.get(),
         });
         Ok(EdgeId(self.edges.len() as u32 - 1))
+    }
+
+    /// Widens an edge's tolerance to `tolerance` (never narrows it): how an edge read from
+    /// a file that lies off its faces by more than the model's tolerance keeps its own,
+    /// as the writer's kernel did, without loosening every other edge.
+    pub fn widen_edge_tolerance(&mut self, edge: EdgeId, tolerance: f64) -> Result<()> {
+        if !(tolerance.is_finite() && tolerance >= self.tolerance.get()) {
+            return Err(Error::Degenerate {
+                what: "edge tolerance",
+                why: "it must be finite and at least the model's",
+            });
+        }
+        let e = self.edge_mut(edge)?;
+        e.tolerance = e.tolerance.max(tolerance);
+        Ok(())
     }
 
     pub fn add_loop(&mut self, coedges: Vec<Coedge>) -> Result<LoopId> {
@@ -265,7 +283,7 @@ impl Model {
 
     /// Adds a face after validating its loops: closed, outer counter-clockwise, holes
     /// clockwise, no self-intersections, holes inside the outer loop and apart, and every
-    /// pcurve on the surface within tolerance of its 3D edge.
+    /// pcurve on the surface within its edge's tolerance of the 3D edge.
     pub fn add_face(
         &mut self,
         surface: SurfaceId,
@@ -292,9 +310,9 @@ impl Model {
     }
 
     fn check_pcurves(&self, s: &SurfaceGeom, l: LoopId, li: usize) -> Result<()> {
-        let tol = self.tolerance.get();
         for (ci, c) in self.loop_(l)?.coedges.iter().enumerate() {
             let e = self.edge(c.edge)?;
+            let tol = e.tolerance;
             let curve = self.curve(e.curve)?;
             let mut worst: f64 = 0.0;
             for k in 0..=16 {

@@ -90,6 +90,9 @@ impl Model {
         );
         let cid = self.add_curve(curve);
         let id = self.add_edge(cid, edge.range, a, b)?;
+        if edge.tolerance > self.tolerance().get() {
+            self.widen_edge_tolerance(id, edge.tolerance)?;
+        }
         map.edges.insert(e, id);
         Ok(id)
     }

@@ -80,8 +80,16 @@ pub const PCURVE_DOMAIN_MOVED: &str =
     "a pcurve's domain moved onto its edge's range (the two differed by rounding)";
 pub const BODY_UNPLACED: &str =
     "a body that no placement of the assembly reaches, kept where its representation puts it";
+pub const EDGE_TOLERANCE_WIDENED: &str =
+    "an edge off its face by more than the model's tolerance, given a tolerance of its own that covers the distance";
 pub const LENGTHS_SCALED: &str =
     "a body's lengths scaled into the model's unit from its context's (another unit, or one of no common size)";
+
+/// How far, in model tolerances, an edge may lie off a face and be read with a tolerance
+/// of its own (as far as the model's tolerance is widened for a whole file, below), and
+/// the margin its tolerance gets over the distance measured.
+const EDGE_OFF_FACE_LIMIT: f64 = 1000.0;
+const EDGE_OFF_FACE_MARGIN: f64 = 1.25;
 
 /// How many times, and by what factor, the reader widens the tolerance of a file whose
 /// edges miss their vertices or surfaces by more than its stated uncertainty.
@@ -798,6 +806,7 @@ impl<'a> Reader<'a> {
         surface_id: u64,
         surface: &SurfaceGeom,
         i: &Instance,
+        tol: f64,
     ) -> Result<Vec<Pcurve>, IoError> {
         // an edge whose curve is not parametrized like the file's (a conic arc)
         if !e.scale.is_finite() {
@@ -821,7 +830,6 @@ impl<'a> Reader<'a> {
             SurfaceGeom::Sphere(_) | SurfaceGeom::Torus(_) => (au, au),
         };
         let map = |q: DVec2| DVec2::new(q.x * su, q.y * sv);
-        let tol = self.accept_tolerance();
         let mut out = Vec::new();
         for g in self.g.list(sc, &p[2], "the associated geometry")? {
             let pi = self.g.get(sc, self.g.reference(sc, g, "a pcurve")?)?;
@@ -921,35 +929,60 @@ impl<'a> Reader<'a> {
     }
 
     /// The candidate pcurves of edge `e` on the face's surface: the exact one where
-    /// there is a closed form, else the file's (two for a seam), else a projection.
+    /// there is a closed form, else the file's (two for a seam), else a projection; and,
+    /// for an edge that lies off the surface by more than the model's tolerance (but
+    /// within [`EDGE_OFF_FACE_LIMIT`] times it), the tolerance the edge needs.
     fn pcurves(
         &self,
         e: &ReadEdge,
         surface_id: u64,
         surface: &SurfaceGeom,
         i: &Instance,
-    ) -> Result<Vec<Pcurve>, IoError> {
+    ) -> Result<(Vec<Pcurve>, Option<f64>), IoError> {
         let edge = self.model.edge(e.edge).map_err(self.kerr(i))?;
         let curve = self.model.curve(edge.curve).map_err(self.kerr(i))?;
         let range = edge.range;
-        let tol = self.accept_tolerance();
+        let tol = self.accept_tolerance().max(edge.tolerance);
         let exact = pcurves::affine_pcurve(surface, curve, range, tol)
             .or_else(|| pcurves::plane_circle(surface, curve, range))
             .or_else(|| pcurves::plane_nurbs(surface, curve))
             .filter(|p| pcurves::deviation(surface, curve, p, range) <= tol);
         if let Some(p) = exact {
-            return Ok(vec![p]);
+            return Ok((vec![p], None));
         }
-        let from_file = self.file_pcurves(e, surface_id, surface, i)?;
+        let from_file = self.file_pcurves(e, surface_id, surface, i, tol)?;
         if !from_file.is_empty() {
-            return Ok(from_file);
+            return Ok((from_file, None));
         }
         let fit = 0.5 * self.fit_tolerance.unwrap_or(tol).min(tol);
-        let p = pcurves::projected_pcurve(surface, curve, range, fit, tol).map_err(|why| {
-            // an edge off its surface by more than the tolerance, most likely
-            self.tolerance_failure.set(true);
-            self.g.error(i, format!("no pcurve for the edge: {why}"))
-        })?;
+        // an edge off this surface by more than the tolerance, but within the limit, keeps
+        // a tolerance of its own that covers the distance (with a margin for what 17
+        // samples miss), as the writer's kernel did: the surface's nearest points, else
+        // the file's pcurve within the limit
+        let limit = EDGE_OFF_FACE_LIMIT * self.accept_tolerance();
+        let projected = pcurves::projected_pcurve(surface, curve, range, fit, limit)
+            .map(|p| (pcurves::deviation(surface, curve, &p, range), p));
+        let (p, off) = match projected {
+            Ok((d, p)) if d <= tol => (p, None),
+            Ok((d, p)) if d <= limit => (p, Some(d * EDGE_OFF_FACE_MARGIN)),
+            projected => {
+                let from_file = self.file_pcurves(e, surface_id, surface, i, limit)?;
+                if !from_file.is_empty() {
+                    let d = from_file
+                        .iter()
+                        .map(|p| pcurves::deviation(surface, curve, p, range))
+                        .fold(0.0, f64::max);
+                    return Ok((from_file, (d > tol).then_some(d * EDGE_OFF_FACE_MARGIN)));
+                }
+                let why = match projected {
+                    Err(why) => why,
+                    Ok((d, _)) => format!("the curve is {d:.3e} away from the surface"),
+                };
+                // an edge off its surface by more than the limit, most likely
+                self.tolerance_failure.set(true);
+                return Err(self.g.error(i, format!("no pcurve for the edge: {why}")));
+            }
+        };
         // on a closed B-spline surface, a pcurve along the seam has a twin a "period"
         // over: both are candidates, and the loop picks
         let mut out = vec![p.clone()];
@@ -975,7 +1008,7 @@ impl<'a> Reader<'a> {
                 out.push(p.translated(d).map_err(self.kerr(i))?);
             }
         }
-        Ok(out)
+        Ok((out, off))
     }
 
     /// Points along every edge of a face's bounds (which reads the edges).
@@ -1062,8 +1095,15 @@ impl<'a> Reader<'a> {
                     .get(li, self.g.reference(li, oe, "an oriented edge")?)?;
                 let op = self.g.simple(oi, "ORIENTED_EDGE", 5)?;
                 let forward = matches!(&op[4], Param::Enum(e) if e == "T");
-                let e = self.edge(self.g.reference(oi, &op[3], "the edge")?, oi)?;
-                let cands = self.pcurves(&e, pcurve_surface, &surface, oi)?;
+                let id = self.g.reference(oi, &op[3], "the edge")?;
+                let e = self.edge(id, oi)?;
+                let (cands, off) = self.pcurves(&e, pcurve_surface, &surface, oi)?;
+                if let Some(distance) = off {
+                    self.model
+                        .widen_edge_tolerance(e.edge, distance)
+                        .map_err(self.kerr(oi))?;
+                    self.repaired(EDGE_TOLERANCE_WIDENED, id);
+                }
                 uses.push((e.edge, forward != e.forward, cands));
             }
             // loops run counter-clockwise about the face's normal (outer); in the
