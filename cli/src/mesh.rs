@@ -23,6 +23,10 @@ pub struct MeshArgs {
     /// Largest angle between the normals at a triangle's corners, in degrees.
     #[arg(long, default_value_t = 28.6479)]
     angle: f64,
+    /// Where a face cannot be brought within the tolerances, write the best mesh found
+    /// and report its measured deviation, instead of failing.
+    #[arg(long)]
+    best_effort: bool,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -35,8 +39,11 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
             a.output.display()
         )));
     }
-    let options = MeshOptions::new(a.tolerance, a.angle.to_radians())
+    let mut options = MeshOptions::new(a.tolerance, a.angle.to_radians())
         .map_err(|e| Failure::Input(format!("--tolerance/--angle: {e}")))?;
+    if a.best_effort {
+        options = options.with_best_effort();
+    }
     let l = load(a.file.as_deref())?;
     let faces = l.faces();
     let start = Instant::now();
@@ -49,6 +56,15 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
     let r = mesh
         .report(&l.model)
         .map_err(|e| Failure::Input(format!("{}: {e}", l.name)))?;
+    let faces_where = |pick: fn(&knotwork::tessellate::RefineWork) -> bool| -> Vec<usize> {
+        mesh.faces
+            .iter()
+            .filter(|f| pick(&f.work))
+            .map(|f| f.face.index())
+            .collect()
+    };
+    let waived = faces_where(|w| w.angle_waived > 0);
+    let unmet = faces_where(|w| w.unmet > 0);
     if a.json {
         let doc = json!({
             "input": l.name,
@@ -62,6 +78,8 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
             "area": r.area,
             "volume": r.volume,
             "seconds": seconds,
+            "angle_waived_faces": waived,
+            "unmet_faces": unmet,
         });
         print(&format!("{doc:#}\n"));
     } else {
@@ -70,8 +88,27 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
         } else {
             ""
         };
+        let list = |v: &[usize]| {
+            v.iter()
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let mut notes = String::new();
+        if !waived.is_empty() {
+            notes += &format!(
+                "  angle not met at corners of zero angle (triangles there below the tolerance in size) on faces {}\n",
+                list(&waived)
+            );
+        }
+        if !unmet.is_empty() {
+            notes += &format!(
+                "  best effort: faces {} are not within the tolerances\n",
+                list(&unmet)
+            );
+        }
         print(&format!(
-            "{} -> {}\n  {} triangles, {} vertices in {:.4} s\n  max deviation {:.3e} (tolerance {})\n  mesh edges used once {}, used more than twice {}{}\n  mesh area {:.6}, volume {:.6}\n",
+            "{} -> {}\n  {} triangles, {} vertices in {:.4} s\n  max deviation {:.3e} (tolerance {}){}\n  mesh edges used once {}, used more than twice {}{}\n  mesh area {:.6}, volume {:.6}\n{notes}",
             l.name,
             a.output.display(),
             r.triangles,
@@ -79,6 +116,11 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
             seconds,
             r.max_deviation,
             a.tolerance,
+            if r.max_deviation > a.tolerance {
+                ", above it"
+            } else {
+                ""
+            },
             r.edges_used_once,
             r.edges_used_more,
             closed,

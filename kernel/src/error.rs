@@ -173,6 +173,8 @@ pub enum Error {
     Trim(#[from] crate::topology::TrimError),
     #[error("face {face} cannot be meshed: {why}")]
     Tessellation { face: usize, why: String },
+    #[error("edge {edge} cannot be meshed: {why}")]
+    MeshEdge { edge: usize, why: String },
     #[error("{what} {index} does not exist in the model")]
     UnknownId { what: &'static str, index: usize },
     #[error("{direction} direction: {source}")]

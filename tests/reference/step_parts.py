@@ -64,6 +64,22 @@ def parts():
     )
     out["cylinder_sphere_cut"] = cq.Workplane().cylinder(12, 4).cut(cq.Workplane().sphere(3).translate((0, 0, 6)))
     out["slotted_plate"] = cq.Workplane().box(40, 20, 5).faces(">Z").workplane().slot2D(20, 6).cutThruAll()
+    # Boolean results with what meshers choke on: Viviani's window (a sphere of radius 2
+    # and a cylinder of radius 1 through its centre, tangent inside it, their section
+    # edges meeting at a double point), crossing cylinders of equal radii (section
+    # ellipses crossing where the surfaces are tangent), a sphere less a box through its
+    # pole
+    sphere2 = cq.Solid.makeSphere(2.0, angleDegrees1=-90, angleDegrees2=90)
+    out["viviani"] = cq.Workplane().add(sphere2.intersect(cq.Solid.makeCylinder(1.0, 6.0, pnt=cq.Vector(1, 0, -3))))
+    out["crossing_cylinders"] = cq.Workplane().add(
+        cq.Solid.makeCylinder(1.0, 4.0, pnt=cq.Vector(-2, 0, 0), dir=cq.Vector(1, 0, 0))
+        .intersect(cq.Solid.makeCylinder(1.0, 4.0, pnt=cq.Vector(0, -2, 0), dir=cq.Vector(0, 1, 0)))
+    )
+    out["crossing_cylinders_union"] = cq.Workplane().add(
+        cq.Solid.makeCylinder(1.0, 4.0, pnt=cq.Vector(-2, 0, 0), dir=cq.Vector(1, 0, 0))
+        .fuse(cq.Solid.makeCylinder(1.0, 4.0, pnt=cq.Vector(0, -2, 0), dir=cq.Vector(0, 1, 0)))
+    )
+    out["sphere_box_cut"] = cq.Workplane().sphere(3).cut(cq.Workplane().box(2, 2, 8).translate((0.5, 0.5, 2)))
     shapes = {k: v.val() for k, v in out.items()}
     # an assembly: a plate and one pin part placed twice (moved, and turned about y)
     box = cq.Workplane().box(10, 10, 2)
@@ -261,8 +277,8 @@ KNOWN_DIFFERENCES = {
     # corrected"), knotwork to the closed form 1791.68 (tests/tests/step_deviations.rs),
     # and OCCT reads knotwork's file of it the way it reads its own
     "data_sphere_union_box": "OCCT misreads the sphere's face round both poles",
-    # faces bounded by B-splines up to 0.08 mm off their surfaces (the model tolerance
-    # is widened to 0.02 in for them): the areas agree, OCCT's volume is 1.6e-6 lower
+    # faces bounded by B-splines up to 0.08 mm off their surfaces (those edges keep
+    # tolerances of their own): the areas agree, OCCT's volume is 1.6e-6 lower
     "corpus_catia5r19_s1_head_back": "volume of faces whose edges are off their surfaces",
     # edges up to 6e-3 mm off their faces (the file states 5e-3 mm) and no pcurves: OCCT
     # projects knotwork's edges again, and its area and volume come out 2e-6 off

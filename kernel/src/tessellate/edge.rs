@@ -209,7 +209,7 @@ impl Model {
         for i in 1..=last {
             let fixed = if i == last { Some(pb) } else { None };
             let end = end_at(curve, uses, params[i], fixed)?;
-            self.refine_chord(curve, uses, &start, &end, o, 0, &mut out_t, &mut out_p)?;
+            self.refine_chord(id, curve, uses, &start, &end, o, 0, &mut out_t, &mut out_p)?;
             start = end;
         }
         Ok(EdgeSamples {
@@ -219,8 +219,10 @@ impl Model {
         })
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn refine_chord(
         &self,
+        id: EdgeId,
         curve: &CurveGeom,
         uses: &[EdgeUse],
         a: &End,
@@ -231,23 +233,35 @@ impl Model {
         out_p: &mut Vec<DVec3>,
     ) -> Result<()> {
         let tol = o.tolerance.get() * REFINE_SHARE;
-        let mut bad = angle_between(a.tangent, b.tangent) > o.angle || normal_turn(a, b) > o.angle;
-        if !bad {
-            for f in [0.25, 0.5, 0.75] {
-                if chord_distance(curve.point(a.t + (b.t - a.t) * f)?, a.p, b.p) > tol {
-                    bad = true;
-                    break;
-                }
+        let mut far = false;
+        for f in [0.25, 0.5, 0.75] {
+            if chord_distance(curve.point(a.t + (b.t - a.t) * f)?, a.p, b.p) > tol {
+                far = true;
+                break;
             }
         }
-        if bad && depth < MAX_SPLIT_DEPTH {
+        let turns = angle_between(a.tangent, b.tangent) > o.angle || normal_turn(a, b) > o.angle;
+        if (far || turns) && depth < MAX_SPLIT_DEPTH {
             let mid = end_at(curve, uses, 0.5 * (a.t + b.t), None)?;
-            self.refine_chord(curve, uses, a, &mid, o, depth + 1, out_t, out_p)?;
-            self.refine_chord(curve, uses, &mid, b, o, depth + 1, out_t, out_p)?;
-        } else {
-            out_t.push(b.t);
-            out_p.push(b.p);
+            self.refine_chord(id, curve, uses, a, &mid, o, depth + 1, out_t, out_p)?;
+            self.refine_chord(id, curve, uses, &mid, b, o, depth + 1, out_t, out_p)?;
+            return Ok(());
         }
+        // the angle may stay unmet at the last halving (the normals of a face turn
+        // without bound toward its pole, where a chord this short is within the
+        // tolerance); the distance may not
+        if far && !o.best_effort {
+            return Err(crate::Error::MeshEdge {
+                edge: id.index(),
+                why: format!(
+                    "a chord over [{}, {}] still leaves the curve by more than the tolerance \
+                     after {MAX_SPLIT_DEPTH} halvings",
+                    a.t, b.t
+                ),
+            });
+        }
+        out_t.push(b.t);
+        out_p.push(b.p);
         Ok(())
     }
 }

@@ -5,7 +5,7 @@
 
 use super::edge::EdgeSamples;
 use super::sampler::{Sample, Sampler};
-use super::{MeshOptions, REFINE_SHARE};
+use super::{MeshOptions, RefineWork, REFINE_SHARE};
 use crate::math::{DVec2, DVec3};
 use crate::topology::{FaceId, Model, SurfaceGeom};
 use crate::{Error, Result};
@@ -25,8 +25,13 @@ const DENSITY_SAMPLES: usize = 16;
 const MARGIN: f64 = 0.5;
 /// Refinement passes before giving up on a face (each pass inserts every bad point).
 const MAX_PASSES: usize = 48;
-/// Points one face may have.
+/// Points one face may have, whatever its size (memory).
 pub(super) const MAX_FACE_POINTS: usize = 20_000_000;
+/// A face's refinement budget: the points it starts with, plus this many per square
+/// tolerance of its area. Triangles smaller than the tolerance are never split, so
+/// refinement needs fewer (a mesh of equilateral triangles of side `tol / 2` has about
+/// 4.6 points per `tol^2`).
+const POINTS_PER_SQUARE_TOLERANCE: f64 = 16.0;
 
 #[derive(Debug, Clone, Copy)]
 struct Node {
@@ -85,6 +90,7 @@ pub(super) struct LocalMesh {
     pub points: Vec<DVec3>,
     pub normals: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
+    pub work: RefineWork,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -717,21 +723,26 @@ pub(super) fn mesh_face(
     };
     let mut nodes = Vec::new();
     let mut constraints = Vec::new();
+    // a loop through one vertex twice (two boundary curves tangent there) has the same
+    // boundary point twice: one node
+    let mut placed: std::collections::HashMap<(u32, u64, u64), usize> = Default::default();
     for l in &loops {
-        let first = nodes.len();
-        for (k, p) in l.iter().enumerate() {
-            let n = sampler.sample(p.uv).normal;
-            let id = vx.push(Some(p.global), p.uv, p.point, n);
-            nodes.push(Node {
-                uv: plane.map(p.uv),
-                id,
+        let mut ring = Vec::with_capacity(l.len());
+        for p in l {
+            let key = (p.global, p.uv.x.to_bits(), p.uv.y.to_bits());
+            let node = *placed.entry(key).or_insert_with(|| {
+                let n = sampler.sample(p.uv).normal;
+                let id = vx.push(Some(p.global), p.uv, p.point, n);
+                nodes.push(Node {
+                    uv: plane.map(p.uv),
+                    id,
+                });
+                nodes.len() - 1
             });
-            let next = if k + 1 == l.len() {
-                first
-            } else {
-                first + k + 1
-            };
-            constraints.push([first + k, next]);
+            ring.push(node);
+        }
+        for k in 0..ring.len() {
+            constraints.push([ring[k], ring[(k + 1) % ring.len()]]);
         }
     }
     for (_, pts) in &row_points {
@@ -759,12 +770,14 @@ pub(super) fn mesh_face(
     }
 
     mark_outside(&mut cdt);
-    if !matches!(surface, SurfaceGeom::Plane(_)) {
+    let work = if matches!(surface, SurfaceGeom::Plane(_)) {
         // a plane's triangles lie on it, with its one normal
+        RefineWork::default()
+    } else {
         refine(
             &mut cdt, &mut vx, &sampler, &plane, kappa, f.reversed, o, face,
-        )?;
-    }
+        )?
+    };
 
     let mut triangles = Vec::new();
     for t in cdt.inner_faces() {
@@ -780,6 +793,7 @@ pub(super) fn mesh_face(
         points: vx.points,
         normals: vx.normals,
         triangles,
+        work,
     })
 }
 
@@ -801,6 +815,7 @@ fn deviation(sampler: &Sampler, uv: DVec2, s: &Sample, p: DVec3, kappa: f64, tol
     sampler.distance_from(p, uv).min(estimate)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn refine(
     cdt: &mut Cdt,
     vx: &mut Vertices,
@@ -810,15 +825,36 @@ fn refine(
     flip: bool,
     o: &MeshOptions,
     face: FaceId,
-) -> Result<()> {
+) -> Result<RefineWork> {
     let tol = o.tolerance.get() * REFINE_SHARE;
+    // a triangle (or edge) no longer than this is within the tolerance whatever the
+    // surface does: each of its points is within its size of a corner on the surface
+    let small = o.tolerance.get() * REFINE_SHARE;
     // normals are unit: compare cosines instead of angles
     let cos_max = o.angle.cos();
+    let area: f64 = cdt
+        .inner_faces()
+        .filter(|t| !t.data().0)
+        .map(|t| {
+            let [a, b, c] = t.vertices().map(|v| vx.points[v.data().id as usize]);
+            0.5 * (b - a).cross(c - a).length()
+        })
+        .sum();
+    let start = vx.uv.len();
+    let budget = (start as f64
+        + POINTS_PER_SQUARE_TOLERANCE * area / (o.tolerance.get() * o.tolerance.get()))
+    .min(MAX_FACE_POINTS as f64) as usize;
+    let mut work = RefineWork {
+        budget: budget - start.min(budget),
+        ..RefineWork::default()
+    };
     let mut good_tri: IdSet<[u32; 3]> = IdSet::default();
     let mut good_edge: IdSet<(u32, u32)> = IdSet::default();
-    for _ in 0..MAX_PASSES {
+    let mut waived: IdSet<[u32; 3]> = IdSet::default();
+    loop {
         let mut inserts: Vec<(DVec2, Sample)> = Vec::new();
         let mut queued: IdSet<(u32, u32)> = IdSet::default();
+        let mut worst_dev: f64 = 0.0;
         for t in cdt.inner_faces() {
             if t.data().0 {
                 continue;
@@ -837,6 +873,7 @@ fn refine(
             }
             // the worst interior edge first: splitting it fixes both triangles beside it
             let mut worst: Option<(f64, (u32, u32), DVec2, Sample)> = None;
+            let mut edge_waived = false;
             for e in t.adjacent_edges() {
                 if e.is_constraint_edge() {
                     continue;
@@ -847,6 +884,12 @@ fn refine(
                     continue;
                 }
                 let (ia, ib) = (a as usize, b as usize);
+                let cos = vx.normals[ia].dot(vx.normals[ib]);
+                if (vx.points[ia] - vx.points[ib]).length() <= small {
+                    edge_waived |= cos < cos_max;
+                    good_edge.insert(ek);
+                    continue;
+                }
                 // the midpoint in the triangulation plane, so inserting it splits the edge
                 let (pa, pb) = (e.from().position(), e.to().position());
                 let uv = plane.unmap(Point2::new(0.5 * (pa.x + pb.x), 0.5 * (pa.y + pb.y)));
@@ -859,8 +902,8 @@ fn refine(
                     kappa,
                     tol,
                 );
-                let cos = vx.normals[ia].dot(vx.normals[ib]);
                 if dev > tol || cos < cos_max {
+                    worst_dev = worst_dev.max(dev);
                     let score = dev / tol + (1.0 - cos) / (1.0 - cos_max);
                     if worst.as_ref().is_none_or(|w| score > w.0) {
                         worst = Some((score, ek, uv, s));
@@ -876,43 +919,72 @@ fn refine(
                 continue;
             }
             let [a, b, c] = ids.map(|i| i as usize);
+            let (pa, pb, pc) = (vx.points[a], vx.points[b], vx.points[c]);
+            let size = (pb - pa)
+                .length()
+                .max((pc - pb).length())
+                .max((pa - pc).length());
             let [qa, qb, qc] = t.positions();
             let uv = plane.unmap(Point2::new(
                 (qa.x + qb.x + qc.x) / 3.0,
                 (qa.y + qb.y + qc.y) / 3.0,
             ));
             let s = sampler.sample(uv);
-            let dev = deviation(
-                sampler,
-                uv,
-                &s,
-                (vx.points[a] + vx.points[b] + vx.points[c]) / 3.0,
-                kappa,
-                tol,
-            );
+            let dev = deviation(sampler, uv, &s, (pa + pb + pc) / 3.0, kappa, tol);
             let cos = [a, b, c]
                 .iter()
                 .map(|&i| vx.normals[i].dot(s.normal))
                 .fold(1.0, f64::min);
             // a triangle facing against the surface is folded over: split it too
-            let (pa, pb, pc) = (vx.points[a], vx.points[b], vx.points[c]);
             let facing = (pb - pa).cross(pc - pa).dot(s.normal) * if flip { -1.0 } else { 1.0 };
-            if dev > tol || cos < cos_max || facing <= 0.0 {
+            let folded = facing <= 0.0;
+            let bad = dev > tol || cos < cos_max || folded;
+            if bad && !folded && size <= small {
+                // below the tolerance in size: splitting further cannot help the normals
+                // meet, and the distance is met already (a folded triangle is split
+                // whatever its size: it would overlap its neighbours)
+                waived.insert(key);
+                good_tri.insert(key);
+            } else if bad {
+                worst_dev = worst_dev.max(dev);
                 inserts.push((uv, s));
             } else {
+                if edge_waived {
+                    waived.insert(key);
+                }
                 good_tri.insert(key);
             }
         }
+        work.angle_waived = waived.len();
         if inserts.is_empty() {
-            return Ok(());
+            return Ok(work);
         }
-        if vx.uv.len() + inserts.len() > MAX_FACE_POINTS {
-            return Err(Error::TooLarge {
-                what: "points of one face's mesh",
-                count: vx.uv.len() + inserts.len(),
-                max: MAX_FACE_POINTS,
-            });
+        let out_of_budget =
+            work.passes == MAX_PASSES || work.inserted + inserts.len() > work.budget;
+        if out_of_budget {
+            if o.best_effort {
+                work.unmet = inserts.len();
+                return Ok(work);
+            }
+            let why = if work.passes == MAX_PASSES {
+                format!("{MAX_PASSES} refinement passes")
+            } else {
+                format!("its budget of {} refinement points", work.budget)
+            };
+            return Err(err(
+                face,
+                format!(
+                    "after {why}, {} triangles are still outside the tolerances (off the \
+                     surface by up to {worst_dev:.3e}, tolerance {:e}; or their normals turn \
+                     by more than {} rad)",
+                    inserts.len(),
+                    o.tolerance.get(),
+                    o.angle
+                ),
+            ));
         }
+        work.passes += 1;
+        work.inserted += inserts.len();
         for (uv, s) in inserts {
             let id = vx.push(None, uv, s.point, s.normal);
             cdt.insert(Node {
@@ -922,5 +994,4 @@ fn refine(
             .map_err(|e| err(face, format!("inserting a refinement point failed: {e:?}")))?;
         }
     }
-    Ok(())
 }

@@ -8,6 +8,7 @@
 //! parallel and assembled in face order: the output is the same for any thread count.
 
 mod classify;
+mod crossings;
 mod edge;
 mod face;
 mod report;
@@ -37,6 +38,9 @@ pub struct MeshOptions {
     /// Angular tolerance in radians: the largest angle between the surface normals at
     /// the corners of a triangle, and between consecutive chords of an edge.
     pub angle: f64,
+    /// Where a face cannot be brought within the tolerances in its budget, return the
+    /// best mesh found (its report measures how far off it is) instead of an error.
+    pub best_effort: bool,
 }
 
 impl MeshOptions {
@@ -55,7 +59,19 @@ impl MeshOptions {
                 why: "it must be in (0, pi] radians",
             });
         }
-        Ok(MeshOptions { tolerance, angle })
+        Ok(MeshOptions {
+            tolerance,
+            angle,
+            best_effort: false,
+        })
+    }
+
+    /// The same options, returning the best mesh where a face cannot meet them.
+    pub fn with_best_effort(self) -> Self {
+        MeshOptions {
+            best_effort: true,
+            ..self
+        }
     }
 }
 
@@ -70,6 +86,22 @@ pub struct FaceMesh {
     pub uv: Vec<DVec2>,
     pub normals: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
+    /// The work its refinement took, within the face's budget.
+    pub work: RefineWork,
+}
+
+/// What refining one face took and left: passes run and points inserted (each bounded by
+/// the face's budget), triangles kept although the normals at their corners turn by
+/// more than the angle because they are already smaller than the tolerance (at corners
+/// of zero angle, where boundary curves are tangent), and triangles still outside the
+/// tolerances (only with [`MeshOptions::best_effort`]; otherwise that is an error).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RefineWork {
+    pub passes: usize,
+    pub inserted: usize,
+    pub budget: usize,
+    pub angle_waived: usize,
+    pub unmet: usize,
 }
 
 /// An indexed triangle mesh of faces: positions shared between faces along their common
@@ -137,6 +169,7 @@ impl Model {
         for (&i, s) in used_ids.iter().zip(discretized) {
             edges[i] = Some(s?);
         }
+        self.separate_crossing_chords(faces, &mut edges, options)?;
         // shared positions: model vertices first, then edge interiors, in id order
         let mut positions: Vec<DVec3> = Vec::new();
         let mut vertex_index: Vec<Option<u32>> = vec![None; self.counts().0];
@@ -205,6 +238,7 @@ impl Model {
                 uv: local.uv,
                 normals: local.normals,
                 triangles,
+                work: local.work,
             });
         }
         // positions not used by any triangle (replaced refinement points) stay: indices

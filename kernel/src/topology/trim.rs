@@ -93,10 +93,19 @@ impl Traversal<'_> {
     }
     /// Polyline points, start included, end excluded.
     fn polyline(&self, out: &mut Vec<DVec2>) {
+        let mut params = Vec::new();
+        self.polyline_params(&mut params);
+        out.extend(
+            params
+                .iter()
+                .map(|&t| self.curve.point(t).unwrap_or(DVec2::NAN)),
+        );
+    }
+    /// The parameters of [`Traversal::polyline`]'s points.
+    fn polyline_params(&self, out: &mut Vec<f64>) {
         for (s, e) in self.pieces() {
             for k in 0..POLYLINE_SAMPLES {
-                let t = crate::math::sample_param(s, e, k, POLYLINE_SAMPLES);
-                out.push(self.curve.point(t).unwrap_or(DVec2::NAN));
+                out.push(crate::math::sample_param(s, e, k, POLYLINE_SAMPLES));
             }
         }
     }
@@ -168,27 +177,103 @@ fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     (p - (a + d * s)).length()
 }
 
-/// First crossing between two closed polylines (or of one with itself when `same`).
-/// Segments that both pass within `gap` of a junction of the loops (the end of a
-/// coedge: where a loop comes back to a vertex it passed, or edges meet at a corner
-/// within the tolerance the loop's ends are joined with) touch there; they do not
-/// cross.
+/// A loop's polyline: its points, and for each segment (from point `i` to the next) the
+/// traversal it samples and the parameters of its ends along it, so a crossing of two
+/// segments can be checked on the curves themselves.
+struct Polyline {
+    points: Vec<DVec2>,
+    pieces: Vec<(usize, f64, f64)>,
+}
+
+fn loop_polyline(loop_: &[Traversal]) -> Polyline {
+    let mut points = Vec::new();
+    let mut pieces = Vec::new();
+    for (k, t) in loop_.iter().enumerate() {
+        let mut params = Vec::new();
+        t.polyline_params(&mut params);
+        for &u in &params {
+            points.push(t.curve.point(u).unwrap_or(DVec2::NAN));
+        }
+        let end = if t.reversed { t.range.0 } else { t.range.1 };
+        for (i, &u) in params.iter().enumerate() {
+            let next = params.get(i + 1).copied().unwrap_or(end);
+            pieces.push((k, u, next));
+        }
+    }
+    Polyline { points, pieces }
+}
+
+/// How many chord pairs one check of a polyline crossing may examine on the curves
+/// (past it, the crossing stands).
+const CROSSING_BUDGET: usize = 4096;
+/// How often the pieces of a crossing may be halved.
+const CROSSING_DEPTH: usize = 48;
+
+/// Whether `p` (a piece `a..b` of one traversal) and `q` (`c..d` of another, or the same)
+/// cross on the curves: their chords are halved until the chords no longer cross (the
+/// polyline's crossing was its sagitta: tangent curves apart from their junction), or
+/// both are within `gap` (a crossing at the tolerance), the budget or depth running out
+/// counting as a crossing.
+#[allow(clippy::too_many_arguments)]
+fn curves_cross(
+    p: &Traversal,
+    (a, b): (f64, f64),
+    q: &Traversal,
+    (c, d): (f64, f64),
+    gap: f64,
+    junctions: &[DVec2],
+    depth: usize,
+    budget: &mut usize,
+) -> bool {
+    let at = |t: &Traversal, u: f64| t.curve.point(u).unwrap_or(DVec2::NAN);
+    let (pa, pb, qc, qd) = (at(p, a), at(p, b), at(q, c), at(q, d));
+    if !segments_cross(pa, pb, qc, qd) {
+        return false;
+    }
+    let touch = junctions.iter().any(|&j| {
+        point_segment_distance(j, pa, pb) <= gap && point_segment_distance(j, qc, qd) <= gap
+    });
+    if touch {
+        return false;
+    }
+    if *budget == 0 || depth == CROSSING_DEPTH || (pa - pb).length().max((qc - qd).length()) <= gap
+    {
+        return true;
+    }
+    *budget = budget.saturating_sub(4);
+    let (m, n) = (0.5 * (a + b), 0.5 * (c + d));
+    [
+        ((a, m), (c, n)),
+        ((a, m), (n, d)),
+        ((m, b), (c, n)),
+        ((m, b), (n, d)),
+    ]
+    .into_iter()
+    .any(|(x, y)| curves_cross(p, x, q, y, gap, junctions, depth + 1, budget))
+}
+
+/// First crossing between two closed polylines of loops `lp` and `lq` (or of one with
+/// itself when `same`), confirmed on the curves. Segments that both pass within `gap`
+/// of a junction of the loops (the end of a coedge: where a loop comes back to a vertex
+/// it passed, or edges meet at a corner within the tolerance the loop's ends are joined
+/// with) touch there; they do not cross.
 fn first_crossing(
-    p: &[DVec2],
-    q: &[DVec2],
+    (lp, p): (&[Traversal], &Polyline),
+    (lq, q): (&[Traversal], &Polyline),
     same: bool,
     gap: f64,
     junctions: &[DVec2],
 ) -> Option<DVec2> {
-    let (n, m) = (p.len(), q.len());
+    let (p_pts, q_pts) = (&p.points, &q.points);
+    let (n, m) = (p_pts.len(), q_pts.len());
     for i in 0..n {
-        let (a, b) = (p[i], p[(i + 1) % n]);
+        let (a, b) = (p_pts[i], p_pts[(i + 1) % n]);
         let (lo, hi) = (a.min(b), a.max(b));
         for j in 0..m {
             if same && (j == i || (j + 1) % m == i || (i + 1) % n == j) {
                 continue;
             }
-            let (c, d) = (q[j], q[(j + 1) % m]);
+            let (c, d) = (q_pts[j], q_pts[(j + 1) % m]);
             if c.max(d).cmplt(lo).any() || c.min(d).cmpgt(hi).any() {
                 continue;
             }
@@ -199,7 +284,21 @@ fn first_crossing(
                 if touch {
                     continue;
                 }
-                return Some(0.5 * (a + b));
+                let (pk, s0, s1) = p.pieces[i];
+                let (qk, t0, t1) = q.pieces[j];
+                let mut budget = CROSSING_BUDGET;
+                if curves_cross(
+                    &lp[pk],
+                    (s0, s1),
+                    &lq[qk],
+                    (t0, t1),
+                    gap,
+                    junctions,
+                    0,
+                    &mut budget,
+                ) {
+                    return Some(0.5 * (a + b));
+                }
             }
         }
     }
@@ -260,10 +359,12 @@ pub(crate) fn validate_loops(loops: &[Vec<Traversal>], gap: f64) -> Result<(), T
             });
         }
     }
-    let polys: Vec<Vec<DVec2>> = loops.iter().map(|l| polyline(l)).collect();
+    let lines: Vec<Polyline> = loops.iter().map(|l| loop_polyline(l)).collect();
+    let polys: Vec<&Vec<DVec2>> = lines.iter().map(|l| &l.points).collect();
+    let at = |k: usize| (&loops[k][..], &lines[k]);
     let junctions: Vec<DVec2> = loops.iter().flatten().map(|t| t.start()).collect();
-    for (li, p) in polys.iter().enumerate() {
-        if let Some(x) = first_crossing(p, p, true, gap, &junctions) {
+    for li in 0..lines.len() {
+        if let Some(x) = first_crossing(at(li), at(li), true, gap, &junctions) {
             return Err(TrimError::SelfIntersecting {
                 loop_index: li,
                 u: x.x,
@@ -272,14 +373,14 @@ pub(crate) fn validate_loops(loops: &[Vec<Traversal>], gap: f64) -> Result<(), T
         }
     }
     for hi in 1..polys.len() {
-        let inside = winding(&polys[0], polys[hi][0]) != 0;
-        if !inside || first_crossing(&polys[0], &polys[hi], false, gap, &junctions).is_some() {
+        let inside = winding(polys[0], polys[hi][0]) != 0;
+        if !inside || first_crossing(at(0), at(hi), false, gap, &junctions).is_some() {
             return Err(TrimError::HoleOutside { loop_index: hi });
         }
         for hj in hi + 1..polys.len() {
-            if first_crossing(&polys[hi], &polys[hj], false, gap, &junctions).is_some()
-                || winding(&polys[hi], polys[hj][0]) != 0
-                || winding(&polys[hj], polys[hi][0]) != 0
+            if first_crossing(at(hi), at(hj), false, gap, &junctions).is_some()
+                || winding(polys[hi], polys[hj][0]) != 0
+                || winding(polys[hj], polys[hi][0]) != 0
             {
                 return Err(TrimError::HolesOverlap {
                     first: hi,
