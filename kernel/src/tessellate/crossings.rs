@@ -15,31 +15,39 @@ use crate::{Error, Result};
 /// shrink by 2^ROUNDS at most.
 const ROUNDS: usize = 40;
 
-/// One boundary chord in a face's uv: its ends, the edge and chord index it is, and the
-/// model vertices at its ends (where it is the edge's first or last).
+/// One boundary chord in a face's uv, as the face's polygon has it: its ends, the edge
+/// and chord index it halves (none on a pole), the model vertices at its ends, and
+/// where it is in its loop's polygon (`pos` of `count`).
 #[derive(Debug, Clone, Copy)]
 struct Chord {
     a: DVec2,
     b: DVec2,
-    edge: usize,
-    k: usize,
+    split: Option<(usize, usize)>,
     ends: [Option<usize>; 2],
+    loop_: usize,
+    pos: usize,
+    count: usize,
 }
+
+/// A point of a face's boundary polygon: its uv, the edge chord it starts (none on a
+/// pole) and the model vertex it is, if any.
+type PolygonPoint = (DVec2, Option<(usize, usize)>, Option<usize>);
 
 fn cross(a: DVec2, b: DVec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
 /// Whether the chords cross or touch (an end of one on the other), apart from chords
-/// that share an end: consecutive chords of an edge, and chords ending at one vertex.
+/// that share an end: neighbours in a polygon, and chords ending at one vertex.
 fn chords_meet(p: &Chord, q: &Chord) -> bool {
-    let consecutive = p.edge == q.edge && p.k.abs_diff(q.k) == 1;
+    let neighbours =
+        p.loop_ == q.loop_ && ((p.pos + 1) % p.count == q.pos || (q.pos + 1) % q.count == p.pos);
     let at_vertex = p
         .ends
         .iter()
         .flatten()
         .any(|v| q.ends.iter().flatten().any(|w| v == w));
-    if consecutive || at_vertex {
+    if neighbours || at_vertex {
         return false;
     }
     let (d1, d2) = (cross(p.b - p.a, q.a - p.a), cross(p.b - p.a, q.b - p.a));
@@ -47,39 +55,55 @@ fn chords_meet(p: &Chord, q: &Chord) -> bool {
     d1 * d2 <= 0.0 && d3 * d4 <= 0.0 && !(d1 == 0.0 && d2 == 0.0)
 }
 
-/// The face's boundary chords in uv, from the current edge samples.
+/// The face's boundary polygons in uv, from the current edge samples, as the face
+/// mesher builds them (each edge use's points but its last: the next use starts there).
 fn face_chords(model: &Model, face: FaceId, edges: &[Option<EdgeSamples>]) -> Result<Vec<Chord>> {
     let f = model.face(face)?;
     let mut out = Vec::new();
-    for &l in std::iter::once(&f.outer).chain(&f.holes) {
+    for (li, &l) in std::iter::once(&f.outer).chain(&f.holes).enumerate() {
+        // per polygon point: uv, the chord it starts (edge, index), its vertex
+        let mut pts: Vec<PolygonPoint> = Vec::new();
         for c in &model.loop_(l)?.coedges {
             let i = c.edge.index();
             let Some(Some(s)) = edges.get(i) else {
                 continue;
             };
             let e = model.edge(c.edge)?;
-            if s.degenerate {
-                continue;
-            }
+            let n = s.params.len();
             let (d0, d1) = c.pcurve.domain();
-            let uv: Vec<DVec2> = s
-                .params
-                .iter()
-                .map(|&t| c.pcurve.point(t.clamp(d0, d1)))
-                .collect::<Result<_>>()?;
-            let last = uv.len() - 2;
-            for k in 0..=last {
-                out.push(Chord {
-                    a: uv[k],
-                    b: uv[k + 1],
-                    edge: i,
-                    k,
-                    ends: [
-                        (k == 0).then_some(e.start.index()),
-                        (k == last).then_some(e.end.index()),
-                    ],
-                });
+            let order: Vec<usize> = if c.reversed {
+                (1..n).rev().collect()
+            } else {
+                (0..n - 1).collect()
+            };
+            for k in order {
+                let uv = c.pcurve.point(s.params[k].clamp(d0, d1))?;
+                let chord = match (s.degenerate, c.reversed) {
+                    (true, _) => None,
+                    (false, false) => Some((i, k)),
+                    (false, true) => Some((i, k - 1)),
+                };
+                let vertex = match (c.reversed, k) {
+                    (false, 0) => Some(e.start.index()),
+                    (true, k) if k == n - 1 => Some(e.end.index()),
+                    _ => None,
+                };
+                pts.push((uv, chord, vertex));
             }
+        }
+        let count = pts.len();
+        for k in 0..count {
+            let (a, split, v0) = pts[k];
+            let (b, _, v1) = pts[(k + 1) % count];
+            out.push(Chord {
+                a,
+                b,
+                split,
+                ends: [v0, v1],
+                loop_: li,
+                pos: k,
+                count,
+            });
         }
     }
     Ok(out)
@@ -139,12 +163,20 @@ impl Model {
                 // the corner
                 for (i, j) in pairs {
                     let (p, q) = (&chords[i], &chords[j]);
-                    let c = if (p.b - p.a).length() >= (q.b - q.a).length() {
-                        p
-                    } else {
-                        q
+                    let longer = (p.b - p.a).length() >= (q.b - q.a).length();
+                    let c = match (p.split, q.split) {
+                        (Some(_), Some(_)) if longer => p,
+                        (Some(_), None) => p,
+                        _ => q,
                     };
-                    split.push((c.edge, c.k, f.index()));
+                    let Some((e, k)) = c.split else {
+                        return Err(Error::Tessellation {
+                            face: f.index(),
+                            why: "two pole segments of its boundary cross in the parameter plane"
+                                .into(),
+                        });
+                    };
+                    split.push((e, k, f.index()));
                 }
             }
             if split.is_empty() {
