@@ -737,6 +737,17 @@ fn a_closed_shell_in_a_surface_model_stays_a_shell_and_is_reported() {
         .any(|x| x.what.contains("encloses a volume") && x.entities == [34]));
 }
 
+/// Every edge's tolerance, in id order.
+fn edge_tolerances(m: &knotwork::topology::Model) -> Vec<f64> {
+    (0..m.counts().1)
+        .map(|e| {
+            m.edge(knotwork::topology::EdgeId::from_index(e))
+                .unwrap()
+                .tolerance
+        })
+        .collect()
+}
+
 #[test]
 fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_files() {
     // the top plane 5e-7 above the circle that bounds it (five times the stated 1e-7):
@@ -761,13 +772,7 @@ fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_file
         (1, &[14u64][..])
     );
     let m = &r.model;
-    let tolerances: Vec<f64> = (0..m.counts().1)
-        .map(|e| {
-            m.edge(knotwork::topology::EdgeId::from_index(e))
-                .unwrap()
-                .tolerance
-        })
-        .collect();
+    let tolerances = edge_tolerances(m);
     let wide: Vec<f64> = tolerances.iter().copied().filter(|&t| t > 1e-7).collect();
     assert_eq!(wide.len(), 1, "{tolerances:?}");
     assert!(wide[0] >= 5e-7 && wide[0] <= 1e-6, "{}", wide[0]);
@@ -782,13 +787,6 @@ fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_file
     let json = knotwork_io::json::model_to_json(m, r.units).unwrap();
     assert!(json.contains("\"tolerance\""));
     let (back, _) = knotwork_io::json::parse_model(&json, "lifted.json").unwrap();
-    let back_tolerances: Vec<f64> = (0..back.counts().1)
-        .map(|e| {
-            back.edge(knotwork::topology::EdgeId::from_index(e))
-                .unwrap()
-                .tolerance
-        })
-        .collect();
-    assert_eq!(back_tolerances, tolerances);
+    assert_eq!(edge_tolerances(&back), tolerances);
     assert_eq!(back.counts(), m.counts());
 }

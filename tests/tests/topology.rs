@@ -259,26 +259,33 @@ fn bad_trim_loops_get_typed_errors() {
     assert!(matches!(e, TrimError::HolesOverlap { .. }), "{e}");
 }
 
-#[test]
-fn pcurves_must_follow_their_edges() {
-    let mut m = model();
-    let s = plane_surface(&mut m);
-    // the 3D edge is the circle lifted by 0.01 off the plane: the pcurve disagrees
+/// A round hole of radius 1 about (5, 5) in the plane z = 0 whose 3D edge is its pcurve
+/// lifted `lift_by` off the plane: its edge and loop.
+fn lifted_hole(m: &mut Model, lift_by: f64) -> (EdgeId, LoopId) {
     let pc = circle2(DVec2::new(5.0, 5.0), 1.0, true);
     let off = lift(&pc)
-        .map_points(|p| p + DVec3::new(0.0, 0.0, 0.01))
+        .map_points(|p| p + DVec3::new(0.0, 0.0, lift_by))
         .unwrap();
     let (a, b) = pc.domain();
     let va = m.add_vertex(off.point(a).unwrap()).unwrap();
     let cid = m.add_curve(CurveGeom::Nurbs(off));
     let e = m.add_edge(cid, (a, b), va, va).unwrap();
-    let hole = m
+    let l = m
         .add_loop(vec![Coedge {
             edge: e,
             reversed: false,
             pcurve: pc.into(),
         }])
         .unwrap();
+    (e, l)
+}
+
+#[test]
+fn pcurves_must_follow_their_edges() {
+    let mut m = model();
+    let s = plane_surface(&mut m);
+    // the 3D edge is the circle lifted by 0.01 off the plane: the pcurve disagrees
+    let (_, hole) = lifted_hole(&mut m, 0.01);
     let outer = add_loop(&mut m, &square(0.0, 10.0, true));
     match m.add_face(s, outer, vec![hole], false).unwrap_err() {
         Error::Trim(TrimError::PcurveMismatch {
@@ -804,27 +811,9 @@ fn a_box_far_from_the_origin_keeps_its_volume_to_rounding() {
 fn an_edge_with_a_tolerance_of_its_own_may_lie_off_its_face_by_that_much_and_no_more() {
     // a hole whose edge is its pcurve lifted 3e-7 off the plane (three model
     // tolerances), in a square whose edges lie on it
-    let hole = |m: &mut Model, lift_by: f64| {
-        let pc = circle2(DVec2::new(5.0, 5.0), 1.0, true);
-        let off = lift(&pc)
-            .map_points(|p| p + DVec3::new(0.0, 0.0, lift_by))
-            .unwrap();
-        let (a, b) = pc.domain();
-        let va = m.add_vertex(off.point(a).unwrap()).unwrap();
-        let cid = m.add_curve(CurveGeom::Nurbs(off));
-        let e = m.add_edge(cid, (a, b), va, va).unwrap();
-        let l = m
-            .add_loop(vec![Coedge {
-                edge: e,
-                reversed: false,
-                pcurve: pc.into(),
-            }])
-            .unwrap();
-        (e, l)
-    };
     let mut m = model();
     let s = plane_surface(&mut m);
-    let (e, l) = hole(&mut m, 3e-7);
+    let (e, l) = lifted_hole(&mut m, 3e-7);
     assert_eq!(m.edge(e).unwrap().tolerance, 1e-7);
     let outer = add_loop(&mut m, &square(0.0, 10.0, true));
     assert!(matches!(
@@ -848,7 +837,7 @@ fn an_edge_with_a_tolerance_of_its_own_may_lie_off_its_face_by_that_much_and_no_
     for c in &m.loop_(outer).unwrap().coedges {
         assert_eq!(m.edge(c.edge).unwrap().tolerance, 1e-7);
     }
-    let (_, far) = hole(&mut m, 5e-7);
+    let (_, far) = lifted_hole(&mut m, 5e-7);
     let outer2 = add_loop(&mut m, &square(0.0, 10.0, true));
     assert!(matches!(
         m.add_face(s, outer2, vec![far], false),

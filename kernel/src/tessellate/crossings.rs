@@ -33,10 +33,6 @@ struct Chord {
 /// pole) and the model vertex it is, if any.
 type PolygonPoint = (DVec2, Option<(usize, usize)>, Option<usize>);
 
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
 /// Whether the chords cross or touch (an end of one on the other), apart from chords
 /// that share an end: neighbours in a polygon, and chords ending at one vertex.
 fn chords_meet(p: &Chord, q: &Chord) -> bool {
@@ -50,8 +46,14 @@ fn chords_meet(p: &Chord, q: &Chord) -> bool {
     if neighbours || at_vertex {
         return false;
     }
-    let (d1, d2) = (cross(p.b - p.a, q.a - p.a), cross(p.b - p.a, q.b - p.a));
-    let (d3, d4) = (cross(q.b - q.a, p.a - q.a), cross(q.b - q.a, p.b - q.a));
+    let (d1, d2) = (
+        (p.b - p.a).perp_dot(q.a - p.a),
+        (p.b - p.a).perp_dot(q.b - p.a),
+    );
+    let (d3, d4) = (
+        (q.b - q.a).perp_dot(p.a - q.a),
+        (q.b - q.a).perp_dot(p.b - q.a),
+    );
     d1 * d2 <= 0.0 && d3 * d4 <= 0.0 && !(d1 == 0.0 && d2 == 0.0)
 }
 
@@ -71,12 +73,7 @@ fn face_chords(model: &Model, face: FaceId, edges: &[Option<EdgeSamples>]) -> Re
             let e = model.edge(c.edge)?;
             let n = s.params.len();
             let (d0, d1) = c.pcurve.domain();
-            let order: Vec<usize> = if c.reversed {
-                (1..n).rev().collect()
-            } else {
-                (0..n - 1).collect()
-            };
-            for k in order {
+            for k in s.use_order(c.reversed) {
                 let uv = c.pcurve.point(s.params[k].clamp(d0, d1))?;
                 let chord = match (s.degenerate, c.reversed) {
                     (true, _) => None,

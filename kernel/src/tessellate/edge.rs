@@ -66,6 +66,15 @@ pub(super) struct EdgeSamples {
     pub degenerate: bool,
 }
 
+impl EdgeSamples {
+    /// The indices of the samples a loop takes from this edge, in the loop's direction:
+    /// all but the last it reaches, where the next edge use starts.
+    pub fn use_order(&self, reversed: bool) -> impl Iterator<Item = usize> {
+        let n = self.params.len();
+        (0..n - 1).map(move |k| if reversed { n - 1 - k } else { k })
+    }
+}
+
 fn breakpoints(curve: &CurveGeom, (a, b): (f64, f64)) -> Vec<f64> {
     let mut cuts = vec![a];
     if let CurveGeom::Nurbs(c) = curve {

@@ -250,14 +250,8 @@ fn boundary(
             let (Some(Some(s)), Some(g)) = (edges.get(i), ids.get(i)) else {
                 return Err(err(face, format!("edge {i} was not discretized")));
             };
-            let n = s.params.len();
             let (d0, d1) = c.pcurve.domain();
-            let order: Vec<usize> = if c.reversed {
-                (1..n).rev().collect()
-            } else {
-                (0..n - 1).collect()
-            };
-            for k in order {
+            for k in s.use_order(c.reversed) {
                 poly.push(BoundaryPoint {
                     uv: c.pcurve.point(s.params[k].clamp(d0, d1))?,
                     global: g[k],
@@ -826,10 +820,9 @@ fn refine(
     o: &MeshOptions,
     face: FaceId,
 ) -> Result<RefineWork> {
+    // a triangle (or edge) no longer than this is within it too, whatever the surface
+    // does: each of its points is within its size of a corner on the surface
     let tol = o.tolerance.get() * REFINE_SHARE;
-    // a triangle (or edge) no longer than this is within the tolerance whatever the
-    // surface does: each of its points is within its size of a corner on the surface
-    let small = o.tolerance.get() * REFINE_SHARE;
     // normals are unit: compare cosines instead of angles
     let cos_max = o.angle.cos();
     let area: f64 = cdt
@@ -845,7 +838,7 @@ fn refine(
         + POINTS_PER_SQUARE_TOLERANCE * area / (o.tolerance.get() * o.tolerance.get()))
     .min(MAX_FACE_POINTS as f64) as usize;
     let mut work = RefineWork {
-        budget: budget - start.min(budget),
+        budget: budget.saturating_sub(start),
         ..RefineWork::default()
     };
     let mut good_tri: IdSet<[u32; 3]> = IdSet::default();
@@ -885,7 +878,7 @@ fn refine(
                 }
                 let (ia, ib) = (a as usize, b as usize);
                 let cos = vx.normals[ia].dot(vx.normals[ib]);
-                if (vx.points[ia] - vx.points[ib]).length() <= small {
+                if (vx.points[ia] - vx.points[ib]).length() <= tol {
                     edge_waived |= cos < cos_max;
                     good_edge.insert(ek);
                     continue;
@@ -939,7 +932,7 @@ fn refine(
             let facing = (pb - pa).cross(pc - pa).dot(s.normal) * if flip { -1.0 } else { 1.0 };
             let folded = facing <= 0.0;
             let bad = dev > tol || cos < cos_max || folded;
-            if bad && !folded && size <= small {
+            if bad && !folded && size <= tol {
                 // below the tolerance in size: splitting further cannot help the normals
                 // meet, and the distance is met already (a folded triangle is split
                 // whatever its size: it would overlap its neighbours)

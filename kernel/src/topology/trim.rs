@@ -91,17 +91,7 @@ impl Traversal<'_> {
         }
         p
     }
-    /// Polyline points, start included, end excluded.
-    fn polyline(&self, out: &mut Vec<DVec2>) {
-        let mut params = Vec::new();
-        self.polyline_params(&mut params);
-        out.extend(
-            params
-                .iter()
-                .map(|&t| self.curve.point(t).unwrap_or(DVec2::NAN)),
-        );
-    }
-    /// The parameters of [`Traversal::polyline`]'s points.
+    /// The parameters of its polyline's points, start included, end excluded.
     fn polyline_params(&self, out: &mut Vec<f64>) {
         for (s, e) in self.pieces() {
             for k in 0..POLYLINE_SAMPLES {
@@ -144,24 +134,12 @@ pub fn loop_signed_area(coedges: &[PcurveUse]) -> f64 {
         .sum()
 }
 
-fn polyline(loop_: &[Traversal]) -> Vec<DVec2> {
-    let mut out = Vec::new();
-    for t in loop_ {
-        t.polyline(&mut out);
-    }
-    out
-}
-
-fn cross(a: DVec2, b: DVec2) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
 /// Whether segments ab and cd cross: an end on the other segment's line counts on its
 /// non-positive side, so a polyline crossing through a vertex of another is counted
 /// once, at one of the two segments that meet there.
 fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
-    let (d1, d2) = (cross(b - a, c - a), cross(b - a, d - a));
-    let (d3, d4) = (cross(d - c, a - c), cross(d - c, b - c));
+    let (d1, d2) = ((b - a).perp_dot(c - a), (b - a).perp_dot(d - a));
+    let (d3, d4) = ((d - c).perp_dot(a - c), (d - c).perp_dot(b - c));
     (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
 }
 
@@ -188,8 +166,9 @@ struct Polyline {
 fn loop_polyline(loop_: &[Traversal]) -> Polyline {
     let mut points = Vec::new();
     let mut pieces = Vec::new();
+    let mut params = Vec::new();
     for (k, t) in loop_.iter().enumerate() {
-        let mut params = Vec::new();
+        params.clear();
         t.polyline_params(&mut params);
         for &u in &params {
             points.push(t.curve.point(u).unwrap_or(DVec2::NAN));
@@ -312,10 +291,10 @@ fn winding(poly: &[DVec2], p: DVec2) -> i32 {
     for i in 0..n {
         let (a, b) = (poly[i], poly[(i + 1) % n]);
         if a.y <= p.y {
-            if b.y > p.y && cross(b - a, p - a) > 0.0 {
+            if b.y > p.y && (b - a).perp_dot(p - a) > 0.0 {
                 w += 1;
             }
-        } else if b.y <= p.y && cross(b - a, p - a) < 0.0 {
+        } else if b.y <= p.y && (b - a).perp_dot(p - a) < 0.0 {
             w -= 1;
         }
     }
@@ -402,7 +381,7 @@ pub enum Classification {
 /// Classifies `p` against loops (outer first, then holes) by winding numbers of their
 /// polylines: inside the outer loop and outside every hole is inside the face.
 pub(crate) fn classify(loops: &[Vec<Traversal>], p: DVec2) -> Classification {
-    let mut polys = loops.iter().map(|l| polyline(l));
+    let mut polys = loops.iter().map(|l| loop_polyline(l).points);
     let Some(outer) = polys.next() else {
         return Classification::Outside;
     };
