@@ -1,14 +1,15 @@
 //! Faces that Booleans make and meshers choke on: corners of zero angle (boundary
 //! curves tangent at a vertex), loops that touch themselves, holes nearly touching the
-//! outer loop, slivers a tolerance wide. Each is meshed within the tolerance, closed
-//! where the face is, and within the tessellator's budget.
+//! outer loop, slivers a tolerance wide, and whole Boolean results built in the kernel
+//! (Viviani's window, Steinmetz's bicylinder). Each is meshed within the tolerance,
+//! closed where the face is, and within the tessellator's budget.
 
 use knotwork::geometry::{circle, Frame, Plane};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve2;
 use knotwork::tessellate::{MeshOptions, MeshReport};
 use knotwork::topology::{
-    Coedge, CurveGeom, CurveOnSurface, FaceId, LoopId, Model, Pcurve, SurfaceGeom,
+    Coedge, CurveGeom, CurveOnSurface, FaceId, LoopId, Model, Pcurve, SurfaceGeom, VertexId,
 };
 use std::f64::consts::PI;
 
@@ -294,4 +295,283 @@ proptest::proptest! {
             }
         }
     }
+}
+
+/// A pcurve `(u(t), v(t))` over `range` fitted within 1e-12 (the parameter is the edge's
+/// own, as a pcurve's must be), from the formula and its derivative.
+fn fitted_pcurve(f: impl Fn(f64) -> DVec2, df: impl Fn(f64) -> DVec2, range: (f64, f64)) -> Pcurve {
+    let (c, fit) = knotwork::construct::approximate_curve(
+        |t| f(t).extend(0.0),
+        |t| df(t).extend(0.0),
+        range,
+        Tolerance::new(1e-12).unwrap(),
+    )
+    .unwrap();
+    assert!(fit.max_error <= 1e-12, "{fit:?}");
+    let pts = c.control_points().iter().map(|p| p.truncate()).collect();
+    NurbsCurve2::new(c.degree(), c.knots().as_slice().to_vec(), pts, None)
+        .unwrap()
+        .into()
+}
+
+fn line_pcurve(origin: DVec2, direction: DVec2, range: (f64, f64)) -> Pcurve {
+    Pcurve::Line {
+        origin,
+        direction,
+        domain: range,
+    }
+}
+
+/// One use of an edge by a face: which edge, whether the loop runs it backwards, its
+/// pcurve on that face's surface.
+type Use = (knotwork::topology::EdgeId, bool, Pcurve);
+
+/// The solid of one closed shell of single-loop faces, checked closed and valid; its
+/// area and volume against the closed forms to 1e-9, and its mesh closed and within the
+/// tolerance at each tolerance, the face meshes within their budgets.
+fn check_built_solid(m: &mut Model, faces: Vec<(SurfaceGeom, Vec<Use>)>, area: f64, volume: f64) {
+    let mut ids = Vec::new();
+    for (surface, uses) in faces {
+        let coedges = uses
+            .into_iter()
+            .map(|(edge, reversed, pcurve)| Coedge {
+                edge,
+                reversed,
+                pcurve,
+            })
+            .collect();
+        let l = m.add_loop(coedges).unwrap();
+        let s = m.add_surface(surface);
+        ids.push(m.add_face(s, l, vec![], false).unwrap());
+    }
+    let shell = m.add_shell(ids.clone()).unwrap();
+    assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
+    let a: f64 = ids.iter().map(|&f| m.face_area(f).unwrap()).sum();
+    let v = m.shell_volume(shell).unwrap();
+    assert!((a - area).abs() <= 1e-9 * area, "area {a} vs {area}");
+    assert!(
+        (v - volume).abs() <= 1e-9 * volume,
+        "volume {v} vs {volume}"
+    );
+    for tol in [0.1, 0.01, 0.001] {
+        let mesh = m
+            .tessellate(&ids, &MeshOptions::new(tol, 0.5).unwrap())
+            .unwrap_or_else(|e| panic!("{tol}: {e}"));
+        let r = mesh.report(m).unwrap();
+        assert!(r.max_deviation <= tol, "{tol}: {r:?}");
+        assert_eq!((r.edges_used_once, r.edges_used_more), (0, 0), "{tol}");
+        assert!(
+            (r.volume - volume).abs() <= tol * area,
+            "{tol}: mesh volume {} vs {volume}",
+            r.volume
+        );
+        for f in &mesh.faces {
+            assert!(f.work.passes <= 48 && f.work.inserted <= f.work.budget);
+            assert_eq!(f.work.unmet, 0, "{tol}: {:?}", f.work);
+        }
+    }
+}
+
+#[test]
+fn viviani_window_built_in_the_kernel_is_valid_exact_and_meshes_closed() {
+    // The sphere of radius 2 about the origin within the cylinder of radius 1 about the
+    // line x = 1, y = 0. Viviani's curve (2 cos^2 s, sin 2s, 2 sin s) bounds it: a figure
+    // eight through both poles with its double point D = (2, 0, 0), where sphere and
+    // cylinder touch. With the sphere's x axis along -x, the curve's four arcs are straight
+    // in the sphere's (longitude, latitude) plane, and the window is |u - pi| <= |v|:
+    // two triangles whose top and bottom sides are the poles. On the cylinder the arcs
+    // are v = +-2 sin(u / 2), a lens from D to D round the cylinder.
+    let mut m = model();
+    let h = std::f64::consts::FRAC_PI_2;
+    let sphere = SurfaceGeom::Sphere(
+        knotwork::geometry::Sphere::new(Frame::new(DVec3::ZERO, DVec3::Z, -DVec3::X).unwrap(), 2.0)
+            .unwrap(),
+    );
+    let cylinder = SurfaceGeom::Cylinder(
+        knotwork::geometry::Cylinder::new(Frame::new(DVec3::X, DVec3::Z, DVec3::X).unwrap(), 1.0)
+            .unwrap(),
+    );
+    let d = m.add_vertex(DVec3::new(2.0, 0.0, 0.0)).unwrap();
+    let n = m.add_vertex(DVec3::new(0.0, 0.0, 2.0)).unwrap();
+    let s = m.add_vertex(DVec3::new(0.0, 0.0, -2.0)).unwrap();
+    // each arc: its s range, ends, sphere pcurve (a line in s), cylinder u offset
+    let arcs = [
+        (
+            (0.0, h),
+            d,
+            n,
+            DVec2::new(PI, 0.0),
+            DVec2::new(1.0, 1.0),
+            0.0,
+        ),
+        (
+            (h, PI),
+            n,
+            d,
+            DVec2::new(0.0, PI),
+            DVec2::new(1.0, -1.0),
+            0.0,
+        ),
+        (
+            (PI, 3.0 * h),
+            d,
+            s,
+            DVec2::new(0.0, PI),
+            DVec2::new(1.0, -1.0),
+            -2.0 * PI,
+        ),
+        (
+            (3.0 * h, 2.0 * PI),
+            s,
+            d,
+            DVec2::new(-PI, -2.0 * PI),
+            DVec2::new(1.0, 1.0),
+            -2.0 * PI,
+        ),
+    ];
+    let mut on_sphere = Vec::new();
+    let mut on_cylinder = Vec::new();
+    let mut edges = Vec::new();
+    for &(range, a, b, o, dir, shift) in &arcs {
+        let pc = line_pcurve(o, dir, range);
+        let c = m.add_curve(CurveGeom::OnSurface(Box::new(CurveOnSurface {
+            surface: sphere.clone(),
+            pcurve: pc.clone(),
+        })));
+        edges.push(m.add_edge(c, range, a, b).unwrap());
+        on_sphere.push(pc);
+        on_cylinder.push(fitted_pcurve(
+            |t| DVec2::new(2.0 * t + shift, 2.0 * t.sin()),
+            |t| DVec2::new(2.0, 2.0 * t.cos()),
+            range,
+        ));
+    }
+    // a pole: the degenerate edge along v = +-pi/2, from u0 to u1 (t = +-u)
+    let mut pole = |at: VertexId, v: f64, (u0, u1): (f64, f64)| -> Use {
+        let sign = (u1 - u0).signum();
+        let u = (sign * u0, sign * u1);
+        let pc = line_pcurve(DVec2::new(0.0, v), DVec2::new(sign, 0.0), u);
+        let c = m.add_curve(CurveGeom::OnSurface(Box::new(CurveOnSurface {
+            surface: sphere.clone(),
+            pcurve: pc.clone(),
+        })));
+        (m.add_edge(c, u, at, at).unwrap(), false, pc)
+    };
+    let north = pole(n, h, (3.0 * h, h));
+    let south = pole(s, -h, (h, 3.0 * h));
+    let use_of = |k: usize, reversed: bool, pcurves: &[Pcurve]| -> Use {
+        (edges[k], reversed, pcurves[k].clone())
+    };
+    let faces = vec![
+        (
+            sphere.clone(),
+            vec![
+                use_of(0, false, &on_sphere),
+                north,
+                use_of(1, false, &on_sphere),
+            ],
+        ),
+        (
+            sphere.clone(),
+            vec![
+                use_of(3, true, &on_sphere),
+                south,
+                use_of(2, true, &on_sphere),
+            ],
+        ),
+        (
+            cylinder,
+            vec![
+                use_of(2, false, &on_cylinder),
+                use_of(3, false, &on_cylinder),
+                use_of(1, true, &on_cylinder),
+                use_of(0, true, &on_cylinder),
+            ],
+        ),
+    ];
+    check_built_solid(&mut m, faces, 8.0 * PI, 16.0 * (3.0 * PI - 4.0) / 9.0);
+}
+
+#[test]
+fn steinmetz_bicylinder_built_in_the_kernel_is_valid_exact_and_meshes_closed() {
+    // The common part of the cylinders x^2 + z^2 <= 1 (A) and y^2 + z^2 <= 1 (B): four
+    // faces, two on each cylinder, bounded by the half ellipses y = +-x through the
+    // points (0, 0, +-1) where all four faces meet with one tangent plane. Each face is a
+    // lens between v = cos t and v = -cos t in its cylinder's (angle, height) plane.
+    let mut m = model();
+    let top = m.add_vertex(DVec3::Z).unwrap();
+    let bottom = m.add_vertex(-DVec3::Z).unwrap();
+    let ellipse = |normal: DVec3, x: DVec3| {
+        CurveGeom::Ellipse(
+            knotwork::geometry::Ellipse::new(
+                Frame::new(DVec3::ZERO, normal, x).unwrap(),
+                2f64.sqrt(),
+                1.0,
+            )
+            .unwrap(),
+        )
+    };
+    // (cos t, cos t, sin t) and (cos t, -cos t, sin t)
+    let e1 = m.add_curve(ellipse(
+        DVec3::new(1.0, -1.0, 0.0),
+        DVec3::new(1.0, 1.0, 0.0),
+    ));
+    let e2 = m.add_curve(ellipse(
+        DVec3::new(-1.0, -1.0, 0.0),
+        DVec3::new(1.0, -1.0, 0.0),
+    ));
+    let h = std::f64::consts::FRAC_PI_2;
+    let (near, far) = ((-h, h), (h, 3.0 * h));
+    // x > 0 halves from the bottom to the top, x < 0 halves from the top to the bottom
+    let e1a = m.add_edge(e1, near, bottom, top).unwrap();
+    let e1b = m.add_edge(e1, far, top, bottom).unwrap();
+    let e2a = m.add_edge(e2, near, bottom, top).unwrap();
+    let e2b = m.add_edge(e2, far, top, bottom).unwrap();
+    let cylinder = |axis: DVec3, x: DVec3| {
+        SurfaceGeom::Cylinder(
+            knotwork::geometry::Cylinder::new(Frame::new(DVec3::ZERO, axis, x).unwrap(), 1.0)
+                .unwrap(),
+        )
+    };
+    // the pcurve (u0 + rate t, sign cos t), fitted
+    let pc = |u0: f64, rate: f64, sign: f64, range: (f64, f64)| {
+        fitted_pcurve(
+            move |t| DVec2::new(u0 + rate * t, sign * t.cos()),
+            move |t| DVec2::new(rate, -sign * t.sin()),
+            range,
+        )
+    };
+    // each face's frame puts it at u in [pi/2, 3 pi/2]; its loop runs the lower side
+    // left to right, then the upper side back
+    let faces = vec![
+        (
+            cylinder(DVec3::Y, -DVec3::X), // A, x > 0: (-cos u, v, sin u)
+            vec![
+                (e2a, true, pc(PI, -1.0, -1.0, near)),
+                (e1a, false, pc(PI, -1.0, 1.0, near)),
+            ],
+        ),
+        (
+            cylinder(DVec3::Y, DVec3::X), // A, x < 0: (cos u, v, -sin u)
+            vec![
+                (e1b, true, pc(2.0 * PI, -1.0, 1.0, far)),
+                (e2b, false, pc(2.0 * PI, -1.0, -1.0, far)),
+            ],
+        ),
+        (
+            cylinder(DVec3::X, -DVec3::Y), // B, y > 0: (v, -cos u, -sin u)
+            vec![
+                (e2b, true, pc(2.0 * PI, -1.0, 1.0, far)),
+                (e1a, true, pc(PI, 1.0, 1.0, near)),
+            ],
+        ),
+        (
+            cylinder(DVec3::X, DVec3::Y), // B, y < 0: (v, cos u, sin u)
+            vec![
+                (e1b, false, pc(0.0, 1.0, 1.0, far)),
+                (e2a, false, pc(PI, -1.0, 1.0, near)),
+            ],
+        ),
+    ];
+    check_built_solid(&mut m, faces, 16.0, 16.0 / 3.0);
 }

@@ -5,6 +5,7 @@ mod control_point;
 mod quadrature;
 mod sample;
 mod solve;
+mod sweep;
 mod tolerance;
 
 pub use binomial::binomial;
@@ -12,6 +13,7 @@ pub use control_point::{ControlPoint, Homogeneous};
 pub use quadrature::gauss_legendre;
 pub use sample::sample_param;
 pub use solve::solve_dense;
+pub use sweep::overlapping_boxes;
 pub use tolerance::Tolerance;
 
 pub use glam::{DVec2, DVec3, DVec4};

@@ -106,29 +106,18 @@ fn face_chords(model: &Model, face: FaceId, edges: &[Option<EdgeSamples>]) -> Re
     Ok(out)
 }
 
-/// The chords of the face that meet another (sweep over u).
+/// The chords of the face that meet another.
 fn meeting(chords: &[Chord]) -> Vec<(usize, usize)> {
-    let mut order: Vec<usize> = (0..chords.len()).collect();
-    let lo = |c: &Chord| c.a.x.min(c.b.x);
-    let hi = |c: &Chord| c.a.x.max(c.b.x);
-    order.sort_by(|&x, &y| lo(&chords[x]).total_cmp(&lo(&chords[y])));
-    let mut active: Vec<usize> = Vec::new();
+    let boxes: Vec<(DVec2, DVec2)> = chords
+        .iter()
+        .map(|c| (c.a.min(c.b), c.a.max(c.b)))
+        .collect();
     let mut out = Vec::new();
-    for &i in &order {
-        let c = &chords[i];
-        let x = lo(c);
-        active.retain(|&j| hi(&chords[j]) >= x);
-        for &j in &active {
-            let d = &chords[j];
-            if c.a.y.max(c.b.y) < d.a.y.min(d.b.y) || d.a.y.max(d.b.y) < c.a.y.min(c.b.y) {
-                continue;
-            }
-            if chords_meet(c, d) {
-                out.push((i, j));
-            }
+    crate::math::overlapping_boxes(&boxes, |i, j| {
+        if chords_meet(&chords[i], &chords[j]) {
+            out.push((i, j));
         }
-        active.push(i);
-    }
+    });
     out
 }
 

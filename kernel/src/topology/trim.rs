@@ -245,39 +245,53 @@ fn first_crossing(
 ) -> Option<DVec2> {
     let (p_pts, q_pts) = (&p.points, &q.points);
     let (n, m) = (p_pts.len(), q_pts.len());
-    for i in 0..n {
+    let segment_box = |pts: &[DVec2], i: usize| {
+        let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+        (a.min(b), a.max(b))
+    };
+    // p's segments, then q's unless it is p; pairs (i of p, j of q) in the order of the
+    // segments, so the crossing reported is the first along p
+    let mut boxes: Vec<(DVec2, DVec2)> = (0..n).map(|i| segment_box(p_pts, i)).collect();
+    if !same {
+        boxes.extend((0..m).map(|j| segment_box(q_pts, j)));
+    }
+    let mut pairs = Vec::new();
+    crate::math::overlapping_boxes(&boxes, |x, y| {
+        if same {
+            pairs.push((x, y));
+            pairs.push((y, x));
+        } else if y < n && x >= n {
+            pairs.push((y, x - n));
+        }
+    });
+    pairs.sort_unstable();
+    for (i, j) in pairs {
+        if same && ((j + 1) % m == i || (i + 1) % n == j) {
+            continue;
+        }
         let (a, b) = (p_pts[i], p_pts[(i + 1) % n]);
-        let (lo, hi) = (a.min(b), a.max(b));
-        for j in 0..m {
-            if same && (j == i || (j + 1) % m == i || (i + 1) % n == j) {
+        let (c, d) = (q_pts[j], q_pts[(j + 1) % m]);
+        if segments_cross(a, b, c, d) {
+            let touch = junctions.iter().any(|&j| {
+                point_segment_distance(j, a, b) <= gap && point_segment_distance(j, c, d) <= gap
+            });
+            if touch {
                 continue;
             }
-            let (c, d) = (q_pts[j], q_pts[(j + 1) % m]);
-            if c.max(d).cmplt(lo).any() || c.min(d).cmpgt(hi).any() {
-                continue;
-            }
-            if segments_cross(a, b, c, d) {
-                let touch = junctions.iter().any(|&j| {
-                    point_segment_distance(j, a, b) <= gap && point_segment_distance(j, c, d) <= gap
-                });
-                if touch {
-                    continue;
-                }
-                let (pk, s0, s1) = p.pieces[i];
-                let (qk, t0, t1) = q.pieces[j];
-                let mut budget = CROSSING_BUDGET;
-                if curves_cross(
-                    &lp[pk],
-                    (s0, s1),
-                    &lq[qk],
-                    (t0, t1),
-                    gap,
-                    junctions,
-                    0,
-                    &mut budget,
-                ) {
-                    return Some(0.5 * (a + b));
-                }
+            let (pk, s0, s1) = p.pieces[i];
+            let (qk, t0, t1) = q.pieces[j];
+            let mut budget = CROSSING_BUDGET;
+            if curves_cross(
+                &lp[pk],
+                (s0, s1),
+                &lq[qk],
+                (t0, t1),
+                gap,
+                junctions,
+                0,
+                &mut budget,
+            ) {
+                return Some(0.5 * (a + b));
             }
         }
     }
