@@ -65,6 +65,13 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
     };
     let waived = faces_where(|w| w.angle_waived > 0);
     let unmet = faces_where(|w| w.unmet > 0);
+    // faces whose edges or vertices are looser than the tolerance asked for
+    let widened: Vec<(usize, f64)> = mesh
+        .faces
+        .iter()
+        .filter(|f| f.tolerance > options.tolerance.get())
+        .map(|f| (f.face.index(), f.tolerance))
+        .collect();
     if a.json {
         let doc = json!({
             "input": l.name,
@@ -73,6 +80,7 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
             "triangles": r.triangles,
             "vertices": r.vertices,
             "max_deviation": r.max_deviation,
+            "max_tolerance_ratio": r.max_tolerance_ratio,
             "edges_used_once": r.edges_used_once,
             "edges_used_more": r.edges_used_more,
             "area": r.area,
@@ -80,6 +88,10 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
             "seconds": seconds,
             "angle_waived_faces": waived,
             "unmet_faces": unmet,
+            "widened_faces": widened
+                .iter()
+                .map(|&(face, tolerance)| json!({"face": face, "tolerance": tolerance}))
+                .collect::<Vec<_>>(),
         });
         print(&format!("{doc:#}\n"));
     } else {
@@ -101,6 +113,14 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
                 list(&waived)
             );
         }
+        if !widened.is_empty() {
+            let ids: Vec<usize> = widened.iter().map(|w| w.0).collect();
+            let widest = widened.iter().map(|w| w.1).fold(0.0, f64::max);
+            notes += &format!(
+                "  next to edges with tolerances of their own, within the tolerance plus theirs (up to {widest:.3e}) on faces {}\n",
+                list(&ids)
+            );
+        }
         if !unmet.is_empty() {
             notes += &format!(
                 "  best effort: faces {} are not within the tolerances\n",
@@ -116,8 +136,10 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
             seconds,
             r.max_deviation,
             a.tolerance,
-            if r.max_deviation > a.tolerance {
+            if r.max_tolerance_ratio > 1.0 {
                 ", above it"
+            } else if r.max_deviation > a.tolerance {
+                ", above it only where edges have wider tolerances"
             } else {
                 ""
             },

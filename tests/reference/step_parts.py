@@ -68,7 +68,7 @@ def parts():
     # and a cylinder of radius 1 through its centre, tangent inside it, their section
     # edges meeting at a double point), crossing cylinders of equal radii (section
     # ellipses crossing where the surfaces are tangent), a sphere less a box through its
-    # pole
+    # pole, two spheres fused
     sphere2 = cq.Solid.makeSphere(2.0, angleDegrees1=-90, angleDegrees2=90)
     out["viviani"] = cq.Workplane().add(sphere2.intersect(cq.Solid.makeCylinder(1.0, 6.0, pnt=cq.Vector(1, 0, -3))))
     out["crossing_cylinders"] = cq.Workplane().add(
@@ -80,6 +80,9 @@ def parts():
         .fuse(cq.Solid.makeCylinder(1.0, 4.0, pnt=cq.Vector(0, -2, 0), dir=cq.Vector(0, 1, 0)))
     )
     out["sphere_box_cut"] = cq.Workplane().sphere(3).cut(cq.Workplane().box(2, 2, 8).translate((0.5, 0.5, 2)))
+    # the union of two spheres: OCCT writes the smaller sphere's face, less its cap, as a
+    # vertex loop at its pole beside the section circle
+    out["sphere_union"] = cq.Workplane().sphere(3).union(cq.Workplane().sphere(2).translate((3.5, 0.5, 0.3)))
     shapes = {k: v.val() for k, v in out.items()}
     # an assembly: a plate and one pin part placed twice (moved, and turned about y)
     box = cq.Workplane().box(10, 10, 2)

@@ -48,17 +48,22 @@ fn segment(a: DVec2, b: DVec2) -> NurbsCurve2 {
 }
 
 /// One loop of pcurves on `surface`, each an edge on its image `S(c(t))`, consecutive
-/// ones sharing their vertex (pcurves starting at one point share one vertex).
+/// ones sharing their vertex (pcurves starting within the model's tolerance of one
+/// point in space share one vertex).
 fn add_loop(m: &mut Model, surface: &SurfaceGeom, pcurves: &[NurbsCurve2]) -> LoopId {
-    let mut vertices: Vec<knotwork::topology::VertexId> = Vec::new();
-    let mut at: Vec<(DVec2, knotwork::topology::VertexId)> = Vec::new();
+    let mut vertices: Vec<VertexId> = Vec::new();
+    let mut at: Vec<(DVec3, VertexId)> = Vec::new();
     for pc in pcurves {
         let uv = pc.point(pc.domain().0).unwrap();
-        let v = match at.iter().find(|(p, _)| (*p - uv).length() < 1e-12) {
+        let p = surface.point(uv.x, uv.y).unwrap();
+        let v = match at
+            .iter()
+            .find(|(q, _)| (*q - p).length() <= m.tolerance().get())
+        {
             Some(&(_, v)) => v,
             None => {
-                let v = m.add_vertex(surface.point(uv.x, uv.y).unwrap()).unwrap();
-                at.push((uv, v));
+                let v = m.add_vertex(p).unwrap();
+                at.push((p, v));
                 v
             }
         };
@@ -181,12 +186,52 @@ fn a_sliver_one_tolerance_wide_meshes_within_it() {
     mesh_within(&m, f, &[1e-3, 1e-4], 1);
 }
 
+#[test]
+fn a_vertex_whose_pcurve_ends_zigzag_a_hair_apart_meshes_within_the_tolerance() {
+    // A triangle whose corner at (1, 1) is one vertex reached by three pcurves that
+    // disagree by 1e-8 (a short edge from the vertex to itself between them), as exporters
+    // write them: the chord leaving the corner passes just under it and crosses the one
+    // arriving, 1e-8 from the vertex.
+    let mut m = model();
+    let (eps, delta) = (1e-9, 1e-8);
+    let corner = DVec2::ONE;
+    let off = corner - DVec2::new(eps, delta);
+    let sides = vec![
+        segment(DVec2::ZERO, corner),
+        segment(corner, off),
+        segment(off, DVec2::new(0.0, off.y)),
+        segment(DVec2::new(0.0, off.y), DVec2::ZERO),
+    ];
+    let f = face(&mut m, plane(), &[sides]);
+    let l = m.face(f).unwrap().outer;
+    let c = &m.loop_(l).unwrap().coedges[1];
+    let short = m.edge(c.edge).unwrap();
+    assert_eq!(
+        short.start, short.end,
+        "the short edge runs from the corner to itself"
+    );
+    for r in mesh_within(&m, f, &[0.1, 1e-3, 1e-5], 1) {
+        assert_eq!(r.vertices, 3, "one node for the corner: {r:?}");
+    }
+}
+
 /// OCCT's Boolean results (`tests/reference/step_parts.py`), with their closed forms where
 /// there are: read, then meshed closed and within the tolerance at each tolerance, the
 /// mesh volume within a share of the tolerance times the area of the exact one.
 #[test]
 fn occt_boolean_results_mesh_closed_within_the_tolerance() {
-    let cases: [(&str, Option<(f64, f64)>); 4] = [
+    // two spheres fused: both less their caps beyond the section circle
+    let spheres = {
+        let (r1, r2, d) = (3.0f64, 2.0f64, 12.59f64.sqrt());
+        let a = (d * d + r1 * r1 - r2 * r2) / (2.0 * d);
+        let (h1, h2) = (r1 - a, r2 - (d - a));
+        let cap = |r: f64, h: f64| PI * h * h * (3.0 * r - h) / 3.0;
+        (
+            4.0 * PI * (r1 * r1 + r2 * r2) - 2.0 * PI * (r1 * h1 + r2 * h2),
+            4.0 / 3.0 * PI * (r1.powi(3) + r2.powi(3)) - cap(r1, h1) - cap(r2, h2),
+        )
+    };
+    let cases: [(&str, Option<(f64, f64)>); 5] = [
         // Viviani's window: area 8 pi, volume 16 (3 pi - 4) / 9
         ("viviani", Some((8.0 * PI, 16.0 * (3.0 * PI - 4.0) / 9.0))),
         // Steinmetz's bicylinder: area 16 r^2, volume 16 r^3 / 3
@@ -197,6 +242,7 @@ fn occt_boolean_results_mesh_closed_within_the_tolerance() {
             Some((20.0 * PI - 16.0, 8.0 * PI - 16.0 / 3.0)),
         ),
         ("sphere_box_cut", None),
+        ("sphere_union", Some(spheres)),
     ];
     for (name, exact) in cases {
         let path = format!(

@@ -190,6 +190,72 @@ fn files_of_other_exporters_read_with_occts_unit_counts_area_and_volume() {
     assert_eq!(read_right + NOT_YET.len(), cases.len());
 }
 
+/// Every corpus file, read, meshes closed at a thousandth and a ten-thousandth of its
+/// size: each face within the tolerance it was meshed to (the one asked for, plus the
+/// tolerance of its loosest edge next to edges the file places off their faces), the
+/// mesh volume within the tolerance times the area of the B-rep's, within the budget.
+#[test]
+fn files_of_other_exporters_mesh_closed_within_the_tolerance() {
+    let Some(dir) = knotwork_tests::step_corpus_dir() else {
+        eprintln!(
+            "no STEP corpus (KNOTWORK_STEP_CORPUS or ../shared/data/step-corpus): not meshed"
+        );
+        return;
+    };
+    for c in &reference() {
+        let name = c["name"].as_str().unwrap();
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        let r = read_step(name, &bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let f = figures(&r).unwrap();
+        let m = &r.model;
+        let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+        let size = (f.bbox.1 - f.bbox.0).length();
+        let (vertices, edges) = (m.counts().0, m.counts().1);
+        let loosest = (0..edges)
+            .map(|i| {
+                m.edge(knotwork::topology::EdgeId::from_index(i))
+                    .unwrap()
+                    .tolerance
+            })
+            .chain((0..vertices).map(|i| {
+                m.vertex(knotwork::topology::VertexId::from_index(i))
+                    .unwrap()
+                    .tolerance
+            }))
+            .fold(0.0, f64::max);
+        for share in [1e-3, 1e-4] {
+            let tol = share * size;
+            let options = knotwork::tessellate::MeshOptions::new(tol, 0.5).unwrap();
+            let mesh = m
+                .tessellate(&faces, &options)
+                .unwrap_or_else(|e| panic!("{name} at {tol:e}: {e}"));
+            let rep = mesh.report(m).unwrap();
+            assert!(rep.max_tolerance_ratio <= 1.0, "{name} at {tol:e}: {rep:?}");
+            assert_eq!(
+                (rep.edges_used_once, rep.edges_used_more),
+                (0, 0),
+                "{name} at {tol:e}"
+            );
+            assert!(
+                (rep.volume - f.volume).abs() <= tol * f.area,
+                "{name} at {tol:e}: mesh volume {} vs {}",
+                rep.volume,
+                f.volume
+            );
+            for fm in &mesh.faces {
+                assert!(fm.work.inserted <= fm.work.budget && fm.work.unmet == 0);
+                // wider only by the loosest edge or vertex tolerance
+                assert!(
+                    fm.tolerance >= tol && fm.tolerance <= tol + loosest,
+                    "{name} at {tol:e}: face {} meshed to {}",
+                    fm.face.index(),
+                    fm.tolerance
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn every_reference_file_has_its_origin_licence_and_a_line_in_not_yet_at_most() {
     let sources = sources();

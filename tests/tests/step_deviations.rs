@@ -5,6 +5,7 @@
 //! Part 21 (trailing commas, lowercase keywords, ISO 8859-1 and UTF-8 bytes), and a
 //! cylinder whose side is bounded by its two circles without a seam edge.
 
+use knotwork::tessellate::MeshOptions;
 use knotwork::topology::FaceId;
 use knotwork_io::step::read::{read_step, StepModel};
 use knotwork_io::units::Units;
@@ -789,4 +790,18 @@ fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_file
     let (back, _) = knotwork_io::json::parse_model(&json, "lifted.json").unwrap();
     assert_eq!(edge_tolerances(&back), tolerances);
     assert_eq!(back.counts(), m.counts());
+    // meshed finer than the edge's tolerance: the two faces along it are within the
+    // tolerance plus the edge's (their points on it are that far off), the bottom within
+    // the tolerance; closed
+    let tol = 1e-6;
+    let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+    let mesh = m
+        .tessellate(&faces, &MeshOptions::new(tol, 0.5).unwrap())
+        .unwrap();
+    let rep = mesh.report(m).unwrap();
+    assert!(rep.max_tolerance_ratio <= 1.0, "{rep:?}");
+    assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
+    let mut meshed_to: Vec<f64> = mesh.faces.iter().map(|f| f.tolerance).collect();
+    meshed_to.sort_by(f64::total_cmp);
+    assert_eq!(meshed_to, vec![tol, tol + wide[0], tol + wide[0]]);
 }

@@ -6,6 +6,16 @@ use knotwork::topology::FaceId;
 use knotwork_io::step::read::read_step;
 use serde_json::Value;
 
+/// Parts whose edges knotwork counts otherwise than OCCT's reader, and why: the name and
+/// knotwork's count of edges.
+const OWN_EDGE_COUNT: &[(&str, usize)] = &[
+    // the file bounds the large sphere by its seam in two pieces (pole to the section
+    // circle, circle to the other pole) and the circle's two arcs; knotwork keeps those
+    // four edges (and adds the poles), OCCT's reader rebuilds the face with one seam
+    // from pole to pole and the circle as a hole
+    ("sphere_union", 9),
+];
+
 fn fixtures() -> String {
     format!("{}/reference/fixtures", env!("CARGO_MANIFEST_DIR"))
 }
@@ -28,9 +38,13 @@ fn occt_parts_read_with_occts_counts_area_volume_and_box() {
         let n = |k: &str| c[k].as_u64().unwrap() as usize;
         assert_eq!(r.solids.len(), n("solids"), "{name}: solids");
         assert_eq!(m.counts().2, n("faces"), "{name}: faces");
+        let edges = OWN_EDGE_COUNT
+            .iter()
+            .find(|(x, _)| *x == name)
+            .map_or(n("edges"), |&(_, e)| e);
         assert_eq!(
             knotwork_tests::used_vertices_and_edges(m),
-            (n("vertices"), n("edges")),
+            (n("vertices"), edges),
             "{name}: vertices, edges"
         );
         let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();

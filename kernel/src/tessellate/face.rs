@@ -91,6 +91,7 @@ pub(super) struct LocalMesh {
     pub normals: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
     pub work: RefineWork,
+    pub tolerance: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -100,6 +101,9 @@ struct BoundaryPoint {
     point: DVec3,
     /// The segment to the next point is a pole (a degenerate edge).
     pole: bool,
+    /// How far off the surface the model lets the point be: its edge's tolerance, at a
+    /// vertex the wider of that and the vertex's.
+    slack: f64,
 }
 
 struct Row {
@@ -251,12 +255,24 @@ fn boundary(
                 return Err(err(face, format!("edge {i} was not discretized")));
             };
             let (d0, d1) = c.pcurve.domain();
+            let e = model.edge(c.edge)?;
+            let n = s.params.len();
             for k in s.use_order(c.reversed) {
+                let vertex = match k {
+                    0 => Some(e.start),
+                    k if k + 1 == n => Some(e.end),
+                    _ => None,
+                };
+                let slack = match vertex {
+                    Some(v) => model.vertex(v)?.tolerance.max(e.tolerance),
+                    None => e.tolerance,
+                };
                 poly.push(BoundaryPoint {
                     uv: c.pcurve.point(s.params[k].clamp(d0, d1))?,
                     global: g[k],
                     point: s.points[k],
                     pole: s.degenerate,
+                    slack,
                 });
             }
         }
@@ -338,7 +354,16 @@ impl PlaneMap {
 
     fn map(&self, uv: DVec2) -> Point2<f64> {
         let (x, y) = (self.u.map(uv.x), self.v.map(uv.y));
-        Point2::new(x + SHEAR * y, y)
+        // spade refuses coordinates nearer zero than 2^-142 (a boundary point off an axis
+        // by rounding): they are zero
+        let flush = |c: f64| {
+            if c.abs() < spade::MIN_ALLOWED_VALUE {
+                0.0
+            } else {
+                c
+            }
+        };
+        Point2::new(flush(x + SHEAR * y), flush(y))
     }
 
     fn unmap(&self, p: Point2<f64>) -> DVec2 {
@@ -535,6 +560,41 @@ fn inside_points(row: &Row, segments: &[(DVec2, DVec2)], out: &mut Vec<DVec2>) {
     }
 }
 
+/// Share of the tolerance within which a vertex's repeated uv points are one point.
+const VERTEX_STUTTER: f64 = 0.01;
+
+/// Merges consecutive boundary points of one vertex that lie apart in uv by less than
+/// the model lets them: the ends of the pcurves meeting there, and edges from the vertex
+/// to itself shorter than that, disagree by rounding or by the file's gaps, and their
+/// zigzag can cross the next chord. A point goes when the surface moves, between it and
+/// the kept one (bounded by the speeds there), less than the vertex's slack or a
+/// hundredth of the tolerance; a pole's points, spread along a line the surface
+/// collapses, move it by the whole line.
+fn merge_vertex_stutter(loops: &mut [Vec<BoundaryPoint>], sampler: &Sampler, tolerance: f64) {
+    let close = |a: &BoundaryPoint, b: &BoundaryPoint| {
+        if a.global != b.global {
+            return false;
+        }
+        let d = sampler.d2(a.uv);
+        let speed = d[1][0].length() + d[0][1].length();
+        let within = (VERTEX_STUTTER * tolerance).max(a.slack.min(b.slack));
+        speed * (a.uv - b.uv).length() <= within
+    };
+    for lp in loops.iter_mut() {
+        let mut out: Vec<BoundaryPoint> = Vec::with_capacity(lp.len());
+        for &p in lp.iter() {
+            match out.last_mut() {
+                Some(last) if close(last, &p) => last.pole = p.pole,
+                _ => out.push(p),
+            }
+        }
+        while out.len() > 1 && close(&out[out.len() - 1], &out[0]) {
+            out.pop();
+        }
+        *lp = out;
+    }
+}
+
 /// Spreads each pole segment's point over the parameters of the nearest row (or, without
 /// rows, of the other boundary points), so the fan around the pole is well shaped in uv.
 fn expand_poles(loops: &mut [Vec<BoundaryPoint>], rows: &[(f64, Vec<DVec2>)]) {
@@ -651,14 +711,29 @@ struct Vertices {
     uv: Vec<DVec2>,
     points: Vec<DVec3>,
     normals: Vec<DVec3>,
+    /// How far off the surface the model places the point beyond its own tolerance: a
+    /// boundary point on an edge or vertex with a tolerance of its own; zero elsewhere.
+    offset: Vec<f64>,
 }
 
 impl Vertices {
     fn push(&mut self, global: Option<u32>, uv: DVec2, point: DVec3, normal: DVec3) -> u32 {
+        self.push_off(global, uv, point, normal, 0.0)
+    }
+
+    fn push_off(
+        &mut self,
+        global: Option<u32>,
+        uv: DVec2,
+        point: DVec3,
+        normal: DVec3,
+        offset: f64,
+    ) -> u32 {
         self.global.push(global);
         self.uv.push(uv);
         self.points.push(point);
         self.normals.push(normal);
+        self.offset.push(offset);
         (self.uv.len() - 1) as u32
     }
 }
@@ -684,6 +759,7 @@ pub(super) fn mesh_face(
         return Err(err(face, "a trim loop has fewer than two points"));
     }
     let sampler = Sampler::new(surface, f.reversed, 0.5 * (lo + hi));
+    merge_vertex_stutter(&mut loops, &sampler, o.tolerance.get());
 
     let segments = |loops: &[Vec<BoundaryPoint>]| -> Vec<(DVec2, DVec2)> {
         loops
@@ -714,7 +790,9 @@ pub(super) fn mesh_face(
         uv: Vec::new(),
         points: Vec::new(),
         normals: Vec::new(),
+        offset: Vec::new(),
     };
+    let model_tolerance = model.tolerance().get();
     let mut nodes = Vec::new();
     let mut constraints = Vec::new();
     // a loop through one vertex twice (two boundary curves tangent there) has the same
@@ -726,7 +804,12 @@ pub(super) fn mesh_face(
             let key = (p.global, p.uv.x.to_bits(), p.uv.y.to_bits());
             let node = *placed.entry(key).or_insert_with(|| {
                 let n = sampler.sample(p.uv).normal;
-                let id = vx.push(Some(p.global), p.uv, p.point, n);
+                let offset = if p.slack > model_tolerance {
+                    p.slack
+                } else {
+                    0.0
+                };
+                let id = vx.push_off(Some(p.global), p.uv, p.point, n, offset);
                 nodes.push(Node {
                     uv: plane.map(p.uv),
                     id,
@@ -788,6 +871,7 @@ pub(super) fn mesh_face(
         normals: vx.normals,
         triangles,
         work,
+        tolerance: o.tolerance.get() + vx.offset.iter().fold(0.0, |a: f64, &b| a.max(b)),
     })
 }
 
@@ -895,9 +979,11 @@ fn refine(
                     kappa,
                     tol,
                 );
-                if dev > tol || cos < cos_max {
+                // beside a loose edge, the distance its points are placed off the surface
+                let allowed = tol + vx.offset[ia].max(vx.offset[ib]);
+                if dev > allowed || cos < cos_max {
                     worst_dev = worst_dev.max(dev);
-                    let score = dev / tol + (1.0 - cos) / (1.0 - cos_max);
+                    let score = dev / allowed + (1.0 - cos) / (1.0 - cos_max);
                     if worst.as_ref().is_none_or(|w| score > w.0) {
                         worst = Some((score, ek, uv, s));
                     }
@@ -931,7 +1017,8 @@ fn refine(
             // a triangle facing against the surface is folded over: split it too
             let facing = (pb - pa).cross(pc - pa).dot(s.normal) * if flip { -1.0 } else { 1.0 };
             let folded = facing <= 0.0;
-            let bad = dev > tol || cos < cos_max || folded;
+            let allowed = tol + vx.offset[a].max(vx.offset[b]).max(vx.offset[c]);
+            let bad = dev > allowed || cos < cos_max || folded;
             if bad && !folded && size <= tol {
                 // below the tolerance in size: splitting further cannot help the normals
                 // meet, and the distance is met already (a folded triangle is split

@@ -88,6 +88,11 @@ pub struct FaceMesh {
     pub triangles: Vec<[u32; 3]>,
     /// The work its refinement took, within the face's budget.
     pub work: RefineWork,
+    /// The chordal tolerance the face was meshed to: the one asked for, plus the widest
+    /// tolerance of its edges and vertices where one is wider than the model's (the
+    /// model places those points that far off the surface, and only triangles touching
+    /// them are allowed the sum).
+    pub tolerance: f64,
 }
 
 /// What refining one face took and left: passes run and points inserted (each bounded by
@@ -239,6 +244,7 @@ impl Model {
                 normals: local.normals,
                 triangles,
                 work: local.work,
+                tolerance: local.tolerance,
             });
         }
         // positions not used by any triangle (replaced refinement points) stay: indices

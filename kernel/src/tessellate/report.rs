@@ -18,6 +18,9 @@ pub struct MeshReport {
     /// The largest distance from the mesh to its face's surface over every triangle's
     /// centroid and edge midpoints (each an upper bound found by projection).
     pub max_deviation: f64,
+    /// The largest ratio of a face's measured deviation to the tolerance it was meshed to
+    /// ([`super::FaceMesh::tolerance`]): at most 1 when every face is within its own.
+    pub max_tolerance_ratio: f64,
     /// Undirected mesh edges used by one triangle (open boundary or cracks).
     pub edges_used_once: usize,
     /// Undirected mesh edges used by more than two triangles (non-manifold).
@@ -69,7 +72,7 @@ impl Mesh {
 
     /// The full report; the deviation is measured against `model`'s surfaces.
     pub fn report(&self, model: &Model) -> Result<MeshReport> {
-        let deviations: Vec<Result<f64>> = self
+        let deviations: Vec<Result<(f64, f64)>> = self
             .faces
             .par_iter()
             .map(|f| {
@@ -97,12 +100,14 @@ impl Mesh {
                         worst = worst.max(d);
                     }
                 }
-                Ok(worst)
+                Ok((worst, worst / f.tolerance))
             })
             .collect();
-        let mut max_deviation: f64 = 0.0;
+        let (mut max_deviation, mut max_tolerance_ratio): (f64, f64) = (0.0, 0.0);
         for d in deviations {
-            max_deviation = max_deviation.max(d?);
+            let (d, r) = d?;
+            max_deviation = max_deviation.max(d);
+            max_tolerance_ratio = max_tolerance_ratio.max(r);
         }
         let (edges_used_once, edges_used_more) = self.edge_use();
         let (area, volume) = self.area_volume();
@@ -116,6 +121,7 @@ impl Mesh {
             triangles: self.triangle_count(),
             vertices: used.iter().filter(|&&u| u).count(),
             max_deviation,
+            max_tolerance_ratio,
             edges_used_once,
             edges_used_more,
             area,

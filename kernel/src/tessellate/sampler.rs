@@ -125,7 +125,12 @@ impl<'a> Sampler<'a> {
     /// The surface point nearest `p` that Newton's method finds from `uv`, and its
     /// parameters (the best iterate).
     pub fn closest(&self, p: DVec3, uv: DVec2) -> (DVec3, DVec2) {
-        let ((u0, u1), (v0, v1)) = self.surface.domain();
+        // a NURBS surface ends at its domain; an analytic one goes on (a face on a
+        // periodic surface may lie past its first period), every iterate on it
+        let ((u0, u1), (v0, v1)) = match self.surface {
+            SurfaceGeom::Nurbs(n) => n.domain(),
+            _ => ((0.0, 0.0), (0.0, 0.0)),
+        };
         let mut x = uv;
         let mut best = (f64::INFINITY, DVec3::splat(f64::NAN), uv);
         for _ in 0..8 {

@@ -122,7 +122,11 @@ impl Model {
             CurveGeom::Nurbs(s.iso_curve(V, v1)?), // top, along u
             CurveGeom::Nurbs(s.iso_curve(U, u0)?), // left, along v
         ];
-        self.add_closed_face(SurfaceGeom::Nurbs(s), ((u0, u1), (v0, v1)), sides, size)
+        let surface = SurfaceGeom::Nurbs(s);
+        let (coedges, eids) = self.add_closed_loop(&surface, ((u0, u1), (v0, v1)), sides, size)?;
+        let l = self.add_loop(coedges)?;
+        let sid = self.add_surface(surface);
+        Ok((self.add_face(sid, l, vec![], false)?, eids))
     }
 
     /// [`Model::add_closed_patch`] for any surface over the parameter box `domain`: the
@@ -133,6 +137,22 @@ impl Model {
         surface: SurfaceGeom,
         domain: ((f64, f64), (f64, f64)),
     ) -> Result<(super::ids::FaceId, [EdgeId; 4])> {
+        let (coedges, eids) = self.add_box_boundary(&surface, domain)?;
+        let l = self.add_loop(coedges)?;
+        let sid = self.add_surface(surface);
+        Ok((self.add_face(sid, l, vec![], false)?, eids))
+    }
+
+    /// The vertices and edges round the parameter box `domain` of `surface` (its natural
+    /// boundary where the box is a period or reaches the poles), and the coedges of the
+    /// counter-clockwise loop they make: the sides' 3D curves are the surface along them,
+    /// a seam one edge used twice, a pole a degenerate edge. Returns the coedges and the
+    /// sides' edges (bottom, right, top, left).
+    pub fn add_box_boundary(
+        &mut self,
+        surface: &SurfaceGeom,
+        domain: ((f64, f64), (f64, f64)),
+    ) -> Result<(Vec<Coedge>, [EdgeId; 4])> {
         let ((u0, u1), (v0, v1)) = domain;
         if !(u0 < u1
             && v0 < v1
@@ -176,16 +196,16 @@ impl Model {
                 size = size.max(surface.point(u, v)?.length());
             }
         }
-        self.add_closed_face(surface, domain, sides, size)
+        self.add_closed_loop(surface, domain, sides, size)
     }
 
-    fn add_closed_face(
+    fn add_closed_loop(
         &mut self,
-        surface: SurfaceGeom,
+        surface: &SurfaceGeom,
         ((u0, u1), (v0, v1)): ((f64, f64), (f64, f64)),
         sides: [CurveGeom; 4],
         size: f64,
-    ) -> Result<(super::ids::FaceId, [EdgeId; 4])> {
+    ) -> Result<(Vec<Coedge>, [EdgeId; 4])> {
         let ranges = [(u0, u1), (v0, v1), (u0, u1), (v0, v1)];
         let seam_u = same_curve(&sides[1], &sides[3], ranges[1], size);
         let seam_v = same_curve(&sides[0], &sides[2], ranges[0], size);
@@ -251,9 +271,7 @@ impl Model {
                 pcurve: line((u0, v0), (u0, v1), ranges[3])?.into(),
             },
         ];
-        let sid = self.add_surface(surface);
-        let l = self.add_loop(coedges)?;
-        Ok((self.add_face(sid, l, vec![], false)?, eids))
+        Ok((coedges, eids))
     }
 
     /// A planar face bounded by one closed edge (a cap), on the plane through `frame`;

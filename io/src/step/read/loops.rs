@@ -492,3 +492,118 @@ impl Reader<'_> {
 /// The repair [`Reader::join_wrapping_loops`] makes.
 pub(super) const SEAM_ADDED: &str =
     "a seam edge added between two loops that wrap round a periodic surface";
+
+/// The natural parameter box of a surface that closes on itself (a sphere: a turn of
+/// longitude between the poles; a torus: a turn each way), starting at `start` in each
+/// periodic direction; none for surfaces with a boundary of their own.
+fn natural_box(surface: &SurfaceGeom, start: DVec2) -> Option<((f64, f64), (f64, f64))> {
+    let turn = std::f64::consts::TAU;
+    match surface {
+        SurfaceGeom::Sphere(_) => Some((
+            (start.x, start.x + turn),
+            (-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2),
+        )),
+        SurfaceGeom::Torus(_) => Some(((start.x, start.x + turn), (start.y, start.y + turn))),
+        _ => None,
+    }
+}
+
+/// Where, along one periodic direction of period `p`, a seam can run clear of every
+/// interval in `spans` (taken modulo `p`): the middle of the widest gap between them.
+fn clear_of(spans: &[(f64, f64)], p: f64) -> Option<f64> {
+    let mut s: Vec<(f64, f64)> = spans
+        .iter()
+        .map(|&(a, b)| {
+            let k = (a / p).floor() * p;
+            (a - k, b - k)
+        })
+        .collect();
+    s.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // walk the intervals once round, from the first one's start
+    let first = s.first()?.0;
+    let mut reach = first;
+    let mut best: Option<(f64, f64)> = None;
+    for &(a, b) in s.iter().chain(std::iter::once(&(first + p, first + p))) {
+        if a > reach && best.is_none_or(|(w, _)| a - reach > w) {
+            best = Some((a - reach, 0.5 * (a + reach)));
+        }
+        reach = reach.max(b);
+    }
+    best.map(|(_, mid)| mid - (mid / p).floor() * p)
+}
+
+impl Reader<'_> {
+    /// A face on a closed surface bounded only by loops that run clockwise (holes: the
+    /// surface less caps, as OCCT writes a sphere less a cap) gets the surface's natural
+    /// boundary as its outer loop, its seams placed clear of the holes; the holes are
+    /// shifted by whole turns into that box. Returns false (and changes nothing) for
+    /// other faces.
+    pub(super) fn add_natural_outer_loop(
+        &mut self,
+        loops: &mut Vec<(bool, Vec<Coedge>)>,
+        surface: &SurfaceGeom,
+        periods: (Option<f64>, Option<f64>),
+        i: &Instance,
+    ) -> Result<bool, IoError> {
+        if natural_box(surface, DVec2::ZERO).is_none()
+            || loops
+                .iter()
+                .any(|(outer, l)| *outer || self.area_u_dv(l, i).map_or(true, |a| a >= 0.0))
+        {
+            return Ok(false);
+        }
+        let mut boxes = Vec::with_capacity(loops.len());
+        for (_, l) in loops.iter() {
+            boxes.push(self.uv_box(l, i)?);
+        }
+        let mut start = DVec2::ZERO;
+        for (axis, p) in [periods.0, periods.1].into_iter().enumerate() {
+            let Some(p) = p else { continue };
+            let spans: Vec<(f64, f64)> =
+                boxes.iter().map(|(lo, hi)| (lo[axis], hi[axis])).collect();
+            start[axis] = clear_of(&spans, p).ok_or_else(|| {
+                self.g.error(
+                    i,
+                    "the holes of a face on a closed surface leave no room for its seam",
+                )
+            })?;
+        }
+        let Some(domain) = natural_box(surface, start) else {
+            return Ok(false);
+        };
+        let lo = DVec2::new(domain.0 .0, domain.1 .0);
+        let hi = DVec2::new(domain.0 .1, domain.1 .1);
+        for (_, l) in loops.iter_mut() {
+            self.shift_loop(l, periods, Some((lo, hi)), i)?;
+        }
+        let (coedges, _) = self
+            .model
+            .add_box_boundary(surface, domain)
+            .map_err(self.kerr(i))?;
+        loops.insert(0, (true, coedges));
+        Ok(true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::clear_of;
+    use std::f64::consts::TAU;
+
+    #[test]
+    fn a_seam_runs_in_the_widest_gap_between_the_holes() {
+        // holes over [1, 2] and [3, 4] (given a turn on): gaps (2, 3) and (4, 1 + TAU),
+        // the latter wider
+        let mid = clear_of(&[(1.0, 2.0), (3.0 + TAU, 4.0 + TAU)], TAU).unwrap();
+        let expect = 0.5 * (4.0 + 1.0 + TAU);
+        assert!((mid - expect).abs() < 1e-12, "{mid} vs {expect}");
+        // one hole: the seam opposite it
+        let mid = clear_of(&[(3.0, 3.5)], TAU).unwrap();
+        assert!(
+            (mid - (3.5 + 0.5 * (TAU - 0.5) - TAU)).abs() < 1e-12,
+            "{mid}"
+        );
+        // holes all round: no room
+        assert_eq!(clear_of(&[(0.0, 4.0), (3.0, 7.0)], TAU), None);
+    }
+}

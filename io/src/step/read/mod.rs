@@ -82,6 +82,10 @@ pub const BODY_UNPLACED: &str =
     "a body that no placement of the assembly reaches, kept where its representation puts it";
 pub const EDGE_TOLERANCE_WIDENED: &str =
     "an edge off its face by more than the model's tolerance, given a tolerance of its own that covers the distance";
+pub const VERTEX_BOUND_DROPPED: &str =
+    "a vertex loop beside a face's other bounds, a point of the face that bounds nothing, dropped";
+pub const NATURAL_BOUNDARY_ADDED: &str =
+    "a face on a closed surface bounded only by holes, given the surface's seams and poles as its outer loop";
 pub const LENGTHS_SCALED: &str =
     "a body's lengths scaled into the model's unit from its context's (another unit, or one of no common size)";
 
@@ -1070,9 +1074,15 @@ impl<'a> Reader<'a> {
             let bp = self.g.simple(bi, kind, 3)?;
             let bound_forward = matches!(&bp[2], Param::Enum(e) if e == "T");
             let li = self.g.get(bi, self.g.reference(bi, &bp[1], "the loop")?)?;
+            if li.records[0].0 == "VERTEX_LOOP" && bounds.len() > 1 {
+                // a point beside other bounds (OCCT marks a pole of a sphere less a cap
+                // so): it bounds nothing, the other loops bound the face
+                self.repaired(VERTEX_BOUND_DROPPED, li.id);
+                continue;
+            }
             if li.records[0].0 == "VERTEX_LOOP" {
                 // a closed surface bounded by a point: all of a sphere
-                if bounds.len() != 1 || !matches!(surface, SurfaceGeom::Sphere(_)) {
+                if !matches!(surface, SurfaceGeom::Sphere(_)) {
                     return Err(self.g.error(
                         li,
                         "a vertex loop bounds only a whole sphere here (one bound on a sphere)",
@@ -1153,6 +1163,9 @@ impl<'a> Reader<'a> {
             for l in loops.iter_mut().skip(1) {
                 l.0 = false;
             }
+        }
+        if self.add_natural_outer_loop(&mut loops, &surface, periods, i)? {
+            self.repaired(NATURAL_BOUNDARY_ADDED, i.id);
         }
         // the outer loop: the one marked, or the one enclosing the largest area
         let areas: Vec<f64> = loops.iter().map(|(_, l)| self.loop_area(l)).collect();
