@@ -55,6 +55,18 @@ fn end_at(curve: &CurveGeom, uses: &[EdgeUse], t: f64, p: Option<DVec3>) -> Resu
 const DENSITY_SAMPLES: usize = 16;
 /// How often a chord may still be halved when its measured deviation is too large.
 const MAX_SPLIT_DEPTH: usize = 24;
+/// The points an edge's chord halving may add: this many per chord it starts from, and
+/// this many per tolerance of the chords' length (a curve wandering between its samples
+/// is longer than its chords, by as much as the budget lets it be found).
+const EDGE_POINTS_PER_CHORD: f64 = 16.0;
+const EDGE_POINTS_PER_TOLERANCE: f64 = 4.0;
+
+/// Where chord halving puts the points it keeps, and how many more it may add.
+struct Refine<'a> {
+    budget: usize,
+    t: &'a mut Vec<f64>,
+    p: &'a mut Vec<DVec3>,
+}
 
 /// The discretization of one edge: increasing parameters over the edge's range and the
 /// points there (the ends are the edge's vertices, exactly).
@@ -210,16 +222,32 @@ impl Model {
             }
         }
         params.push(b);
-        // measure every chord; halve the ones that are still too far from the curve
+        // measure every chord; halve the ones that are still too far from the curve,
+        // within a budget of points from the chords' count and their length in
+        // tolerances
         let mut out_t = vec![params[0]];
         let mut out_p = vec![pa];
         let last = params.len() - 1;
-        let mut start = end_at(curve, uses, params[0], Some(pa))?;
+        let mut ends = Vec::with_capacity(last + 1);
+        ends.push(end_at(curve, uses, params[0], Some(pa))?);
         for i in 1..=last {
             let fixed = if i == last { Some(pb) } else { None };
-            let end = end_at(curve, uses, params[i], fixed)?;
-            self.refine_chord(id, curve, uses, &start, &end, o, 0, &mut out_t, &mut out_p)?;
-            start = end;
+            ends.push(end_at(curve, uses, params[i], fixed)?);
+        }
+        let length: f64 = ends.windows(2).map(|w| (w[1].p - w[0].p).length()).sum();
+        let mut budget = 0;
+        if length.is_finite() {
+            budget = (EDGE_POINTS_PER_CHORD * last as f64
+                + EDGE_POINTS_PER_TOLERANCE * length / o.tolerance.get())
+            .min(super::face::MAX_FACE_POINTS as f64) as usize;
+        }
+        let mut refine = Refine {
+            budget,
+            t: &mut out_t,
+            p: &mut out_p,
+        };
+        for w in ends.windows(2) {
+            self.refine_chord(id, curve, uses, &w[0], &w[1], o, 0, &mut refine)?;
         }
         Ok(EdgeSamples {
             params: out_t,
@@ -238,8 +266,7 @@ impl Model {
         b: &End,
         o: &MeshOptions,
         depth: usize,
-        out_t: &mut Vec<f64>,
-        out_p: &mut Vec<DVec3>,
+        out: &mut Refine,
     ) -> Result<()> {
         let tol = o.tolerance.get() * REFINE_SHARE;
         let mut far = false;
@@ -250,27 +277,97 @@ impl Model {
             }
         }
         let turns = angle_between(a.tangent, b.tangent) > o.angle || normal_turn(a, b) > o.angle;
-        if (far || turns) && depth < MAX_SPLIT_DEPTH {
+        if (far || turns) && depth < MAX_SPLIT_DEPTH && out.budget > 0 {
+            out.budget -= 1;
             let mid = end_at(curve, uses, 0.5 * (a.t + b.t), None)?;
-            self.refine_chord(id, curve, uses, a, &mid, o, depth + 1, out_t, out_p)?;
-            self.refine_chord(id, curve, uses, &mid, b, o, depth + 1, out_t, out_p)?;
+            self.refine_chord(id, curve, uses, a, &mid, o, depth + 1, out)?;
+            self.refine_chord(id, curve, uses, &mid, b, o, depth + 1, out)?;
             return Ok(());
         }
         // the angle may stay unmet at the last halving (the normals of a face turn
         // without bound toward its pole, where a chord this short is within the
         // tolerance); the distance may not
         if far && !o.best_effort {
+            let why = if out.budget == 0 {
+                "the edge's budget of points ran out".to_string()
+            } else {
+                format!("{MAX_SPLIT_DEPTH} halvings")
+            };
             return Err(crate::Error::MeshEdge {
                 edge: id.index(),
                 why: format!(
                     "a chord over [{}, {}] still leaves the curve by more than the tolerance \
-                     after {MAX_SPLIT_DEPTH} halvings",
+                     after {why}",
                     a.t, b.t
                 ),
             });
         }
-        out_t.push(b.t);
-        out_p.push(b.p);
+        out.t.push(b.t);
+        out.p.push(b.p);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{circle, Frame};
+    use crate::math::Tolerance;
+
+    /// A quarter of a unit circle as one chord: the distance fails at every halving until
+    /// the chords are short enough, and the budget counts the halvings.
+    fn quarter_chord(budget: usize, best_effort: bool) -> (Result<()>, usize, usize) {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let n = circle(&Frame::WORLD, 1.0).unwrap();
+        let (t0, t1) = n.domain();
+        let quarter = t0 + 0.25 * (t1 - t0);
+        let (pa, pb) = (n.point(t0).unwrap(), n.point(quarter).unwrap());
+        let c = CurveGeom::Nurbs(n);
+        let id = {
+            let cid = m.add_curve(c.clone());
+            let a = m.add_vertex(pa).unwrap();
+            let b = m.add_vertex(pb).unwrap();
+            m.add_edge(cid, (t0, quarter), a, b).unwrap()
+        };
+        let range = m.edge(id).unwrap().range;
+        let mut o = MeshOptions::new(1e-4, 0.5).unwrap();
+        o.best_effort = best_effort;
+        let (a, b) = (
+            end_at(&c, &[], range.0, None).unwrap(),
+            end_at(&c, &[], range.1, None).unwrap(),
+        );
+        let (mut t, mut p) = (vec![range.0], vec![a.p]);
+        let mut out = Refine {
+            budget,
+            t: &mut t,
+            p: &mut p,
+        };
+        let r = m.refine_chord(id, &c, &[], &a, &b, &o, 0, &mut out);
+        let left = out.budget;
+        (r, left, t.len())
+    }
+
+    #[test]
+    fn chord_halving_stops_at_its_budget_with_an_error_or_the_best_chords() {
+        // enough budget: chords of 2 sin(a / 2) with sagitta 1 - cos(a / 2) <= 0.9e-4
+        let (r, left, points) = quarter_chord(1000, false);
+        assert!(r.is_ok());
+        assert!(
+            points > 8 && left == 1000 - (points - 2),
+            "{points} points, {left} left"
+        );
+        // too little: a typed error naming the edge and the budget
+        let (r, left, _) = quarter_chord(4, false);
+        assert_eq!(left, 0);
+        match r {
+            Err(crate::Error::MeshEdge { edge, why }) => {
+                assert_eq!(edge, 0);
+                assert!(why.contains("budget"), "{why}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // best effort: the chords as far as the budget went
+        let (r, left, points) = quarter_chord(4, true);
+        assert!(r.is_ok() && left == 0 && points == 6, "{points}");
     }
 }
