@@ -73,7 +73,8 @@ pub fn run(a: ConvertArgs) -> Result<(), Failure> {
         knotwork_io::atomic::write_atomic(&a.output, text.as_bytes())
             .map_err(|e| Failure::Input(e.to_string()))?;
     }
-    let (v, e, f, sh, so) = l.model.counts();
+    let c = l.model.counts();
+    let (v, e, f, sh, so) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
     let mut msg = format!(
         "{} -> {out}: {so} solids, {sh} shells, {f} faces, {e} edges, {v} vertices\n",
         l.name

@@ -29,7 +29,7 @@ pub struct CheckArgs {
 fn problems(l: &Loaded) -> Result<Vec<String>, Failure> {
     let m = &l.model;
     let mut out = Vec::new();
-    for s in 0..m.counts().4 {
+    for s in 0..m.counts().solids {
         let solid = m
             .solid(SolidId::from_index(s))
             .map_err(|e| Failure::Input(e.to_string()))?;
@@ -61,7 +61,7 @@ fn summarize(l: &Loaded) -> Result<Summary, Failure> {
         area += m.face_area(f).map_err(bad)?;
     }
     let problems = problems(l)?;
-    let solids = m.counts().4;
+    let solids = m.counts().solids;
     let volume = if solids > 0 && problems.is_empty() {
         let mut v = 0.0;
         for s in 0..solids {
@@ -87,7 +87,8 @@ fn summarize(l: &Loaded) -> Result<Summary, Failure> {
 pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
     let l = load(a.file.as_deref())?;
     let s = summarize(&l)?;
-    let (v, e, f, sh, so) = l.model.counts();
+    let c = l.model.counts();
+    let (v, e, f, sh, so) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
     if a.json {
         let doc = json!({
             "name": l.name,

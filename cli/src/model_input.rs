@@ -47,7 +47,9 @@ impl Loaded {
 
     /// All faces, in arena order.
     pub fn faces(&self) -> Vec<FaceId> {
-        (0..self.model.counts().2).map(FaceId::from_index).collect()
+        (0..self.model.counts().faces)
+            .map(FaceId::from_index)
+            .collect()
     }
 }
 
@@ -83,7 +85,7 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
     if file.is_some_and(is_step) || bytes.trim_ascii_start().starts_with(b"ISO-10303-21") {
         let r = knotwork_io::step::read::read_step(&name, &bytes)
             .map_err(|e| Failure::Input(e.to_string()))?;
-        if r.model.counts().2 == 0 {
+        if r.model.counts().faces == 0 {
             return Err(Failure::NoShape(format!(
                 "{name}: the file holds no shape (no solid, shell or face)"
             )));

@@ -243,7 +243,7 @@ pub fn used_vertices_and_edges(m: &knotwork::topology::Model) -> (usize, usize) 
 /// The edges the faces' loops use, in id order.
 pub fn used_edges(m: &knotwork::topology::Model) -> Vec<knotwork::topology::EdgeId> {
     let mut es = std::collections::BTreeSet::new();
-    for f in 0..m.counts().2 {
+    for f in 0..m.counts().faces {
         let f = m
             .face(knotwork::topology::FaceId::from_index(f))
             .expect("faces are numbered densely");

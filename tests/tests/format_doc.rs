@@ -19,8 +19,8 @@ fn format_md_examples_parse() {
         if ty.as_deref() == Some("model") {
             let (m, _) = knotwork_io::json::parse_model(json, "docs/format.md")
                 .unwrap_or_else(|e| panic!("model example does not read: {e}\n{json}"));
-            assert!(m.counts().2 >= 1, "a model example without faces");
-            for s in 0..m.counts().4 {
+            assert!(m.counts().faces >= 1, "a model example without faces");
+            for s in 0..m.counts().solids {
                 let solid = m.solid(knotwork::topology::SolidId::from_index(s)).unwrap();
                 for &sh in &solid.shells {
                     assert_eq!(

@@ -252,7 +252,7 @@ fn occt_boolean_results_mesh_closed_within_the_tolerance() {
         let text = std::fs::read_to_string(path).unwrap();
         let r = knotwork_io::step::read::read_step(name, text).unwrap();
         let m = &r.model;
-        let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+        let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
         let area: f64 = faces.iter().map(|&f| m.face_area(f).unwrap()).sum();
         let volume: f64 = r
             .solids

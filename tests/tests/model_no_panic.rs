@@ -55,7 +55,7 @@ proptest! {
         }
         let text = doc.to_string();
         if let Ok((m, _)) = parse_model(&text, "mutated.json") {
-            let faces: Vec<_> = (0..m.counts().2).map(knotwork::topology::FaceId::from_index).collect();
+            let faces: Vec<_> = (0..m.counts().faces).map(knotwork::topology::FaceId::from_index).collect();
             let _ = m.bounding_box(&faces);
             let _ = m.tessellate(&faces, &MeshOptions::new(0.5, 0.5).unwrap());
         }

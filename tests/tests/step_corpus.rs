@@ -75,7 +75,7 @@ struct Figures {
 fn figures(r: &StepModel) -> Result<Figures, String> {
     let m = &r.model;
     let e = |e: knotwork::Error| e.to_string();
-    let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+    let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
     let mut area = 0.0;
     for &f in &faces {
         area += m.face_area(f).map_err(e)?;
@@ -208,9 +208,9 @@ fn files_of_other_exporters_mesh_closed_within_the_tolerance() {
         let r = read_step(name, &bytes).unwrap_or_else(|e| panic!("{name}: {e}"));
         let f = figures(&r).unwrap();
         let m = &r.model;
-        let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+        let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
         let size = (f.bbox.1 - f.bbox.0).length();
-        let (vertices, edges) = (m.counts().0, m.counts().1);
+        let (vertices, edges) = (m.counts().vertices, m.counts().edges);
         let loosest = (0..edges)
             .map(|i| {
                 m.edge(knotwork::topology::EdgeId::from_index(i))
@@ -322,7 +322,7 @@ fn catia_head_back_reads_its_quarter_spheres_as_its_loops_bound_them() {
     let outer_quarter = pi * outer * outer - pi * outer * cap;
     let cut_offset = 0.08;
     let (mut outer_faces, mut inner_faces) = (Vec::new(), Vec::new());
-    for fid in (0..m.counts().2).map(FaceId::from_index) {
+    for fid in (0..m.counts().faces).map(FaceId::from_index) {
         let f = m.face(fid).unwrap();
         if let knotwork::topology::SurfaceGeom::Sphere(s) = m.surface(f.surface).unwrap() {
             let a = m.face_area(fid).unwrap() * k * k;

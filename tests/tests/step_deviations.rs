@@ -78,7 +78,7 @@ const VOLUME: f64 = PI * 25.0 * 10.0;
 
 fn area_volume(r: &StepModel) -> (f64, f64) {
     let m = &r.model;
-    let area = (0..m.counts().2)
+    let area = (0..m.counts().faces)
         .map(|f| m.face_area(FaceId::from_index(f)).unwrap())
         .sum();
     let mut volume = 0.0;
@@ -221,7 +221,9 @@ fn a_part_in_inches_placed_by_an_assembly_in_mm_keeps_its_size_and_place() {
     assert_eq!(r.units, Units::Inch);
     let (a, v) = area_volume(&r);
     assert!((a - AREA).abs() <= 1e-9 * AREA && (v - VOLUME).abs() <= 1e-9 * VOLUME);
-    let faces: Vec<FaceId> = (0..r.model.counts().2).map(FaceId::from_index).collect();
+    let faces: Vec<FaceId> = (0..r.model.counts().faces)
+        .map(FaceId::from_index)
+        .collect();
     let b = r.model.bounding_box(&faces).unwrap();
     assert!(
         (b.min.x - (100.0 / 25.4 - 5.0)).abs() <= 1e-9,
@@ -418,7 +420,9 @@ fn an_assembly_places_each_instance_once_whichever_way_its_relationships_point()
     let (_, v) = area_volume(&r);
     assert!((v - 2.0 * VOLUME).abs() <= 1e-9 * VOLUME, "{v}");
     // one moved along x, one turned to lie along x at y = 50
-    let faces: Vec<FaceId> = (0..r.model.counts().2).map(FaceId::from_index).collect();
+    let faces: Vec<FaceId> = (0..r.model.counts().faces)
+        .map(FaceId::from_index)
+        .collect();
     let b = r.model.bounding_box(&faces).unwrap();
     let (lo, hi) = ([0.0, -5.0, -5.0], [105.0, 55.0, 10.0]);
     for k in 0..3 {
@@ -740,7 +744,7 @@ fn a_closed_shell_in_a_surface_model_stays_a_shell_and_is_reported() {
 
 /// Every edge's tolerance, in id order.
 fn edge_tolerances(m: &knotwork::topology::Model) -> Vec<f64> {
-    (0..m.counts().1)
+    (0..m.counts().edges)
         .map(|e| {
             m.edge(knotwork::topology::EdgeId::from_index(e))
                 .unwrap()
@@ -794,7 +798,7 @@ fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_file
     // tolerance plus the edge's (their points on it are that far off), the bottom within
     // the tolerance; closed
     let tol = 1e-6;
-    let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+    let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
     let mesh = m
         .tessellate(&faces, &MeshOptions::new(tol, 0.5).unwrap())
         .unwrap();

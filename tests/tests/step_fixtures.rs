@@ -37,7 +37,7 @@ fn occt_parts_read_with_occts_counts_area_volume_and_box() {
         let m = &r.model;
         let n = |k: &str| c[k].as_u64().unwrap() as usize;
         assert_eq!(r.solids.len(), n("solids"), "{name}: solids");
-        assert_eq!(m.counts().2, n("faces"), "{name}: faces");
+        assert_eq!(m.counts().faces, n("faces"), "{name}: faces");
         let edges = OWN_EDGE_COUNT
             .iter()
             .find(|(x, _)| *x == name)
@@ -47,7 +47,7 @@ fn occt_parts_read_with_occts_counts_area_volume_and_box() {
             (n("vertices"), edges),
             "{name}: vertices, edges"
         );
-        let faces: Vec<FaceId> = (0..m.counts().2).map(FaceId::from_index).collect();
+        let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
         let area: f64 = faces.iter().map(|&f| m.face_area(f).unwrap()).sum();
         let mut volume = 0.0;
         for &s in &r.solids {

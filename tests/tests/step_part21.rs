@@ -301,7 +301,8 @@ mod read {
         let m = &r.model;
         let shell = m.solid(r.solids[0]).unwrap().shells[0];
         assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
-        let (v, e, f, _, _) = m.counts();
+        let c = m.counts();
+        let (v, e, f) = (c.vertices, c.edges, c.faces);
         // OCCT's counts of the box with a hole: 7 faces, 15 edges, 10 vertices
         assert_eq!((f, e, v), (7, 15, 10));
         let exact = 4000.0 - 90.0 * std::f64::consts::PI;

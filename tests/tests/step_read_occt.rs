@@ -16,7 +16,7 @@ fn read(name: &str) -> Model {
 
 fn check(name: &str, faces: usize, area: f64, volume: f64) {
     let m = read(name);
-    assert_eq!(m.counts().2, faces, "{name}: faces");
+    assert_eq!(m.counts().faces, faces, "{name}: faces");
     let a: f64 = (0..faces)
         .map(|f| m.face_area(FaceId::from_index(f)).unwrap())
         .sum();

@@ -116,7 +116,7 @@ fn cases() -> Vec<(&'static str, Model)> {
 }
 
 fn faces(m: &Model) -> Vec<FaceId> {
-    (0..m.counts().2).map(FaceId::from_index).collect()
+    (0..m.counts().faces).map(FaceId::from_index).collect()
 }
 
 fn area(m: &Model) -> f64 {
@@ -125,7 +125,7 @@ fn area(m: &Model) -> f64 {
 
 fn volume(m: &Model) -> f64 {
     let mut v = 0.0;
-    for s in 0..m.counts().4 {
+    for s in 0..m.counts().solids {
         let solid = m.solid(knotwork::topology::SolidId::from_index(s)).unwrap();
         for &sh in &solid.shells {
             v += m.shell_volume(sh).unwrap();
@@ -157,8 +157,8 @@ fn every_model_reads_back_with_the_same_counts_area_and_volume() {
     for (name, m) in cases() {
         let (_, back) = roundtrip(name, &m, Units::Mm);
         let r = &back.model;
-        let (_, _, f0, _, s0) = m.counts();
-        let (_, _, f1, _, s1) = r.counts();
+        let (f0, s0) = (m.counts().faces, m.counts().solids);
+        let (f1, s1) = (r.counts().faces, r.counts().solids);
         assert_eq!((f1, s1), (f0, s0), "{name}: faces and solids");
         assert_eq!(
             knotwork_tests::used_vertices_and_edges(r),
@@ -204,7 +204,7 @@ fn nurbs_geometry_reads_back_bit_for_bit() {
                 assert!(read.contains(&s0), "{name}: face {f:?}'s B-spline surface");
             }
         }
-        let curves: Vec<&NurbsCurve3> = (0..r.counts().1)
+        let curves: Vec<&NurbsCurve3> = (0..r.counts().edges)
             .filter_map(|e| {
                 let e = r.edge(knotwork::topology::EdgeId::from_index(e)).unwrap();
                 match r.curve(e.curve).unwrap() {
@@ -355,7 +355,7 @@ fn export_for_occt() {
         // (a file that reads but whose figures do not compute is the corpus test's)
         let figured = |m: &Model| {
             faces(m).iter().all(|&f| m.face_area(f).is_ok())
-                && (0..m.counts().3).all(|s| {
+                && (0..m.counts().shells).all(|s| {
                     m.shell_volume(knotwork::topology::ShellId::from_index(s))
                         .is_ok()
                 })
@@ -374,13 +374,13 @@ fn export_for_occt() {
         };
         let path = dir.join(format!("{name}.step"));
         knotwork_io::step::write::write_step_file(&path, m, &Bodies::all(m), &options).unwrap();
-        let solids = m.counts().4;
+        let solids = m.counts().solids;
         // in mm, as OCCT reads every file
         let k = units.mm();
         manifest.push(serde_json::json!({
             "name": name,
             "solids": solids,
-            "faces": m.counts().2,
+            "faces": m.counts().faces,
             "area": area(m) * k * k,
             "volume": if solids > 0 { Some(volume(m) * k * k * k) } else { None },
         }));

@@ -108,7 +108,11 @@ fn natural_boundary_faces() {
     let f = m
         .add_face_on_natural_boundary(SurfaceGeom::Nurbs(s))
         .unwrap();
-    assert_eq!(m.counts(), (4, 4, 1, 0, 0));
+    let c = m.counts();
+    assert_eq!(
+        (c.vertices, c.edges, c.faces, c.shells, c.solids),
+        (4, 4, 1, 0, 0)
+    );
     // the natural-boundary face has the surface's area
     let s2 = bilinear(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1.0, 1.0, 0.5)).unwrap();
     let whole = s2.area().unwrap();
@@ -365,7 +369,11 @@ fn boxes_are_valid_closed_solids() {
     let s = m
         .add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0))
         .unwrap();
-    assert_eq!(m.counts(), (8, 12, 6, 1, 1));
+    let c = m.counts();
+    assert_eq!(
+        (c.vertices, c.edges, c.faces, c.shells, c.solids),
+        (8, 12, 6, 1, 1)
+    );
     let shell = m.solid(s).unwrap().shells[0];
     assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
     let vol = m.shell_volume(shell).unwrap();
@@ -463,7 +471,7 @@ fn primitive_solids_have_their_closed_form_areas_and_volumes() {
         let shell = m.solid(s).unwrap().shells[0];
         assert_eq!(m.check_closed_shell(shell).unwrap(), vec![], "{name}");
         assert_eq!(
-            (m.counts().0, m.counts().1),
+            (m.counts().vertices, m.counts().edges),
             (v, e),
             "{name}: vertices and edges"
         );

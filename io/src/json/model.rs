@@ -538,8 +538,10 @@ pub fn model_doc(m: &Model, units: Units) -> Result<ModelDoc, IoError> {
         field: "arena".into(),
         source: e,
     };
-    let (nv, ne, nf, nsh, nso) = m.counts();
-    let (nl, nc, ns) = m.geometry_counts();
+    let c = m.counts();
+    let (nv, ne, nf, nsh, nso) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
+    let g = m.geometry_counts();
+    let (nl, nc, ns) = (g.loops, g.curves, g.surfaces);
     let mut surfaces = Vec::with_capacity(ns);
     let mut surface_list = Vec::with_capacity(ns);
     for i in 0..ns {

@@ -64,7 +64,7 @@ pub struct Bodies {
 impl Bodies {
     /// Every solid of the model, and every shell no solid uses.
     pub fn all(model: &Model) -> Bodies {
-        let (_, _, _, nshells, nsolids) = model.counts();
+        let (nshells, nsolids) = (model.counts().shells, model.counts().solids);
         let solids: Vec<SolidId> = (0..nsolids).map(SolidId::from_index).collect();
         let mut used = vec![false; nshells];
         for &s in &solids {
@@ -617,7 +617,7 @@ impl<'m> Writer<'m> {
         let what = || format!("surface {}", sid.index());
         let faces_on = self.faces_on.get_or_insert_with(|| {
             let mut by: HashMap<SurfaceId, Vec<FaceId>> = HashMap::new();
-            for k in 0..m.counts().2 {
+            for k in 0..m.counts().faces {
                 let f = FaceId::from_index(k);
                 if let Ok(face) = m.face(f) {
                     by.entry(face.surface).or_default().push(f);

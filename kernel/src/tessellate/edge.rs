@@ -2,7 +2,7 @@
 //! tolerances, and every face that uses the edge takes exactly these points, so meshes of
 //! neighbouring faces share their boundary vertices bit for bit.
 
-use super::{MeshOptions, REFINE_SHARE};
+use super::{MeshOptions, MAX_FACE_POINTS, REFINE_SHARE};
 use crate::math::{DVec2, DVec3};
 use crate::topology::{CurveGeom, EdgeId, Model, SurfaceGeom};
 use crate::Result;
@@ -189,7 +189,7 @@ impl Model {
         }
         let total = *cum.last().unwrap_or(&0.0);
         let min_segments = if e.start == e.end { 3 } else { 1 };
-        if total.is_nan() || total > super::face::MAX_FACE_POINTS as f64 {
+        if total.is_nan() || total > MAX_FACE_POINTS as f64 {
             return Err(crate::Error::TooLarge {
                 what: "chords of one edge's mesh",
                 count: if total.is_finite() {
@@ -197,7 +197,7 @@ impl Model {
                 } else {
                     usize::MAX
                 },
-                max: super::face::MAX_FACE_POINTS,
+                max: MAX_FACE_POINTS,
             });
         }
         let n = (total.ceil() as usize).max(min_segments);
@@ -239,7 +239,7 @@ impl Model {
         if length.is_finite() {
             budget = (EDGE_POINTS_PER_CHORD * last as f64
                 + EDGE_POINTS_PER_TOLERANCE * length / o.tolerance.get())
-            .min(super::face::MAX_FACE_POINTS as f64) as usize;
+            .min(MAX_FACE_POINTS as f64) as usize;
         }
         let mut refine = Refine {
             budget,

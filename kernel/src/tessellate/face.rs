@@ -5,7 +5,7 @@
 
 use super::edge::EdgeSamples;
 use super::sampler::{Sample, Sampler};
-use super::{MeshOptions, RefineWork, REFINE_SHARE};
+use super::{MeshOptions, RefineWork, MAX_FACE_POINTS, REFINE_SHARE};
 use crate::math::{DVec2, DVec3};
 use crate::topology::{FaceId, Model, SurfaceGeom};
 use crate::{Error, Result};
@@ -25,8 +25,6 @@ const DENSITY_SAMPLES: usize = 16;
 const MARGIN: f64 = 0.5;
 /// Refinement passes before giving up on a face (each pass inserts every bad point).
 const MAX_PASSES: usize = 48;
-/// Points one face may have, whatever its size (memory).
-pub(super) const MAX_FACE_POINTS: usize = 20_000_000;
 /// A face's refinement budget: the points it starts with, plus this many per square
 /// tolerance of its area. Triangles smaller than the tolerance are never split, so
 /// refinement needs fewer (a mesh of equilateral triangles of side `tol / 2` has about

@@ -29,6 +29,8 @@ use rayon::prelude::*;
 /// report measures; and edges use the same share, or every triangle spanning two of their
 /// chords would fail refinement.
 pub(crate) const REFINE_SHARE: f64 = 0.9;
+/// Points one face (or one edge's chords) may have, whatever its size (memory).
+pub(crate) const MAX_FACE_POINTS: usize = 20_000_000;
 
 /// How closely a mesh must follow the surfaces.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -149,7 +151,7 @@ impl Model {
     /// ```
     pub fn tessellate(&self, faces: &[FaceId], options: &MeshOptions) -> Result<Mesh> {
         // the edges the faces use, each discretized once
-        let edge_count = self.counts().1;
+        let edge_count = self.counts().edges;
         let mut uses: Vec<Vec<edge::EdgeUse>> = vec![Vec::new(); edge_count];
         for &f in faces {
             let face = self.face(f)?;
@@ -177,7 +179,7 @@ impl Model {
         self.separate_crossing_chords(faces, &mut edges, options)?;
         // shared positions: model vertices first, then edge interiors, in id order
         let mut positions: Vec<DVec3> = Vec::new();
-        let mut vertex_index: Vec<Option<u32>> = vec![None; self.counts().0];
+        let mut vertex_index: Vec<Option<u32>> = vec![None; self.counts().vertices];
         let mut ids: Vec<Vec<u32>> = vec![Vec::new(); edge_count];
         for &i in &used_ids {
             let e = self.edge(crate::topology::EdgeId(i as u32))?;

@@ -25,7 +25,7 @@ pub use bbox::BoundingBox;
 pub use check::ShellProblem;
 pub use geom::{CurveGeom, CurveOnSurface, SurfaceGeom};
 pub use ids::{CurveId, EdgeId, FaceId, LoopId, ShellId, SolidId, SurfaceId, VertexId};
-pub use model::{Coedge, Edge, Face, Loop, Model, Shell, Solid, Vertex};
+pub use model::{Coedge, Counts, Edge, Face, GeometryCounts, Loop, Model, Shell, Solid, Vertex};
 pub use pcurve::Pcurve;
 pub use sew::SewReport;
 pub use trim::{classify_in_loops, loop_signed_area, Classification, PcurveUse, TrimError};

@@ -25,6 +25,24 @@ pub struct Edge {
     pub tolerance: f64,
 }
 
+/// The sizes of a model's topology arenas: ids run from 0 below each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Counts {
+    pub vertices: usize,
+    pub edges: usize,
+    pub faces: usize,
+    pub shells: usize,
+    pub solids: usize,
+}
+
+/// The sizes of a model's loop, curve and surface arenas.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct GeometryCounts {
+    pub loops: usize,
+    pub curves: usize,
+    pub surfaces: usize,
+}
+
 /// A use of an edge by a loop. The pcurve is the edge in the face's parameter plane,
 /// parametrized like the edge's 3D curve over its range (OCCT's and STEP's convention);
 /// `reversed` says the loop runs the edge from its end to its start.
@@ -141,20 +159,24 @@ impl Model {
         })
     }
 
-    /// Numbers of vertices, edges, faces, shells, solids.
-    pub fn counts(&self) -> (usize, usize, usize, usize, usize) {
-        (
-            self.vertices.len(),
-            self.edges.len(),
-            self.faces.len(),
-            self.shells.len(),
-            self.solids.len(),
-        )
+    /// How many vertices, edges, faces, shells and solids the model holds.
+    pub fn counts(&self) -> Counts {
+        Counts {
+            vertices: self.vertices.len(),
+            edges: self.edges.len(),
+            faces: self.faces.len(),
+            shells: self.shells.len(),
+            solids: self.solids.len(),
+        }
     }
 
-    /// Numbers of loops, curves and surfaces (the arenas [`Model::counts`] leaves out).
-    pub fn geometry_counts(&self) -> (usize, usize, usize) {
-        (self.loops.len(), self.curves.len(), self.surfaces.len())
+    /// How many loops, curves and surfaces (the arenas [`Model::counts`] leaves out).
+    pub fn geometry_counts(&self) -> GeometryCounts {
+        GeometryCounts {
+            loops: self.loops.len(),
+            curves: self.curves.len(),
+            surfaces: self.surfaces.len(),
+        }
     }
 
     /// Adds a vertex with its own tolerance (at least the model's): how a vertex read
