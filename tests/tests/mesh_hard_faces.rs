@@ -621,3 +621,26 @@ fn steinmetz_bicylinder_built_in_the_kernel_is_valid_exact_and_meshes_closed() {
     ];
     check_built_solid(&mut m, faces, 16.0, 16.0 / 3.0);
 }
+
+#[test]
+fn tangent_circles_the_property_test_found_mesh_within_the_tolerance() {
+    // cases the property test above found: the triangulation plane stretches each axis
+    // piecewise linearly, which bent the chords near the tangent point until two crossed
+    // there, though they do not in uv; and the tangent point reached by the two circles'
+    // pcurves a rounding apart, two nodes where there is one point
+    for (angle, r_outer, share) in [
+        (4.09853943940241f64, 0.37578408899543847, 0.6082842689261447),
+        (2.3028591345709017, 0.4147083206368307, 0.54643621201917),
+    ] {
+        let mut m = model();
+        let s = SurfaceGeom::Nurbs(knotwork_tests::bumpy_sheet());
+        let c = DVec2::splat(0.5);
+        let dir = DVec2::new(angle.cos(), angle.sin());
+        let touch = c + dir * r_outer;
+        let r_inner = share * r_outer;
+        let outer = circle_from(c, touch, false);
+        let inner = circle_from(c + dir * (r_outer - r_inner), touch, true);
+        let f = face(&mut m, s, &[vec![outer, inner]]);
+        mesh_within(&m, f, &[0.01, 0.002], 0);
+    }
+}

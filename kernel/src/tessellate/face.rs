@@ -350,6 +350,27 @@ impl PlaneMap {
         }
     }
 
+    /// Whether each axis is stretched by one factor (straight lines stay straight).
+    fn is_linear(&self) -> bool {
+        self.u.t.len() <= 2 && self.v.t.len() <= 2
+    }
+
+    /// The map with each axis stretched uniformly over its range as this one stretches
+    /// it overall.
+    fn linear(&self) -> Self {
+        let ends = |a: &AxisMap| {
+            let (n, m) = (a.t.len() - 1, a.c.len() - 1);
+            AxisMap {
+                t: vec![a.t[0], a.t[n]],
+                c: vec![a.c[0], a.c[m]],
+            }
+        };
+        PlaneMap {
+            u: ends(&self.u),
+            v: ends(&self.v),
+        }
+    }
+
     fn map(&self, uv: DVec2) -> Point2<f64> {
         let (x, y) = (self.u.map(uv.x), self.v.map(uv.y));
         // spade refuses coordinates nearer zero than 2^-142 (a boundary point off an axis
@@ -561,6 +582,22 @@ fn inside_points(row: &Row, segments: &[(DVec2, DVec2)], out: &mut Vec<DVec2>) {
 /// Share of the tolerance within which a vertex's repeated uv points are one point.
 const VERTEX_STUTTER: f64 = 0.01;
 
+/// Whether two boundary points are one: the same vertex, the surface moving between
+/// their uv (bounded by the speeds at one) by less than the vertex's slack or a
+/// hundredth of the tolerance.
+fn one_point(sampler: &Sampler, a: &BoundaryPoint, b: &BoundaryPoint, tolerance: f64) -> bool {
+    if a.global != b.global {
+        return false;
+    }
+    if a.uv == b.uv {
+        return true;
+    }
+    let d = sampler.d2(a.uv);
+    let speed = d[1][0].length() + d[0][1].length();
+    let within = (VERTEX_STUTTER * tolerance).max(a.slack.min(b.slack));
+    speed * (a.uv - b.uv).length() <= within
+}
+
 /// Merges consecutive boundary points of one vertex that lie apart in uv by less than
 /// the model lets them: the ends of the pcurves meeting there, and edges from the vertex
 /// to itself shorter than that, disagree by rounding or by the file's gaps, and their
@@ -569,15 +606,7 @@ const VERTEX_STUTTER: f64 = 0.01;
 /// hundredth of the tolerance; a pole's points, spread along a line the surface
 /// collapses, move it by the whole line.
 fn merge_vertex_stutter(loops: &mut [Vec<BoundaryPoint>], sampler: &Sampler, tolerance: f64) {
-    let close = |a: &BoundaryPoint, b: &BoundaryPoint| {
-        if a.global != b.global {
-            return false;
-        }
-        let d = sampler.d2(a.uv);
-        let speed = d[1][0].length() + d[0][1].length();
-        let within = (VERTEX_STUTTER * tolerance).max(a.slack.min(b.slack));
-        speed * (a.uv - b.uv).length() <= within
-    };
+    let close = |a: &BoundaryPoint, b: &BoundaryPoint| one_point(sampler, a, b, tolerance);
     for lp in loops.iter_mut() {
         let mut out: Vec<BoundaryPoint> = Vec::with_capacity(lp.len());
         for &p in lp.iter() {
@@ -794,26 +823,36 @@ pub(super) fn mesh_face(
     let mut nodes = Vec::new();
     let mut constraints = Vec::new();
     // a loop through one vertex twice (two boundary curves tangent there) has the same
-    // boundary point twice: one node
-    let mut placed: std::collections::HashMap<(u32, u64, u64), usize> = Default::default();
+    // boundary point twice, to rounding of its pcurves' ends: one node
+    let mut placed: std::collections::HashMap<u32, Vec<(BoundaryPoint, usize)>> =
+        Default::default();
+    let tolerance = o.tolerance.get();
     for l in &loops {
         let mut ring = Vec::with_capacity(l.len());
         for p in l {
-            let key = (p.global, p.uv.x.to_bits(), p.uv.y.to_bits());
-            let node = *placed.entry(key).or_insert_with(|| {
-                let n = sampler.sample(p.uv).normal;
-                let offset = if p.slack > model_tolerance {
-                    p.slack
-                } else {
-                    0.0
-                };
-                let id = vx.push_off(Some(p.global), p.uv, p.point, n, offset);
-                nodes.push(Node {
-                    uv: plane.map(p.uv),
-                    id,
-                });
-                nodes.len() - 1
-            });
+            let at = placed.entry(p.global).or_default();
+            let found = at
+                .iter()
+                .find(|(q, _)| one_point(&sampler, q, p, tolerance))
+                .map(|&(_, node)| node);
+            let node = match found {
+                Some(node) => node,
+                None => {
+                    let n = sampler.sample(p.uv).normal;
+                    let offset = if p.slack > model_tolerance {
+                        p.slack
+                    } else {
+                        0.0
+                    };
+                    let id = vx.push_off(Some(p.global), p.uv, p.point, n, offset);
+                    nodes.push(Node {
+                        uv: plane.map(p.uv),
+                        id,
+                    });
+                    at.push((*p, nodes.len() - 1));
+                    nodes.len() - 1
+                }
+            };
             ring.push(node);
         }
         for k in 0..ring.len() {
@@ -831,9 +870,30 @@ pub(super) fn mesh_face(
         }
     }
     let count = nodes.len();
-    let mut conflicts = 0usize;
-    let mut cdt = Cdt::try_bulk_load_cdt(nodes, constraints, |_| conflicts += 1)
-        .map_err(|e| err(face, format!("triangulation failed: {e:?}")))?;
+    let triangulate = |plane: &PlaneMap| -> Result<(Cdt, usize)> {
+        let placed: Vec<Node> = nodes
+            .iter()
+            .map(|n| Node {
+                uv: plane.map(vx.uv[n.id as usize]),
+                id: n.id,
+            })
+            .collect();
+        let mut conflicts = 0usize;
+        let cdt = Cdt::try_bulk_load_cdt(placed, constraints.clone(), |_| conflicts += 1)
+            .map_err(|e| err(face, format!("triangulation failed: {e:?}")))?;
+        Ok((cdt, conflicts))
+    };
+    let (mut cdt, mut conflicts) = triangulate(&plane)?;
+    // the stretched plane bends chords that cross an axis map's breakpoints, so boundary
+    // curves a hair apart (tangent at a vertex) can cross in it though their chords do
+    // not in uv: then the plane of the map's overall stretch, where chords stay straight
+    let plane = if conflicts > 0 && !plane.is_linear() {
+        let linear = plane.linear();
+        (cdt, conflicts) = triangulate(&linear)?;
+        linear
+    } else {
+        plane
+    };
     if conflicts > 0 {
         return Err(err(
             face,
