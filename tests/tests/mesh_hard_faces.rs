@@ -267,26 +267,39 @@ fn occt_boolean_results_mesh_closed_within_the_tolerance() {
                 "{name}: volume {volume} vs {v}"
             );
         }
-        for tol in [0.01, 0.001] {
-            let mesh = m
-                .tessellate(&faces, &MeshOptions::new(tol, 0.5).unwrap())
-                .unwrap_or_else(|e| panic!("{name} at {tol}: {e}"));
-            let rep = mesh.report(m).unwrap();
-            assert!(rep.max_deviation <= tol, "{name} at {tol}: {rep:?}");
-            assert_eq!(
-                (rep.edges_used_once, rep.edges_used_more),
-                (0, 0),
-                "{name} at {tol}"
-            );
-            assert!(
-                (rep.volume - volume).abs() <= tol * area,
-                "{name} at {tol}: mesh volume {} vs {volume}",
-                rep.volume
-            );
-            for f in &mesh.faces {
-                assert!(f.work.passes <= 48 && f.work.inserted <= f.work.budget);
-                assert_eq!(f.work.unmet, 0);
-            }
+        meshes_closed(m, &faces, &[0.01, 0.001], area, volume, name);
+    }
+}
+
+/// Meshes `faces` at each tolerance: within it, closed and manifold, the mesh volume
+/// within the tolerance times `area` of `volume`, every face within its budget.
+fn meshes_closed(
+    m: &Model,
+    faces: &[FaceId],
+    tolerances: &[f64],
+    area: f64,
+    volume: f64,
+    name: &str,
+) {
+    for &tol in tolerances {
+        let mesh = m
+            .tessellate(faces, &MeshOptions::new(tol, 0.5).unwrap())
+            .unwrap_or_else(|e| panic!("{name} at {tol}: {e}"));
+        let rep = mesh.report(m).unwrap();
+        assert!(rep.max_deviation <= tol, "{name} at {tol}: {rep:?}");
+        assert_eq!(
+            (rep.edges_used_once, rep.edges_used_more),
+            (0, 0),
+            "{name} at {tol}"
+        );
+        assert!(
+            (rep.volume - volume).abs() <= tol * area,
+            "{name} at {tol}: mesh volume {} vs {volume}",
+            rep.volume
+        );
+        for f in &mesh.faces {
+            assert!(f.work.passes <= 48 && f.work.inserted <= f.work.budget);
+            assert_eq!(f.work.unmet, 0, "{name} at {tol}: {:?}", f.work);
         }
     }
 }
@@ -399,23 +412,7 @@ fn check_built_solid(m: &mut Model, faces: Vec<(SurfaceGeom, Vec<Use>)>, area: f
         (v - volume).abs() <= 1e-9 * volume,
         "volume {v} vs {volume}"
     );
-    for tol in [0.1, 0.01, 0.001] {
-        let mesh = m
-            .tessellate(&ids, &MeshOptions::new(tol, 0.5).unwrap())
-            .unwrap_or_else(|e| panic!("{tol}: {e}"));
-        let r = mesh.report(m).unwrap();
-        assert!(r.max_deviation <= tol, "{tol}: {r:?}");
-        assert_eq!((r.edges_used_once, r.edges_used_more), (0, 0), "{tol}");
-        assert!(
-            (r.volume - volume).abs() <= tol * area,
-            "{tol}: mesh volume {} vs {volume}",
-            r.volume
-        );
-        for f in &mesh.faces {
-            assert!(f.work.passes <= 48 && f.work.inserted <= f.work.budget);
-            assert_eq!(f.work.unmet, 0, "{tol}: {:?}", f.work);
-        }
-    }
+    meshes_closed(m, &ids, &[0.1, 0.01, 0.001], area, volume, "built solid");
 }
 
 #[test]
