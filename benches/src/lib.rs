@@ -2,9 +2,10 @@
 //! `workloads` binary and the criterion benches.
 
 use knotwork::geometry::circle_uv;
+use knotwork::geometry::SurfaceGeom;
 use knotwork::math::{DVec2, DVec3, DVec4, Tolerance};
 use knotwork::nurbs::{KnotVector, NurbsCurve2, NurbsCurve3, NurbsSurface3};
-use knotwork::topology::{FaceId, Model, SurfaceGeom};
+use knotwork::topology::{FaceId, Model};
 
 /// The rational cubic curve of `curve_eval`: 64 control points on a widening helix.
 pub fn workload_curve() -> NurbsCurve3 {

@@ -3,8 +3,9 @@
 //! embedded default model.
 
 use crate::Failure;
+use knotwork::geometry::SurfaceGeom;
 use knotwork::math::Tolerance;
-use knotwork::topology::{FaceId, Model, SurfaceGeom};
+use knotwork::topology::{FaceId, Model};
 use knotwork_io::json::{parse_geometry, parse_model, Geometry, Units};
 use knotwork_io::step::read::Repair;
 use std::path::Path;

@@ -170,7 +170,7 @@ pub enum Error {
         why: &'static str,
     },
     #[error("trim: {0}")]
-    Trim(#[from] crate::topology::TrimError),
+    Trim(#[from] TrimError),
     #[error("face {face} cannot be meshed: {why}")]
     Tessellation { face: usize, why: String },
     #[error("edge {edge} cannot be meshed: {why}")]
@@ -193,6 +193,40 @@ impl Error {
             source: Box::new(self),
         }
     }
+}
+
+/// What is wrong with a face's trim loops. Loops are numbered 0 (outer), 1.. (holes).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum TrimError {
+    #[error("loop {loop_index} has no edges")]
+    EmptyLoop { loop_index: usize },
+    #[error("loop {loop_index} is not closed: edge use {coedge} ends {gap} away from where the next begins")]
+    LoopNotClosed {
+        loop_index: usize,
+        coedge: usize,
+        gap: f64,
+    },
+    #[error("loop {loop_index} runs {found} but must run {expected} (signed area {signed_area})")]
+    WrongOrientation {
+        loop_index: usize,
+        expected: &'static str,
+        found: &'static str,
+        signed_area: f64,
+    },
+    #[error("loop {loop_index} intersects itself near uv ({u}, {v})")]
+    SelfIntersecting { loop_index: usize, u: f64, v: f64 },
+    #[error("hole {loop_index} is not inside the outer loop")]
+    HoleOutside { loop_index: usize },
+    #[error("holes {first} and {second} overlap")]
+    HolesOverlap { first: usize, second: usize },
+    #[error("edge use {coedge} of loop {loop_index}: the pcurve is {distance} from the 3D edge (tolerance {tolerance})")]
+    PcurveMismatch {
+        loop_index: usize,
+        coedge: usize,
+        distance: f64,
+        tolerance: f64,
+    },
 }
 
 /// Shorthand for kernel results.

@@ -1,9 +1,20 @@
 //! knotwork: a boundary-representation CAD kernel with trimmed NURBS.
 //!
-//! Layers (lower never imports higher): [`math`] (tolerances, control-point spaces,
-//! solves), [`nurbs`] (knot vectors, basis functions, curves and surfaces over
-//! homogeneous points), [`geometry`] (analytic surfaces, conics, closest points,
-//! differential geometry), [`construct`] (ruled, revolved, extruded, Coons surfaces).
+//! Layers, bottom-up; a layer uses only those before it, and the test `layers` checks
+//! it:
+//! - [`error`]: the typed errors every layer returns;
+//! - [`math`]: tolerances, control-point spaces, quadrature, small solves;
+//! - [`nurbs`]: knot vectors, basis functions, curves and surfaces over homogeneous
+//!   points, and the knot and degree algorithms;
+//! - [`geometry`]: analytic surfaces and curves, the surface a face lies on and the curve
+//!   an edge lies on, pcurves, frames, exact conics, closest points, differential
+//!   geometry;
+//! - [`construct`]: ruled, revolved, extruded, Coons, swept and lofted surfaces;
+//! - [`topology`]: the B-rep arena (vertices, edges, loops, faces, shells, solids), trim
+//!   loops, checks, and the operations on it (primitives, sweeps, mass properties,
+//!   sewing);
+//! - [`tessellate`]: watertight meshes of faces, shells and solids.
+//!
 //! The kernel does no I/O.
 
 pub mod construct;
@@ -14,4 +25,4 @@ pub mod nurbs;
 pub mod tessellate;
 pub mod topology;
 
-pub use error::{Direction, Error, Result};
+pub use error::{Direction, Error, Result, TrimError};

@@ -164,7 +164,7 @@ fn extrusion_and_its_errors() {
 }
 
 /// A surface, its u and v ranges, and the area of that part.
-type Case<'a> = (&'a dyn ParametricSurface, (f64, f64), (f64, f64), f64);
+type Case<'a> = (&'a dyn AnalyticSurface, (f64, f64), (f64, f64), f64);
 
 #[test]
 fn analytic_surfaces_convert_exactly() {
@@ -222,7 +222,7 @@ fn analytic_surfaces_convert_exactly() {
 
 /// Distance from `p` to the analytic surface, by dense sampling and Newton refinement of
 /// the NURBS-independent analytic evaluation.
-fn analytic_distance(s: &dyn ParametricSurface, p: DVec3, ur: (f64, f64), vr: (f64, f64)) -> f64 {
+fn analytic_distance(s: &dyn AnalyticSurface, p: DVec3, ur: (f64, f64), vr: (f64, f64)) -> f64 {
     let mut best = (f64::INFINITY, 0.0, 0.0);
     for u in samples(ur.0, ur.1, 64) {
         for v in samples(vr.0, vr.1, 64) {

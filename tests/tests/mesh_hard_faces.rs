@@ -5,12 +5,11 @@
 //! closed where the face is, and within the tessellator's budget.
 
 use knotwork::geometry::{circle, Frame, Plane};
+use knotwork::geometry::{CurveGeom, CurveOnSurface, Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve2;
 use knotwork::tessellate::{MeshOptions, MeshReport};
-use knotwork::topology::{
-    Coedge, CurveGeom, CurveOnSurface, FaceId, LoopId, Model, Pcurve, SurfaceGeom, VertexId,
-};
+use knotwork::topology::{Coedge, FaceId, LoopId, Model, VertexId};
 use std::f64::consts::PI;
 
 fn model() -> Model {
@@ -374,11 +373,7 @@ fn fitted_pcurve(f: impl Fn(f64) -> DVec2, df: impl Fn(f64) -> DVec2, range: (f6
 }
 
 fn line_pcurve(origin: DVec2, direction: DVec2, range: (f64, f64)) -> Pcurve {
-    Pcurve::Line {
-        origin,
-        direction,
-        domain: range,
-    }
+    Pcurve::line(origin, direction, range).unwrap()
 }
 
 /// One use of an edge by a face: which edge, whether the loop runs it backwards, its

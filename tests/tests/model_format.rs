@@ -1,9 +1,10 @@
 //! The JSON model document: every kind of model written and read back is equal to the
 //! original (bit for bit: same arena, same numbers), and reading is strict.
 
+use knotwork::geometry::SurfaceGeom;
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
-use knotwork::topology::{Model, SurfaceGeom};
+use knotwork::topology::Model;
 use knotwork_io::json::{model_to_json, parse_model, Units};
 
 fn round_trip(m: &Model) {

@@ -2,9 +2,10 @@
 //! BRepBndLib's optimal box of the same shapes (fixture `brep.json`, written by
 //! `tests/reference/generate.py`), and closed forms where there are any.
 
+use knotwork::geometry::SurfaceGeom;
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
-use knotwork::topology::{FaceId, Model, SolidId, SurfaceGeom};
+use knotwork::topology::{FaceId, Model, SolidId};
 use serde_json::Value;
 
 fn fixture() -> Value {

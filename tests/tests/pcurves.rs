@@ -3,9 +3,10 @@
 //! trimmed by them with exact areas, watertight meshes and lossless JSON.
 
 use knotwork::geometry::{Frame, Plane};
+use knotwork::geometry::{Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::tessellate::MeshOptions;
-use knotwork::topology::{Model, Pcurve, SurfaceGeom};
+use knotwork::topology::Model;
 use knotwork_io::json::{model_to_json, parse_model, Units};
 use std::f64::consts::{PI, TAU};
 

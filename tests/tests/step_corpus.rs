@@ -324,7 +324,7 @@ fn catia_head_back_reads_its_quarter_spheres_as_its_loops_bound_them() {
     let (mut outer_faces, mut inner_faces) = (Vec::new(), Vec::new());
     for fid in (0..m.counts().faces).map(FaceId::from_index) {
         let f = m.face(fid).unwrap();
-        if let knotwork::topology::SurfaceGeom::Sphere(s) = m.surface(f.surface).unwrap() {
+        if let knotwork::geometry::SurfaceGeom::Sphere(s) = m.surface(f.surface).unwrap() {
             let a = m.face_area(fid).unwrap() * k * k;
             let b = m.bounding_box(&[fid]).unwrap();
             // the quarters span a whole half turn in z; the neck's little caps do not

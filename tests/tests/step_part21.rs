@@ -146,7 +146,7 @@ fn bad_input_names_line_and_instance() {
 
 mod geometry {
     use super::{parse, wrap, OCCT};
-    use knotwork::topology::{CurveGeom, SurfaceGeom};
+    use knotwork::geometry::{CurveGeom, SurfaceGeom};
     use knotwork_io::step::geometry::StepGeometry;
     use knotwork_io::step::part21::Param;
 

@@ -5,9 +5,10 @@
 
 use knotwork::construct::Axis;
 use knotwork::geometry::{circle_uv, line_segment, Frame};
+use knotwork::geometry::{CurveGeom, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve3;
-use knotwork::topology::{CurveGeom, FaceId, Model, SurfaceGeom};
+use knotwork::topology::{FaceId, Model};
 use knotwork_io::json::Units;
 use knotwork_io::step::read::{read_step, StepModel};
 use knotwork_io::step::write::{write_step, Bodies, WriteOptions};

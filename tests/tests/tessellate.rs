@@ -4,10 +4,11 @@
 //! shrinks, trimmed faces keep their holes, sewn patches mesh without cracks, and the
 //! output does not depend on the number of threads.
 
+use knotwork::geometry::SurfaceGeom;
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::tessellate::{Mesh, MeshOptions, MeshReport};
-use knotwork::topology::{FaceId, Model, SolidId, SurfaceGeom};
+use knotwork::topology::{FaceId, Model, SolidId};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 

@@ -2,11 +2,11 @@
 //! validation with typed errors, point-in-face classification.
 
 use knotwork::construct::bilinear;
-use knotwork::geometry::{circle, Frame};
+use knotwork::geometry::{circle, AnalyticSurface, CurveGeom, Frame, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::{NurbsCurve2, NurbsCurve3};
 use knotwork::topology::*;
-use knotwork::Error;
+use knotwork::{Error, TrimError};
 use std::f64::consts::PI;
 
 fn model() -> Model {
@@ -310,7 +310,6 @@ fn pcurves_must_follow_their_edges() {
 #[test]
 fn trimmed_area_on_a_curved_surface() {
     // a sphere patch (exact NURBS) trimmed by a disc of its parameter plane
-    use knotwork::geometry::ParametricSurface;
     let n = knotwork::geometry::Sphere::new(Frame::WORLD, 2.0)
         .unwrap()
         .to_nurbs((0.0, 1.5), (-0.7, 0.7))
@@ -685,10 +684,12 @@ fn lofted_sections_make_closed_solids() {
 
 #[test]
 fn a_loop_back_at_its_own_vertex_within_the_gap_touches_but_a_real_crossing_is_refused() {
+    use knotwork::geometry::SurfaceGeom;
     use knotwork::geometry::{Frame, Plane};
     use knotwork::math::{DVec2, Tolerance};
     use knotwork::nurbs::NurbsCurve2;
-    use knotwork::topology::{Model, SurfaceGeom, TrimError};
+    use knotwork::topology::Model;
+    use knotwork::TrimError;
     let polygon = |c: &[DVec2]| -> Vec<NurbsCurve2> {
         (0..c.len())
             .map(|k| {

@@ -5,7 +5,7 @@
 use super::geometry::Geometry;
 use crate::IoError;
 use knotwork::construct::{self, Axis, FrameRule, ParametricCurve};
-use knotwork::geometry::{Cone, Cylinder, Frame, ParametricSurface, Plane, Sphere, Torus};
+use knotwork::geometry::{AnalyticSurface, Cone, Cylinder, Frame, Plane, Sphere, Torus};
 use knotwork::math::{DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve3;
 use serde::{Deserialize, Serialize};

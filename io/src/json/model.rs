@@ -15,12 +15,12 @@ use super::features::{AxisDoc, FrameDoc};
 use super::geometry::{Geometry, GeometryDoc};
 use crate::IoError;
 use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
+use knotwork::geometry::{CurveGeom, CurveOnSurface, Pcurve, SurfaceGeom};
 use knotwork::math::DVec2;
 use knotwork::math::{DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve3;
 use knotwork::topology::{
-    Coedge, CurveGeom, CurveId, CurveOnSurface, EdgeId, FaceId, LoopId, Model, Pcurve, ShellId,
-    SurfaceGeom, SurfaceId, VertexId,
+    Coedge, CurveId, EdgeId, FaceId, LoopId, Model, ShellId, SurfaceId, VertexId,
 };
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -458,27 +458,17 @@ fn pcurve_doc(c: &Pcurve) -> PcurveDoc {
             },
             _ => unreachable!("a NURBS curve's document is a NURBS curve document"),
         },
-        Pcurve::Line {
-            origin,
-            direction,
-            domain,
-        } => PcurveDoc::Line2d {
-            origin: origin.to_array(),
-            direction: direction.to_array(),
-            domain: [domain.0, domain.1],
+        Pcurve::Line(l) => PcurveDoc::Line2d {
+            origin: l.origin().to_array(),
+            direction: l.direction().to_array(),
+            domain: [c.domain().0, c.domain().1],
         },
-        Pcurve::Circle {
-            center,
-            radius,
-            phase,
-            rate,
-            domain,
-        } => PcurveDoc::Circle2d {
-            center: center.to_array(),
-            radius: *radius,
-            phase: *phase,
-            rate: *rate,
-            domain: [domain.0, domain.1],
+        Pcurve::Circle(k) => PcurveDoc::Circle2d {
+            center: k.center().to_array(),
+            radius: k.radius(),
+            phase: k.phase(),
+            rate: k.rate(),
+            domain: [c.domain().0, c.domain().1],
         },
     }
 }

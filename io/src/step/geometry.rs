@@ -8,9 +8,9 @@ use super::conics::UnboundedConic;
 use super::part21::{Exchange, Instance, Param};
 use crate::IoError;
 use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
+use knotwork::geometry::{CurveGeom, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3};
 use knotwork::nurbs::{NurbsCurve2, NurbsCurve3, NurbsSurface3};
-use knotwork::topology::{CurveGeom, SurfaceGeom};
 
 /// How deep geometry may refer to geometry (a curve's placement's point, ...).
 const MAX_DEPTH: usize = 32;
@@ -364,15 +364,15 @@ impl<'a> StepGeometry<'a> {
     }
 
     /// A pcurve's 2D curve, in the file's parameters: `LINE`, `CIRCLE` (as an
-    /// angle-parametrized [`knotwork::topology::Pcurve`] over `domain`), a B-spline curve, or the basis of a
+    /// angle-parametrized [`knotwork::geometry::Pcurve`] over `domain`), a B-spline curve, or the basis of a
     /// `TRIMMED_CURVE`. `None` for 2D curves a pcurve cannot hold (ellipses, ...).
     pub fn curve2(
         &self,
         id: u64,
         from: &Instance,
         domain: (f64, f64),
-    ) -> Result<Option<knotwork::topology::Pcurve>, IoError> {
-        use knotwork::topology::Pcurve;
+    ) -> Result<Option<knotwork::geometry::Pcurve>, IoError> {
+        use knotwork::geometry::Pcurve;
         let mut id = id;
         let mut from = from;
         for _ in 0..MAX_DEPTH {

@@ -4,59 +4,9 @@
 //! and by projection and a fitted C1 cubic otherwise. Also the pieces loops need after
 //! that: the periods of a surface and the poles where STEP leaves out degenerate edges.
 
-use knotwork::math::{DVec2, DVec3};
+use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
+use knotwork::math::{nearest_turn, DVec2, DVec3};
 use knotwork::nurbs::hermite_spline;
-use knotwork::topology::{CurveGeom, Pcurve, SurfaceGeom};
-use std::f64::consts::TAU;
-
-/// The kernel parameters of a point on (or near) an analytic surface, in closed form;
-/// angles in (-pi, pi]. `None` for NURBS surfaces.
-pub fn analytic_uv(s: &SurfaceGeom, p: DVec3) -> Option<DVec2> {
-    let local = |f: &knotwork::geometry::Frame| {
-        let d = p - f.origin();
-        DVec3::new(d.dot(f.x()), d.dot(f.y()), d.dot(f.z()))
-    };
-    Some(match s {
-        SurfaceGeom::Plane(pl) => {
-            let l = local(&pl.frame);
-            DVec2::new(l.x, l.y)
-        }
-        SurfaceGeom::Cylinder(c) => {
-            let l = local(c.frame());
-            DVec2::new(l.y.atan2(l.x), l.z)
-        }
-        SurfaceGeom::Cone(c) => {
-            let l = local(c.frame());
-            let a = c.semi_angle();
-            let v = l.z / a.cos();
-            // on the far side of the apex the radius is negative: the angle turns by pi
-            let u = if c.radius() + v * a.sin() >= 0.0 {
-                l.y.atan2(l.x)
-            } else {
-                (-l.y).atan2(-l.x)
-            };
-            DVec2::new(u, v)
-        }
-        SurfaceGeom::Sphere(sp) => {
-            let l = local(sp.frame());
-            DVec2::new(l.y.atan2(l.x), l.z.atan2(l.x.hypot(l.y)))
-        }
-        SurfaceGeom::Torus(t) => {
-            let l = local(t.frame());
-            let (big, small) = (t.major_radius(), t.minor_radius());
-            let rho = l.x.hypot(l.y) - big;
-            // the tube round the centre circle's far point, where a spindle torus
-            // (minor radius above the major) crosses its axis
-            let far = -l.x.hypot(l.y) - big;
-            if small > big && ((far.hypot(l.z) - small).abs() < (rho.hypot(l.z) - small).abs()) {
-                DVec2::new((-l.y).atan2(-l.x), l.z.atan2(far))
-            } else {
-                DVec2::new(l.y.atan2(l.x), l.z.atan2(rho))
-            }
-        }
-        SurfaceGeom::Nurbs(_) => return None,
-    })
-}
 
 /// The box of a pcurve over `range`, from 9 samples.
 pub fn pcurve_box(p: &Pcurve, (a, b): (f64, f64)) -> knotwork::Result<(DVec2, DVec2)> {
@@ -68,17 +18,6 @@ pub fn pcurve_box(p: &Pcurve, (a, b): (f64, f64)) -> knotwork::Result<(DVec2, DV
         hi = hi.max(q);
     }
     Ok((lo, hi))
-}
-
-/// The periods of the surface's parameters (`None`: not periodic).
-pub fn periods(s: &SurfaceGeom) -> (Option<f64>, Option<f64>) {
-    match s {
-        SurfaceGeom::Cylinder(_) | SurfaceGeom::Cone(_) | SurfaceGeom::Sphere(_) => {
-            (Some(TAU), None)
-        }
-        SurfaceGeom::Torus(_) => (Some(TAU), Some(TAU)),
-        SurfaceGeom::Plane(_) | SurfaceGeom::Nurbs(_) => (None, None),
-    }
 }
 
 /// A NURBS surface's closed directions as periods (`u1 - u0` where its u = u0 and u = u1
@@ -102,24 +41,6 @@ pub fn closed_periods(s: &SurfaceGeom, tol: f64) -> (Option<f64>, Option<f64>) {
         closed(&|t| p(u0, in_v(t)), &|t| p(u1, in_v(t))).then_some(u1 - u0),
         closed(&|t| p(in_u(t), v0), &|t| p(in_u(t), v1)).then_some(v1 - v0),
     )
-}
-
-/// `x` moved by whole periods to within half a period of `near`.
-pub fn unwrap(x: f64, near: f64, period: Option<f64>) -> f64 {
-    match period {
-        Some(p) => x + ((near - x) / p).round() * p,
-        None => x,
-    }
-}
-
-/// True where the surface's u direction collapses to a point at `uv` (a sphere's poles,
-/// a cone's apex): there the angle of a point is meaningless.
-pub fn near_pole(s: &SurfaceGeom, uv: DVec2, tol: f64) -> bool {
-    match s {
-        SurfaceGeom::Sphere(sp) => sp.radius() * uv.y.cos().abs() <= tol,
-        SurfaceGeom::Cone(c) => (c.radius() + uv.y * c.semi_angle().sin()).abs() <= tol,
-        _ => false,
-    }
 }
 
 /// Rounds a rate to exactly 0 or +-1 when it is that within rounding (iso-lines keep
@@ -146,18 +67,21 @@ pub fn affine_pcurve(
     if matches!(c, CurveGeom::Nurbs(_) | CurveGeom::OnSurface(_)) {
         return None;
     }
-    let (pu, pv) = periods(s);
+    let (pu, pv) = s.periods();
     let n = 8;
     let mut ts = Vec::with_capacity(n);
     let mut uvs: Vec<DVec2> = Vec::with_capacity(n);
     for k in 1..n {
         let t = knotwork::math::sample_param(t0, t1, k, n);
-        let mut uv = analytic_uv(s, c.point(t).ok()?)?;
-        if near_pole(s, uv, tol) {
+        let mut uv = s.analytic_parameters(c.point(t).ok()?)?;
+        if s.is_pole(uv, tol) {
             continue;
         }
         if let Some(prev) = uvs.last() {
-            uv = DVec2::new(unwrap(uv.x, prev.x, pu), unwrap(uv.y, prev.y, pv));
+            uv = DVec2::new(
+                nearest_turn(uv.x, prev.x, pu),
+                nearest_turn(uv.y, prev.y, pv),
+            );
         }
         ts.push(t);
         uvs.push(uv);
@@ -190,8 +114,7 @@ pub fn plane_circle(s: &SurfaceGeom, c: &CurveGeom, range: (f64, f64)) -> Option
     if a != b || cf.z().cross(f.z()).length() > 1e-9 {
         return None;
     }
-    let o = cf.origin() - f.origin();
-    let centre = DVec2::new(o.dot(f.x()), o.dot(f.y()));
+    let centre = f.local(cf.origin()).truncate();
     let phase = cf.x().dot(f.y()).atan2(cf.x().dot(f.x()));
     let rate = if cf.z().dot(f.z()) > 0.0 { 1.0 } else { -1.0 };
     Pcurve::circle(centre, a, phase, rate, range).ok()
@@ -206,7 +129,7 @@ pub fn plane_nurbs(s: &SurfaceGeom, c: &CurveGeom) -> Option<Pcurve> {
     let pts: Vec<DVec2> = n
         .control_points()
         .iter()
-        .map(|p| DVec2::new((*p - f.origin()).dot(f.x()), (*p - f.origin()).dot(f.y())))
+        .map(|p| f.local(*p).truncate())
         .collect();
     knotwork::nurbs::NurbsCurve2::new(
         n.degree(),
@@ -250,7 +173,7 @@ pub fn deviation(s: &SurfaceGeom, c: &CurveGeom, p: &Pcurve, (t0, t1): (f64, f64
 
 /// The uv of `p` on the surface near `seed` (closed form, or Newton on a NURBS).
 fn project(s: &SurfaceGeom, p: DVec3, seed: Option<DVec2>) -> Option<DVec2> {
-    if let Some(uv) = analytic_uv(s, p) {
+    if let Some(uv) = s.analytic_parameters(p) {
         return Some(uv);
     }
     let SurfaceGeom::Nurbs(n) = s else {
@@ -343,13 +266,13 @@ fn pole_end(
     };
     let (a, b) = loop {
         let (a, b) = (uv_at(h)?, uv_at(2.0 * h)?);
-        if !near_pole(s, a, 10.0 * tol) || h.abs() >= 0.25 * step.abs() {
+        if !s.is_pole(a, 10.0 * tol) || h.abs() >= 0.25 * step.abs() {
             break (a, b);
         }
         h *= 4.0;
     };
-    let b = DVec2::new(unwrap(b.x, a.x, pu), b.y);
-    let u = unwrap(2.0 * a.x - b.x, at.x, pu);
+    let b = DVec2::new(nearest_turn(b.x, a.x, pu), b.y);
+    let u = nearest_turn(2.0 * a.x - b.x, at.x, pu);
     let du = (a.x - b.x) / -h;
     let sd = s.derivatives1_clamped(u, at.y);
     let sv = sd[0][1];
@@ -377,7 +300,7 @@ pub fn projected_pcurve(
     let tol = accept;
     let (pu, pv) = match s {
         SurfaceGeom::Nurbs(_) => closed_periods(s, tol),
-        _ => periods(s),
+        _ => s.periods(),
     };
     let mut segments = 8;
     // each round seeds its projections from the last round's fit; only the very first
@@ -414,7 +337,10 @@ pub fn projected_pcurve(
                 }
             }
             if let Some(prev) = pts.last() {
-                uv = DVec2::new(unwrap(uv.x, prev.x, pu), unwrap(uv.y, prev.y, pv));
+                uv = DVec2::new(
+                    nearest_turn(uv.x, prev.x, pu),
+                    nearest_turn(uv.y, prev.y, pv),
+                );
             }
             if let SurfaceGeom::Nurbs(n) = s {
                 // a closed surface's seam is at both ends of its domain: where the
@@ -423,7 +349,7 @@ pub fn projected_pcurve(
                 seam_copy(&mut pts, &mut uv, 0, (u0, u1), pu);
                 seam_copy(&mut pts, &mut uv, 1, (v0, v1), pv);
             }
-            if near_pole(s, uv, tol) {
+            if s.is_pole(uv, tol) {
                 let inward = match k {
                     0 => 1.0,
                     _ if k == segments => -1.0,
@@ -516,33 +442,5 @@ pub fn projected_pcurve(
         }
         segments *= 2;
         previous = Some(p);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use knotwork::geometry::{Frame, Torus};
-
-    #[test]
-    fn points_on_tori_map_back_to_themselves_spindle_tori_too() {
-        // a ring torus and a spindle torus (minor radius above the major: the tube
-        // crosses the axis, as EUCLID writes a screw's rounded tip)
-        for (big, small) in [(10.0, 3.0), (8.25, 54.873718663856)] {
-            let frame = Frame::new(DVec3::new(1.0, -2.0, 0.5), DVec3::Y, DVec3::Z).unwrap();
-            let s = SurfaceGeom::Torus(Torus::new(frame, big, small).unwrap());
-            for i in 0..12 {
-                for j in 0..12 {
-                    let (u, v) = (i as f64 * 0.5 - 3.0, j as f64 * 0.5 - 3.0);
-                    let p = s.point(u, v).unwrap();
-                    let uv = analytic_uv(&s, p).unwrap();
-                    let q = s.point(uv.x, uv.y).unwrap();
-                    assert!(
-                        (p - q).length() < 1e-9 * small,
-                        "({big}, {small}) at ({u}, {v})"
-                    );
-                }
-            }
-        }
     }
 }

@@ -19,14 +19,12 @@
 use crate::json::Units;
 use crate::IoError;
 use knotwork::construct::approximate_curve;
+use knotwork::geometry::{CurveGeom, CurveOnSurface, Pcurve, SurfaceGeom};
 use knotwork::geometry::{Ellipse, Frame};
 use knotwork::math::Homogeneous;
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::{NurbsCurve, NurbsCurve2, NurbsCurve3, NurbsSurface3};
-use knotwork::topology::{
-    CurveGeom, CurveOnSurface, EdgeId, FaceId, Model, Pcurve, ShellId, SolidId, SurfaceGeom,
-    SurfaceId, VertexId,
-};
+use knotwork::topology::{EdgeId, FaceId, Model, ShellId, SolidId, SurfaceId, VertexId};
 use knotwork::Direction;
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -255,9 +253,7 @@ fn circle(
 /// segment, the form closed faces' sides have).
 fn pcurve_line(p: &Pcurve) -> Option<(DVec2, DVec2)> {
     match p {
-        Pcurve::Line {
-            origin, direction, ..
-        } => Some((*origin, *direction)),
+        Pcurve::Line(l) => Some((l.origin(), l.direction())),
         Pcurve::Nurbs(n)
             if n.degree() == 1 && n.control_points().len() == 2 && !n.is_rational() =>
         {
@@ -644,7 +640,7 @@ impl<'m> Writer<'m> {
                         crate::step::pcurves::pcurve_box(&c.pcurve, r).map_err(kernel(what()))?;
                     lo = lo.min(a.x);
                     hi = hi.max(b.x);
-                    let along_u = matches!(&c.pcurve, Pcurve::Line { direction, .. } if direction.x == 0.0)
+                    let along_u = matches!(&c.pcurve, Pcurve::Line(l) if l.direction().x == 0.0)
                         || matches!(&c.pcurve, Pcurve::Nurbs(n) if n.control_points().iter().all(|q| on_seam(q.x)));
                     seam_edge |= along_u && on_seam(a.x) && !self.is_pole(c.edge)?;
                 }
@@ -735,24 +731,16 @@ impl<'m> Writer<'m> {
         what: &str,
     ) -> Result<Curve3, IoError> {
         let exact = match (&c.surface, &c.pcurve) {
-            (
-                SurfaceGeom::Plane(pl),
-                Pcurve::Circle {
-                    center,
-                    radius,
-                    phase,
-                    rate,
-                    ..
-                },
-            ) => {
+            (SurfaceGeom::Plane(pl), Pcurve::Circle(k)) => {
                 let f = &pl.frame;
+                let center = k.center();
                 circle(
                     f.point(center.x, center.y, 0.0),
                     f.x(),
                     f.y(),
-                    *radius,
-                    *phase,
-                    *rate,
+                    k.radius(),
+                    k.phase(),
+                    k.rate(),
                 )
             }
             (SurfaceGeom::Plane(pl), Pcurve::Nurbs(n)) => {
@@ -818,7 +806,7 @@ impl<'m> Writer<'m> {
         let clockwise = uses
             .iter()
             .filter_map(|u| match &u.pcurve {
-                Pcurve::Circle { rate, .. } => Some(*rate < 0.0),
+                Pcurve::Circle(k) => Some(k.rate() < 0.0),
                 _ => None,
             })
             .collect::<Vec<bool>>();
@@ -900,11 +888,9 @@ impl<'m> Writer<'m> {
     /// A pcurve as a 2D STEP curve in the surface's STEP parameters.
     fn pcurve2(&mut self, p: &Pcurve, map: UvMap, what: &str) -> Result<u64, IoError> {
         Ok(match p {
-            Pcurve::Line {
-                origin, direction, ..
-            } => {
-                let o = self.point2(map.apply(*origin));
-                let d = map.apply(*direction);
+            Pcurve::Line(l) => {
+                let o = self.point2(map.apply(l.origin()));
+                let d = map.apply(l.direction());
                 let speed = d.length();
                 let dir = self.direction2(d / speed);
                 let vid = self.begin();
@@ -914,25 +900,20 @@ impl<'m> Writer<'m> {
                 self.end();
                 self.entity(&format!("LINE('',#{o},#{vid})"))
             }
-            Pcurve::Circle {
-                center,
-                radius,
-                phase,
-                rate,
-                ..
-            } => {
+            Pcurve::Circle(k) => {
+                let (center, radius, phase, rate) = (k.center(), k.radius(), k.phase(), k.rate());
                 if (rate - 1.0).abs() > 1e-12 || map.scales() {
                     return Err(unwritable(
                         what,
                         "a circle pcurve not at unit angular rate, or on a scaled parameter plane",
                     ));
                 }
-                let c = self.point2(map.apply(*center));
+                let c = self.point2(map.apply(center));
                 let d = self.direction2(DVec2::new(phase.cos(), phase.sin()));
                 let ax = self.entity(&format!("AXIS2_PLACEMENT_2D('',#{c},#{d})"));
                 let id = self.begin();
                 let _ = write!(self.out, "CIRCLE('',#{ax},");
-                self.real(*radius);
+                self.real(radius);
                 self.out.push(')');
                 self.end();
                 id
@@ -1291,16 +1272,10 @@ impl<'m> Writer<'m> {
 /// way round.
 fn flipped(p: &Pcurve, (t0, t1): (f64, f64)) -> knotwork::Result<Pcurve> {
     Ok(match p {
-        Pcurve::Line {
-            origin, direction, ..
-        } => Pcurve::line(*origin, -*direction, (-t1, -t0))?,
-        Pcurve::Circle {
-            center,
-            radius,
-            phase,
-            rate,
-            ..
-        } => Pcurve::circle(*center, *radius, *phase, -rate, (-t1, -t0))?,
+        Pcurve::Line(l) => Pcurve::line(l.origin(), -l.direction(), (-t1, -t0))?,
+        Pcurve::Circle(k) => {
+            Pcurve::circle(k.center(), k.radius(), k.phase(), -k.rate(), (-t1, -t0))?
+        }
         Pcurve::Nurbs(n) => Pcurve::Nurbs(n.reversed().reparametrized(-t1, -t0)?),
     })
 }

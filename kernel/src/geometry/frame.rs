@@ -113,6 +113,13 @@ impl Frame {
         self.z
     }
 
+    /// The frame coordinates `(a, b, c)` of the world point `p` (the inverse of
+    /// [`Frame::point`]).
+    pub fn local(&self, p: DVec3) -> DVec3 {
+        let d = p - self.origin;
+        DVec3::new(d.dot(self.x), d.dot(self.y), d.dot(self.z))
+    }
+
     /// The world point with frame coordinates `(a, b, c)`.
     pub fn point(&self, a: f64, b: f64, c: f64) -> DVec3 {
         self.origin + self.x * a + self.y * b + self.z * c

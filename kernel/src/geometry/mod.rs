@@ -1,21 +1,27 @@
 //! Layer 3: the curves and surfaces a B-rep uses, and the geometry computed on them:
-//! frames, exact conics, closest points, differential geometry.
+//! analytic surfaces and curves, the surface a face lies on and the curve an edge lies
+//! on behind one vocabulary, pcurves, frames, exact conics, closest points, differential
+//! geometry.
 
 pub mod analytic;
 mod area;
 mod closest;
 mod conic;
 mod continuity;
+mod curve;
 mod differential;
 mod frame;
+mod pcurve;
 mod placement;
+mod surface;
 
-pub use analytic::{
-    Circle, Cone, Cylinder, Ellipse, Line, ParametricSurface, Plane, Sphere, Torus,
-};
+pub use analytic::{AnalyticSurface, Circle, Cone, Cylinder, Ellipse, Line, Plane, Sphere, Torus};
 pub use closest::{CurveProjection, SurfaceProjection};
 pub use conic::{circle, circle_uv, circular_arc, ellipse, ellipse_arc, line_segment};
 pub use continuity::{classify_joint, Continuity};
+pub use curve::{CurveGeom, CurveOnSurface};
 pub use differential::{CurveFrame, SurfaceCurvature};
 pub use frame::Frame;
+pub use pcurve::{Pcurve, UvCircle, UvLine};
 pub use placement::Placement;
+pub use surface::{ParametricSurface, SurfaceGeom};

@@ -41,12 +41,8 @@ impl Placement {
 
     /// Where the point `p` goes.
     pub fn point(&self, p: DVec3) -> DVec3 {
-        let d = p - self.from.origin();
-        self.to.point(
-            d.dot(self.from.x()),
-            d.dot(self.from.y()),
-            d.dot(self.from.z()),
-        )
+        let l = self.from.local(p);
+        self.to.point(l.x, l.y, l.z)
     }
 
     /// Where the direction `v` goes (rotated, not moved).

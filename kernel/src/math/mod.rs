@@ -2,6 +2,7 @@
 
 mod binomial;
 mod control_point;
+mod periodic;
 mod quadrature;
 mod sample;
 mod solve;
@@ -10,6 +11,7 @@ mod tolerance;
 
 pub use binomial::binomial;
 pub use control_point::{ControlPoint, Homogeneous};
+pub use periodic::nearest_turn;
 pub use quadrature::gauss_legendre;
 pub use sample::sample_param;
 pub use solve::solve_dense;

@@ -246,7 +246,8 @@ impl<H: Homogeneous> NurbsSurface<H> {
         (self.knots_u.domain(), self.knots_v.domain())
     }
 
-    fn check(&self, u: f64, v: f64) -> Result<()> {
+    /// Checks that `(u, v)` lies in the knot domain.
+    pub fn check_parameters(&self, u: f64, v: f64) -> Result<()> {
         self.knots_u
             .check_parameter(u)
             .map_err(|e| e.in_direction(Direction::U))?;
@@ -278,8 +279,13 @@ impl<H: Homogeneous> NurbsSurface<H> {
 
     /// The point at `(u, v)` (The NURBS Book, A4.3).
     pub fn point(&self, u: f64, v: f64) -> Result<H::Point> {
-        self.check(u, v)?;
-        Ok(self.homogeneous_point(u, v).project())
+        self.check_parameters(u, v)?;
+        Ok(self.cartesian_point(u, v))
+    }
+
+    /// The point at `(u, v)`, which the caller has checked lies in the domain.
+    pub(crate) fn cartesian_point(&self, u: f64, v: f64) -> H::Point {
+        self.homogeneous_point(u, v).project()
     }
 
     /// Homogeneous partial derivatives up to total order `d` (A3.6) of the patch of the
@@ -324,7 +330,7 @@ impl<H: Homogeneous> NurbsSurface<H> {
     /// Partial derivatives up to total order `d` (A3.6 + A4.4): `out[k][l]` is
     /// `d^(k+l) S / du^k dv^l` for `k + l <= d` (entries beyond are zero).
     pub fn derivatives(&self, u: f64, v: f64, d: usize) -> Result<Vec<Vec<H::Point>>> {
-        self.check(u, v)?;
+        self.check_parameters(u, v)?;
         let spans = (self.knots_u.find_span(u), self.knots_v.find_span(v));
         Ok(self.derivatives_in_spans(u, v, d, spans))
     }

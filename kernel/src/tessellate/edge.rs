@@ -3,12 +3,13 @@
 //! neighbouring faces share their boundary vertices bit for bit.
 
 use super::{MeshOptions, MAX_FACE_POINTS, REFINE_SHARE};
+use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::math::{DVec2, DVec3};
-use crate::topology::{CurveGeom, EdgeId, Model, SurfaceGeom};
+use crate::topology::{EdgeId, Model};
 use crate::Result;
 
 /// A face's view of an edge: its surface and the edge's pcurve on it.
-pub(super) type EdgeUse<'a> = (&'a SurfaceGeom, &'a crate::topology::Pcurve);
+pub(super) type EdgeUse<'a> = (&'a SurfaceGeom, &'a crate::geometry::Pcurve);
 
 /// The unit surface normal along the pcurve at `t` (unoriented; `None` at a pole).
 fn use_normal((s, c): EdgeUse, t: f64) -> Option<DVec3> {

@@ -6,8 +6,9 @@
 use super::edge::EdgeSamples;
 use super::sampler::{Sample, Sampler};
 use super::{MeshOptions, RefineWork, MAX_FACE_POINTS, REFINE_SHARE};
+use crate::geometry::SurfaceGeom;
 use crate::math::{DVec2, DVec3};
-use crate::topology::{FaceId, Model, SurfaceGeom};
+use crate::topology::{FaceId, Model};
 use crate::{Error, Result};
 use spade::handles::FixedFaceHandle;
 use spade::{ConstrainedDelaunayTriangulation, HasPosition, Point2, Triangulation};

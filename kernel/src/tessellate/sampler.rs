@@ -1,8 +1,8 @@
 //! Surface evaluation for meshing: points with unit normals oriented like the face, and
 //! the second fundamental form that sets how densely a region must be sampled.
 
+use crate::geometry::SurfaceGeom;
 use crate::math::{DVec2, DVec3};
-use crate::topology::SurfaceGeom;
 
 /// How far towards the face's middle a normal is taken where the partial derivatives
 /// are parallel (a pole), relative to the face's parameter extent.

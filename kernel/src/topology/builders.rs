@@ -1,9 +1,9 @@
 //! Solids built from scratch: boxes (more primitives come with the B-rep issue's next
 //! steps).
 
-use super::geom::{CurveGeom, SurfaceGeom};
 use super::ids::{EdgeId, SolidId, VertexId};
 use super::model::{Coedge, Model};
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::geometry::{Frame, Line, Plane};
 use crate::math::{DVec2, DVec3};
 use crate::nurbs::NurbsCurve2;
@@ -49,7 +49,7 @@ impl Model {
             let (p0, p1, p3) = (corner(cyc[0]), corner(cyc[1]), corner(cyc[3]));
             let (ea, eb) = (p1 - p0, p3 - p0);
             let frame = Frame::new(p0, ea.cross(eb), ea)?;
-            let uv = |p: DVec3| DVec2::new((p - p0).dot(frame.x()), (p - p0).dot(frame.y()));
+            let uv = |p: DVec3| frame.local(p).truncate();
             let sid = self.add_surface(SurfaceGeom::Plane(Plane { frame }));
             let mut coedges = Vec::with_capacity(4);
             for k in 0..4 {
@@ -66,12 +66,11 @@ impl Model {
                 let reversed = i > j;
                 let (s, t) = (corner(key.0), corner(key.1));
                 let len = (t - s).length();
-                let pcurve =
-                    NurbsCurve2::new(1, vec![0.0, 0.0, len, len], vec![uv(s), uv(t)], None)?;
+                let pcurve = Pcurve::segment(uv(s), uv(t), (0.0, len))?;
                 coedges.push(Coedge {
                     edge,
                     reversed,
-                    pcurve: pcurve.into(),
+                    pcurve,
                 });
             }
             let l = self.add_loop(coedges)?;
@@ -168,15 +167,9 @@ impl Model {
         }
         let on = |a: (f64, f64), b: (f64, f64), r: (f64, f64)| -> Result<CurveGeom> {
             Ok(CurveGeom::OnSurface(Box::new(
-                super::geom::CurveOnSurface {
+                crate::geometry::CurveOnSurface {
                     surface: surface.clone(),
-                    pcurve: NurbsCurve2::new(
-                        1,
-                        vec![r.0, r.0, r.1, r.1],
-                        vec![DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)],
-                        None,
-                    )?
-                    .into(),
+                    pcurve: Pcurve::segment(DVec2::new(a.0, a.1), DVec2::new(b.0, b.1), r)?,
                 },
             )))
         };
@@ -242,33 +235,28 @@ impl Model {
             eids[k] = self.add_edge(c, ranges[k], vids[ends[k].0], vids[ends[k].1])?;
         }
         let line = |a: (f64, f64), b: (f64, f64), r: (f64, f64)| {
-            NurbsCurve2::new(
-                1,
-                vec![r.0, r.0, r.1, r.1],
-                vec![DVec2::new(a.0, a.1), DVec2::new(b.0, b.1)],
-                None,
-            )
+            Pcurve::segment(DVec2::new(a.0, a.1), DVec2::new(b.0, b.1), r)
         };
         let coedges = vec![
             Coedge {
                 edge: eids[0],
                 reversed: false,
-                pcurve: line((u0, v0), (u1, v0), ranges[0])?.into(),
+                pcurve: line((u0, v0), (u1, v0), ranges[0])?,
             },
             Coedge {
                 edge: eids[1],
                 reversed: false,
-                pcurve: line((u1, v0), (u1, v1), ranges[1])?.into(),
+                pcurve: line((u1, v0), (u1, v1), ranges[1])?,
             },
             Coedge {
                 edge: eids[2],
                 reversed: true,
-                pcurve: line((u0, v1), (u1, v1), ranges[2])?.into(),
+                pcurve: line((u0, v1), (u1, v1), ranges[2])?,
             },
             Coedge {
                 edge: eids[3],
                 reversed: true,
-                pcurve: line((u0, v0), (u0, v1), ranges[3])?.into(),
+                pcurve: line((u0, v0), (u0, v1), ranges[3])?,
             },
         ];
         Ok((coedges, eids))
@@ -293,12 +281,7 @@ impl Model {
         let uv: Vec<DVec2> = c
             .control_points()
             .iter()
-            .map(|p| {
-                DVec2::new(
-                    (*p - frame.origin()).dot(frame.x()),
-                    (*p - frame.origin()).dot(frame.y()),
-                )
-            })
+            .map(|p| frame.local(*p).truncate())
             .collect();
         let pcurve = NurbsCurve2::new(
             c.degree(),
@@ -333,7 +316,7 @@ impl Model {
         let range = self.edge(edge)?.range;
         // seen from below, the angle runs clockwise
         let rate = if bottom { -1.0 } else { 1.0 };
-        let pcurve = super::pcurve::Pcurve::circle(DVec2::ZERO, radius, 0.0, rate, range)?;
+        let pcurve = crate::geometry::Pcurve::circle(DVec2::ZERO, radius, 0.0, rate, range)?;
         let sid = self.add_surface(SurfaceGeom::Plane(Plane { frame: cap }));
         let l = self.add_loop(vec![Coedge {
             edge,

@@ -7,11 +7,11 @@
 //! their being closed, which trim validation guarantees up to a small gap that is closed
 //! here by a straight segment.
 
-use super::geom::SurfaceGeom;
 use super::ids::FaceId;
 use super::model::Model;
-use super::pcurve::Pcurve;
 use super::trim::Traversal;
+use crate::geometry::Pcurve;
+use crate::geometry::SurfaceGeom;
 use crate::math::{gauss_legendre, DVec2, DVec3};
 use crate::{Error, Result};
 

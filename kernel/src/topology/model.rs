@@ -1,10 +1,10 @@
 //! The B-rep arena.
 
-use super::geom::{CurveGeom, SurfaceGeom};
 use super::ids::*;
-use super::trim::{classify, validate_loops, Classification, Traversal, TrimError};
+use super::trim::{classify, validate_loops, Classification, Traversal};
+use crate::error::TrimError;
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::math::{DVec2, DVec3, Tolerance};
-use crate::nurbs::NurbsCurve2;
 use crate::{Error, Result};
 
 /// A vertex: a point and the tolerance within which edges meet it.
@@ -50,7 +50,7 @@ pub struct GeometryCounts {
 pub struct Coedge {
     pub edge: EdgeId,
     pub reversed: bool,
-    pub pcurve: super::pcurve::Pcurve,
+    pub pcurve: crate::geometry::Pcurve,
 }
 
 /// A closed chain of edge uses.
@@ -438,16 +438,11 @@ impl Model {
                 (vs[k], vs[(k + 1) % 4])
             };
             let eid = self.add_edge(cid, range, sv, ev)?;
-            let pcurve = NurbsCurve2::new(
-                1,
-                vec![range.0, range.0, range.1, range.1],
-                vec![DVec2::new(pa.0, pa.1), DVec2::new(pb.0, pb.1)],
-                None,
-            )?;
+            let pcurve = Pcurve::segment(DVec2::new(pa.0, pa.1), DVec2::new(pb.0, pb.1), range)?;
             coedges.push(Coedge {
                 edge: eid,
                 reversed,
-                pcurve: pcurve.into(),
+                pcurve,
             });
         }
         let l = self.add_loop(coedges)?;

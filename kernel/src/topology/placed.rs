@@ -2,10 +2,10 @@
 //! assembly's instances of a part). The copy keeps the parametrizations, so pcurves and
 //! edge ranges carry over unchanged, and it is validated like any new entity.
 
-use super::geom::{CurveGeom, SurfaceGeom};
 use super::ids::*;
 use super::model::{Coedge, Model};
 use crate::geometry::Placement;
+use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::Result;
 use std::collections::HashMap;
 

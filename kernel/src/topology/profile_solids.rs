@@ -2,10 +2,10 @@
 //! in one plane) extruded along a vector gives side faces (extrusion surfaces) and two
 //! planar caps trimmed by the loops.
 
-use super::geom::{CurveGeom, SurfaceGeom};
 use super::ids::{EdgeId, FaceId, SolidId, VertexId};
 use super::model::{Coedge, Model};
 use crate::construct::extrude;
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::geometry::{Frame, Line, Plane};
 use crate::math::{DVec2, DVec3};
 use crate::nurbs::{NurbsCurve2, NurbsCurve3};
@@ -14,22 +14,12 @@ use crate::{Error, Result};
 /// Samples per curve for the profile's plane and orientation.
 const PROFILE_SAMPLES: usize = 32;
 
-fn segment(a: DVec2, b: DVec2, range: (f64, f64)) -> Result<NurbsCurve2> {
-    NurbsCurve2::new(
-        1,
-        vec![range.0, range.0, range.1, range.1],
-        vec![a, b],
-        None,
-    )
-}
-
 /// A profile curve in the plane's coordinates (exact: NURBS are affine invariant).
 fn in_plane(c: &NurbsCurve3, frame: &Frame) -> Result<NurbsCurve2> {
-    let o = frame.origin();
     let pts: Vec<DVec2> = c
         .control_points()
         .iter()
-        .map(|p| DVec2::new((*p - o).dot(frame.x()), (*p - o).dot(frame.y())))
+        .map(|p| frame.local(*p).truncate())
         .collect();
     NurbsCurve2::new(
         c.degree(),
@@ -62,7 +52,7 @@ impl Model {
     /// ```
     pub fn add_extruded_solid(&mut self, loops: &[Vec<NurbsCurve3>], d: DVec3) -> Result<SolidId> {
         if loops.is_empty() || loops.iter().any(|l| l.is_empty()) {
-            return Err(super::TrimError::EmptyLoop {
+            return Err(crate::error::TrimError::EmptyLoop {
                 loop_index: loops.iter().position(|l| l.is_empty()).unwrap_or(0),
             }
             .into());
@@ -145,24 +135,30 @@ impl Model {
                     Coedge {
                         edge: eb,
                         reversed: false,
-                        pcurve: segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?.into(),
+                        pcurve: Pcurve::segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?,
                     },
                     Coedge {
                         edge: verticals[next],
                         reversed: false,
-                        pcurve: segment(DVec2::new(b, 0.0), DVec2::new(b, 1.0), (0.0, height))?
-                            .into(),
+                        pcurve: Pcurve::segment(
+                            DVec2::new(b, 0.0),
+                            DVec2::new(b, 1.0),
+                            (0.0, height),
+                        )?,
                     },
                     Coedge {
                         edge: et,
                         reversed: true,
-                        pcurve: segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?.into(),
+                        pcurve: Pcurve::segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?,
                     },
                     Coedge {
                         edge: verticals[k],
                         reversed: true,
-                        pcurve: segment(DVec2::new(a, 0.0), DVec2::new(a, 1.0), (0.0, height))?
-                            .into(),
+                        pcurve: Pcurve::segment(
+                            DVec2::new(a, 0.0),
+                            DVec2::new(a, 1.0),
+                            (0.0, height),
+                        )?,
                     },
                 ];
                 let sid = self.add_surface(SurfaceGeom::Nurbs(surface));
@@ -236,7 +232,7 @@ impl Model {
         use crate::Direction::{U, V};
         use std::f64::consts::TAU;
         if profile.is_empty() {
-            return Err(super::TrimError::EmptyLoop { loop_index: 0 }.into());
+            return Err(crate::error::TrimError::EmptyLoop { loop_index: 0 }.into());
         }
         if !(angle.is_finite() && angle > 0.0 && angle <= TAU) {
             return Err(Error::AngleOutOfRange { angle });
@@ -388,22 +384,22 @@ impl Model {
                 Coedge {
                     edge: bottom,
                     reversed: false,
-                    pcurve: segment(DVec2::new(0.0, a), DVec2::new(1.0, a), (0.0, 1.0))?.into(),
+                    pcurve: Pcurve::segment(DVec2::new(0.0, a), DVec2::new(1.0, a), (0.0, 1.0))?,
                 },
                 Coedge {
                     edge: last,
                     reversed: false,
-                    pcurve: segment(DVec2::new(1.0, a), DVec2::new(1.0, b), range)?.into(),
+                    pcurve: Pcurve::segment(DVec2::new(1.0, a), DVec2::new(1.0, b), range)?,
                 },
                 Coedge {
                     edge: top,
                     reversed: true,
-                    pcurve: segment(DVec2::new(0.0, b), DVec2::new(1.0, b), (0.0, 1.0))?.into(),
+                    pcurve: Pcurve::segment(DVec2::new(0.0, b), DVec2::new(1.0, b), (0.0, 1.0))?,
                 },
                 Coedge {
                     edge: first,
                     reversed: true,
-                    pcurve: segment(DVec2::new(0.0, a), DVec2::new(0.0, b), range)?.into(),
+                    pcurve: Pcurve::segment(DVec2::new(0.0, a), DVec2::new(0.0, b), range)?,
                 },
             ];
             let sid = self.add_surface(SurfaceGeom::Nurbs(s.clone()));

@@ -5,43 +5,9 @@
 //! Loops are checked on polylines of their pcurves (a fixed number of samples per knot
 //! span); orientation uses the exact signed area (Green's theorem by Gauss quadrature).
 
-use super::pcurve::Pcurve;
+use crate::error::TrimError;
+use crate::geometry::Pcurve;
 use crate::math::{gauss_legendre, DVec2};
-use thiserror::Error;
-
-/// What is wrong with a face's trim loops. Loops are numbered 0 (outer), 1.. (holes).
-#[derive(Debug, Clone, PartialEq, Error)]
-#[non_exhaustive]
-pub enum TrimError {
-    #[error("loop {loop_index} has no edges")]
-    EmptyLoop { loop_index: usize },
-    #[error("loop {loop_index} is not closed: edge use {coedge} ends {gap} away from where the next begins")]
-    LoopNotClosed {
-        loop_index: usize,
-        coedge: usize,
-        gap: f64,
-    },
-    #[error("loop {loop_index} runs {found} but must run {expected} (signed area {signed_area})")]
-    WrongOrientation {
-        loop_index: usize,
-        expected: &'static str,
-        found: &'static str,
-        signed_area: f64,
-    },
-    #[error("loop {loop_index} intersects itself near uv ({u}, {v})")]
-    SelfIntersecting { loop_index: usize, u: f64, v: f64 },
-    #[error("hole {loop_index} is not inside the outer loop")]
-    HoleOutside { loop_index: usize },
-    #[error("holes {first} and {second} overlap")]
-    HolesOverlap { first: usize, second: usize },
-    #[error("edge use {coedge} of loop {loop_index}: the pcurve is {distance} from the 3D edge (tolerance {tolerance})")]
-    PcurveMismatch {
-        loop_index: usize,
-        coedge: usize,
-        distance: f64,
-        tolerance: f64,
-    },
-}
 
 /// Samples per knot span of a pcurve when it is turned into a polyline.
 pub(crate) const POLYLINE_SAMPLES: usize = 16;

@@ -1,11 +1,11 @@
 //! Trimmed faces given in the parameter plane: a surface and loops of uv curves, each uv
 //! curve becoming an edge whose 3D curve is the surface along it (exact, no fitting).
 
-use super::geom::{CurveGeom, CurveOnSurface, SurfaceGeom};
 use super::ids::FaceId;
 use super::model::{Coedge, Model};
-use super::pcurve::Pcurve;
 use super::trim::{validate_loops, Traversal};
+use crate::geometry::Pcurve;
+use crate::geometry::{CurveGeom, CurveOnSurface, SurfaceGeom};
 use crate::nurbs::NurbsCurve2;
 use crate::Result;
 
@@ -19,7 +19,8 @@ impl Model {
     /// use knotwork::geometry::{circle_uv, Frame, Plane};
     /// use knotwork::math::{DVec2, Tolerance};
     /// use knotwork::nurbs::NurbsCurve2;
-    /// use knotwork::topology::{Model, SurfaceGeom};
+    /// use knotwork::topology::Model;
+    /// use knotwork::geometry::SurfaceGeom;
     /// let side = |a: DVec2, b: DVec2| NurbsCurve2::new(1, vec![0.0, 0.0, 1.0, 1.0], vec![a, b], None);
     /// let c = [DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(2.0, 2.0), DVec2::new(0.0, 2.0)];
     /// let outer = (0..4).map(|k| side(c[k], c[(k + 1) % 4])).collect::<Result<Vec<_>, _>>()?;
@@ -50,7 +51,7 @@ impl Model {
         loops: &[Vec<Pcurve>],
     ) -> Result<FaceId> {
         if loops.is_empty() {
-            return Err(super::TrimError::EmptyLoop { loop_index: 0 }.into());
+            return Err(crate::error::TrimError::EmptyLoop { loop_index: 0 }.into());
         }
         let traversals: Vec<Vec<Traversal>> = loops
             .iter()

@@ -6,11 +6,12 @@ use super::Reader;
 use crate::step::part21::Instance;
 use crate::step::pcurves;
 use crate::IoError;
-use knotwork::math::DVec2;
+use knotwork::math::{nearest_turn, DVec2};
 
 /// How many ways of shifting a loop's chains between poles are tried (3 per chain).
 const MAX_POLE_COMBINATIONS: usize = 729;
-use knotwork::topology::{Coedge, CurveGeom, EdgeId, Pcurve, SurfaceGeom};
+use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
+use knotwork::topology::{Coedge, EdgeId};
 
 impl Reader<'_> {
     /// A loop's ends in uv, in the loop's direction.
@@ -227,14 +228,14 @@ impl Reader<'_> {
         surface: &SurfaceGeom,
         i: &Instance,
     ) -> Result<(), IoError> {
-        let (pu, pv) = pcurves::periods(surface);
+        let (pu, pv) = surface.periods();
         let tol = self.model.tolerance().get();
         let n = coedges.len();
         let mut at_pole = Vec::with_capacity(n);
         for k in 0..n {
             let prev = &coedges[(k + n - 1) % n];
             let (_, end) = self.ends(prev.edge, prev.reversed, &prev.pcurve, i)?;
-            at_pole.push(pcurves::near_pole(surface, end, tol));
+            at_pole.push(surface.is_pole(end, tol));
         }
         if let Some(k0) = at_pole.iter().position(|&p| p) {
             coedges.rotate_left(k0);
@@ -251,8 +252,8 @@ impl Reader<'_> {
             let c = &coedges[k];
             let (start, _) = self.ends(c.edge, c.reversed, &c.pcurve, i)?;
             let d = DVec2::new(
-                pcurves::unwrap(start.x, prev_end.x, pu) - start.x,
-                pcurves::unwrap(start.y, prev_end.y, pv) - start.y,
+                nearest_turn(start.x, prev_end.x, pu) - start.x,
+                nearest_turn(start.y, prev_end.y, pv) - start.y,
             );
             if d != DVec2::ZERO {
                 coedges[k].pcurve = coedges[k].pcurve.translated(d).map_err(self.kerr(i))?;
@@ -364,7 +365,7 @@ impl Reader<'_> {
         surface: &SurfaceGeom,
         i: &Instance,
     ) -> Result<bool, IoError> {
-        let (pu, pv) = pcurves::periods(surface);
+        let (pu, pv) = surface.periods();
         let mut wrapping = Vec::new();
         for (k, (_, l)) in loops.iter().enumerate() {
             let g = self.loop_gap(l, i)?;
@@ -472,7 +473,7 @@ impl Reader<'_> {
         let len = (to - from).length();
         let pcurve = Pcurve::line(from, (to - from) / len, (0.0, len)).map_err(self.kerr(i))?;
         let cid = self.model.add_curve(CurveGeom::OnSurface(Box::new(
-            knotwork::topology::CurveOnSurface {
+            knotwork::geometry::CurveOnSurface {
                 surface: surface.clone(),
                 pcurve: pcurve.clone(),
             },

@@ -15,11 +15,9 @@ use super::part21::{parse, Exchange, Instance, Param};
 use super::pcurves;
 use crate::json::Units;
 use crate::IoError;
+use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
-use knotwork::topology::{
-    Coedge, CurveGeom, EdgeId, FaceId, LoopId, Model, Pcurve, ShellId, SolidId, SurfaceGeom,
-    VertexId,
-};
+use knotwork::topology::{Coedge, EdgeId, FaceId, LoopId, Model, ShellId, SolidId, VertexId};
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -419,7 +417,7 @@ impl<'a> Reader<'a> {
     fn kerr(&self, i: &Instance) -> impl Fn(knotwork::Error) -> IoError + '_ {
         let (id, line) = (i.id, i.line);
         move |e| {
-            use knotwork::topology::TrimError;
+            use knotwork::TrimError;
             if matches!(
                 e,
                 knotwork::Error::EdgeMissesVertex { .. }
@@ -635,8 +633,8 @@ impl<'a> Reader<'a> {
             CurveGeom::Ellipse(e) => {
                 let f = e.frame();
                 let (a, b) = e.radii();
-                let d = p - f.origin();
-                let t = (d.dot(f.y()) / b).atan2(d.dot(f.x()) / a);
+                let l = f.local(p);
+                let t = (l.y / b).atan2(l.x / a);
                 if t < 0.0 {
                     t + TAU
                 } else {
@@ -862,19 +860,11 @@ impl<'a> Reader<'a> {
                 continue;
             };
             let mapped = match c2 {
-                Pcurve::Line {
-                    origin, direction, ..
-                } => Pcurve::line(map(origin), map(direction) / scale, range),
-                Pcurve::Circle {
-                    center,
-                    radius,
-                    phase,
-                    rate,
-                    ..
-                } if su == 1.0 && sv == 1.0 => {
-                    Pcurve::circle(center, radius, phase, rate / scale, range)
+                Pcurve::Line(l) => Pcurve::line(map(l.origin()), map(l.direction()) / scale, range),
+                Pcurve::Circle(k) if su == 1.0 && sv == 1.0 => {
+                    Pcurve::circle(k.center(), k.radius(), k.phase(), k.rate() / scale, range)
                 }
-                Pcurve::Circle { .. } => continue,
+                Pcurve::Circle(_) => continue,
                 Pcurve::Nurbs(n) => {
                     let (a, b) = n.domain();
                     n.map_points(map)
@@ -1060,7 +1050,7 @@ impl<'a> Reader<'a> {
         // pcurves are looked up by their surface's entity; none fit a re-parametrized one
         let pcurve_surface = if file_params { surface_id } else { 0 };
         let same = matches!(&p[3], Param::Enum(e) if e == "T");
-        let periods = pcurves::periods(&surface);
+        let periods = surface.periods();
         let bounds = self.g.list(i, &p[1], "the bounds")?;
         let mut loops: Vec<(bool, Vec<Coedge>)> = Vec::new();
         for b in bounds {

@@ -1,12 +1,13 @@
 //! The cone `S(u, v) = O + (R + v sin a)(cos u X + sin u Y) + v cos a Z` (OCCT's
 //! Geom_ConicalSurface: `R` the radius at v = 0, `a` the semi-angle).
 
-use super::{check_range, revolve_generatrix, trig, ParametricSurface};
+use super::{check_range, revolve_generatrix, trig, AnalyticSurface, ParametricSurface};
 use crate::geometry::Frame;
 use crate::math::{DVec2, DVec3};
 use crate::nurbs::{NurbsCurve2, NurbsSurface3};
 use crate::{Error, Result};
 use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::TAU;
 
 /// A circular cone about the frame's z axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,10 +53,7 @@ impl Cone {
 
 impl ParametricSurface for Cone {
     fn domain(&self) -> ((f64, f64), (f64, f64)) {
-        (
-            (0.0, std::f64::consts::TAU),
-            (f64::NEG_INFINITY, f64::INFINITY),
-        )
+        ((0.0, TAU), (f64::NEG_INFINITY, f64::INFINITY))
     }
 
     fn derivatives2(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
@@ -75,6 +73,25 @@ impl ParametricSurface for Cone {
             [ddir * rho, ddir * sa, zero],
             [-dir * rho, zero, zero],
         ]
+    }
+
+    fn periods(&self) -> (Option<f64>, Option<f64>) {
+        (Some(TAU), None)
+    }
+}
+
+impl AnalyticSurface for Cone {
+    fn parameters(&self, p: DVec3) -> DVec2 {
+        let l = self.frame.local(p);
+        let a = self.semi_angle;
+        let v = l.z / a.cos();
+        // on the far side of the apex the radius is negative: the angle turns by pi
+        let u = if self.radius + v * a.sin() >= 0.0 {
+            l.y.atan2(l.x)
+        } else {
+            (-l.y).atan2(-l.x)
+        };
+        DVec2::new(u, v)
     }
 
     fn to_nurbs(&self, u: (f64, f64), v: (f64, f64)) -> Result<NurbsSurface3> {

@@ -1,10 +1,11 @@
 //! The cylinder `S(u, v) = O + r (cos u X + sin u Y) + v Z` (OCCT's Geom_CylindricalSurface).
 
-use super::{check_range, revolve_generatrix, trig, ParametricSurface};
+use super::{check_range, revolve_generatrix, trig, AnalyticSurface, ParametricSurface};
 use crate::geometry::Frame;
 use crate::math::{DVec2, DVec3};
 use crate::nurbs::{NurbsCurve2, NurbsSurface3};
 use crate::{Error, Result};
+use std::f64::consts::TAU;
 
 /// A circular cylinder about the frame's z axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,10 +32,7 @@ impl Cylinder {
 
 impl ParametricSurface for Cylinder {
     fn domain(&self) -> ((f64, f64), (f64, f64)) {
-        (
-            (0.0, std::f64::consts::TAU),
-            (f64::NEG_INFINITY, f64::INFINITY),
-        )
+        ((0.0, TAU), (f64::NEG_INFINITY, f64::INFINITY))
     }
 
     fn derivatives2(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
@@ -48,6 +46,17 @@ impl ParametricSurface for Cylinder {
             [tangent, zero, zero],
             [-radial, zero, zero],
         ]
+    }
+
+    fn periods(&self) -> (Option<f64>, Option<f64>) {
+        (Some(TAU), None)
+    }
+}
+
+impl AnalyticSurface for Cylinder {
+    fn parameters(&self, p: DVec3) -> DVec2 {
+        let l = self.frame.local(p);
+        DVec2::new(l.y.atan2(l.x), l.z)
     }
 
     fn to_nurbs(&self, u: (f64, f64), v: (f64, f64)) -> Result<NurbsSurface3> {

@@ -18,31 +18,17 @@ pub use plane::Plane;
 pub use sphere::Sphere;
 pub use torus::Torus;
 
-use crate::math::DVec3;
+use crate::geometry::ParametricSurface;
+use crate::math::{DVec2, DVec3};
 use crate::nurbs::NurbsSurface3;
 use crate::Result;
 
-/// The vocabulary every parametric surface speaks.
-pub trait ParametricSurface {
-    /// The natural parameter domain `((u0, u1), (v0, v1))` (infinite where unbounded).
-    fn domain(&self) -> ((f64, f64), (f64, f64));
-    /// Partial derivatives up to order 2: `d[k][l] = d^(k+l) S / du^k dv^l`, `k + l <= 2`.
-    fn derivatives2(&self, u: f64, v: f64) -> [[DVec3; 3]; 3];
-    /// The point at `(u, v)`.
-    fn point(&self, u: f64, v: f64) -> DVec3 {
-        self.derivatives2(u, v)[0][0]
-    }
-    /// The unit normal `S_u x S_v / |S_u x S_v|`.
-    fn normal(&self, u: f64, v: f64) -> Result<DVec3> {
-        let d = self.derivatives2(u, v);
-        d[1][0]
-            .cross(d[0][1])
-            .try_normalize()
-            .ok_or(crate::Error::Degenerate {
-                what: "surface normal",
-                why: "the partial derivatives are parallel",
-            })
-    }
+/// What an analytic surface adds to the parametric vocabulary: its parameters in closed
+/// form, and its exact rational NURBS form.
+pub trait AnalyticSurface: ParametricSurface {
+    /// The parameters of a point on (or near) the surface, in closed form; angles in
+    /// (-pi, pi].
+    fn parameters(&self, p: DVec3) -> DVec2;
     /// The exact rational NURBS form of the part over `[u0, u1] x [v0, v1]` (in this
     /// surface's parameters); the NURBS has its own parametrization, on `[0, 1]^2`.
     fn to_nurbs(&self, u: (f64, f64), v: (f64, f64)) -> Result<NurbsSurface3>;

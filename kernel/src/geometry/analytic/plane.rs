@@ -1,8 +1,8 @@
 //! The plane `S(u, v) = O + u X + v Y` (OCCT's Geom_Plane).
 
-use super::{check_range, ParametricSurface};
+use super::{check_range, AnalyticSurface, ParametricSurface};
 use crate::geometry::Frame;
-use crate::math::DVec3;
+use crate::math::{DVec2, DVec3};
 use crate::nurbs::NurbsSurface3;
 use crate::Result;
 
@@ -25,6 +25,13 @@ impl ParametricSurface for Plane {
             [self.frame.x(), z, z],
             [z, z, z],
         ]
+    }
+}
+
+impl AnalyticSurface for Plane {
+    fn parameters(&self, p: DVec3) -> DVec2 {
+        let l = self.frame.local(p);
+        DVec2::new(l.x, l.y)
     }
 
     fn to_nurbs(&self, u: (f64, f64), v: (f64, f64)) -> Result<NurbsSurface3> {

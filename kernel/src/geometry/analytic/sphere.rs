@@ -1,12 +1,13 @@
 //! The sphere `S(u, v) = O + R cos v (cos u X + sin u Y) + R sin v Z` (OCCT's
 //! Geom_SphericalSurface: u the longitude, v the latitude in [-pi/2, pi/2]).
 
-use super::{check_range, revolve_generatrix, trig, ParametricSurface};
+use super::{check_range, revolve_generatrix, trig, AnalyticSurface, ParametricSurface};
 use crate::geometry::{circular_arc, Frame};
 use crate::math::{DVec2, DVec3};
 use crate::nurbs::{NurbsCurve2, NurbsSurface3};
 use crate::{Error, Result};
 use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::TAU;
 
 /// A sphere about the frame's origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,7 +33,7 @@ impl Sphere {
 
 impl ParametricSurface for Sphere {
     fn domain(&self) -> ((f64, f64), (f64, f64)) {
-        ((0.0, std::f64::consts::TAU), (-FRAC_PI_2, FRAC_PI_2))
+        ((0.0, TAU), (-FRAC_PI_2, FRAC_PI_2))
     }
 
     fn derivatives2(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
@@ -50,6 +51,17 @@ impl ParametricSurface for Sphere {
             [ddir * (cv * r), -ddir * (sv * r), DVec3::ZERO],
             [-dir * (cv * r), DVec3::ZERO, DVec3::ZERO],
         ]
+    }
+
+    fn periods(&self) -> (Option<f64>, Option<f64>) {
+        (Some(TAU), None)
+    }
+}
+
+impl AnalyticSurface for Sphere {
+    fn parameters(&self, p: DVec3) -> DVec2 {
+        let l = self.frame.local(p);
+        DVec2::new(l.y.atan2(l.x), l.z.atan2(l.x.hypot(l.y)))
     }
 
     fn to_nurbs(&self, u: (f64, f64), v: (f64, f64)) -> Result<NurbsSurface3> {

@@ -1,11 +1,12 @@
 //! The torus `S(u, v) = O + (R + r cos v)(cos u X + sin u Y) + r sin v Z` (OCCT's
 //! Geom_ToroidalSurface).
 
-use super::{check_range, revolve_generatrix, trig, ParametricSurface};
+use super::{check_range, revolve_generatrix, trig, AnalyticSurface, ParametricSurface};
 use crate::geometry::{circular_arc, Frame};
 use crate::math::{DVec2, DVec3};
 use crate::nurbs::{NurbsCurve2, NurbsSurface3};
 use crate::{Error, Result};
+use std::f64::consts::TAU;
 
 /// A torus about the frame's z axis: major radius `R` (centre of the tube), minor `r`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,6 +67,26 @@ impl ParametricSurface for Torus {
         ]
     }
 
+    fn periods(&self) -> (Option<f64>, Option<f64>) {
+        (Some(TAU), Some(TAU))
+    }
+}
+
+impl AnalyticSurface for Torus {
+    fn parameters(&self, p: DVec3) -> DVec2 {
+        let l = self.frame.local(p);
+        let (big, small) = (self.major, self.minor);
+        let rho = l.x.hypot(l.y) - big;
+        // the tube round the centre circle's far point, where a spindle torus (minor
+        // radius above the major) crosses its axis
+        let far = -l.x.hypot(l.y) - big;
+        if small > big && ((far.hypot(l.z) - small).abs() < (rho.hypot(l.z) - small).abs()) {
+            DVec2::new((-l.y).atan2(-l.x), l.z.atan2(far))
+        } else {
+            DVec2::new(l.y.atan2(l.x), l.z.atan2(rho))
+        }
+    }
+
     fn to_nurbs(&self, u: (f64, f64), v: (f64, f64)) -> Result<NurbsSurface3> {
         check_range("torus u range", u)?;
         check_range("torus v range", v)?;
@@ -83,5 +104,32 @@ impl ParametricSurface for Torus {
             .collect();
         let g = NurbsCurve2::new(2, c.knots().as_slice().to_vec(), pts, Some(c.weights()))?;
         revolve_generatrix(&self.frame, u, &g)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_on_tori_map_back_to_themselves_spindle_tori_too() {
+        // a ring torus and a spindle torus (minor radius above the major: the tube
+        // crosses the axis, as EUCLID writes a screw's rounded tip)
+        for (big, small) in [(10.0, 3.0), (8.25, 54.873718663856)] {
+            let frame = Frame::new(DVec3::new(1.0, -2.0, 0.5), DVec3::Y, DVec3::Z).unwrap();
+            let s = Torus::new(frame, big, small).unwrap();
+            for i in 0..12 {
+                for j in 0..12 {
+                    let (u, v) = (i as f64 * 0.5 - 3.0, j as f64 * 0.5 - 3.0);
+                    let p = s.point(u, v);
+                    let uv = s.parameters(p);
+                    let q = s.point(uv.x, uv.y);
+                    assert!(
+                        (p - q).length() < 1e-9 * small,
+                        "({big}, {small}) at ({u}, {v})"
+                    );
+                }
+            }
+        }
     }
 }

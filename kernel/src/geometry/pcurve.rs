@@ -7,25 +7,62 @@ use crate::nurbs::NurbsCurve2;
 use crate::{Error, Result};
 use std::f64::consts::FRAC_PI_2;
 
-/// A pcurve, parametrized like its edge's 3D curve over the edge's range.
+/// A pcurve, parametrized like its edge's 3D curve over the edge's range. The analytic
+/// forms are built only through their checked constructors.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pcurve {
     Nurbs(NurbsCurve2),
-    /// `origin + t direction` for `t` in `domain`.
-    Line {
-        origin: DVec2,
-        direction: DVec2,
-        domain: (f64, f64),
-    },
-    /// `center + radius (cos a, sin a)` with `a = phase + rate t` for `t` in `domain`
-    /// (`rate` negative: clockwise).
-    Circle {
-        center: DVec2,
-        radius: f64,
-        phase: f64,
-        rate: f64,
-        domain: (f64, f64),
-    },
+    Line(UvLine),
+    Circle(UvCircle),
+}
+
+/// `origin + t direction` for `t` in `domain`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvLine {
+    origin: DVec2,
+    direction: DVec2,
+    domain: (f64, f64),
+}
+
+impl UvLine {
+    /// The point at `t = 0`.
+    pub fn origin(&self) -> DVec2 {
+        self.origin
+    }
+    /// The velocity `d/dt`.
+    pub fn direction(&self) -> DVec2 {
+        self.direction
+    }
+}
+
+/// `center + radius (cos a, sin a)` with `a = phase + rate t` for `t` in `domain`
+/// (`rate` negative: clockwise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvCircle {
+    center: DVec2,
+    radius: f64,
+    phase: f64,
+    rate: f64,
+    domain: (f64, f64),
+}
+
+impl UvCircle {
+    /// The centre.
+    pub fn center(&self) -> DVec2 {
+        self.center
+    }
+    /// The radius (positive).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+    /// The angle at `t = 0`.
+    pub fn phase(&self) -> f64 {
+        self.phase
+    }
+    /// The angle's rate of change `da/dt` (non-zero; negative: clockwise).
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
 }
 
 impl From<NurbsCurve2> for Pcurve {
@@ -51,11 +88,18 @@ impl Pcurve {
             });
         }
         check_domain(domain)?;
-        Ok(Pcurve::Line {
+        Ok(Pcurve::Line(UvLine {
             origin,
             direction,
             domain,
-        })
+        }))
+    }
+
+    /// The straight pcurve from `a` to `b` over `range`, as a degree-1 B-spline (the
+    /// form every reader and writer takes).
+    pub fn segment(a: DVec2, b: DVec2, range: (f64, f64)) -> Result<Self> {
+        let knots = vec![range.0, range.0, range.1, range.1];
+        Ok(Pcurve::Nurbs(NurbsCurve2::new(1, knots, vec![a, b], None)?))
     }
 
     /// A validated circle pcurve (`radius > 0`, `rate != 0`).
@@ -78,20 +122,21 @@ impl Pcurve {
             });
         }
         check_domain(domain)?;
-        Ok(Pcurve::Circle {
+        Ok(Pcurve::Circle(UvCircle {
             center,
             radius,
             phase,
             rate,
             domain,
-        })
+        }))
     }
 
     /// The parameter range.
     pub fn domain(&self) -> (f64, f64) {
         match self {
             Pcurve::Nurbs(c) => c.domain(),
-            Pcurve::Line { domain, .. } | Pcurve::Circle { domain, .. } => *domain,
+            Pcurve::Line(l) => l.domain,
+            Pcurve::Circle(c) => c.domain,
         }
     }
 
@@ -112,19 +157,19 @@ impl Pcurve {
     pub fn point(&self, t: f64) -> Result<DVec2> {
         match self {
             Pcurve::Nurbs(c) => c.point(t),
-            Pcurve::Line {
+            Pcurve::Line(UvLine {
                 origin, direction, ..
-            } => {
+            }) => {
                 self.check(t)?;
                 Ok(*origin + *direction * t)
             }
-            Pcurve::Circle {
+            Pcurve::Circle(UvCircle {
                 center,
                 radius,
                 phase,
                 rate,
                 ..
-            } => {
+            }) => {
                 self.check(t)?;
                 let (s, c) = (phase + rate * t).sin_cos();
                 Ok(*center + DVec2::new(c, s) * *radius)
@@ -136,9 +181,9 @@ impl Pcurve {
     pub fn derivatives(&self, t: f64, n: usize) -> Result<Vec<DVec2>> {
         match self {
             Pcurve::Nurbs(c) => c.derivatives(t, n),
-            Pcurve::Line {
+            Pcurve::Line(UvLine {
                 origin, direction, ..
-            } => {
+            }) => {
                 self.check(t)?;
                 let mut out = vec![*origin + *direction * t];
                 for k in 1..=n {
@@ -146,13 +191,13 @@ impl Pcurve {
                 }
                 Ok(out)
             }
-            Pcurve::Circle {
+            Pcurve::Circle(UvCircle {
                 center,
                 radius,
                 phase,
                 rate,
                 ..
-            } => {
+            }) => {
                 self.check(t)?;
                 let a = phase + rate * t;
                 let mut out = Vec::with_capacity(n + 1);
@@ -174,8 +219,8 @@ impl Pcurve {
     pub fn breakpoints(&self) -> Vec<f64> {
         match self {
             Pcurve::Nurbs(c) => c.knots().interior_breakpoints(),
-            Pcurve::Line { .. } => Vec::new(),
-            Pcurve::Circle { rate, domain, .. } => {
+            Pcurve::Line(UvLine { .. }) => Vec::new(),
+            Pcurve::Circle(UvCircle { rate, domain, .. }) => {
                 let (a, b) = *domain;
                 let turns = ((b - a) * rate.abs() / FRAC_PI_2).ceil() as usize;
                 (1..turns.min(64))
@@ -189,28 +234,28 @@ impl Pcurve {
     pub fn reversed(&self) -> Self {
         match self {
             Pcurve::Nurbs(c) => Pcurve::Nurbs(c.reversed()),
-            Pcurve::Line {
+            Pcurve::Line(UvLine {
                 origin,
                 direction,
                 domain,
-            } => Pcurve::Line {
+            }) => Pcurve::Line(UvLine {
                 origin: *origin + *direction * (domain.0 + domain.1),
                 direction: -*direction,
                 domain: *domain,
-            },
-            Pcurve::Circle {
+            }),
+            Pcurve::Circle(UvCircle {
                 center,
                 radius,
                 phase,
                 rate,
                 domain,
-            } => Pcurve::Circle {
+            }) => Pcurve::Circle(UvCircle {
                 center: *center,
                 radius: *radius,
                 phase: phase + rate * (domain.0 + domain.1),
                 rate: -rate,
                 domain: *domain,
-            },
+            }),
         }
     }
 
@@ -222,26 +267,26 @@ impl Pcurve {
         let k = (b - a) / (end - start);
         Ok(match self {
             Pcurve::Nurbs(c) => Pcurve::Nurbs(c.reparametrized(start, end)?),
-            Pcurve::Line {
+            Pcurve::Line(UvLine {
                 origin, direction, ..
-            } => Pcurve::Line {
+            }) => Pcurve::Line(UvLine {
                 origin: *origin + *direction * (a - start * k),
                 direction: *direction * k,
                 domain: (start, end),
-            },
-            Pcurve::Circle {
+            }),
+            Pcurve::Circle(UvCircle {
                 center,
                 radius,
                 phase,
                 rate,
                 ..
-            } => Pcurve::Circle {
+            }) => Pcurve::Circle(UvCircle {
                 center: *center,
                 radius: *radius,
                 phase: phase + rate * (a - start * k),
                 rate: rate * k,
                 domain: (start, end),
-            },
+            }),
         })
     }
 
@@ -250,28 +295,28 @@ impl Pcurve {
     pub fn translated(&self, d: DVec2) -> Result<Self> {
         Ok(match self {
             Pcurve::Nurbs(n) => Pcurve::Nurbs(n.map_points(|q| q + d)?),
-            Pcurve::Line {
+            Pcurve::Line(UvLine {
                 origin,
                 direction,
                 domain,
-            } => Pcurve::Line {
+            }) => Pcurve::Line(UvLine {
                 origin: *origin + d,
                 direction: *direction,
                 domain: *domain,
-            },
-            Pcurve::Circle {
+            }),
+            Pcurve::Circle(UvCircle {
                 center,
                 radius,
                 phase,
                 rate,
                 domain,
-            } => Pcurve::Circle {
+            }) => Pcurve::Circle(UvCircle {
                 center: *center + d,
                 radius: *radius,
                 phase: *phase,
                 rate: *rate,
                 domain: *domain,
-            },
+            }),
         })
     }
 }
