@@ -5,6 +5,8 @@ use knotwork::geometry::circle_uv;
 use knotwork::geometry::SurfaceGeom;
 use knotwork::math::{DVec2, DVec3, DVec4, Tolerance};
 use knotwork::nurbs::{KnotVector, NurbsCurve2, NurbsCurve3, NurbsSurface3};
+use knotwork::topology::faces;
+use knotwork::topology::sew;
 use knotwork::topology::{FaceId, Model};
 
 /// The rational cubic curve of `curve_eval`: 64 control points on a widening helix.
@@ -100,7 +102,11 @@ pub fn workload_trimmed_face() -> knotwork::Result<(Model, FaceId)> {
     for (x, y, r) in [(0.3, 0.3, 0.12), (0.7, 0.35, 0.10), (0.5, 0.72, 0.15)] {
         loops.push(vec![circle_uv(DVec2::new(x, y), r, true)?]);
     }
-    let f = m.add_trimmed_face(SurfaceGeom::Nurbs(workload_trimmed_surface()), &loops)?;
+    let f = faces::add_trimmed_face(
+        &mut m,
+        SurfaceGeom::Nurbs(workload_trimmed_surface()),
+        &loops,
+    )?;
     Ok((m, f))
 }
 
@@ -111,11 +117,11 @@ pub fn teapot_model(text: &str) -> Result<(Model, knotwork::topology::SewReport)
     let mut faces = Vec::with_capacity(patches.len());
     for (n, p) in patches.into_iter().enumerate() {
         faces.push(
-            m.add_face_on_natural_boundary(SurfaceGeom::Nurbs(p))
+            faces::add_face_on_natural_boundary(&mut m, SurfaceGeom::Nurbs(p))
                 .map_err(|e| format!("patch {n}: {e}"))?,
         );
     }
-    let report = m.sew(&faces, 1e-6).map_err(|e| e.to_string())?;
+    let report = sew::sew(&mut m, &faces, 1e-6).map_err(|e| e.to_string())?;
     Ok((m, report))
 }
 

@@ -4,6 +4,9 @@
 use crate::model_input::{load, Loaded};
 use crate::output::print;
 use crate::Failure;
+use knotwork::topology::bbox;
+use knotwork::topology::check;
+use knotwork::topology::mass;
 use knotwork::topology::{ShellId, SolidId};
 use serde_json::json;
 use std::path::PathBuf;
@@ -34,10 +37,7 @@ fn problems(l: &Loaded) -> Result<Vec<String>, Failure> {
             .solid(SolidId::from_index(s))
             .map_err(|e| Failure::Input(e.to_string()))?;
         for &sh in &solid.shells {
-            for p in m
-                .check_closed_shell(sh)
-                .map_err(|e| Failure::Input(e.to_string()))?
-            {
+            for p in check::check_closed_shell(m, sh).map_err(|e| Failure::Input(e.to_string()))? {
                 out.push(format!("solid#{s} {sh}: {p}"));
             }
         }
@@ -58,7 +58,7 @@ fn summarize(l: &Loaded) -> Result<Summary, Failure> {
     let faces = l.faces();
     let mut area = 0.0;
     for &f in &faces {
-        area += m.face_area(f).map_err(bad)?;
+        area += mass::face_area(m, f).map_err(bad)?;
     }
     let problems = problems(l)?;
     let solids = m.counts().solids;
@@ -67,14 +67,14 @@ fn summarize(l: &Loaded) -> Result<Summary, Failure> {
         for s in 0..solids {
             let shells: Vec<ShellId> = m.solid(SolidId::from_index(s)).map_err(bad)?.shells.clone();
             for sh in shells {
-                v += m.shell_volume(sh).map_err(bad)?;
+                v += mass::shell_volume(m, sh).map_err(bad)?;
             }
         }
         Some(v)
     } else {
         None
     };
-    let b = m.bounding_box(&faces).map_err(bad)?;
+    let b = bbox::bounding_box(m, &faces).map_err(bad)?;
     let bbox = (!b.is_empty()).then(|| (b.min.to_array(), b.max.to_array()));
     Ok(Summary {
         area,

@@ -4,6 +4,7 @@
 use crate::model_input::load;
 use crate::output::print;
 use crate::Failure;
+use knotwork::tessellate;
 use knotwork::tessellate::MeshOptions;
 use serde_json::json;
 use std::path::PathBuf;
@@ -47,9 +48,7 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
     let l = load(a.file.as_deref())?;
     let faces = l.faces();
     let start = Instant::now();
-    let mesh = l
-        .model
-        .tessellate(&faces, &options)
+    let mesh = tessellate::mesh_faces(&l.model, &faces, &options)
         .map_err(|e| Failure::Input(format!("{}: {e}", l.name)))?;
     let seconds = start.elapsed().as_secs_f64();
     knotwork_io::mesh::write_mesh(&a.output, &mesh).map_err(|e| Failure::Input(e.to_string()))?;

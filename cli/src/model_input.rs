@@ -5,6 +5,7 @@
 use crate::Failure;
 use knotwork::geometry::SurfaceGeom;
 use knotwork::math::Tolerance;
+use knotwork::topology::faces;
 use knotwork::topology::{FaceId, Model};
 use knotwork_io::json::{parse_geometry, parse_model, Geometry, Units};
 use knotwork_io::step::read::Repair;
@@ -124,8 +125,7 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
         Geometry::Surface(s) => {
             let tol = Tolerance::new(1e-7).map_err(|e| Failure::Input(e.to_string()))?;
             let mut model = Model::new(tol);
-            model
-                .add_face_on_natural_boundary(SurfaceGeom::Nurbs(s))
+            faces::add_face_on_natural_boundary(&mut model, SurfaceGeom::Nurbs(s))
                 .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
             Ok(Loaded {
                 model,

@@ -3,6 +3,7 @@
 
 use knotwork::math::{DVec3, DVec4};
 use knotwork::nurbs::{NurbsCurve3, NurbsSurface3};
+use knotwork::topology::sweeps;
 use proptest::prelude::*;
 
 /// A knot vector for `count` control points of `degree`: clamped or unclamped ends, with
@@ -223,8 +224,7 @@ pub fn plate_with_holes(
         let f = Frame::new(DVec3::new(x, y, 0.0), -DVec3::Z, DVec3::X).expect("a valid frame");
         loops.push(vec![circle(&f, r).expect("a positive radius")]);
     }
-    m.add_extruded_solid(&loops, DVec3::new(0.0, 0.0, 10.0))
-        .expect("the plate extrudes")
+    sweeps::add_extruded_solid(m, &loops, DVec3::new(0.0, 0.0, 10.0)).expect("the plate extrudes")
 }
 
 /// Vertices and edges that the faces' loops use (sewing leaves merged ones unused in

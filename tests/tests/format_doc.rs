@@ -1,5 +1,6 @@
 //! Every JSON example in `docs/format.md` and `docs/examples/` reads and evaluates.
 
+use knotwork::topology::check;
 use knotwork_io::json::{parse_geometry, Geometry};
 
 fn docs() -> String {
@@ -24,7 +25,7 @@ fn format_md_examples_parse() {
                 let solid = m.solid(knotwork::topology::SolidId::from_index(s)).unwrap();
                 for &sh in &solid.shells {
                     assert_eq!(
-                        m.check_closed_shell(sh).unwrap(),
+                        check::check_closed_shell(&m, sh).unwrap(),
                         vec![],
                         "model example solid {s}"
                     );

@@ -8,7 +8,10 @@ use knotwork::geometry::{circle, Frame, Plane};
 use knotwork::geometry::{CurveGeom, CurveOnSurface, Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve2;
+use knotwork::tessellate;
 use knotwork::tessellate::{MeshOptions, MeshReport};
+use knotwork::topology::check;
+use knotwork::topology::mass;
 use knotwork::topology::{Coedge, FaceId, LoopId, Model, VertexId};
 use std::f64::consts::PI;
 
@@ -95,11 +98,10 @@ fn face(m: &mut Model, surface: SurfaceGeom, loops: &[Vec<NurbsCurve2>]) -> Face
 /// Meshes `f` at each tolerance: within it, manifold, of Euler characteristic `euler`,
 /// the area within a share of the tolerance of the exact one; and the reports.
 fn mesh_within(m: &Model, f: FaceId, tolerances: &[f64], euler: i64) -> Vec<MeshReport> {
-    let exact = m.face_area(f).unwrap();
+    let exact = mass::face_area(m, f).unwrap();
     let mut out = Vec::new();
     for &tol in tolerances {
-        let mesh = m
-            .tessellate(&[f], &MeshOptions::new(tol, 0.5).unwrap())
+        let mesh = tessellate::mesh_faces(m, &[f], &MeshOptions::new(tol, 0.5).unwrap())
             .unwrap_or_else(|e| panic!("{tol}: {e}"));
         let r = mesh.report(m).unwrap();
         assert!(r.max_deviation <= tol, "{tol}: {r:?}");
@@ -132,7 +134,7 @@ fn a_face_between_two_circles_tangent_at_a_vertex_meshes_within_the_tolerance() 
     let outer = circle_from(DVec2::new(0.0, 2.0), DVec2::ZERO, false);
     let inner = circle_from(DVec2::new(0.0, 1.0), DVec2::ZERO, true);
     let f = face(&mut m, plane(), &[vec![outer, inner]]);
-    assert!((m.face_area(f).unwrap() - 3.0 * PI).abs() < 1e-9);
+    assert!((mass::face_area(&m, f).unwrap() - 3.0 * PI).abs() < 1e-9);
     // an open disc whose boundary touches itself at one vertex: V - E + F = 1 - 2 + 1
     mesh_within(&m, f, &[0.1, 0.01, 0.001, 1e-4], 0);
 }
@@ -181,7 +183,7 @@ fn a_sliver_one_tolerance_wide_meshes_within_it() {
     ];
     let sides: Vec<NurbsCurve2> = (0..4).map(|k| segment(c[k], c[(k + 1) % 4])).collect();
     let f = face(&mut m, s, &[sides]);
-    assert!((m.face_area(f).unwrap() - l * w).abs() < 1e-12);
+    assert!((mass::face_area(&m, f).unwrap() - l * w).abs() < 1e-12);
     mesh_within(&m, f, &[1e-3, 1e-4], 1);
 }
 
@@ -252,12 +254,12 @@ fn occt_boolean_results_mesh_closed_within_the_tolerance() {
         let r = knotwork_io::step::read::read_step(name, text).unwrap();
         let m = &r.model;
         let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
-        let area: f64 = faces.iter().map(|&f| m.face_area(f).unwrap()).sum();
+        let area: f64 = faces.iter().map(|&f| mass::face_area(m, f).unwrap()).sum();
         let volume: f64 = r
             .solids
             .iter()
             .flat_map(|&s| m.solid(s).unwrap().shells.clone())
-            .map(|sh| m.shell_volume(sh).unwrap())
+            .map(|sh| mass::shell_volume(m, sh).unwrap())
             .sum();
         if let Some((a, v)) = exact {
             assert!((area - a).abs() <= 1e-6 * a, "{name}: area {area} vs {a}");
@@ -281,8 +283,7 @@ fn meshes_closed(
     name: &str,
 ) {
     for &tol in tolerances {
-        let mesh = m
-            .tessellate(faces, &MeshOptions::new(tol, 0.5).unwrap())
+        let mesh = tessellate::mesh_faces(m, faces, &MeshOptions::new(tol, 0.5).unwrap())
             .unwrap_or_else(|e| panic!("{name} at {tol}: {e}"));
         let rep = mesh.report(m).unwrap();
         assert!(rep.max_deviation <= tol, "{name} at {tol}: {rep:?}");
@@ -335,7 +336,7 @@ proptest::proptest! {
             face(&mut m, s, &[vec![outer], vec![inner]])
         };
         for tol in [0.01, 0.002] {
-            match m.tessellate(&[f], &MeshOptions::new(tol, 0.5).unwrap()) {
+            match tessellate::mesh_faces(&m, &[f], &MeshOptions::new(tol, 0.5).unwrap()) {
                 Ok(mesh) => {
                     let r = mesh.report(&m).unwrap();
                     proptest::prop_assert!(r.max_deviation <= tol, "{:?}", r);
@@ -399,9 +400,9 @@ fn check_built_solid(m: &mut Model, faces: Vec<(SurfaceGeom, Vec<Use>)>, area: f
         ids.push(m.add_face(s, l, vec![], false).unwrap());
     }
     let shell = m.add_shell(ids.clone()).unwrap();
-    assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
-    let a: f64 = ids.iter().map(|&f| m.face_area(f).unwrap()).sum();
-    let v = m.shell_volume(shell).unwrap();
+    assert_eq!(check::check_closed_shell(m, shell).unwrap(), vec![]);
+    let a: f64 = ids.iter().map(|&f| mass::face_area(m, f).unwrap()).sum();
+    let v = mass::shell_volume(m, shell).unwrap();
     assert!((a - area).abs() <= 1e-9 * area, "area {a} vs {area}");
     assert!(
         (v - volume).abs() <= 1e-9 * volume,

@@ -4,6 +4,9 @@
 use knotwork::geometry::SurfaceGeom;
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::topology::faces;
+use knotwork::topology::primitives;
+use knotwork::topology::sew;
 use knotwork::topology::Model;
 use knotwork_io::json::{model_to_json, parse_model, Units};
 
@@ -24,11 +27,11 @@ fn primitives_round_trip() {
         DVec3::X,
     )
     .unwrap();
-    m.add_box(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0)).unwrap();
-    m.add_cylinder(f, 2.0, 5.0).unwrap();
-    m.add_cone(f, 2.0, 5.0).unwrap();
-    m.add_sphere(f, 3.0).unwrap();
-    m.add_torus(f, 5.0, 1.5).unwrap();
+    primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0)).unwrap();
+    primitives::add_cylinder(&mut m, f, 2.0, 5.0).unwrap();
+    primitives::add_cone(&mut m, f, 2.0, 5.0).unwrap();
+    primitives::add_sphere(&mut m, f, 3.0).unwrap();
+    primitives::add_torus(&mut m, f, 5.0, 1.5).unwrap();
     round_trip(&m);
 }
 
@@ -40,7 +43,7 @@ fn trimmed_and_extruded_round_trip() {
     let plane = SurfaceGeom::Plane(knotwork::geometry::Plane {
         frame: Frame::new(DVec3::ZERO, DVec3::new(0.1, 0.2, 1.0), DVec3::X).unwrap(),
     });
-    m.add_trimmed_face(plane, &[outer, vec![hole]]).unwrap();
+    faces::add_trimmed_face(&mut m, plane, &[outer, vec![hole]]).unwrap();
     let (bracket, _) = parse_model(
         include_str!("../../cli/src/defaults/bracket.json"),
         "bracket",
@@ -57,12 +60,9 @@ fn sewn_teapot_round_trips() {
     let mut m = Model::new(Tolerance::new(1e-6).unwrap());
     let faces: Vec<_> = patches
         .into_iter()
-        .map(|p| {
-            m.add_face_on_natural_boundary(SurfaceGeom::Nurbs(p))
-                .unwrap()
-        })
+        .map(|p| faces::add_face_on_natural_boundary(&mut m, SurfaceGeom::Nurbs(p)).unwrap())
         .collect();
-    m.sew(&faces, 1e-6).unwrap();
+    sew::sew(&mut m, &faces, 1e-6).unwrap();
     round_trip(&m);
 }
 
@@ -104,7 +104,7 @@ fn schema_names_every_field_the_reader_knows() {
         .collect();
     props.sort();
     let mut m = Model::new(Tolerance::new(1e-7).unwrap());
-    m.add_box(DVec3::ZERO, DVec3::ONE).unwrap();
+    primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE).unwrap();
     let doc: serde_json::Value =
         serde_json::from_str(&model_to_json(&m, Units::M).unwrap()).unwrap();
     let mut fields: Vec<String> = doc.as_object().unwrap().keys().cloned().collect();

@@ -3,7 +3,9 @@
 //! or an index knocked out of range gives a model or a typed error, and a model that
 //! reads meshes or fails with an error.
 
+use knotwork::tessellate;
 use knotwork::tessellate::MeshOptions;
+use knotwork::topology::bbox;
 use knotwork_io::json::{model_to_json, parse_model, Units};
 use proptest::prelude::*;
 use serde_json::Value;
@@ -56,8 +58,8 @@ proptest! {
         let text = doc.to_string();
         if let Ok((m, _)) = parse_model(&text, "mutated.json") {
             let faces: Vec<_> = (0..m.counts().faces).map(knotwork::topology::FaceId::from_index).collect();
-            let _ = m.bounding_box(&faces);
-            let _ = m.tessellate(&faces, &MeshOptions::new(0.5, 0.5).unwrap());
+            let _ = bbox::bounding_box(&m, &faces);
+            let _ = tessellate::mesh_faces(&m, &faces, &MeshOptions::new(0.5, 0.5).unwrap());
         }
     }
 }

@@ -5,6 +5,11 @@
 use knotwork::geometry::SurfaceGeom;
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::topology::bbox;
+use knotwork::topology::check;
+use knotwork::topology::faces;
+use knotwork::topology::mass;
+use knotwork::topology::primitives;
 use knotwork::topology::{FaceId, Model, SolidId};
 use serde_json::Value;
 
@@ -36,7 +41,7 @@ fn sheet(m: &mut Model, holes: &[Value]) -> FaceId {
         );
         loops.push(vec![circle_uv(DVec2::new(x, y), r, true).unwrap()]);
     }
-    m.add_trimmed_face(SurfaceGeom::Nurbs(s), &loops).unwrap()
+    faces::add_trimmed_face(m, SurfaceGeom::Nurbs(s), &loops).unwrap()
 }
 
 fn plate(m: &mut Model, holes: &[Value]) -> SolidId {
@@ -72,11 +77,13 @@ fn faces_and_solids_match_occt() {
             }
             _ => {
                 let s = match name {
-                    "box_10_20_30" => m.add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)),
-                    "cylinder_r5_h20" => m.add_cylinder(w, 5.0, 20.0),
-                    "cone_r3_h4" => m.add_cone(w, 3.0, 4.0),
-                    "sphere_r10" => m.add_sphere(w, 10.0),
-                    "torus_R10_r3" => m.add_torus(w, 10.0, 3.0),
+                    "box_10_20_30" => {
+                        primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0))
+                    }
+                    "cylinder_r5_h20" => primitives::add_cylinder(&mut m, w, 5.0, 20.0),
+                    "cone_r3_h4" => primitives::add_cone(&mut m, w, 3.0, 4.0),
+                    "sphere_r10" => primitives::add_sphere(&mut m, w, 10.0),
+                    "torus_R10_r3" => primitives::add_torus(&mut m, w, 10.0, 3.0),
                     "plate_with_holes" => Ok(plate(&mut m, c["holes"].as_array().unwrap())),
                     other => panic!("unknown case {other}"),
                 }
@@ -86,21 +93,24 @@ fn faces_and_solids_match_occt() {
                 Some(shell)
             }
         };
-        let area: f64 = faces.iter().map(|&f| m.face_area(f).unwrap()).sum();
+        let area: f64 = faces.iter().map(|&f| mass::face_area(&m, f).unwrap()).sum();
         let occt_area = c["area"].as_f64().unwrap();
         assert!(
             rel(area, occt_area) <= 1e-9,
             "{name}: area {area} vs OCCT {occt_area}"
         );
         if let Some(shell) = solid {
-            assert!(m.check_closed_shell(shell).unwrap().is_empty(), "{name}");
-            let v = m.shell_volume(shell).unwrap();
+            assert!(
+                check::check_closed_shell(&m, shell).unwrap().is_empty(),
+                "{name}"
+            );
+            let v = mass::shell_volume(&m, shell).unwrap();
             let occt_v = c["volume"].as_f64().unwrap();
             assert!(
                 rel(v, occt_v) <= 1e-9,
                 "{name}: volume {v} vs OCCT {occt_v}"
             );
-            let g = m.shell_centroid(shell).unwrap();
+            let g = mass::shell_centroid(&m, shell).unwrap();
             let occt_g = v3(&c["centroid"]);
             assert!(
                 (g - occt_g).length() <= 1e-9 * occt_g.length().max(10.0),
@@ -108,7 +118,7 @@ fn faces_and_solids_match_occt() {
             );
         }
         // OCCT's optimal box may be widened by its tolerances (1e-7)
-        let b = m.bounding_box(&faces).unwrap();
+        let b = bbox::bounding_box(&m, &faces).unwrap();
         let (lo, hi) = (v3(&c["bbox"][0]), v3(&c["bbox"][1]));
         assert!(
             (b.min - lo).abs().max_element() <= 2e-7,
@@ -135,25 +145,31 @@ fn mass_properties_match_closed_forms() {
     // centroids: the sphere and torus at the frame's origin, the cylinder halfway up, the
     // cone a quarter of the way up
     let cases: Vec<(SolidId, DVec3)> = vec![
-        (m.add_sphere(f, 10.0).unwrap(), f.origin()),
-        (m.add_torus(f, 10.0, 3.0).unwrap(), f.origin()),
+        (primitives::add_sphere(&mut m, f, 10.0).unwrap(), f.origin()),
         (
-            m.add_cylinder(f, 5.0, 20.0).unwrap(),
+            primitives::add_torus(&mut m, f, 10.0, 3.0).unwrap(),
+            f.origin(),
+        ),
+        (
+            primitives::add_cylinder(&mut m, f, 5.0, 20.0).unwrap(),
             f.point(0.0, 0.0, 10.0),
         ),
-        (m.add_cone(f, 3.0, 4.0).unwrap(), f.point(0.0, 0.0, 1.0)),
+        (
+            primitives::add_cone(&mut m, f, 3.0, 4.0).unwrap(),
+            f.point(0.0, 0.0, 1.0),
+        ),
     ];
     for (s, want) in cases {
         let shell = m.solid(s).unwrap().shells[0];
-        let g = m.shell_centroid(shell).unwrap();
+        let g = mass::shell_centroid(&m, shell).unwrap();
         assert!((g - want).length() <= 1e-9 * 10.0, "{g} vs {want}");
     }
     // the sphere's box: centre +- r along each axis, exactly
     let mut m2 = Model::new(Tolerance::new(1e-7).unwrap());
-    let s = m2.add_sphere(f, 10.0).unwrap();
+    let s = primitives::add_sphere(&mut m2, f, 10.0).unwrap();
     let shell = m2.solid(s).unwrap().shells[0];
     let faces = m2.shell(shell).unwrap().faces.clone();
-    let b = m2.bounding_box(&faces).unwrap();
+    let b = bbox::bounding_box(&m2, &faces).unwrap();
     assert!(
         (b.min - (f.origin() - DVec3::splat(10.0))).length() <= 1e-9 * 10.0,
         "{:?}",

@@ -5,7 +5,10 @@
 use knotwork::geometry::{Frame, Plane};
 use knotwork::geometry::{Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::tessellate;
 use knotwork::tessellate::MeshOptions;
+use knotwork::topology::faces;
+use knotwork::topology::mass;
 use knotwork::topology::Model;
 use knotwork_io::json::{model_to_json, parse_model, Units};
 use std::f64::consts::{PI, TAU};
@@ -66,7 +69,7 @@ fn plate() -> (Model, knotwork::topology::FaceId) {
         })
         .collect();
     let hole = Pcurve::circle(DVec2::new(2.0, 1.5), 1.0, 0.0, -1.0, (0.0, TAU)).unwrap();
-    let f = m.add_trimmed_face_on(plane, &[outer, vec![hole]]).unwrap();
+    let f = faces::add_trimmed_face_on(&mut m, plane, &[outer, vec![hole]]).unwrap();
     (m, f)
 }
 
@@ -74,11 +77,9 @@ fn plate() -> (Model, knotwork::topology::FaceId) {
 fn faces_trimmed_by_analytic_pcurves() {
     let (m, f) = plate();
     let exact = 12.0 - PI;
-    assert!((m.face_area(f).unwrap() - exact).abs() < 1e-12 * exact);
+    assert!((mass::face_area(&m, f).unwrap() - exact).abs() < 1e-12 * exact);
     for tol in [0.01, 0.001] {
-        let mesh = m
-            .tessellate(&[f], &MeshOptions::new(tol, 0.5).unwrap())
-            .unwrap();
+        let mesh = tessellate::mesh_faces(&m, &[f], &MeshOptions::new(tol, 0.5).unwrap()).unwrap();
         let r = mesh.report(&m).unwrap();
         assert_eq!(r.edges_used_more, 0);
         // a disc with one hole: V - E + F = 0
@@ -98,8 +99,7 @@ fn faces_trimmed_by_analytic_pcurves() {
     });
     let outer = vec![Pcurve::circle(DVec2::ZERO, 3.0, 0.0, 1.0, (0.0, TAU)).unwrap()];
     let ccw_hole = vec![Pcurve::circle(DVec2::ZERO, 1.0, 0.0, 1.0, (0.0, TAU)).unwrap()];
-    let e = m2
-        .add_trimmed_face_on(plane, &[outer, ccw_hole])
+    let e = faces::add_trimmed_face_on(&mut m2, plane, &[outer, ccw_hole])
         .unwrap_err()
         .to_string();
     assert!(e.contains("clockwise"), "{e}");

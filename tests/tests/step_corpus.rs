@@ -12,6 +12,10 @@
 //! the test checks they still fail that way (a typed error, or figures off OCCT's), so
 //! the list shrinks as the reader grows and never hides a file that now reads.
 
+use knotwork::tessellate;
+use knotwork::topology::bbox;
+use knotwork::topology::check;
+use knotwork::topology::mass;
 use knotwork::topology::FaceId;
 use knotwork_io::step::read::{read_step, StepModel};
 use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
@@ -78,17 +82,17 @@ fn figures(r: &StepModel) -> Result<Figures, String> {
     let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
     let mut area = 0.0;
     for &f in &faces {
-        area += m.face_area(f).map_err(e)?;
+        area += mass::face_area(m, f).map_err(e)?;
     }
     let mut volume = 0.0;
     let mut valid = true;
     for &s in &r.solids {
         for &sh in &m.solid(s).map_err(e)?.shells {
-            valid &= m.check_closed_shell(sh).map_err(e)?.is_empty();
-            volume += m.shell_volume(sh).map_err(e)?;
+            valid &= check::check_closed_shell(m, sh).map_err(e)?.is_empty();
+            volume += mass::shell_volume(m, sh).map_err(e)?;
         }
     }
-    let b = m.bounding_box(&faces).map_err(e)?;
+    let b = bbox::bounding_box(m, &faces).map_err(e)?;
     Ok(Figures {
         solids: r.solids.len(),
         faces: faces.len(),
@@ -226,8 +230,7 @@ fn files_of_other_exporters_mesh_closed_within_the_tolerance() {
         for share in [1e-3, 1e-4] {
             let tol = share * size;
             let options = knotwork::tessellate::MeshOptions::new(tol, 0.5).unwrap();
-            let mesh = m
-                .tessellate(&faces, &options)
+            let mesh = tessellate::mesh_faces(m, &faces, &options)
                 .unwrap_or_else(|e| panic!("{name} at {tol:e}: {e}"));
             let rep = mesh.report(m).unwrap();
             assert!(rep.max_tolerance_ratio <= 1.0, "{name} at {tol:e}: {rep:?}");
@@ -325,8 +328,8 @@ fn catia_head_back_reads_its_quarter_spheres_as_its_loops_bound_them() {
     for fid in (0..m.counts().faces).map(FaceId::from_index) {
         let f = m.face(fid).unwrap();
         if let knotwork::geometry::SurfaceGeom::Sphere(s) = m.surface(f.surface).unwrap() {
-            let a = m.face_area(fid).unwrap() * k * k;
-            let b = m.bounding_box(&[fid]).unwrap();
+            let a = mass::face_area(m, fid).unwrap() * k * k;
+            let b = bbox::bounding_box(m, &[fid]).unwrap();
             // the quarters span a whole half turn in z; the neck's little caps do not
             if (b.max.z - b.min.z) * k < outer {
                 continue;

@@ -5,7 +5,11 @@
 //! Part 21 (trailing commas, lowercase keywords, ISO 8859-1 and UTF-8 bytes), and a
 //! cylinder whose side is bounded by its two circles without a seam edge.
 
+use knotwork::tessellate;
 use knotwork::tessellate::MeshOptions;
+use knotwork::topology::bbox;
+use knotwork::topology::check;
+use knotwork::topology::mass;
 use knotwork::topology::FaceId;
 use knotwork_io::step::read::{read_step, StepModel};
 use knotwork_io::units::Units;
@@ -79,13 +83,13 @@ const VOLUME: f64 = PI * 25.0 * 10.0;
 fn area_volume(r: &StepModel) -> (f64, f64) {
     let m = &r.model;
     let area = (0..m.counts().faces)
-        .map(|f| m.face_area(FaceId::from_index(f)).unwrap())
+        .map(|f| mass::face_area(m, FaceId::from_index(f)).unwrap())
         .sum();
     let mut volume = 0.0;
     for &s in &r.solids {
         for &sh in &m.solid(s).unwrap().shells {
-            assert!(m.check_closed_shell(sh).unwrap().is_empty());
-            volume += m.shell_volume(sh).unwrap();
+            assert!(check::check_closed_shell(m, sh).unwrap().is_empty());
+            volume += mass::shell_volume(m, sh).unwrap();
         }
     }
     (area, volume)
@@ -224,7 +228,7 @@ fn a_part_in_inches_placed_by_an_assembly_in_mm_keeps_its_size_and_place() {
     let faces: Vec<FaceId> = (0..r.model.counts().faces)
         .map(FaceId::from_index)
         .collect();
-    let b = r.model.bounding_box(&faces).unwrap();
+    let b = bbox::bounding_box(&r.model, &faces).unwrap();
     assert!(
         (b.min.x - (100.0 / 25.4 - 5.0)).abs() <= 1e-9,
         "{:?}",
@@ -423,7 +427,7 @@ fn an_assembly_places_each_instance_once_whichever_way_its_relationships_point()
     let faces: Vec<FaceId> = (0..r.model.counts().faces)
         .map(FaceId::from_index)
         .collect();
-    let b = r.model.bounding_box(&faces).unwrap();
+    let b = bbox::bounding_box(&r.model, &faces).unwrap();
     let (lo, hi) = ([0.0, -5.0, -5.0], [105.0, 55.0, 10.0]);
     for k in 0..3 {
         assert!(
@@ -513,13 +517,13 @@ fn edges_on_hyperbolas_and_parabolas_are_their_exact_arcs() {
     let (c, s) = (1f64.cosh(), 1f64.sinh());
     let text = conic_segment("HYPERBOLA('',#4,2.,1.)", [2.0 * c, -s], [2.0 * c, s]);
     let r = read_step("hyperbola.step", text).unwrap();
-    let a = r.model.face_area(FaceId::from_index(0)).unwrap();
+    let a = mass::face_area(&r.model, FaceId::from_index(0)).unwrap();
     let exact = 2.0 * ((2f64).sinh() / 2.0 - 1.0);
     assert!((a - exact).abs() <= 1e-12 * exact, "{a} vs {exact}");
     // the parabola x = t^2, y = 2t (focal distance 1) cut at x = 1: area 8/3
     let text = conic_segment("PARABOLA('',#4,1.)", [1.0, -2.0], [1.0, 2.0]);
     let r = read_step("parabola.step", text).unwrap();
-    let a = r.model.face_area(FaceId::from_index(0)).unwrap();
+    let a = mass::face_area(&r.model, FaceId::from_index(0)).unwrap();
     assert!((a - 8.0 / 3.0).abs() <= 1e-12, "{a}");
 }
 
@@ -610,7 +614,7 @@ END-ISO-10303-21;
 "
     );
     let r = read_step("seam.step", &text).unwrap();
-    let a = r.model.face_area(FaceId::from_index(0)).unwrap();
+    let a = mass::face_area(&r.model, FaceId::from_index(0)).unwrap();
     assert!((a - 4.0 * PI).abs() <= 1e-12 * 4.0 * PI, "{a}");
     assert!(r
         .repairs
@@ -624,7 +628,7 @@ END-ISO-10303-21;
         )
         .replace("#27=EDGE_LOOP('',(#25,#26));", "#27=EDGE_LOOP('',(#25));");
     let r = read_step("closed.step", one).unwrap();
-    let a = r.model.face_area(FaceId::from_index(0)).unwrap();
+    let a = mass::face_area(&r.model, FaceId::from_index(0)).unwrap();
     assert!((a - 4.0 * PI).abs() <= 1e-12 * 4.0 * PI, "{a}");
 }
 
@@ -672,7 +676,7 @@ ENDSEC;
 END-ISO-10303-21;
 ";
     let r = read_step("ring.step", text).unwrap();
-    let a = r.model.face_area(FaceId::from_index(0)).unwrap();
+    let a = mass::face_area(&r.model, FaceId::from_index(0)).unwrap();
     assert!((a - 21.0 * PI).abs() <= 1e-12 * 21.0 * PI, "{a}");
     assert!(r
         .repairs
@@ -799,9 +803,7 @@ fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_file
     // the tolerance; closed
     let tol = 1e-6;
     let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
-    let mesh = m
-        .tessellate(&faces, &MeshOptions::new(tol, 0.5).unwrap())
-        .unwrap();
+    let mesh = tessellate::mesh_faces(m, &faces, &MeshOptions::new(tol, 0.5).unwrap()).unwrap();
     let rep = mesh.report(m).unwrap();
     assert!(rep.max_tolerance_ratio <= 1.0, "{rep:?}");
     assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));

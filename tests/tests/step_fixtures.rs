@@ -2,6 +2,9 @@
 //! OCCT's own numbers by `tests/reference/step_parts.py`) read by knotwork: the same
 //! face, edge and vertex counts, area and volume within 1e-6, the same box.
 
+use knotwork::topology::bbox;
+use knotwork::topology::check;
+use knotwork::topology::mass;
 use knotwork::topology::FaceId;
 use knotwork_io::step::read::read_step;
 use serde_json::Value;
@@ -48,12 +51,15 @@ fn occt_parts_read_with_occts_counts_area_volume_and_box() {
             "{name}: vertices, edges"
         );
         let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
-        let area: f64 = faces.iter().map(|&f| m.face_area(f).unwrap()).sum();
+        let area: f64 = faces.iter().map(|&f| mass::face_area(m, f).unwrap()).sum();
         let mut volume = 0.0;
         for &s in &r.solids {
             for &sh in &m.solid(s).unwrap().shells {
-                assert!(m.check_closed_shell(sh).unwrap().is_empty(), "{name}");
-                volume += m.shell_volume(sh).unwrap();
+                assert!(
+                    check::check_closed_shell(m, sh).unwrap().is_empty(),
+                    "{name}"
+                );
+                volume += mass::shell_volume(m, sh).unwrap();
             }
         }
         let (a, v) = (c["area"].as_f64().unwrap(), c["volume"].as_f64().unwrap());
@@ -65,7 +71,7 @@ fn occt_parts_read_with_occts_counts_area_volume_and_box() {
             (volume - v).abs() <= 1e-6 * v,
             "{name}: volume {volume} vs OCCT {v}"
         );
-        let b = m.bounding_box(&faces).unwrap();
+        let b = bbox::bounding_box(m, &faces).unwrap();
         let lo = &c["bbox"][0];
         let hi = &c["bbox"][1];
         let size = (b.max - b.min).length();

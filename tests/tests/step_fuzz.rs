@@ -6,6 +6,7 @@
 //! `KNOTWORK_STEP_FUZZ_CASES` (8 by default) per file of the corpus of other exporters
 //! where it is on this machine.
 
+use knotwork::topology::check;
 use knotwork_io::step::read::read_step;
 use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
 use proptest::prelude::*;
@@ -140,7 +141,7 @@ fn read_or_fail_typed(name: &str, text: &[u8], ms: &[Mutation]) -> Result<(), Te
         Ok(r) => {
             for &s in &r.solids {
                 for &sh in &r.model.solid(s).unwrap().shells {
-                    let _ = r.model.check_closed_shell(sh);
+                    let _ = check::check_closed_shell(&r.model, sh);
                 }
             }
             let bodies = Bodies {

@@ -290,7 +290,8 @@ mod geometry {
 
 mod read {
     use super::OCCT;
-    use knotwork::tessellate::MeshOptions;
+    use knotwork::tessellate::{self, MeshOptions};
+    use knotwork::topology::{check, mass};
     use knotwork_io::step::read::read_step;
 
     #[test]
@@ -300,21 +301,19 @@ mod read {
         assert!(r.unsupported.is_empty(), "{:?}", r.unsupported);
         let m = &r.model;
         let shell = m.solid(r.solids[0]).unwrap().shells[0];
-        assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
+        assert_eq!(check::check_closed_shell(m, shell).unwrap(), vec![]);
         let c = m.counts();
         let (v, e, f) = (c.vertices, c.edges, c.faces);
         // OCCT's counts of the box with a hole: 7 faces, 15 edges, 10 vertices
         assert_eq!((f, e, v), (7, 15, 10));
         let exact = 4000.0 - 90.0 * std::f64::consts::PI;
-        let vol = m.shell_volume(shell).unwrap();
+        let vol = mass::shell_volume(m, shell).unwrap();
         assert!((vol - exact).abs() <= 1e-9 * exact, "{vol} vs {exact}");
         // area: 2 x (400 - 9 pi) + 4 x 200 + 2 pi 3 x 10
         let area = 2.0 * (400.0 - 9.0 * std::f64::consts::PI) + 800.0 + 60.0 * std::f64::consts::PI;
-        let a = m.shell_area(shell).unwrap();
+        let a = mass::shell_area(m, shell).unwrap();
         assert!((a - area).abs() <= 1e-9 * area, "{a} vs {area}");
-        let mesh = m
-            .tessellate_shell(shell, &MeshOptions::new(0.01, 0.5).unwrap())
-            .unwrap();
+        let mesh = tessellate::mesh_shell(m, shell, &MeshOptions::new(0.01, 0.5).unwrap()).unwrap();
         let rep = mesh.report(m).unwrap();
         assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
     }
@@ -346,8 +345,8 @@ mod read {
             if let Ok(r) = read_step("mutated.stp", text) {
                 for &s in &r.solids {
                     let shell = r.model.solid(s).unwrap().shells[0];
-                    let _ = r.model.check_closed_shell(shell);
-                    let _ = r.model.shell_volume(shell);
+                    let _ = check::check_closed_shell(&r.model, shell);
+                    let _ = mass::shell_volume(&r.model, shell);
                 }
             }
         }

@@ -1,6 +1,8 @@
 //! OCCT-written STEP files (`tests/data/step`, made by the scripts there) read into
 //! valid closed solids whose area and volume equal the closed forms.
 
+use knotwork::topology::check;
+use knotwork::topology::mass;
 use knotwork::topology::{FaceId, Model, SolidId};
 use knotwork_io::step::read::read_step;
 use std::f64::consts::PI;
@@ -18,11 +20,14 @@ fn check(name: &str, faces: usize, area: f64, volume: f64) {
     let m = read(name);
     assert_eq!(m.counts().faces, faces, "{name}: faces");
     let a: f64 = (0..faces)
-        .map(|f| m.face_area(FaceId::from_index(f)).unwrap())
+        .map(|f| mass::face_area(&m, FaceId::from_index(f)).unwrap())
         .sum();
     let shell = m.solid(SolidId::from_index(0)).unwrap().shells[0];
-    assert!(m.check_closed_shell(shell).unwrap().is_empty(), "{name}");
-    let v = m.shell_volume(shell).unwrap();
+    assert!(
+        check::check_closed_shell(&m, shell).unwrap().is_empty(),
+        "{name}"
+    );
+    let v = mass::shell_volume(&m, shell).unwrap();
     assert!(
         (a - area).abs() <= 1e-9 * area,
         "{name}: area {a} vs {area}"
@@ -88,9 +93,11 @@ fn geometry_meeting_only_within_a_wider_tolerance_reads_with_it() {
     let tol = r.model.tolerance().get();
     assert!(tol > 1e-5 && tol <= 1e-4, "widened to {tol}");
     let shell = r.model.solid(r.solids[0]).unwrap().shells[0];
-    assert!(r.model.check_closed_shell(shell).unwrap().is_empty());
+    assert!(check::check_closed_shell(&r.model, shell)
+        .unwrap()
+        .is_empty());
     let exact = 60.0 * 40.0 * 10.0 - 3.0 * 90.0 * PI; // three holes of radius 3 through it
-    assert!((r.model.shell_volume(shell).unwrap() - exact).abs() <= 1e-6 * exact);
+    assert!((mass::shell_volume(&r.model, shell).unwrap() - exact).abs() <= 1e-6 * exact);
     // a file that meets within its own uncertainty keeps it
     let ok = read_step("plate.step", plate_with_a_vertex_moved(0.0)).unwrap();
     assert_eq!(ok.model.tolerance().get(), 1e-7);

@@ -8,6 +8,11 @@ use knotwork::geometry::{circle_uv, line_segment, Frame};
 use knotwork::geometry::{CurveGeom, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve3;
+use knotwork::topology::check;
+use knotwork::topology::faces;
+use knotwork::topology::mass;
+use knotwork::topology::primitives;
+use knotwork::topology::sweeps;
 use knotwork::topology::{FaceId, Model};
 use knotwork_io::json::Units;
 use knotwork_io::step::read::{read_step, StepModel};
@@ -34,20 +39,19 @@ fn segment(a: [f64; 3], b: [f64; 3]) -> NurbsCurve3 {
 fn cases() -> Vec<(&'static str, Model)> {
     let mut out = Vec::new();
     let mut m = new_model();
-    m.add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0))
-        .unwrap();
+    primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)).unwrap();
     out.push(("box", m));
     let mut m = new_model();
-    m.add_cylinder(tilted(), 5.0, 20.0).unwrap();
+    primitives::add_cylinder(&mut m, tilted(), 5.0, 20.0).unwrap();
     out.push(("cylinder", m));
     let mut m = new_model();
-    m.add_cone(tilted(), 3.0, 4.0).unwrap();
+    primitives::add_cone(&mut m, tilted(), 3.0, 4.0).unwrap();
     out.push(("cone", m));
     let mut m = new_model();
-    m.add_sphere(tilted(), 10.0).unwrap();
+    primitives::add_sphere(&mut m, tilted(), 10.0).unwrap();
     out.push(("sphere", m));
     let mut m = new_model();
-    m.add_torus(tilted(), 10.0, 3.0).unwrap();
+    primitives::add_torus(&mut m, tilted(), 10.0, 3.0).unwrap();
     out.push(("torus", m));
     // a triangle turned half a turn: rational B-spline faces and planar caps
     let mut m = new_model();
@@ -57,8 +61,7 @@ fn cases() -> Vec<(&'static str, Model)> {
         segment([64.0, 0.0, 3.0], [62.0, 0.0, 0.0]),
     ];
     let axis = Axis::new(DVec3::new(60.0, 0.0, 0.0), DVec3::Z).unwrap();
-    m.add_revolved_solid(&profile, &axis, std::f64::consts::PI)
-        .unwrap();
+    sweeps::add_revolved_solid(&mut m, &profile, &axis, std::f64::consts::PI).unwrap();
     out.push(("revolved", m));
     // a full turn touching the axis: a sphere-like solid with poles on B-splines
     let mut m = new_model();
@@ -69,8 +72,7 @@ fn cases() -> Vec<(&'static str, Model)> {
         segment([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]),
     ];
     let axis = Axis::new(DVec3::ZERO, DVec3::Z).unwrap();
-    m.add_revolved_solid(&profile, &axis, std::f64::consts::TAU)
-        .unwrap();
+    sweeps::add_revolved_solid(&mut m, &profile, &axis, std::f64::consts::TAU).unwrap();
     out.push(("revolved_full_turn", m));
     // a lofted frustum of squares
     let mut m = new_model();
@@ -84,8 +86,12 @@ fn cases() -> Vec<(&'static str, Model)> {
         )
         .unwrap()
     };
-    m.add_lofted_solid(&[square(0.0, 2.0), square(1.0, 1.5), square(3.0, 1.0)], 2)
-        .unwrap();
+    sweeps::add_lofted_solid(
+        &mut m,
+        &[square(0.0, 2.0), square(1.0, 1.5), square(3.0, 1.0)],
+        2,
+    )
+    .unwrap();
     out.push(("lofted", m));
     // a plate with holes (circle edges on planes, clockwise on the bottom cap)
     let mut m = new_model();
@@ -104,9 +110,12 @@ fn cases() -> Vec<(&'static str, Model)> {
     for (x, y, r) in [(0.3, 0.3, 0.1), (0.7, 0.6, 0.15)] {
         loops.push(vec![circle_uv(DVec2::new(x, y), r, true).unwrap()]);
     }
-    let f = m
-        .add_trimmed_face(SurfaceGeom::Nurbs(knotwork_tests::bumpy_sheet()), &loops)
-        .unwrap();
+    let f = faces::add_trimmed_face(
+        &mut m,
+        SurfaceGeom::Nurbs(knotwork_tests::bumpy_sheet()),
+        &loops,
+    )
+    .unwrap();
     m.add_shell(vec![f]).unwrap();
     out.push(("trimmed_sheet", m));
     // the teapot's 32 patches sewn into one open shell
@@ -121,7 +130,10 @@ fn faces(m: &Model) -> Vec<FaceId> {
 }
 
 fn area(m: &Model) -> f64 {
-    faces(m).iter().map(|&f| m.face_area(f).unwrap()).sum()
+    faces(m)
+        .iter()
+        .map(|&f| mass::face_area(m, f).unwrap())
+        .sum()
 }
 
 fn volume(m: &Model) -> f64 {
@@ -129,7 +141,7 @@ fn volume(m: &Model) -> f64 {
     for s in 0..m.counts().solids {
         let solid = m.solid(knotwork::topology::SolidId::from_index(s)).unwrap();
         for &sh in &solid.shells {
-            v += m.shell_volume(sh).unwrap();
+            v += mass::shell_volume(m, sh).unwrap();
         }
     }
     v
@@ -178,7 +190,10 @@ fn every_model_reads_back_with_the_same_counts_area_and_volume() {
             assert!(rel(w1, w0) <= 1e-9, "{name}: volume {w1} vs {w0}");
             for s in &back.solids {
                 for &sh in &r.solid(*s).unwrap().shells {
-                    assert!(r.check_closed_shell(sh).unwrap().is_empty(), "{name}");
+                    assert!(
+                        check::check_closed_shell(r, sh).unwrap().is_empty(),
+                        "{name}"
+                    );
                 }
             }
         } else {
@@ -258,7 +273,7 @@ fn json_to_step_to_json_keeps_nurbs_geometry() {
 #[test]
 fn units_and_tolerance_are_written() {
     let mut m = Model::new(Tolerance::new(1e-5).unwrap());
-    m.add_box(DVec3::ZERO, DVec3::ONE).unwrap();
+    primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE).unwrap();
     for units in [Units::Mm, Units::M, Units::Inch] {
         let (text, back) = roundtrip("units", &m, units);
         assert_eq!(back.units, units);
@@ -355,10 +370,9 @@ fn export_for_occt() {
     for (name, bytes) in knotwork_tests::step_corpus_files() {
         // (a file that reads but whose figures do not compute is the corpus test's)
         let figured = |m: &Model| {
-            faces(m).iter().all(|&f| m.face_area(f).is_ok())
+            faces(m).iter().all(|&f| mass::face_area(m, f).is_ok())
                 && (0..m.counts().shells).all(|s| {
-                    m.shell_volume(knotwork::topology::ShellId::from_index(s))
-                        .is_ok()
+                    mass::shell_volume(m, knotwork::topology::ShellId::from_index(s)).is_ok()
                 })
         };
         if let Some(r) = read_step(&name, &bytes).ok().filter(|r| figured(&r.model)) {

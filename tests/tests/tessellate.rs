@@ -7,7 +7,12 @@
 use knotwork::geometry::SurfaceGeom;
 use knotwork::geometry::{circle_uv, Frame};
 use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::tessellate;
 use knotwork::tessellate::{Mesh, MeshOptions, MeshReport};
+use knotwork::topology::faces;
+use knotwork::topology::mass;
+use knotwork::topology::primitives;
+use knotwork::topology::sew;
 use knotwork::topology::{FaceId, Model, SolidId};
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -17,9 +22,7 @@ fn model() -> Model {
 }
 
 fn mesh_solid(m: &Model, s: SolidId, tol: f64) -> (Mesh, MeshReport) {
-    let mesh = m
-        .tessellate_solid(s, &MeshOptions::new(tol, 0.5).unwrap())
-        .unwrap();
+    let mesh = tessellate::mesh_solid(m, s, &MeshOptions::new(tol, 0.5).unwrap()).unwrap();
     let r = mesh.report(m).unwrap();
     (mesh, r)
 }
@@ -31,25 +34,25 @@ fn solids() -> Vec<(&'static str, Build, f64, f64)> {
     vec![
         (
             "sphere",
-            |m| m.add_sphere(Frame::WORLD, 10.0),
+            |m| primitives::add_sphere(m, Frame::WORLD, 10.0),
             400.0 * PI,
             4000.0 * PI / 3.0,
         ),
         (
             "torus",
-            |m| m.add_torus(Frame::WORLD, 10.0, 3.0),
+            |m| primitives::add_torus(m, Frame::WORLD, 10.0, 3.0),
             120.0 * PI * PI,
             180.0 * PI * PI,
         ),
         (
             "cylinder",
-            |m| m.add_cylinder(Frame::WORLD, 5.0, 20.0),
+            |m| primitives::add_cylinder(m, Frame::WORLD, 5.0, 20.0),
             250.0 * PI,
             500.0 * PI,
         ),
         (
             "box",
-            |m| m.add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)),
+            |m| primitives::add_box(m, DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)),
             2200.0,
             6000.0,
         ),
@@ -94,7 +97,7 @@ fn shared_vertices_are_shared_indices() {
     // every position of a closed mesh is used by a triangle, and no two positions used
     // by triangles coincide: faces meet on common indices, nothing was welded
     let mut m = model();
-    let s = m.add_cylinder(Frame::WORLD, 5.0, 20.0).unwrap();
+    let s = primitives::add_cylinder(&mut m, Frame::WORLD, 5.0, 20.0).unwrap();
     let (mesh, r) = mesh_solid(&m, s, 0.01);
     let mut used: Vec<u32> = mesh.triangles().flatten().collect();
     used.sort_unstable();
@@ -114,9 +117,9 @@ fn shared_vertices_are_shared_indices() {
 fn output_is_the_same_for_any_thread_count() {
     let mut m = model();
     let solids: Vec<SolidId> = vec![
-        m.add_torus(Frame::WORLD, 10.0, 3.0).unwrap(),
-        m.add_cylinder(Frame::WORLD, 5.0, 20.0).unwrap(),
-        m.add_box(DVec3::ZERO, DVec3::ONE).unwrap(),
+        primitives::add_torus(&mut m, Frame::WORLD, 10.0, 3.0).unwrap(),
+        primitives::add_cylinder(&mut m, Frame::WORLD, 5.0, 20.0).unwrap(),
+        primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE).unwrap(),
     ];
     let o = MeshOptions::new(0.01, 0.5).unwrap();
     let mut faces = Vec::new();
@@ -130,7 +133,7 @@ fn output_is_the_same_for_any_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| m.tessellate(&faces, &o).unwrap())
+            .install(|| tessellate::mesh_faces(&m, &faces, &o).unwrap())
     };
     let one = run(1);
     assert_eq!(one, run(2));
@@ -145,7 +148,7 @@ fn trimmed_face(m: &mut Model, holes: &[(f64, f64, f64)]) -> FaceId {
     for &(x, y, r) in holes {
         loops.push(vec![circle_uv(DVec2::new(x, y), r, true).unwrap()]);
     }
-    m.add_trimmed_face(SurfaceGeom::Nurbs(s), &loops).unwrap()
+    faces::add_trimmed_face(m, SurfaceGeom::Nurbs(s), &loops).unwrap()
 }
 
 #[test]
@@ -153,12 +156,10 @@ fn trimmed_face_keeps_its_holes_and_converges_to_its_area() {
     let holes = [(0.3, 0.3, 0.12), (0.7, 0.35, 0.10), (0.5, 0.72, 0.15)];
     let mut m = model();
     let f = trimmed_face(&mut m, &holes);
-    let exact = m.face_area(f).unwrap();
+    let exact = mass::face_area(&m, f).unwrap();
     let mut last = f64::INFINITY;
     for tol in [0.03, 0.01, 0.003, 0.001] {
-        let mesh = m
-            .tessellate(&[f], &MeshOptions::new(tol, 0.5).unwrap())
-            .unwrap();
+        let mesh = tessellate::mesh_faces(&m, &[f], &MeshOptions::new(tol, 0.5).unwrap()).unwrap();
         let r = mesh.report(&m).unwrap();
         assert!(r.max_deviation <= tol, "{tol}: {r:?}");
         assert_eq!(r.edges_used_more, 0);
@@ -203,9 +204,9 @@ proptest! {
         }
         let mut m = model();
         let f = trimmed_face(&mut m, &kept);
-        let exact = m.face_area(f).unwrap();
+        let exact = mass::face_area(&m, f).unwrap();
         for tol in [0.02, 0.005, 0.00125] {
-            let mesh = m.tessellate(&[f], &MeshOptions::new(tol, 0.5).unwrap()).unwrap();
+            let mesh = tessellate::mesh_faces(&m, &[f], &MeshOptions::new(tol, 0.5).unwrap()).unwrap();
             let r = mesh.report(&m).unwrap();
             prop_assert!(r.max_deviation <= tol, "{:?}", r);
             prop_assert_eq!(r.edges_used_more, 0);
@@ -227,16 +228,12 @@ fn teapot_patches_sew_into_one_shell_and_mesh_without_cracks() {
     let mut m = Model::new(Tolerance::new(1e-6).unwrap());
     let faces: Vec<FaceId> = patches
         .into_iter()
-        .map(|p| {
-            m.add_face_on_natural_boundary(SurfaceGeom::Nurbs(p))
-                .unwrap()
-        })
+        .map(|p| faces::add_face_on_natural_boundary(&mut m, SurfaceGeom::Nurbs(p)).unwrap())
         .collect();
-    let sewn = m.sew(&faces, 1e-6).unwrap();
+    let sewn = sew::sew(&mut m, &faces, 1e-6).unwrap();
     assert!(sewn.merged_edges > 40, "{sewn:?}");
-    let mesh = m
-        .tessellate_shell(sewn.shell, &MeshOptions::new(0.001, 0.5).unwrap())
-        .unwrap();
+    let mesh =
+        tessellate::mesh_shell(&m, sewn.shell, &MeshOptions::new(0.001, 0.5).unwrap()).unwrap();
     let r = mesh.report(&m).unwrap();
     assert_eq!(r.edges_used_more, 0);
     assert!(r.max_deviation <= 0.001, "{r:?}");
@@ -312,8 +309,8 @@ fn points_classify_against_solids() {
         DVec3::X,
     )
     .unwrap();
-    let sphere = m.add_sphere(f, 10.0).unwrap();
-    let torus = m.add_torus(f, 10.0, 3.0).unwrap();
+    let sphere = primitives::add_sphere(&mut m, f, 10.0).unwrap();
+    let torus = primitives::add_torus(&mut m, f, 10.0, 3.0).unwrap();
     let o = f.origin();
     let c = SolidClassifier::new(&m, sphere).unwrap();
     let dir = DVec3::new(0.3, -0.5, 0.8).normalize();
@@ -384,9 +381,7 @@ fn meshes_too_fine_to_hold_are_errors_not_aborts() {
     // a sphere the size of the solar system at a micrometre: far beyond any face's budget
     // (its model tolerance fits its size: 1e12 carries about 1e-4 of rounding)
     let mut m = Model::new(Tolerance::new(1e-3).unwrap());
-    let s = m.add_sphere(Frame::WORLD, 1e12).unwrap();
-    let e = m
-        .tessellate_solid(s, &MeshOptions::new(1e-6, 0.5).unwrap())
-        .unwrap_err();
+    let s = primitives::add_sphere(&mut m, Frame::WORLD, 1e12).unwrap();
+    let e = tessellate::mesh_solid(&m, s, &MeshOptions::new(1e-6, 0.5).unwrap()).unwrap_err();
     assert!(matches!(e, knotwork::Error::TooLarge { .. }), "{e}");
 }

@@ -5,6 +5,12 @@ use knotwork::construct::bilinear;
 use knotwork::geometry::{circle, AnalyticSurface, CurveGeom, Frame, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::{NurbsCurve2, NurbsCurve3};
+use knotwork::tessellate;
+use knotwork::topology::check;
+use knotwork::topology::faces;
+use knotwork::topology::mass;
+use knotwork::topology::primitives;
+use knotwork::topology::sweeps;
 use knotwork::topology::*;
 use knotwork::{Error, TrimError};
 use std::f64::consts::PI;
@@ -105,9 +111,7 @@ fn square(lo: f64, hi: f64, ccw: bool) -> Vec<NurbsCurve2> {
 fn natural_boundary_faces() {
     let mut m = model();
     let s = bilinear(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1.0, 1.0, 0.5)).unwrap();
-    let f = m
-        .add_face_on_natural_boundary(SurfaceGeom::Nurbs(s))
-        .unwrap();
+    let f = faces::add_face_on_natural_boundary(&mut m, SurfaceGeom::Nurbs(s)).unwrap();
     let c = m.counts();
     assert_eq!(
         (c.vertices, c.edges, c.faces, c.shells, c.solids),
@@ -116,7 +120,7 @@ fn natural_boundary_faces() {
     // the natural-boundary face has the surface's area
     let s2 = bilinear(DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1.0, 1.0, 0.5)).unwrap();
     let whole = s2.area().unwrap();
-    let fa = m.face_area(f).unwrap();
+    let fa = mass::face_area(&m, f).unwrap();
     assert!((fa - whole).abs() <= 1e-12 * whole, "{fa} vs {whole}");
     assert_eq!(
         m.classify_uv(f, DVec2::new(0.5, 0.5)).unwrap(),
@@ -148,7 +152,7 @@ fn plate_with_holes() {
     let f = m.add_face(s, outer, vec![h1, h2], false).unwrap();
     // area by quadrature over the trimmed domain: the square minus the two discs
     let exact = 100.0 - std::f64::consts::PI * (1.2f64 * 1.2 + 1.0);
-    let area = m.face_area(f).unwrap();
+    let area = mass::face_area(&m, f).unwrap();
     assert!((area - exact).abs() <= 1e-9 * exact, "{area} vs {exact}");
     for (p, want) in [
         ((5.0, 8.0), Classification::Inside),
@@ -358,37 +362,38 @@ fn trimmed_area_on_a_curved_surface() {
                 std::f64::consts::PI * wt * 0.5 * r * wr * rho * d[1][0].cross(d[0][1]).length();
         }
     }
-    let area = m.face_area(f).unwrap();
+    let area = mass::face_area(&m, f).unwrap();
     assert!((area - exact).abs() <= 1e-9 * exact, "{area} vs {exact}");
 }
 
 #[test]
 fn boxes_are_valid_closed_solids() {
     let mut m = model();
-    let s = m
-        .add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0))
-        .unwrap();
+    let s = primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)).unwrap();
     let c = m.counts();
     assert_eq!(
         (c.vertices, c.edges, c.faces, c.shells, c.solids),
         (8, 12, 6, 1, 1)
     );
     let shell = m.solid(s).unwrap().shells[0];
-    assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
-    let vol = m.shell_volume(shell).unwrap();
+    assert_eq!(check::check_closed_shell(&m, shell).unwrap(), vec![]);
+    let vol = mass::shell_volume(&m, shell).unwrap();
     assert!((vol - 6000.0).abs() <= 1e-9 * 6000.0, "{vol}");
-    let area = m.shell_area(shell).unwrap();
+    let area = mass::shell_area(&m, shell).unwrap();
     assert!((area - 2200.0).abs() <= 1e-9 * 2200.0, "{area}");
     // off the origin the volume stays (the divergence theorem's terms cancel)
-    let s2 = m
-        .add_box(DVec3::new(-7.0, 3.0, 100.0), DVec3::new(-2.0, 4.0, 102.0))
-        .unwrap();
+    let s2 = primitives::add_box(
+        &mut m,
+        DVec3::new(-7.0, 3.0, 100.0),
+        DVec3::new(-2.0, 4.0, 102.0),
+    )
+    .unwrap();
     let sh2 = m.solid(s2).unwrap().shells[0];
-    assert!((m.shell_volume(sh2).unwrap() - 10.0).abs() <= 1e-9 * 10.0);
+    assert!((mass::shell_volume(&m, sh2).unwrap() - 10.0).abs() <= 1e-9 * 10.0);
     // an open shell: five faces of the box
     let faces = m.shell(shell).unwrap().faces.clone();
     let open = m.add_shell(faces[..5].to_vec()).unwrap();
-    let problems = m.check_closed_shell(open).unwrap();
+    let problems = check::check_closed_shell(&m, open).unwrap();
     assert_eq!(
         problems
             .iter()
@@ -402,7 +407,7 @@ fn boxes_are_valid_closed_solids() {
     let mut bad = faces[..5].to_vec();
     bad.push(flipped);
     let bad = m.add_shell(bad).unwrap();
-    let problems = m.check_closed_shell(bad).unwrap();
+    let problems = check::check_closed_shell(&m, bad).unwrap();
     assert_eq!(
         problems
             .iter()
@@ -412,7 +417,7 @@ fn boxes_are_valid_closed_solids() {
         "{problems:?}"
     );
     assert!(problems.iter().all(|p| !p.to_string().is_empty()));
-    assert!(m.add_box(DVec3::ZERO, DVec3::new(1.0, 0.0, 1.0)).is_err());
+    assert!(primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(1.0, 0.0, 1.0)).is_err());
 }
 
 /// A named builder with the area and volume it must have, and its vertex and edge counts.
@@ -436,21 +441,21 @@ fn primitive_solids_have_their_closed_form_areas_and_volumes() {
     let cases: Vec<Primitive> = vec![
         (
             "cylinder",
-            Box::new(move |m: &mut Model| m.add_cylinder(f, 5.0, 20.0)),
+            Box::new(move |m: &mut Model| primitives::add_cylinder(m, f, 5.0, 20.0)),
             250.0 * PI,
             500.0 * PI,
             (2, 3),
         ),
         (
             "sphere",
-            Box::new(move |m: &mut Model| m.add_sphere(f, 10.0)),
+            Box::new(move |m: &mut Model| primitives::add_sphere(m, f, 10.0)),
             400.0 * PI,
             4000.0 * PI / 3.0,
             (2, 3),
         ),
         (
             "torus",
-            Box::new(move |m: &mut Model| m.add_torus(f, 10.0, 3.0)),
+            Box::new(move |m: &mut Model| primitives::add_torus(m, f, 10.0, 3.0)),
             120.0 * PI * PI,
             180.0 * PI * PI,
             (1, 2),
@@ -458,7 +463,7 @@ fn primitive_solids_have_their_closed_form_areas_and_volumes() {
         (
             // r = 3, h = 4: slant 5, lateral area pi r s, base pi r^2
             "cone",
-            Box::new(move |m: &mut Model| m.add_cone(f, 3.0, 4.0)),
+            Box::new(move |m: &mut Model| primitives::add_cone(m, f, 3.0, 4.0)),
             PI * 3.0 * 5.0 + PI * 9.0,
             PI * 9.0 * 4.0 / 3.0,
             (2, 3),
@@ -468,14 +473,18 @@ fn primitive_solids_have_their_closed_form_areas_and_volumes() {
         let mut m = model();
         let s = build(&mut m).unwrap();
         let shell = m.solid(s).unwrap().shells[0];
-        assert_eq!(m.check_closed_shell(shell).unwrap(), vec![], "{name}");
+        assert_eq!(
+            check::check_closed_shell(&m, shell).unwrap(),
+            vec![],
+            "{name}"
+        );
         assert_eq!(
             (m.counts().vertices, m.counts().edges),
             (v, e),
             "{name}: vertices and edges"
         );
-        let a = m.shell_area(shell).unwrap();
-        let vol = m.shell_volume(shell).unwrap();
+        let a = mass::shell_area(&m, shell).unwrap();
+        let vol = mass::shell_volume(&m, shell).unwrap();
         assert!(
             (a - area).abs() <= 1e-9 * area,
             "{name}: area {a} vs {area}"
@@ -543,11 +552,15 @@ fn revolved_profiles_make_closed_solids_with_exact_mass() {
                 profile.clone()
             };
             let mut m = model();
-            let s = m.add_revolved_solid(&p, &axis, angle).unwrap();
+            let s = sweeps::add_revolved_solid(&mut m, &p, &axis, angle).unwrap();
             let shell = m.solid(s).unwrap().shells[0];
-            assert_eq!(m.check_closed_shell(shell).unwrap(), vec![], "{name}");
-            let v = m.shell_volume(shell).unwrap();
-            let a = m.shell_area(shell).unwrap();
+            assert_eq!(
+                check::check_closed_shell(&m, shell).unwrap(),
+                vec![],
+                "{name}"
+            );
+            let v = mass::shell_volume(&m, shell).unwrap();
+            let a = mass::shell_area(&m, shell).unwrap();
             assert!(
                 (v - volume).abs() <= 1e-9 * volume,
                 "{name}: volume {v} vs {volume}"
@@ -556,12 +569,12 @@ fn revolved_profiles_make_closed_solids_with_exact_mass() {
                 (a - area).abs() <= 1e-9 * area,
                 "{name}: area {a} vs {area}"
             );
-            let mesh = m
-                .tessellate_solid(
-                    s,
-                    &knotwork::tessellate::MeshOptions::new(0.01, 0.5).unwrap(),
-                )
-                .unwrap();
+            let mesh = tessellate::mesh_solid(
+                &m,
+                s,
+                &knotwork::tessellate::MeshOptions::new(0.01, 0.5).unwrap(),
+            )
+            .unwrap();
             let rep = mesh.report(&m).unwrap();
             assert_eq!(
                 (rep.edges_used_once, rep.edges_used_more),
@@ -588,16 +601,16 @@ fn bad_revolution_profiles_are_typed_errors() {
         .collect();
     let mut m = model();
     assert!(
-        m.add_revolved_solid(&skew, &axis, PI).is_err(),
+        sweeps::add_revolved_solid(&mut m, &skew, &axis, PI).is_err(),
         "not in a plane through the axis"
     );
-    assert!(m.add_revolved_solid(&[], &axis, PI).is_err());
+    assert!(sweeps::add_revolved_solid(&mut m, &[], &axis, PI).is_err());
     let flat: Vec<_> = skew
         .iter()
         .map(|_| line_segment(DVec3::ZERO, DVec3::Z).unwrap())
         .collect();
     assert!(
-        m.add_revolved_solid(&flat, &axis, PI).is_err(),
+        sweeps::add_revolved_solid(&mut m, &flat, &axis, PI).is_err(),
         "on the axis"
     );
     let ok = [
@@ -609,7 +622,10 @@ fn bad_revolution_profiles_are_typed_errors() {
         .map(|k| line_segment(ok[k], ok[(k + 1) % 3]).unwrap())
         .collect();
     for angle in [0.0, -1.0, 7.0, f64::NAN] {
-        assert!(m.add_revolved_solid(&tri, &axis, angle).is_err(), "{angle}");
+        assert!(
+            sweeps::add_revolved_solid(&mut m, &tri, &axis, angle).is_err(),
+            "{angle}"
+        );
     }
 }
 
@@ -642,10 +658,10 @@ fn lofted_sections_make_closed_solids() {
         vec![hi.clone(), lo.clone()],
     ] {
         let mut m = model();
-        let s = m.add_lofted_solid(&sections, 1).unwrap();
+        let s = sweeps::add_lofted_solid(&mut m, &sections, 1).unwrap();
         let shell = m.solid(s).unwrap().shells[0];
-        assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
-        let v = m.shell_volume(shell).unwrap();
+        assert_eq!(check::check_closed_shell(&m, shell).unwrap(), vec![]);
+        let v = mass::shell_volume(&m, shell).unwrap();
         assert!((v - exact).abs() <= 1e-9 * exact, "{v} vs {exact}");
     }
     // three circles, cubic across: a barrel; its mesh is closed and its volume agrees
@@ -657,18 +673,17 @@ fn lofted_sections_make_closed_solids() {
         .unwrap()
     };
     let mut m = model();
-    let s = m
-        .add_lofted_solid(&[ring(2.0, 0.0), ring(3.0, 2.0), ring(2.0, 4.0)], 3)
+    let s = sweeps::add_lofted_solid(&mut m, &[ring(2.0, 0.0), ring(3.0, 2.0), ring(2.0, 4.0)], 3)
         .unwrap();
     let shell = m.solid(s).unwrap().shells[0];
-    assert_eq!(m.check_closed_shell(shell).unwrap(), vec![]);
-    let v = m.shell_volume(shell).unwrap();
-    let mesh = m
-        .tessellate_solid(
-            s,
-            &knotwork::tessellate::MeshOptions::new(0.001, 0.5).unwrap(),
-        )
-        .unwrap();
+    assert_eq!(check::check_closed_shell(&m, shell).unwrap(), vec![]);
+    let v = mass::shell_volume(&m, shell).unwrap();
+    let mesh = tessellate::mesh_solid(
+        &m,
+        s,
+        &knotwork::tessellate::MeshOptions::new(0.001, 0.5).unwrap(),
+    )
+    .unwrap();
     let r = mesh.report(&m).unwrap();
     assert_eq!((r.edges_used_once, r.edges_used_more), (0, 0));
     assert!(
@@ -678,8 +693,8 @@ fn lofted_sections_make_closed_solids() {
     );
     // bad input
     let open = line_segment(DVec3::ZERO, DVec3::X).unwrap();
-    assert!(m.add_lofted_solid(&[open.clone(), open], 1).is_err());
-    assert!(m.add_lofted_solid(&[ring(1.0, 0.0)], 1).is_err());
+    assert!(sweeps::add_lofted_solid(&mut m, &[open.clone(), open], 1).is_err());
+    assert!(sweeps::add_lofted_solid(&mut m, &[ring(1.0, 0.0)], 1).is_err());
 }
 
 #[test]
@@ -719,10 +734,8 @@ fn a_loop_back_at_its_own_vertex_within_the_gap_touches_but_a_real_crossing_is_r
         DVec2::new(0.0, 2.0),
     ];
     let mut m = Model::new(Tolerance::new(1e-9).unwrap());
-    let f = m
-        .add_trimmed_face(plane.clone(), &[polygon(&slit)])
-        .unwrap();
-    assert!((m.face_area(f).unwrap() - 4.0).abs() < 1e-9);
+    let f = faces::add_trimmed_face(&mut m, plane.clone(), &[polygon(&slit)]).unwrap();
+    assert!((mass::face_area(&m, f).unwrap() - 4.0).abs() < 1e-9);
     // a bow tie crosses itself by far more than the gap
     let bow = [
         DVec2::new(0.0, 0.0),
@@ -734,7 +747,7 @@ fn a_loop_back_at_its_own_vertex_within_the_gap_touches_but_a_real_crossing_is_r
         DVec2::new(0.5, 2.0),
         DVec2::new(0.0, 2.0),
     ];
-    let e = m.add_trimmed_face(plane, &[polygon(&bow)]).unwrap_err();
+    let e = faces::add_trimmed_face(&mut m, plane, &[polygon(&bow)]).unwrap_err();
     assert!(
         matches!(e, knotwork::Error::Trim(TrimError::SelfIntersecting { .. })),
         "{e}"
@@ -786,11 +799,9 @@ fn a_side_that_wobbles_about_a_line_of_constant_u_bounds_its_exact_area() {
         DVec3::new(2.0, 2.0, 0.0),
     )
     .unwrap();
-    let f = m
-        .add_trimmed_face(SurfaceGeom::Nurbs(surface), &[sides])
-        .unwrap();
+    let f = faces::add_trimmed_face(&mut m, SurfaceGeom::Nurbs(surface), &[sides]).unwrap();
     // the surface is (2u, 2v, 0): areas four times the uv area
-    let area = m.face_area(f).unwrap();
+    let area = mass::face_area(&m, f).unwrap();
     assert!(
         (area - 4.0 * exact).abs() <= 1e-12,
         "{area} vs {}",
@@ -804,11 +815,11 @@ fn a_side_that_wobbles_about_a_line_of_constant_u_bounds_its_exact_area() {
 fn a_box_far_from_the_origin_keeps_its_volume_to_rounding() {
     let mut m = model();
     let far = DVec3::new(1e7, -3e7, 2e7);
-    let s = m.add_box(far, far + DVec3::new(1.0, 2.0, 3.0)).unwrap();
+    let s = primitives::add_box(&mut m, far, far + DVec3::new(1.0, 2.0, 3.0)).unwrap();
     let shell = m.solid(s).unwrap().shells[0];
-    let volume = m.shell_volume(shell).unwrap();
+    let volume = mass::shell_volume(&m, shell).unwrap();
     assert!((volume - 6.0).abs() <= 1e-12, "{volume}");
-    let centroid = m.shell_centroid(shell).unwrap();
+    let centroid = mass::shell_centroid(&m, shell).unwrap();
     let expected = far + DVec3::new(0.5, 1.0, 1.5);
     assert!(
         (centroid - expected).length() <= 1e-8,
@@ -840,7 +851,7 @@ fn an_edge_with_a_tolerance_of_its_own_may_lie_off_its_face_by_that_much_and_no_
         .widen_edge_tolerance(EdgeId::from_index(999), 1e-6)
         .is_err());
     let f = m.add_face(s, outer, vec![l], false).unwrap();
-    assert!((m.face_area(f).unwrap() - (100.0 - PI)).abs() < 1e-9);
+    assert!((mass::face_area(&m, f).unwrap() - (100.0 - PI)).abs() < 1e-9);
     // the square's edges keep the model's tolerance: one of them off by as much is
     // still refused
     for c in &m.loop_(outer).unwrap().coedges {

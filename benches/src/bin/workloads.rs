@@ -6,6 +6,9 @@
 //! `--check` exits 1 when a checksum differs from OCCT's.
 
 use knotwork::math::{DVec3, DVec4};
+use knotwork::tessellate;
+use knotwork::topology::mass;
+use knotwork::topology::primitives;
 use knotwork::Direction;
 use knotwork_benches::{unit_params, workload_curve, workload_surface};
 use std::hint::black_box;
@@ -280,7 +283,8 @@ fn mesh_workloads(reps: usize) {
         Ok((model, face)) => {
             for d in [0.01, 0.001] {
                 let o = options(d);
-                if let Some((s, mesh)) = run(reps, &|| model.tessellate(&[face], &o)) {
+                if let Some((s, mesh)) = run(reps, &|| tessellate::mesh_faces(&model, &[face], &o))
+                {
                     match mesh.report(&model) {
                         Ok(r) => mesh_line("mesh_trimmed", s, d, &r, ""),
                         Err(e) => fail(&format!("mesh_trimmed: {e}")),
@@ -297,7 +301,9 @@ fn mesh_workloads(reps: usize) {
         Ok(text) => match knotwork_benches::teapot_model(&text) {
             Ok((model, sewn)) => {
                 let o = options(0.001);
-                if let Some((s, mesh)) = run(reps, &|| model.tessellate_shell(sewn.shell, &o)) {
+                if let Some((s, mesh)) =
+                    run(reps, &|| tessellate::mesh_shell(&model, sewn.shell, &o))
+                {
                     match mesh.report(&model) {
                         Ok(r) => {
                             if r.edges_used_more > 0 {
@@ -328,25 +334,25 @@ fn mesh_workloads(reps: usize) {
     let solids = [
         (
             "sphere_r10",
-            model.add_sphere(Frame::WORLD, 10.0),
+            primitives::add_sphere(&mut model, Frame::WORLD, 10.0),
             400.0 * pi,
             4000.0 * pi / 3.0,
         ),
         (
             "torus_R10_r3",
-            model.add_torus(Frame::WORLD, 10.0, 3.0),
+            primitives::add_torus(&mut model, Frame::WORLD, 10.0, 3.0),
             120.0 * pi * pi,
             180.0 * pi * pi,
         ),
         (
             "cylinder_r5_h20",
-            model.add_cylinder(Frame::WORLD, 5.0, 20.0),
+            primitives::add_cylinder(&mut model, Frame::WORLD, 5.0, 20.0),
             250.0 * pi,
             500.0 * pi,
         ),
         (
             "box_10_20_30",
-            model.add_box(DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)),
+            primitives::add_box(&mut model, DVec3::ZERO, DVec3::new(10.0, 20.0, 30.0)),
             2200.0,
             6000.0,
         ),
@@ -360,7 +366,7 @@ fn mesh_workloads(reps: usize) {
                 continue;
             }
         };
-        if let Some((s, mesh)) = run(reps, &|| model.tessellate_solid(solid, &o)) {
+        if let Some((s, mesh)) = run(reps, &|| tessellate::mesh_solid(&model, solid, &o)) {
             match mesh.report(&model) {
                 Ok(r) => {
                     if r.edges_used_once + r.edges_used_more > 0 {
@@ -422,7 +428,7 @@ fn step_write(reps: usize, r: &knotwork_io::step::read::StepModel) {
                 .iter()
                 .filter_map(|&so| b.model.solid(so).ok())
                 .flat_map(|so| so.shells.clone())
-                .map(|sh| b.model.shell_volume(sh).unwrap_or(f64::NAN))
+                .map(|sh| mass::shell_volume(&b.model, sh).unwrap_or(f64::NAN))
                 .sum();
             let exact = 400.0 * (4000.0 - 90.0 * std::f64::consts::PI);
             if (v - exact).abs() > 1e-9 * exact {
@@ -473,7 +479,7 @@ fn step_read(reps: usize) {
             .map(|x| x.shells.clone())
             .unwrap_or_default()
         {
-            volume += r.model.shell_volume(sh).unwrap_or(f64::NAN);
+            volume += mass::shell_volume(&r.model, sh).unwrap_or(f64::NAN);
         }
     }
     drop(r);

@@ -19,6 +19,8 @@ use knotwork::geometry::{CurveGeom, CurveOnSurface, Pcurve, SurfaceGeom};
 use knotwork::math::DVec2;
 use knotwork::math::{DVec3, Tolerance};
 use knotwork::nurbs::NurbsCurve3;
+use knotwork::topology::primitives;
+use knotwork::topology::sweeps;
 use knotwork::topology::{
     Coedge, CurveId, EdgeId, FaceId, LoopId, Model, ShellId, SurfaceId, VertexId,
 };
@@ -808,14 +810,16 @@ impl ModelDoc {
         for (i, feature) in self.features.iter().enumerate() {
             let field = format!("features[{i}]");
             let built = match feature {
-                SolidFeatureDoc::Box { min, max } => m.add_box(v3(*min), v3(*max)),
+                SolidFeatureDoc::Box { min, max } => {
+                    primitives::add_box(&mut m, v3(*min), v3(*max))
+                }
                 SolidFeatureDoc::CylinderSolid {
                     frame,
                     radius,
                     height,
                 } => {
                     let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    m.add_cylinder(fr, *radius, *height)
+                    primitives::add_cylinder(&mut m, fr, *radius, *height)
                 }
                 SolidFeatureDoc::ConeSolid {
                     frame,
@@ -823,11 +827,11 @@ impl ModelDoc {
                     height,
                 } => {
                     let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    m.add_cone(fr, *radius, *height)
+                    primitives::add_cone(&mut m, fr, *radius, *height)
                 }
                 SolidFeatureDoc::SphereSolid { frame, radius } => {
                     let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    m.add_sphere(fr, *radius)
+                    primitives::add_sphere(&mut m, fr, *radius)
                 }
                 SolidFeatureDoc::TorusSolid {
                     frame,
@@ -835,7 +839,7 @@ impl ModelDoc {
                     minor,
                 } => {
                     let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    m.add_torus(fr, *major, *minor)
+                    primitives::add_torus(&mut m, fr, *major, *minor)
                 }
                 SolidFeatureDoc::ExtrudedSolid { loops, vector } => {
                     let mut ls = Vec::with_capacity(loops.len());
@@ -846,7 +850,7 @@ impl ModelDoc {
                         }
                         ls.push(cs);
                     }
-                    m.add_extruded_solid(&ls, v3(*vector))
+                    sweeps::add_extruded_solid(&mut m, &ls, v3(*vector))
                 }
                 SolidFeatureDoc::RevolvedSolid {
                     profile,
@@ -859,14 +863,14 @@ impl ModelDoc {
                     }
                     let ax = knotwork::construct::Axis::new(v3(axis.origin), v3(axis.direction))
                         .map_err(cx.field(format!("{field}.axis")))?;
-                    m.add_revolved_solid(&cs, &ax, *angle)
+                    sweeps::add_revolved_solid(&mut m, &cs, &ax, *angle)
                 }
                 SolidFeatureDoc::LoftedSolid { sections, degree } => {
                     let mut cs = Vec::with_capacity(sections.len());
                     for (ci, c) in sections.iter().enumerate() {
                         cs.push(cx.curve3(&format!("{field}.sections[{ci}]"), c)?);
                     }
-                    m.add_lofted_solid(&cs, *degree)
+                    sweeps::add_lofted_solid(&mut m, &cs, *degree)
                 }
             };
             built.map_err(cx.field(field))?;

@@ -24,6 +24,7 @@ use knotwork::geometry::{Ellipse, Frame};
 use knotwork::math::Homogeneous;
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::nurbs::{NurbsCurve, NurbsCurve2, NurbsCurve3, NurbsSurface3};
+use knotwork::topology::components;
 use knotwork::topology::{EdgeId, FaceId, Model, ShellId, SolidId, SurfaceId, VertexId};
 use knotwork::Direction;
 use std::collections::HashMap;
@@ -1075,8 +1076,7 @@ impl<'m> Writer<'m> {
                 }
             }
         }
-        let parts = m
-            .connected_faces(&faces, |e| !poles.contains(&e))
+        let parts = components::connected_faces(m, &faces, |e| !poles.contains(&e))
             .map_err(kernel(what.clone()))?;
         let mut out = Vec::with_capacity(parts.len());
         for part in parts {

@@ -7,6 +7,8 @@
 use super::sampler::Sampler;
 use super::{Mesh, MeshOptions};
 use crate::math::{DVec2, DVec3};
+use crate::topology::bbox;
+use crate::topology::check;
 use crate::topology::{Model, SolidId};
 use crate::{Error, Result};
 
@@ -81,7 +83,7 @@ impl<'a> SolidClassifier<'a> {
     pub fn new(model: &'a Model, solid: SolidId) -> Result<Self> {
         let mut faces = Vec::new();
         for &s in &model.solid(solid)?.shells {
-            if !model.check_closed_shell(s)?.is_empty() {
+            if !check::check_closed_shell(model, s)?.is_empty() {
                 return Err(Error::Degenerate {
                     what: "solid",
                     why: "a shell is not closed: inside and outside are undefined",
@@ -89,7 +91,7 @@ impl<'a> SolidClassifier<'a> {
             }
             faces.extend(model.shell(s)?.faces.iter().copied());
         }
-        let b = model.bounding_box(&faces)?;
+        let b = bbox::bounding_box(model, &faces)?;
         let size = (b.max - b.min).length();
         if !(size.is_finite() && size > 0.0) {
             return Err(Error::Degenerate {
@@ -98,7 +100,7 @@ impl<'a> SolidClassifier<'a> {
             });
         }
         let band = size * MESH_SHARE;
-        let mesh = model.tessellate(&faces, &MeshOptions::new(band, 0.5)?)?;
+        let mesh = super::mesh_faces(model, &faces, &MeshOptions::new(band, 0.5)?)?;
         Ok(SolidClassifier { model, mesh, band })
     }
 

@@ -121,79 +121,77 @@ fn meeting(chords: &[Chord]) -> Vec<(usize, usize)> {
     out
 }
 
-impl Model {
-    /// Halves the edge chords that cross in the parameter plane of a face that uses them,
-    /// until none do.
-    pub(super) fn separate_crossing_chords(
-        &self,
-        faces: &[FaceId],
-        edges: &mut [Option<EdgeSamples>],
-        o: &MeshOptions,
-    ) -> Result<()> {
-        let tol = o.tolerance.get();
-        let mut pending: Vec<FaceId> = faces.to_vec();
-        for _ in 0..ROUNDS {
-            // (edge, chord, a face it crosses on)
-            let mut split: Vec<(usize, usize, usize)> = Vec::new();
-            let mut still = Vec::new();
-            for &f in &pending {
-                let chords = face_chords(self, f, edges)?;
-                let pairs = meeting(&chords);
-                if pairs.is_empty() {
-                    continue;
-                }
-                still.push(f);
-                // the longer of the two (in uv): halving both would keep the picture
-                // the same at every scale near a zero-angle corner, where the curves
-                // part like two parabolas; halving the longer grades the chords toward
-                // the corner
-                for (i, j) in pairs {
-                    let (p, q) = (&chords[i], &chords[j]);
-                    let longer = (p.b - p.a).length() >= (q.b - q.a).length();
-                    let c = match (p.split, q.split) {
-                        (Some(_), Some(_)) if longer => p,
-                        (Some(_), None) => p,
-                        _ => q,
-                    };
-                    let Some((e, k)) = c.split else {
-                        return Err(Error::Tessellation {
-                            face: f.index(),
-                            why: "two pole segments of its boundary cross in the parameter plane"
-                                .into(),
-                        });
-                    };
-                    split.push((e, k, f.index()));
-                }
+/// Halves the edge chords that cross in the parameter plane of a face that uses them,
+/// until none do.
+pub(super) fn separate_crossing_chords(
+    model: &Model,
+    faces: &[FaceId],
+    edges: &mut [Option<EdgeSamples>],
+    o: &MeshOptions,
+) -> Result<()> {
+    let tol = o.tolerance.get();
+    let mut pending: Vec<FaceId> = faces.to_vec();
+    for _ in 0..ROUNDS {
+        // (edge, chord, a face it crosses on)
+        let mut split: Vec<(usize, usize, usize)> = Vec::new();
+        let mut still = Vec::new();
+        for &f in &pending {
+            let chords = face_chords(model, f, edges)?;
+            let pairs = meeting(&chords);
+            if pairs.is_empty() {
+                continue;
             }
-            if split.is_empty() {
-                return Ok(());
-            }
-            split.sort_unstable();
-            split.dedup_by_key(|x| (x.0, x.1));
-            // from the last chord of each edge back, so indices stay valid
-            for &(e, k, face) in split.iter().rev() {
-                let Some(s) = edges[e].as_mut() else { continue };
-                let (t0, t1) = (s.params[k], s.params[k + 1]);
-                let (p0, p1) = (s.points[k], s.points[k + 1]);
-                if (p1 - p0).length() <= tol {
+            still.push(f);
+            // the longer of the two (in uv): halving both would keep the picture
+            // the same at every scale near a zero-angle corner, where the curves
+            // part like two parabolas; halving the longer grades the chords toward
+            // the corner
+            for (i, j) in pairs {
+                let (p, q) = (&chords[i], &chords[j]);
+                let longer = (p.b - p.a).length() >= (q.b - q.a).length();
+                let c = match (p.split, q.split) {
+                    (Some(_), Some(_)) if longer => p,
+                    (Some(_), None) => p,
+                    _ => q,
+                };
+                let Some((e, k)) = c.split else {
                     return Err(Error::Tessellation {
-                        face,
-                        why: format!(
-                            "its boundary crosses itself at the tolerance: chords of edge {e} \
-                             shorter than {tol:e} still cross another in the parameter plane"
-                        ),
+                        face: f.index(),
+                        why: "two pole segments of its boundary cross in the parameter plane"
+                            .into(),
                     });
-                }
-                let t = 0.5 * (t0 + t1);
-                let curve = self.curve(self.edge(crate::topology::EdgeId(e as u32))?.curve)?;
-                s.params.insert(k + 1, t);
-                s.points.insert(k + 1, curve.point(t)?);
+                };
+                split.push((e, k, f.index()));
             }
-            pending = still;
         }
-        Err(Error::Tessellation {
-            face: pending.first().map_or(0, |f| f.index()),
-            why: format!("boundary chords still cross after {ROUNDS} rounds of halving"),
-        })
+        if split.is_empty() {
+            return Ok(());
+        }
+        split.sort_unstable();
+        split.dedup_by_key(|x| (x.0, x.1));
+        // from the last chord of each edge back, so indices stay valid
+        for &(e, k, face) in split.iter().rev() {
+            let Some(s) = edges[e].as_mut() else { continue };
+            let (t0, t1) = (s.params[k], s.params[k + 1]);
+            let (p0, p1) = (s.points[k], s.points[k + 1]);
+            if (p1 - p0).length() <= tol {
+                return Err(Error::Tessellation {
+                    face,
+                    why: format!(
+                        "its boundary crosses itself at the tolerance: chords of edge {e} \
+                         shorter than {tol:e} still cross another in the parameter plane"
+                    ),
+                });
+            }
+            let t = 0.5 * (t0 + t1);
+            let curve = model.curve(model.edge(crate::topology::EdgeId(e as u32))?.curve)?;
+            s.params.insert(k + 1, t);
+            s.points.insert(k + 1, curve.point(t)?);
+        }
+        pending = still;
     }
+    Err(Error::Tessellation {
+        face: pending.first().map_or(0, |f| f.index()),
+        why: format!("boundary chords still cross after {ROUNDS} rounds of halving"),
+    })
 }

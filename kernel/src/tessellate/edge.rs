@@ -5,6 +5,7 @@
 use super::{MeshOptions, MAX_FACE_POINTS, REFINE_SHARE};
 use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::math::{DVec2, DVec3};
+use crate::topology::check;
 use crate::topology::{EdgeId, Model};
 use crate::Result;
 
@@ -134,179 +135,176 @@ fn angle_between(a: DVec3, b: DVec3) -> f64 {
     (a.dot(b) / (la * lb)).clamp(-1.0, 1.0).acos()
 }
 
-impl Model {
-    pub(super) fn discretize_edge(
-        &self,
-        id: EdgeId,
-        uses: &[EdgeUse],
-        o: &MeshOptions,
-    ) -> Result<EdgeSamples> {
-        let e = self.edge(id)?;
-        let curve = self.curve(e.curve)?;
-        // a plane's normal does not turn
-        let curved: Vec<EdgeUse> = uses
-            .iter()
-            .copied()
-            .filter(|(s, _)| !matches!(s, SurfaceGeom::Plane(_)))
-            .collect();
-        let uses = &curved[..];
-        let (a, b) = e.range;
-        let (pa, pb) = (self.vertex(e.start)?.point, self.vertex(e.end)?.point);
-        if self.is_degenerate(id)? {
-            return Ok(EdgeSamples {
-                params: vec![a, b],
-                points: vec![pa, pb],
-                degenerate: true,
-            });
-        }
-        // cumulative sample count along the edge, then equal shares of it
-        let cuts = breakpoints(curve, (a, b));
-        let mut ts = vec![a];
-        let mut cum = vec![0.0];
-        let mut prev = density(curve, a, o)?;
-        let mut prev_normals: Vec<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, a)).collect();
-        for w in cuts.windows(2) {
-            for k in 1..=DENSITY_SAMPLES {
-                let t = w[0] + (w[1] - w[0]) * k as f64 / DENSITY_SAMPLES as f64;
-                let d = density(curve, t, o)?;
-                let last = *cum.last().unwrap_or(&0.0);
-                let t_prev = ts[ts.len() - 1];
-                let along = 0.5 * (prev + d) * (t - t_prev);
-                let normals: Vec<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, t)).collect();
-                let turn = prev_normals
-                    .iter()
-                    .zip(&normals)
-                    .map(|(x, y)| match (x, y) {
-                        (Some(x), Some(y)) => x.dot(*y).clamp(-1.0, 1.0).acos(),
-                        _ => 0.0,
-                    })
-                    .fold(0.0, f64::max)
-                    / o.angle;
-                cum.push(last + along.max(turn));
-                ts.push(t);
-                prev = d;
-                prev_normals = normals;
-            }
-        }
-        let total = *cum.last().unwrap_or(&0.0);
-        let min_segments = if e.start == e.end { 3 } else { 1 };
-        if total.is_nan() || total > MAX_FACE_POINTS as f64 {
-            return Err(crate::Error::TooLarge {
-                what: "chords of one edge's mesh",
-                count: if total.is_finite() {
-                    total as usize
-                } else {
-                    usize::MAX
-                },
-                max: MAX_FACE_POINTS,
-            });
-        }
-        let n = (total.ceil() as usize).max(min_segments);
-        let mut params = Vec::with_capacity(n + 1);
-        params.push(a);
-        let mut k = 0;
-        for j in 1..n {
-            let target = total * j as f64 / n as f64;
-            if total > 0.0 {
-                while k + 1 < cum.len() - 1 && cum[k + 1] < target {
-                    k += 1;
-                }
-                let span = cum[k + 1] - cum[k];
-                let f = if span > 0.0 {
-                    (target - cum[k]) / span
-                } else {
-                    0.0
-                };
-                params.push(ts[k] + (ts[k + 1] - ts[k]) * f);
-            } else {
-                params.push(crate::math::sample_param(a, b, j, n));
-            }
-        }
-        params.push(b);
-        // measure every chord; halve the ones that are still too far from the curve,
-        // within a budget of points from the chords' count and their length in
-        // tolerances
-        let mut out_t = vec![params[0]];
-        let mut out_p = vec![pa];
-        let last = params.len() - 1;
-        let mut ends = Vec::with_capacity(last + 1);
-        ends.push(end_at(curve, uses, params[0], Some(pa))?);
-        for i in 1..=last {
-            let fixed = if i == last { Some(pb) } else { None };
-            ends.push(end_at(curve, uses, params[i], fixed)?);
-        }
-        let length: f64 = ends.windows(2).map(|w| (w[1].p - w[0].p).length()).sum();
-        let mut budget = 0;
-        if length.is_finite() {
-            budget = (EDGE_POINTS_PER_CHORD * last as f64
-                + EDGE_POINTS_PER_TOLERANCE * length / o.tolerance.get())
-            .min(MAX_FACE_POINTS as f64) as usize;
-        }
-        let mut refine = Refine {
-            budget,
-            t: &mut out_t,
-            p: &mut out_p,
-        };
-        for w in ends.windows(2) {
-            self.refine_chord(id, curve, uses, &w[0], &w[1], o, 0, &mut refine)?;
-        }
-        Ok(EdgeSamples {
-            params: out_t,
-            points: out_p,
-            degenerate: false,
-        })
+pub(super) fn discretize_edge(
+    model: &Model,
+    id: EdgeId,
+    uses: &[EdgeUse],
+    o: &MeshOptions,
+) -> Result<EdgeSamples> {
+    let e = model.edge(id)?;
+    let curve = model.curve(e.curve)?;
+    // a plane's normal does not turn
+    let curved: Vec<EdgeUse> = uses
+        .iter()
+        .copied()
+        .filter(|(s, _)| !matches!(s, SurfaceGeom::Plane(_)))
+        .collect();
+    let uses = &curved[..];
+    let (a, b) = e.range;
+    let (pa, pb) = (model.vertex(e.start)?.point, model.vertex(e.end)?.point);
+    if check::is_degenerate(model, id)? {
+        return Ok(EdgeSamples {
+            params: vec![a, b],
+            points: vec![pa, pb],
+            degenerate: true,
+        });
     }
-
-    #[allow(clippy::too_many_arguments)]
-    fn refine_chord(
-        &self,
-        id: EdgeId,
-        curve: &CurveGeom,
-        uses: &[EdgeUse],
-        a: &End,
-        b: &End,
-        o: &MeshOptions,
-        depth: usize,
-        out: &mut Refine,
-    ) -> Result<()> {
-        let tol = o.tolerance.get() * REFINE_SHARE;
-        let mut far = false;
-        for f in [0.25, 0.5, 0.75] {
-            if chord_distance(curve.point(a.t + (b.t - a.t) * f)?, a.p, b.p) > tol {
-                far = true;
-                break;
-            }
+    // cumulative sample count along the edge, then equal shares of it
+    let cuts = breakpoints(curve, (a, b));
+    let mut ts = vec![a];
+    let mut cum = vec![0.0];
+    let mut prev = density(curve, a, o)?;
+    let mut prev_normals: Vec<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, a)).collect();
+    for w in cuts.windows(2) {
+        for k in 1..=DENSITY_SAMPLES {
+            let t = w[0] + (w[1] - w[0]) * k as f64 / DENSITY_SAMPLES as f64;
+            let d = density(curve, t, o)?;
+            let last = *cum.last().unwrap_or(&0.0);
+            let t_prev = ts[ts.len() - 1];
+            let along = 0.5 * (prev + d) * (t - t_prev);
+            let normals: Vec<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, t)).collect();
+            let turn = prev_normals
+                .iter()
+                .zip(&normals)
+                .map(|(x, y)| match (x, y) {
+                    (Some(x), Some(y)) => x.dot(*y).clamp(-1.0, 1.0).acos(),
+                    _ => 0.0,
+                })
+                .fold(0.0, f64::max)
+                / o.angle;
+            cum.push(last + along.max(turn));
+            ts.push(t);
+            prev = d;
+            prev_normals = normals;
         }
-        let turns = angle_between(a.tangent, b.tangent) > o.angle || normal_turn(a, b) > o.angle;
-        if (far || turns) && depth < MAX_SPLIT_DEPTH && out.budget > 0 {
-            out.budget -= 1;
-            let mid = end_at(curve, uses, 0.5 * (a.t + b.t), None)?;
-            self.refine_chord(id, curve, uses, a, &mid, o, depth + 1, out)?;
-            self.refine_chord(id, curve, uses, &mid, b, o, depth + 1, out)?;
-            return Ok(());
-        }
-        // the angle may stay unmet at the last halving (the normals of a face turn
-        // without bound toward its pole, where a chord this short is within the
-        // tolerance); the distance may not
-        if far && !o.best_effort {
-            let why = if out.budget == 0 {
-                "the edge's budget of points ran out".to_string()
+    }
+    let total = *cum.last().unwrap_or(&0.0);
+    let min_segments = if e.start == e.end { 3 } else { 1 };
+    if total.is_nan() || total > MAX_FACE_POINTS as f64 {
+        return Err(crate::Error::TooLarge {
+            what: "chords of one edge's mesh",
+            count: if total.is_finite() {
+                total as usize
             } else {
-                format!("{MAX_SPLIT_DEPTH} halvings")
+                usize::MAX
+            },
+            max: MAX_FACE_POINTS,
+        });
+    }
+    let n = (total.ceil() as usize).max(min_segments);
+    let mut params = Vec::with_capacity(n + 1);
+    params.push(a);
+    let mut k = 0;
+    for j in 1..n {
+        let target = total * j as f64 / n as f64;
+        if total > 0.0 {
+            while k + 1 < cum.len() - 1 && cum[k + 1] < target {
+                k += 1;
+            }
+            let span = cum[k + 1] - cum[k];
+            let f = if span > 0.0 {
+                (target - cum[k]) / span
+            } else {
+                0.0
             };
-            return Err(crate::Error::MeshEdge {
-                edge: id.index(),
-                why: format!(
-                    "a chord over [{}, {}] still leaves the curve by more than the tolerance \
-                     after {why}",
-                    a.t, b.t
-                ),
-            });
+            params.push(ts[k] + (ts[k + 1] - ts[k]) * f);
+        } else {
+            params.push(crate::math::sample_param(a, b, j, n));
         }
-        out.t.push(b.t);
-        out.p.push(b.p);
-        Ok(())
     }
+    params.push(b);
+    // measure every chord; halve the ones that are still too far from the curve,
+    // within a budget of points from the chords' count and their length in
+    // tolerances
+    let mut out_t = vec![params[0]];
+    let mut out_p = vec![pa];
+    let last = params.len() - 1;
+    let mut ends = Vec::with_capacity(last + 1);
+    ends.push(end_at(curve, uses, params[0], Some(pa))?);
+    for i in 1..=last {
+        let fixed = if i == last { Some(pb) } else { None };
+        ends.push(end_at(curve, uses, params[i], fixed)?);
+    }
+    let length: f64 = ends.windows(2).map(|w| (w[1].p - w[0].p).length()).sum();
+    let mut budget = 0;
+    if length.is_finite() {
+        budget = (EDGE_POINTS_PER_CHORD * last as f64
+            + EDGE_POINTS_PER_TOLERANCE * length / o.tolerance.get())
+        .min(MAX_FACE_POINTS as f64) as usize;
+    }
+    let mut refine = Refine {
+        budget,
+        t: &mut out_t,
+        p: &mut out_p,
+    };
+    for w in ends.windows(2) {
+        refine_chord(id, curve, uses, &w[0], &w[1], o, 0, &mut refine)?;
+    }
+    Ok(EdgeSamples {
+        params: out_t,
+        points: out_p,
+        degenerate: false,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn refine_chord(
+    id: EdgeId,
+    curve: &CurveGeom,
+    uses: &[EdgeUse],
+    a: &End,
+    b: &End,
+    o: &MeshOptions,
+    depth: usize,
+    out: &mut Refine,
+) -> Result<()> {
+    let tol = o.tolerance.get() * REFINE_SHARE;
+    let mut far = false;
+    for f in [0.25, 0.5, 0.75] {
+        if chord_distance(curve.point(a.t + (b.t - a.t) * f)?, a.p, b.p) > tol {
+            far = true;
+            break;
+        }
+    }
+    let turns = angle_between(a.tangent, b.tangent) > o.angle || normal_turn(a, b) > o.angle;
+    if (far || turns) && depth < MAX_SPLIT_DEPTH && out.budget > 0 {
+        out.budget -= 1;
+        let mid = end_at(curve, uses, 0.5 * (a.t + b.t), None)?;
+        refine_chord(id, curve, uses, a, &mid, o, depth + 1, out)?;
+        refine_chord(id, curve, uses, &mid, b, o, depth + 1, out)?;
+        return Ok(());
+    }
+    // the angle may stay unmet at the last halving (the normals of a face turn
+    // without bound toward its pole, where a chord this short is within the
+    // tolerance); the distance may not
+    if far && !o.best_effort {
+        let why = if out.budget == 0 {
+            "the edge's budget of points ran out".to_string()
+        } else {
+            format!("{MAX_SPLIT_DEPTH} halvings")
+        };
+        return Err(crate::Error::MeshEdge {
+            edge: id.index(),
+            why: format!(
+                "a chord over [{}, {}] still leaves the curve by more than the tolerance \
+                 after {why}",
+                a.t, b.t
+            ),
+        });
+    }
+    out.t.push(b.t);
+    out.p.push(b.p);
+    Ok(())
 }
 
 #[cfg(test)]
@@ -343,7 +341,7 @@ mod tests {
             t: &mut t,
             p: &mut p,
         };
-        let r = m.refine_chord(id, &c, &[], &a, &b, &o, 0, &mut out);
+        let r = refine_chord(id, &c, &[], &a, &b, &o, 0, &mut out);
         let left = out.budget;
         (r, left, t.len())
     }

@@ -135,140 +135,141 @@ impl Mesh {
     }
 }
 
-impl Model {
-    /// Meshes the given faces to the options' tolerances.
-    ///
-    /// ```
-    /// use knotwork::math::DVec3;
-    /// use knotwork::tessellate::MeshOptions;
-    /// use knotwork::topology::Model;
-    /// let mut m = Model::new(knotwork::math::Tolerance::new(1e-7)?);
-    /// let solid = m.add_box(DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0))?;
-    /// let mesh = m.tessellate_solid(solid, &MeshOptions::new(0.01, 0.5)?)?;
-    /// assert_eq!(mesh.triangle_count(), 12);
-    /// assert_eq!(mesh.positions.len(), 8);
-    /// # Ok::<(), knotwork::Error>(())
-    /// ```
-    pub fn tessellate(&self, faces: &[FaceId], options: &MeshOptions) -> Result<Mesh> {
-        // the edges the faces use, each discretized once
-        let edge_count = self.counts().edges;
-        let mut uses: Vec<Vec<edge::EdgeUse>> = vec![Vec::new(); edge_count];
-        for &f in faces {
-            let face = self.face(f)?;
-            let surface = self.surface(face.surface)?;
-            for &l in std::iter::once(&face.outer).chain(&face.holes) {
-                for c in &self.loop_(l)?.coedges {
-                    uses[c.edge.index()].push((surface, &c.pcurve));
+/// Meshes the given faces to the options' tolerances.
+///
+/// ```
+/// use knotwork::tessellate;
+/// use knotwork::topology::primitives;
+/// use knotwork::math::DVec3;
+/// use knotwork::tessellate::MeshOptions;
+/// use knotwork::topology::Model;
+/// let mut m = Model::new(knotwork::math::Tolerance::new(1e-7)?);
+/// let solid = primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0))?;
+/// let mesh = tessellate::mesh_solid(&m, solid, &MeshOptions::new(0.01, 0.5)?)?;
+/// assert_eq!(mesh.triangle_count(), 12);
+/// assert_eq!(mesh.positions.len(), 8);
+/// # Ok::<(), knotwork::Error>(())
+/// ```
+pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Result<Mesh> {
+    // the edges the faces use, each discretized once
+    let edge_count = model.counts().edges;
+    let mut uses: Vec<Vec<edge::EdgeUse>> = vec![Vec::new(); edge_count];
+    for &f in faces {
+        let face = model.face(f)?;
+        let surface = model.surface(face.surface)?;
+        for &l in std::iter::once(&face.outer).chain(&face.holes) {
+            for c in &model.loop_(l)?.coedges {
+                uses[c.edge.index()].push((surface, &c.pcurve));
+            }
+        }
+    }
+    let used_ids: Vec<usize> = (0..edge_count).filter(|&i| !uses[i].is_empty()).collect();
+    // one thread: no hand-over to the pool (it costs more than small models' work)
+    let serial = rayon::current_num_threads() <= 1;
+    let discretize = |&i: &usize| {
+        edge::discretize_edge(model, crate::topology::EdgeId(i as u32), &uses[i], options)
+    };
+    let discretized: Vec<Result<EdgeSamples>> = if serial {
+        used_ids.iter().map(discretize).collect()
+    } else {
+        used_ids.par_iter().map(discretize).collect()
+    };
+    let mut edges: Vec<Option<EdgeSamples>> = vec![None; edge_count];
+    for (&i, s) in used_ids.iter().zip(discretized) {
+        edges[i] = Some(s?);
+    }
+    crossings::separate_crossing_chords(model, faces, &mut edges, options)?;
+    // shared positions: model vertices first, then edge interiors, in id order
+    let mut positions: Vec<DVec3> = Vec::new();
+    let mut vertex_index: Vec<Option<u32>> = vec![None; model.counts().vertices];
+    let mut ids: Vec<Vec<u32>> = vec![Vec::new(); edge_count];
+    for &i in &used_ids {
+        let e = model.edge(crate::topology::EdgeId(i as u32))?;
+        for v in [e.start, e.end] {
+            if vertex_index[v.index()].is_none() {
+                vertex_index[v.index()] = Some(positions.len() as u32);
+                positions.push(model.vertex(v)?.point);
+            }
+        }
+    }
+    for &i in &used_ids {
+        let e = model.edge(crate::topology::EdgeId(i as u32))?;
+        let Some(s) = &edges[i] else { continue };
+        let n = s.points.len();
+        let mut g = Vec::with_capacity(n);
+        // the ends are the edge's vertices, indexed above
+        g.push(vertex_index[e.start.index()].unwrap_or(0));
+        for p in &s.points[1..n - 1] {
+            g.push(positions.len() as u32);
+            positions.push(*p);
+        }
+        g.push(vertex_index[e.end.index()].unwrap_or(0));
+        ids[i] = g;
+    }
+    let mesh_face = |&f: &FaceId| face::mesh_face(model, f, &edges, &ids, options);
+    let locals: Vec<Result<face::LocalMesh>> = if serial {
+        faces.iter().map(mesh_face).collect()
+    } else {
+        faces.par_iter().map(mesh_face).collect()
+    };
+    let mut out = Vec::with_capacity(faces.len());
+    for (&f, local) in faces.iter().zip(locals) {
+        let local = local?;
+        let mut vertices = Vec::with_capacity(local.global.len());
+        for (k, g) in local.global.iter().enumerate() {
+            vertices.push(match g {
+                Some(g) => *g,
+                None => {
+                    positions.push(local.points[k]);
+                    (positions.len() - 1) as u32
                 }
-            }
-        }
-        let used_ids: Vec<usize> = (0..edge_count).filter(|&i| !uses[i].is_empty()).collect();
-        // one thread: no hand-over to the pool (it costs more than small models' work)
-        let serial = rayon::current_num_threads() <= 1;
-        let discretize =
-            |&i: &usize| self.discretize_edge(crate::topology::EdgeId(i as u32), &uses[i], options);
-        let discretized: Vec<Result<EdgeSamples>> = if serial {
-            used_ids.iter().map(discretize).collect()
-        } else {
-            used_ids.par_iter().map(discretize).collect()
-        };
-        let mut edges: Vec<Option<EdgeSamples>> = vec![None; edge_count];
-        for (&i, s) in used_ids.iter().zip(discretized) {
-            edges[i] = Some(s?);
-        }
-        self.separate_crossing_chords(faces, &mut edges, options)?;
-        // shared positions: model vertices first, then edge interiors, in id order
-        let mut positions: Vec<DVec3> = Vec::new();
-        let mut vertex_index: Vec<Option<u32>> = vec![None; self.counts().vertices];
-        let mut ids: Vec<Vec<u32>> = vec![Vec::new(); edge_count];
-        for &i in &used_ids {
-            let e = self.edge(crate::topology::EdgeId(i as u32))?;
-            for v in [e.start, e.end] {
-                if vertex_index[v.index()].is_none() {
-                    vertex_index[v.index()] = Some(positions.len() as u32);
-                    positions.push(self.vertex(v)?.point);
-                }
-            }
-        }
-        for &i in &used_ids {
-            let e = self.edge(crate::topology::EdgeId(i as u32))?;
-            let Some(s) = &edges[i] else { continue };
-            let n = s.points.len();
-            let mut g = Vec::with_capacity(n);
-            // the ends are the edge's vertices, indexed above
-            g.push(vertex_index[e.start.index()].unwrap_or(0));
-            for p in &s.points[1..n - 1] {
-                g.push(positions.len() as u32);
-                positions.push(*p);
-            }
-            g.push(vertex_index[e.end.index()].unwrap_or(0));
-            ids[i] = g;
-        }
-        let mesh_face = |&f: &FaceId| face::mesh_face(self, f, &edges, &ids, options);
-        let locals: Vec<Result<face::LocalMesh>> = if serial {
-            faces.iter().map(mesh_face).collect()
-        } else {
-            faces.par_iter().map(mesh_face).collect()
-        };
-        let mut out = Vec::with_capacity(faces.len());
-        for (&f, local) in faces.iter().zip(locals) {
-            let local = local?;
-            let mut vertices = Vec::with_capacity(local.global.len());
-            for (k, g) in local.global.iter().enumerate() {
-                vertices.push(match g {
-                    Some(g) => *g,
-                    None => {
-                        positions.push(local.points[k]);
-                        (positions.len() - 1) as u32
-                    }
-                });
-            }
-            if positions.len() > u32::MAX as usize {
-                return Err(Error::TooLarge {
-                    what: "mesh vertices",
-                    count: positions.len(),
-                    max: u32::MAX as usize,
-                });
-            }
-            // triangles with two corners on one position (at a pole) have no area
-            let triangles = local
-                .triangles
-                .into_iter()
-                .filter(|t| {
-                    let g = t.map(|i| vertices[i as usize]);
-                    g[0] != g[1] && g[1] != g[2] && g[0] != g[2]
-                })
-                .collect();
-            out.push(FaceMesh {
-                face: f,
-                vertices,
-                uv: local.uv,
-                normals: local.normals,
-                triangles,
-                work: local.work,
-                tolerance: local.tolerance,
             });
         }
-        // positions not used by any triangle (replaced refinement points) stay: indices
-        // must not move, and they cost nothing but space
-        Ok(Mesh {
-            positions,
-            faces: out,
-        })
-    }
-
-    /// Meshes every face of a shell.
-    pub fn tessellate_shell(&self, shell: ShellId, options: &MeshOptions) -> Result<Mesh> {
-        let faces = self.shell(shell)?.faces.clone();
-        self.tessellate(&faces, options)
-    }
-
-    /// Meshes every face of every shell of a solid.
-    pub fn tessellate_solid(&self, solid: SolidId, options: &MeshOptions) -> Result<Mesh> {
-        let mut faces = Vec::new();
-        for &s in &self.solid(solid)?.shells {
-            faces.extend(self.shell(s)?.faces.iter().copied());
+        if positions.len() > u32::MAX as usize {
+            return Err(Error::TooLarge {
+                what: "mesh vertices",
+                count: positions.len(),
+                max: u32::MAX as usize,
+            });
         }
-        self.tessellate(&faces, options)
+        // triangles with two corners on one position (at a pole) have no area
+        let triangles = local
+            .triangles
+            .into_iter()
+            .filter(|t| {
+                let g = t.map(|i| vertices[i as usize]);
+                g[0] != g[1] && g[1] != g[2] && g[0] != g[2]
+            })
+            .collect();
+        out.push(FaceMesh {
+            face: f,
+            vertices,
+            uv: local.uv,
+            normals: local.normals,
+            triangles,
+            work: local.work,
+            tolerance: local.tolerance,
+        });
     }
+    // positions not used by any triangle (replaced refinement points) stay: indices
+    // must not move, and they cost nothing but space
+    Ok(Mesh {
+        positions,
+        faces: out,
+    })
+}
+
+/// Meshes every face of a shell.
+pub fn mesh_shell(model: &Model, shell: ShellId, options: &MeshOptions) -> Result<Mesh> {
+    let faces = model.shell(shell)?.faces.clone();
+    mesh_faces(model, &faces, options)
+}
+
+/// Meshes every face of every shell of a solid.
+pub fn mesh_solid(model: &Model, solid: SolidId, options: &MeshOptions) -> Result<Mesh> {
+    let mut faces = Vec::new();
+    for &s in &model.solid(solid)?.shells {
+        faces.extend(model.shell(s)?.faces.iter().copied());
+    }
+    mesh_faces(model, &faces, options)
 }

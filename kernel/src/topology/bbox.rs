@@ -39,142 +39,140 @@ impl BoundingBox {
     }
 }
 
-impl Model {
-    /// The bounding box of the given faces (exact to Newton's convergence, far below the
-    /// model tolerance).
-    pub fn bounding_box(&self, faces: &[FaceId]) -> Result<BoundingBox> {
-        let mut b = BoundingBox::empty();
-        let mut edges: Vec<EdgeId> = Vec::new();
-        for &f in faces {
-            let face = self.face(f)?;
-            for &l in std::iter::once(&face.outer).chain(&face.holes) {
-                edges.extend(self.loop_(l)?.coedges.iter().map(|c| c.edge));
+/// The bounding box of the given faces (exact to Newton's convergence, far below the
+/// model tolerance).
+pub fn bounding_box(model: &Model, faces: &[FaceId]) -> Result<BoundingBox> {
+    let mut b = BoundingBox::empty();
+    let mut edges: Vec<EdgeId> = Vec::new();
+    for &f in faces {
+        let face = model.face(f)?;
+        for &l in std::iter::once(&face.outer).chain(&face.holes) {
+            edges.extend(model.loop_(l)?.coedges.iter().map(|c| c.edge));
+        }
+    }
+    edges.sort();
+    edges.dedup();
+    for e in edges {
+        edge_extremes(model, e, &mut b)?;
+    }
+    for &f in faces {
+        face_interior_extremes(model, f, &mut b)?;
+    }
+    Ok(b)
+}
+
+fn edge_extremes(model: &Model, id: EdgeId, b: &mut BoundingBox) -> Result<()> {
+    let e = model.edge(id)?;
+    let c = model.curve(e.curve)?;
+    let (t0, t1) = e.range;
+    let n = BOX_SAMPLES * 4;
+    let ts: Vec<f64> = (0..=n)
+        .map(|k| crate::math::sample_param(t0, t1, k, n))
+        .collect();
+    let ps: Vec<DVec3> = ts.iter().map(|&t| c.point(t)).collect::<Result<_>>()?;
+    for p in &ps {
+        b.add(*p);
+    }
+    for axis in 0..3 {
+        for sign in [1.0, -1.0] {
+            let f = |p: DVec3| sign * p[axis];
+            for k in 1..n {
+                if f(ps[k]) >= f(ps[k - 1]) && f(ps[k]) >= f(ps[k + 1]) {
+                    // Newton on (C' . e) = 0 within the bracket
+                    let mut t = ts[k];
+                    for _ in 0..POLISH_STEPS {
+                        let d = c.derivatives2(t)?;
+                        let (g, h) = (d[1][axis], d[2][axis]);
+                        if h == 0.0 {
+                            break;
+                        }
+                        let next = (t - g / h).clamp(ts[k - 1], ts[k + 1]);
+                        if next == t {
+                            break;
+                        }
+                        t = next;
+                    }
+                    b.add(c.point(t)?);
+                }
             }
         }
-        edges.sort();
-        edges.dedup();
-        for e in edges {
-            self.edge_extremes(e, &mut b)?;
-        }
-        for &f in faces {
-            self.face_interior_extremes(f, &mut b)?;
-        }
-        Ok(b)
     }
+    Ok(())
+}
 
-    fn edge_extremes(&self, id: EdgeId, b: &mut BoundingBox) -> Result<()> {
-        let e = self.edge(id)?;
-        let c = self.curve(e.curve)?;
-        let (t0, t1) = e.range;
-        let n = BOX_SAMPLES * 4;
-        let ts: Vec<f64> = (0..=n)
-            .map(|k| crate::math::sample_param(t0, t1, k, n))
-            .collect();
-        let ps: Vec<DVec3> = ts.iter().map(|&t| c.point(t)).collect::<Result<_>>()?;
-        for p in &ps {
-            b.add(*p);
+fn face_interior_extremes(model: &Model, id: FaceId, b: &mut BoundingBox) -> Result<()> {
+    let f = model.face(id)?;
+    let s = model.surface(f.surface)?;
+    // the parameter box of the loops
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for &l in std::iter::once(&f.outer).chain(&f.holes) {
+        for c in &model.loop_(l)?.coedges {
+            let (a, z) = c.pcurve.domain();
+            for k in 0..=BOX_SAMPLES {
+                let p = c
+                    .pcurve
+                    .point(crate::math::sample_param(a, z, k, BOX_SAMPLES))?;
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
         }
-        for axis in 0..3 {
-            for sign in [1.0, -1.0] {
-                let f = |p: DVec3| sign * p[axis];
-                for k in 1..n {
-                    if f(ps[k]) >= f(ps[k - 1]) && f(ps[k]) >= f(ps[k + 1]) {
-                        // Newton on (C' . e) = 0 within the bracket
-                        let mut t = ts[k];
-                        for _ in 0..POLISH_STEPS {
-                            let d = c.derivatives2(t)?;
-                            let (g, h) = (d[1][axis], d[2][axis]);
-                            if h == 0.0 {
-                                break;
-                            }
-                            let next = (t - g / h).clamp(ts[k - 1], ts[k + 1]);
-                            if next == t {
-                                break;
-                            }
-                            t = next;
+    }
+    let n = BOX_SAMPLES;
+    let uv = |i: usize, j: usize| {
+        DVec2::new(
+            lo.x + (hi.x - lo.x) * i as f64 / n as f64,
+            lo.y + (hi.y - lo.y) * j as f64 / n as f64,
+        )
+    };
+    let grid: Vec<Vec<DVec3>> = (0..=n)
+        .map(|i| {
+            (0..=n)
+                .map(|j| s.derivatives2_clamped(uv(i, j).x, uv(i, j).y)[0][0])
+                .collect()
+        })
+        .collect();
+    for axis in 0..3 {
+        for sign in [1.0, -1.0] {
+            let f = |p: DVec3| sign * p[axis];
+            for i in 1..n {
+                for j in 1..n {
+                    let here = f(grid[i][j]);
+                    let local = [(0, 1), (2, 1), (1, 0), (1, 2)]
+                        .iter()
+                        .all(|&(a, c)| here >= f(grid[i + a - 1][j + c - 1]));
+                    if !local {
+                        continue;
+                    }
+                    // Newton on the gradient of the coordinate
+                    let mut x = uv(i, j);
+                    let mut converged = false;
+                    for _ in 0..POLISH_STEPS {
+                        let d = s.derivatives2_clamped(x.x, x.y);
+                        let g = DVec2::new(d[1][0][axis], d[0][1][axis]);
+                        let (a, bb, c) = (d[2][0][axis], d[1][1][axis], d[0][2][axis]);
+                        let det = a * c - bb * bb;
+                        if det == 0.0 || det.is_nan() {
+                            break;
                         }
-                        b.add(c.point(t)?);
+                        let step = DVec2::new(c * g.x - bb * g.y, a * g.y - bb * g.x) / det;
+                        x -= step;
+                        if step.length() <= 1e-15 * (hi - lo).length().max(1.0) {
+                            converged = true;
+                            break;
+                        }
+                    }
+                    if converged
+                        && x.x >= lo.x
+                        && x.x <= hi.x
+                        && x.y >= lo.y
+                        && x.y <= hi.y
+                        && model.classify_uv(id, x)? == Classification::Inside
+                    {
+                        b.add(s.derivatives2_clamped(x.x, x.y)[0][0]);
                     }
                 }
             }
         }
-        Ok(())
     }
-
-    fn face_interior_extremes(&self, id: FaceId, b: &mut BoundingBox) -> Result<()> {
-        let f = self.face(id)?;
-        let s = self.surface(f.surface)?;
-        // the parameter box of the loops
-        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        for &l in std::iter::once(&f.outer).chain(&f.holes) {
-            for c in &self.loop_(l)?.coedges {
-                let (a, z) = c.pcurve.domain();
-                for k in 0..=BOX_SAMPLES {
-                    let p = c
-                        .pcurve
-                        .point(crate::math::sample_param(a, z, k, BOX_SAMPLES))?;
-                    lo = lo.min(p);
-                    hi = hi.max(p);
-                }
-            }
-        }
-        let n = BOX_SAMPLES;
-        let uv = |i: usize, j: usize| {
-            DVec2::new(
-                lo.x + (hi.x - lo.x) * i as f64 / n as f64,
-                lo.y + (hi.y - lo.y) * j as f64 / n as f64,
-            )
-        };
-        let grid: Vec<Vec<DVec3>> = (0..=n)
-            .map(|i| {
-                (0..=n)
-                    .map(|j| s.derivatives2_clamped(uv(i, j).x, uv(i, j).y)[0][0])
-                    .collect()
-            })
-            .collect();
-        for axis in 0..3 {
-            for sign in [1.0, -1.0] {
-                let f = |p: DVec3| sign * p[axis];
-                for i in 1..n {
-                    for j in 1..n {
-                        let here = f(grid[i][j]);
-                        let local = [(0, 1), (2, 1), (1, 0), (1, 2)]
-                            .iter()
-                            .all(|&(a, c)| here >= f(grid[i + a - 1][j + c - 1]));
-                        if !local {
-                            continue;
-                        }
-                        // Newton on the gradient of the coordinate
-                        let mut x = uv(i, j);
-                        let mut converged = false;
-                        for _ in 0..POLISH_STEPS {
-                            let d = s.derivatives2_clamped(x.x, x.y);
-                            let g = DVec2::new(d[1][0][axis], d[0][1][axis]);
-                            let (a, bb, c) = (d[2][0][axis], d[1][1][axis], d[0][2][axis]);
-                            let det = a * c - bb * bb;
-                            if det == 0.0 || det.is_nan() {
-                                break;
-                            }
-                            let step = DVec2::new(c * g.x - bb * g.y, a * g.y - bb * g.x) / det;
-                            x -= step;
-                            if step.length() <= 1e-15 * (hi - lo).length().max(1.0) {
-                                converged = true;
-                                break;
-                            }
-                        }
-                        if converged
-                            && x.x >= lo.x
-                            && x.x <= hi.x
-                            && x.y >= lo.y
-                            && x.y <= hi.y
-                            && self.classify_uv(id, x)? == Classification::Inside
-                        {
-                            b.add(s.derivatives2_clamped(x.x, x.y)[0][0]);
-                        }
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
+    Ok(())
 }

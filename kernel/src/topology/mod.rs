@@ -2,19 +2,22 @@
 //! and solids, referred to by typed ids; each coedge (a use of an edge by a face's loop)
 //! carries the edge's curve in that face's parameter plane (its pcurve).
 //!
+//! The arena keeps storage, ids and validation; each operation is a module of functions
+//! taking the model: [`primitives`], [`faces`], [`sweeps`], [`placed`] and [`sew`] add
+//! to it, [`mass`], [`bbox`], [`check`] and [`components`] measure and inspect it.
 
-mod bbox;
-mod builders;
-mod check;
-mod components;
+pub mod bbox;
+pub mod check;
+pub mod components;
+pub mod faces;
 mod ids;
-mod mass;
+pub mod mass;
 mod model;
-mod placed;
-mod profile_solids;
-mod sew;
+pub mod placed;
+pub mod primitives;
+pub mod sew;
+pub mod sweeps;
 mod trim;
-mod trimmed;
 
 pub use bbox::BoundingBox;
 pub use check::ShellProblem;

@@ -1,9 +1,12 @@
-//! The B-rep arena.
+//! The B-rep arena: storage of vertices, edges, loops, faces, shells and solids and the
+//! geometry they sit on, their typed ids, and validation of each entity on the way in.
+//! The operations on it (primitives, sweeps, faces, mass properties, bounding boxes,
+//! sewing, checks) are modules beside it taking `&Model` or `&mut Model`.
 
 use super::ids::*;
 use super::trim::{classify, validate_loops, Classification, Traversal};
 use crate::error::TrimError;
-use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
+use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::math::{DVec2, DVec3, Tolerance};
 use crate::{Error, Result};
 
@@ -388,64 +391,5 @@ impl Model {
         }
         self.solids.push(Solid { shells });
         Ok(SolidId(self.solids.len() as u32 - 1))
-    }
-
-    /// A face on the whole parameter domain of a bounded surface: four corner vertices,
-    /// four boundary edges (iso-curves, degenerate where the boundary collapses to a
-    /// pole) and a counter-clockwise outer loop of straight pcurves.
-    pub fn add_face_on_natural_boundary(&mut self, surface: SurfaceGeom) -> Result<FaceId> {
-        let SurfaceGeom::Nurbs(ns) = &surface else {
-            return Err(Error::Unsupported {
-                what: "a natural-boundary face on an analytic surface",
-                why: "convert it to NURBS over a bounded range first (to_nurbs)",
-            });
-        };
-        let ns = ns.clone();
-        let ((u0, u1), (v0, v1)) = ns.domain();
-        let sid = self.add_surface(surface);
-        let corners = [(u0, v0), (u1, v0), (u1, v1), (u0, v1)];
-        let mut vs = Vec::with_capacity(4);
-        for &(u, v) in &corners {
-            vs.push(self.add_vertex(ns.point(u, v)?)?);
-        }
-        let mut coedges = Vec::with_capacity(4);
-        for k in 0..4 {
-            let (a, b) = (corners[k], corners[(k + 1) % 4]);
-            // each side as an iso-curve, parametrized increasingly; the loop runs the top
-            // and left sides backwards
-            let (iso, range, reversed, pa, pb) = match k {
-                0 => (
-                    ns.iso_curve(crate::Direction::V, v0)?,
-                    (u0, u1),
-                    false,
-                    a,
-                    b,
-                ),
-                1 => (
-                    ns.iso_curve(crate::Direction::U, u1)?,
-                    (v0, v1),
-                    false,
-                    a,
-                    b,
-                ),
-                2 => (ns.iso_curve(crate::Direction::V, v1)?, (u0, u1), true, b, a),
-                _ => (ns.iso_curve(crate::Direction::U, u0)?, (v0, v1), true, b, a),
-            };
-            let cid = self.add_curve(CurveGeom::Nurbs(iso));
-            let (sv, ev) = if reversed {
-                (vs[(k + 1) % 4], vs[k])
-            } else {
-                (vs[k], vs[(k + 1) % 4])
-            };
-            let eid = self.add_edge(cid, range, sv, ev)?;
-            let pcurve = Pcurve::segment(DVec2::new(pa.0, pa.1), DVec2::new(pb.0, pb.1), range)?;
-            coedges.push(Coedge {
-                edge: eid,
-                reversed,
-                pcurve,
-            });
-        }
-        let l = self.add_loop(coedges)?;
-        self.add_face(sid, l, vec![], false)
     }
 }

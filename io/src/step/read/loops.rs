@@ -7,6 +7,7 @@ use crate::step::part21::Instance;
 use crate::step::pcurves;
 use crate::IoError;
 use knotwork::math::{nearest_turn, DVec2};
+use knotwork::topology::faces;
 
 /// How many ways of shifting a loop's chains between poles are tried (3 per chain).
 const MAX_POLE_COMBINATIONS: usize = 729;
@@ -577,10 +578,8 @@ impl Reader<'_> {
         for (_, l) in loops.iter_mut() {
             self.shift_loop(l, periods, Some((lo, hi)), i)?;
         }
-        let (coedges, _) = self
-            .model
-            .add_box_boundary(surface, domain)
-            .map_err(self.kerr(i))?;
+        let (coedges, _) =
+            faces::add_box_boundary(&mut self.model, surface, domain).map_err(self.kerr(i))?;
         loops.insert(0, (true, coedges));
         Ok(true)
     }

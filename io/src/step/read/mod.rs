@@ -17,6 +17,10 @@ use crate::json::Units;
 use crate::IoError;
 use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
+use knotwork::topology::check;
+use knotwork::topology::components;
+use knotwork::topology::faces;
+use knotwork::topology::placed;
 use knotwork::topology::{Coedge, EdgeId, FaceId, LoopId, Model, ShellId, SolidId, VertexId};
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
@@ -459,9 +463,7 @@ impl<'a> Reader<'a> {
                     let shell = self.g.reference(i, &p[1], "the outer shell")?;
                     let (faces, si) = self.shell_faces(shell, i, 0)?;
                     // a closed shell of several bodies that share no edge: one solid each
-                    let parts = self
-                        .model
-                        .connected_faces(&faces, |_| true)
+                    let parts = components::connected_faces(&self.model, &faces, |_| true)
                         .map_err(self.kerr(si))?;
                     if parts.len() > 1 {
                         self.repaired(SHELL_SPLIT, i.id);
@@ -489,9 +491,7 @@ impl<'a> Reader<'a> {
                     for s in self.g.list(i, &p[1], "the shells")? {
                         let sh = self.shell(self.g.reference(i, s, "a shell")?, i)?;
                         // kept a shell, as the file says, but a closed one is worth a word
-                        if self
-                            .model
-                            .check_closed_shell(sh)
+                        if check::check_closed_shell(&self.model, sh)
                             .map_err(self.kerr(i))?
                             .is_empty()
                         {
@@ -547,7 +547,7 @@ impl<'a> Reader<'a> {
                 Body::Solids(l) => {
                     for &s in l {
                         solids.push(
-                            out.add_placed_solid(&self.model, s, &m)
+                            placed::add_placed_solid(&mut out, &self.model, s, &m)
                                 .map_err(self.kerr(i))?,
                         );
                     }
@@ -555,7 +555,7 @@ impl<'a> Reader<'a> {
                 Body::Shells(l) => {
                     for &sh in l {
                         shells.push(
-                            out.add_placed_shell(&self.model, sh, &m)
+                            placed::add_placed_shell(&mut out, &self.model, sh, &m)
                                 .map_err(self.kerr(i))?,
                         );
                     }
@@ -1078,10 +1078,12 @@ impl<'a> Reader<'a> {
                         "a vertex loop bounds only a whole sphere here (one bound on a sphere)",
                     ));
                 }
-                let (f, _) = self
-                    .model
-                    .add_closed_box_face(surface, ((0.0, TAU), (-FRAC_PI_2, FRAC_PI_2)))
-                    .map_err(self.kerr(i))?;
+                let (f, _) = faces::add_closed_box_face(
+                    &mut self.model,
+                    surface,
+                    ((0.0, TAU), (-FRAC_PI_2, FRAC_PI_2)),
+                )
+                .map_err(self.kerr(i))?;
                 self.model
                     .set_face_reversed(f, !same)
                     .map_err(self.kerr(i))?;

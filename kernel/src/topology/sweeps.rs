@@ -1,0 +1,545 @@
+//! Solids from profiles: a planar profile (an outer loop of 3D curves and hole loops, all
+//! in one plane) extruded along a vector or revolved about an axis, and closed sections
+//! lofted; side faces on the swept surfaces, planar caps trimmed by the loops.
+
+use super::ids::{EdgeId, FaceId, SolidId, VertexId};
+use super::model::{Coedge, Model};
+use crate::construct::extrude;
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
+use crate::geometry::{Frame, Line, Plane};
+use crate::math::{DVec2, DVec3};
+use crate::nurbs::{NurbsCurve2, NurbsCurve3};
+use crate::topology::faces;
+use crate::topology::primitives;
+use crate::{Error, Result};
+
+/// Samples per curve for the profile's plane and orientation.
+const PROFILE_SAMPLES: usize = 32;
+
+/// A profile curve in the plane's coordinates (exact: NURBS are affine invariant).
+fn in_plane(c: &NurbsCurve3, frame: &Frame) -> Result<NurbsCurve2> {
+    let pts: Vec<DVec2> = c
+        .control_points()
+        .iter()
+        .map(|p| frame.local(*p).truncate())
+        .collect();
+    NurbsCurve2::new(
+        c.degree(),
+        c.knots().as_slice().to_vec(),
+        pts,
+        c.is_rational().then(|| c.weights()),
+    )
+}
+
+/// The solid swept by the planar profile `loops` (outer loop first, then holes; each
+/// a closed chain of curves, the outer counter-clockwise about the profile's normal
+/// and the holes clockwise) moved along `d`: one side face per profile curve on the
+/// extrusion surface, a bottom cap on the profile's plane and a top cap at `+d`,
+/// both trimmed by the loops; outward normals.
+///
+/// ```
+/// use knotwork::topology::{check, mass, sweeps};
+/// use knotwork::geometry::{circle, line_segment, Frame};
+/// use knotwork::math::{DVec3, Tolerance};
+/// use knotwork::topology::Model;
+/// let c = [DVec3::ZERO, DVec3::new(4.0, 0.0, 0.0), DVec3::new(4.0, 3.0, 0.0), DVec3::new(0.0, 3.0, 0.0)];
+/// let outer = (0..4).map(|k| line_segment(c[k], c[(k + 1) % 4])).collect::<Result<Vec<_>, _>>()?;
+/// let hole = circle(&Frame::new(DVec3::new(2.0, 1.5, 0.0), -DVec3::Z, DVec3::X)?, 1.0)?;
+/// let mut m = Model::new(Tolerance::new(1e-9)?);
+/// let s = sweeps::add_extruded_solid(&mut m, &[outer, vec![hole]], DVec3::new(0.0, 0.0, 2.0))?;
+/// let shell = m.solid(s)?.shells[0];
+/// assert!(check::check_closed_shell(&m, shell)?.is_empty());
+/// assert!((mass::shell_volume(&m, shell)? - (12.0 - std::f64::consts::PI) * 2.0).abs() < 1e-9);
+/// # Ok::<(), knotwork::Error>(())
+/// ```
+pub fn add_extruded_solid(
+    model: &mut Model,
+    loops: &[Vec<NurbsCurve3>],
+    d: DVec3,
+) -> Result<SolidId> {
+    if loops.is_empty() || loops.iter().any(|l| l.is_empty()) {
+        return Err(crate::error::TrimError::EmptyLoop {
+            loop_index: loops.iter().position(|l| l.is_empty()).unwrap_or(0),
+        }
+        .into());
+    }
+    if !d.is_finite() || d.length() == 0.0 {
+        return Err(Error::ZeroLengthVector {
+            what: "extrusion vector",
+        });
+    }
+    // the plane: Newell's normal of the outer loop's samples
+    let mut samples = Vec::new();
+    for c in &loops[0] {
+        let (a, b) = c.domain();
+        for k in 0..PROFILE_SAMPLES {
+            samples.push(c.point(crate::math::sample_param(a, b, k, PROFILE_SAMPLES))?);
+        }
+    }
+    let mut normal = DVec3::ZERO;
+    for i in 0..samples.len() {
+        let (p, q) = (samples[i], samples[(i + 1) % samples.len()]);
+        normal += p.cross(q);
+    }
+    let normal = normal.try_normalize().ok_or(Error::Degenerate {
+        what: "profile",
+        why: "its outer loop encloses no area",
+    })?;
+    let origin = samples[0];
+    let tol = model.tolerance().get();
+    for l in loops {
+        for c in l {
+            for p in c.control_points() {
+                if (*p - origin).dot(normal).abs() > tol {
+                    return Err(Error::Degenerate {
+                        what: "profile",
+                        why: "its curves do not lie in one plane",
+                    });
+                }
+            }
+        }
+    }
+    if d.dot(normal).abs() <= 1e-12 * d.length() {
+        return Err(Error::ExtrusionInProfilePlane);
+    }
+    let bottom_frame = Frame::from_normal(origin, normal)?;
+    let top_frame = Frame::new(origin + d, normal, bottom_frame.x())?;
+    let upward = d.dot(normal) > 0.0;
+    let height = d.length();
+
+    let mut bottom_loops = Vec::with_capacity(loops.len());
+    let mut top_loops = Vec::with_capacity(loops.len());
+    let mut sides: Vec<FaceId> = Vec::new();
+    for l in loops {
+        let n = l.len();
+        let mut bottom_v: Vec<VertexId> = Vec::with_capacity(n);
+        let mut top_v: Vec<VertexId> = Vec::with_capacity(n);
+        for c in l {
+            let p = c.point(c.domain().0)?;
+            bottom_v.push(model.add_vertex(p)?);
+            top_v.push(model.add_vertex(p + d)?);
+        }
+        let mut verticals: Vec<EdgeId> = Vec::with_capacity(n);
+        for k in 0..n {
+            let p = model.vertex(bottom_v[k])?.point;
+            let c = model.add_curve(CurveGeom::Line(Line::new(p, d)?));
+            verticals.push(model.add_edge(c, (0.0, height), bottom_v[k], top_v[k])?);
+        }
+        let (mut bottom_coedges, mut top_coedges) = (Vec::new(), Vec::new());
+        for (k, c) in l.iter().enumerate() {
+            let next = (k + 1) % n;
+            let range = c.domain();
+            let cb = model.add_curve(CurveGeom::Nurbs(c.clone()));
+            let eb = model.add_edge(cb, range, bottom_v[k], bottom_v[next])?;
+            let shifted = c.map_points(|p| p + d)?;
+            let ct = model.add_curve(CurveGeom::Nurbs(shifted));
+            let et = model.add_edge(ct, range, top_v[k], top_v[next])?;
+            // the side: u the curve's parameter, v from the bottom (0) to the top (1)
+            let surface = extrude(c, d)?;
+            let (a, b) = range;
+            let side_loop = vec![
+                Coedge {
+                    edge: eb,
+                    reversed: false,
+                    pcurve: Pcurve::segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?,
+                },
+                Coedge {
+                    edge: verticals[next],
+                    reversed: false,
+                    pcurve: Pcurve::segment(DVec2::new(b, 0.0), DVec2::new(b, 1.0), (0.0, height))?,
+                },
+                Coedge {
+                    edge: et,
+                    reversed: true,
+                    pcurve: Pcurve::segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?,
+                },
+                Coedge {
+                    edge: verticals[k],
+                    reversed: true,
+                    pcurve: Pcurve::segment(DVec2::new(a, 0.0), DVec2::new(a, 1.0), (0.0, height))?,
+                },
+            ];
+            let sid = model.add_surface(SurfaceGeom::Nurbs(surface));
+            let lid = model.add_loop(side_loop)?;
+            // S_u x S_v = C' x d points out of the material when d is along the normal
+            sides.push(model.add_face(sid, lid, vec![], !upward)?);
+            let uv = in_plane(c, &bottom_frame)?;
+            bottom_coedges.push(Coedge {
+                edge: eb,
+                reversed: false,
+                pcurve: uv.clone().into(),
+            });
+            top_coedges.push(Coedge {
+                edge: et,
+                reversed: false,
+                pcurve: uv.into(),
+            });
+        }
+        bottom_loops.push(model.add_loop(bottom_coedges)?);
+        top_loops.push(model.add_loop(top_coedges)?);
+    }
+    let bs = model.add_surface(SurfaceGeom::Plane(Plane {
+        frame: bottom_frame,
+    }));
+    let ts = model.add_surface(SurfaceGeom::Plane(Plane { frame: top_frame }));
+    // the caps' loops run as the profile's (outer counter-clockwise about the normal);
+    // the cap on the side the solid leaves from faces against the normal
+    let bottom = model.add_face(bs, bottom_loops[0], bottom_loops[1..].to_vec(), upward)?;
+    let top = model.add_face(ts, top_loops[0], top_loops[1..].to_vec(), !upward)?;
+    let mut faces = vec![bottom, top];
+    faces.extend(sides);
+    let shell = model.add_shell(faces)?;
+    model.add_solid(vec![shell])
+}
+
+/// The solid swept by the closed planar profile `profile` (a chain of curves in a
+/// plane through the axis, on one side of it; either orientation) turning about
+/// `axis` through `angle` (radians, in `(0, 2 pi]`): one side face per profile curve on
+/// its surface of revolution, poles where profile vertices lie on the axis, curves
+/// along the axis dropped (they sweep nothing), and planar caps at both ends when the
+/// angle is below a full turn. Outward normals.
+///
+/// ```
+/// use knotwork::topology::{check, mass, sweeps};
+/// use knotwork::construct::Axis;
+/// use knotwork::geometry::line_segment;
+/// use knotwork::math::{DVec3, Tolerance};
+/// use knotwork::topology::Model;
+/// // a rectangle beside the z axis: a washer, and half of one
+/// let c = [DVec3::new(2.0, 0.0, 0.0), DVec3::new(3.0, 0.0, 0.0), DVec3::new(3.0, 0.0, 1.0), DVec3::new(2.0, 0.0, 1.0)];
+/// let profile: Vec<_> = (0..4).map(|k| line_segment(c[k], c[(k + 1) % 4])).collect::<Result<_, _>>()?;
+/// let axis = Axis::new(DVec3::ZERO, DVec3::Z)?;
+/// let pi = std::f64::consts::PI;
+/// for (angle, volume) in [(2.0 * pi, 5.0 * pi), (pi, 2.5 * pi)] {
+///     let mut m = Model::new(Tolerance::new(1e-9)?);
+///     let s = sweeps::add_revolved_solid(&mut m, &profile, &axis, angle)?;
+///     let shell = m.solid(s)?.shells[0];
+///     assert!(check::check_closed_shell(&m, shell)?.is_empty());
+///     assert!((mass::shell_volume(&m, shell)? - volume).abs() < 1e-9);
+/// }
+/// # Ok::<(), knotwork::Error>(())
+/// ```
+pub fn add_revolved_solid(
+    model: &mut Model,
+    profile: &[NurbsCurve3],
+    axis: &crate::construct::Axis,
+    angle: f64,
+) -> Result<SolidId> {
+    use crate::construct::revolve;
+    use crate::Direction::{U, V};
+    use std::f64::consts::TAU;
+    if profile.is_empty() {
+        return Err(crate::error::TrimError::EmptyLoop { loop_index: 0 }.into());
+    }
+    if !(angle.is_finite() && angle > 0.0 && angle <= TAU) {
+        return Err(Error::AngleOutOfRange { angle });
+    }
+    let full = angle >= TAU;
+    let (o, z) = (axis.origin(), axis.direction());
+    let tol = model.tolerance().get();
+    let radial = |p: DVec3| {
+        let d = p - o;
+        d - z * d.dot(z)
+    };
+    // the half-plane of the profile: (r, h) coordinates
+    let ref_dir = profile
+        .iter()
+        .flat_map(|c| c.control_points().iter())
+        .map(|p| radial(*p))
+        .find(|r| r.length() > tol)
+        .map(|r| r.normalize())
+        .ok_or(Error::ProfileOnAxis)?;
+    let to_rh = |p: DVec3| DVec2::new((p - o).dot(ref_dir), (p - o).dot(z));
+    for c in profile {
+        for p in c.control_points() {
+            let d = *p - o;
+            let off = d - ref_dir * d.dot(ref_dir) - z * d.dot(z);
+            if off.length() > tol {
+                return Err(Error::Degenerate {
+                    what: "revolution profile",
+                    why: "it must lie in one plane through the axis",
+                });
+            }
+        }
+    }
+    // make the profile counter-clockwise in (r, h)
+    let mut area = 0.0;
+    for c in profile {
+        let (a, b) = c.domain();
+        let n = PROFILE_SAMPLES;
+        for k in 0..n {
+            let p = to_rh(c.point(crate::math::sample_param(a, b, k, n))?);
+            let q = to_rh(c.point(crate::math::sample_param(a, b, k + 1, n))?);
+            area += p.x * q.y - q.x * p.y;
+        }
+    }
+    let curves: Vec<NurbsCurve3> = if area > 0.0 {
+        profile.to_vec()
+    } else {
+        profile.iter().rev().map(|c| c.reversed()).collect()
+    };
+    let n = curves.len();
+    let on_axis = |p: DVec3| radial(p).length() <= tol;
+    let along_axis = |c: &NurbsCurve3| c.control_points().iter().all(|p| on_axis(*p));
+    // vertices at the start of each curve, at angle 0 and at the end angle
+    let rotation = glam::DQuat::from_axis_angle(z, angle);
+    let rotate = |p: DVec3| o + rotation * (p - o);
+    let mut v0: Vec<VertexId> = Vec::with_capacity(n);
+    let mut v1: Vec<VertexId> = Vec::with_capacity(n);
+    for c in &curves {
+        let p = c.point(c.domain().0)?;
+        let a = model.add_vertex(p)?;
+        v0.push(a);
+        v1.push(if full || on_axis(p) {
+            a
+        } else {
+            model.add_vertex(rotate(p))?
+        });
+    }
+    // the surfaces, and the arcs the off-axis vertices sweep (shared by neighbours)
+    let mut surfaces = Vec::with_capacity(n);
+    for c in &curves {
+        surfaces.push(if along_axis(c) {
+            None
+        } else {
+            Some(revolve(c, axis, angle)?)
+        });
+    }
+    let mut arcs: Vec<Option<EdgeId>> = vec![None; n];
+    for k in 0..n {
+        let p = model.vertex(v0[k])?.point;
+        if on_axis(p) {
+            continue;
+        }
+        // a surface starting at this vertex, or the one ending at it
+        let arc = match (&surfaces[k], &surfaces[(k + n - 1) % n]) {
+            (Some(s), _) => s.iso_curve(V, s.domain().1 .0)?,
+            (None, Some(s)) => s.iso_curve(V, s.domain().1 .1)?,
+            (None, None) => continue,
+        };
+        let cid = model.add_curve(CurveGeom::Nurbs(arc));
+        arcs[k] = Some(model.add_edge(cid, (0.0, 1.0), v0[k], v1[k])?);
+    }
+    let mut faces: Vec<FaceId> = Vec::new();
+    let (mut start_cap, mut end_cap) = (Vec::new(), Vec::new());
+    let start_frame = Frame::new(o, ref_dir.cross(z), ref_dir)?;
+    for k in 0..n {
+        let next = (k + 1) % n;
+        let c = &curves[k];
+        let range = c.domain();
+        let uv_cap = {
+            let pts: Vec<DVec2> = c.control_points().iter().map(|p| to_rh(*p)).collect();
+            NurbsCurve2::new(
+                c.degree(),
+                c.knots().as_slice().to_vec(),
+                pts,
+                c.is_rational().then(|| c.weights()),
+            )?
+        };
+        let Some(s) = &surfaces[k] else {
+            // along the axis: an edge of the caps only
+            if !full {
+                let cid = model.add_curve(CurveGeom::Nurbs(c.clone()));
+                let e = model.add_edge(cid, range, v0[k], v0[next])?;
+                start_cap.push(Coedge {
+                    edge: e,
+                    reversed: false,
+                    pcurve: uv_cap.clone().into(),
+                });
+                end_cap.push(Coedge {
+                    edge: e,
+                    reversed: false,
+                    pcurve: uv_cap.into(),
+                });
+            }
+            continue;
+        };
+        let (a, b) = range;
+        let first = {
+            let cid = model.add_curve(CurveGeom::Nurbs(c.clone()));
+            model.add_edge(cid, range, v0[k], v0[next])?
+        };
+        let last = if full {
+            first
+        } else {
+            let cid = model.add_curve(CurveGeom::Nurbs(s.iso_curve(U, 1.0)?));
+            model.add_edge(cid, range, v1[k], v1[next])?
+        };
+        // bottom (v = a) and top (v = b): the arcs, or a pole
+        let side = |me: &mut Model, at: usize, v: f64| -> Result<EdgeId> {
+            match arcs[at] {
+                Some(e) => Ok(e),
+                None => {
+                    let cid = me.add_curve(CurveGeom::Nurbs(s.iso_curve(V, v)?));
+                    me.add_edge(cid, (0.0, 1.0), v0[at], v0[at])
+                }
+            }
+        };
+        let bottom = side(model, k, a)?;
+        let top = side(model, next, b)?;
+        let coedges = vec![
+            Coedge {
+                edge: bottom,
+                reversed: false,
+                pcurve: Pcurve::segment(DVec2::new(0.0, a), DVec2::new(1.0, a), (0.0, 1.0))?,
+            },
+            Coedge {
+                edge: last,
+                reversed: false,
+                pcurve: Pcurve::segment(DVec2::new(1.0, a), DVec2::new(1.0, b), range)?,
+            },
+            Coedge {
+                edge: top,
+                reversed: true,
+                pcurve: Pcurve::segment(DVec2::new(0.0, b), DVec2::new(1.0, b), (0.0, 1.0))?,
+            },
+            Coedge {
+                edge: first,
+                reversed: true,
+                pcurve: Pcurve::segment(DVec2::new(0.0, a), DVec2::new(0.0, b), range)?,
+            },
+        ];
+        let sid = model.add_surface(SurfaceGeom::Nurbs(s.clone()));
+        let l = model.add_loop(coedges)?;
+        // counter-clockwise in (r, h): S_u x S_v points out of the material
+        faces.push(model.add_face(sid, l, vec![], false)?);
+        if !full {
+            start_cap.push(Coedge {
+                edge: first,
+                reversed: false,
+                pcurve: uv_cap.clone().into(),
+            });
+            end_cap.push(Coedge {
+                edge: last,
+                reversed: false,
+                pcurve: uv_cap.into(),
+            });
+        }
+    }
+    if !full {
+        // the start cap faces against the turn, the end cap with it
+        let end_frame = Frame::new(o, rotation * start_frame.z(), rotation * ref_dir)?;
+        let ss = model.add_surface(SurfaceGeom::Plane(Plane { frame: start_frame }));
+        let es = model.add_surface(SurfaceGeom::Plane(Plane { frame: end_frame }));
+        let sl = model.add_loop(start_cap)?;
+        let el = model.add_loop(end_cap)?;
+        faces.push(model.add_face(ss, sl, vec![], false)?);
+        faces.push(model.add_face(es, el, vec![], true)?);
+    }
+    let shell = model.add_shell(faces)?;
+    model.add_solid(vec![shell])
+}
+
+/// Newell's normal of a closed curve's samples (its area vector; zero when it encloses
+/// nothing) and the samples' centroid.
+fn area_vector(c: &NurbsCurve3) -> Result<(DVec3, DVec3)> {
+    let (a, b) = c.domain();
+    let n = PROFILE_SAMPLES * 4;
+    let pts: Vec<DVec3> = (0..n)
+        .map(|k| c.point(crate::math::sample_param(a, b, k, n)))
+        .collect::<Result<_>>()?;
+    let mut area = DVec3::ZERO;
+    let mut centre = DVec3::ZERO;
+    for i in 0..n {
+        area += pts[i].cross(pts[(i + 1) % n]);
+        centre += pts[i];
+    }
+    Ok((area * 0.5, centre / n as f64))
+}
+
+/// The solid through closed section curves (each one closed curve; the first and
+/// last planar, as they get planar caps): a lofted side face (degree `degree` across
+/// the sections, at most 3) with a seam, and the two caps. Sections may run either
+/// way round; they are turned to run counter-clockwise about the direction from the
+/// first to the last. Outward normals.
+///
+/// ```
+/// use knotwork::topology::{check, mass, sweeps};
+/// use knotwork::geometry::{circle, Frame};
+/// use knotwork::math::{DVec3, Tolerance};
+/// use knotwork::topology::Model;
+/// // a frustum: radius 2 at z = 0, radius 1 at z = 3
+/// let s0 = circle(&Frame::new(DVec3::ZERO, DVec3::Z, DVec3::X)?, 2.0)?;
+/// let s1 = circle(&Frame::new(DVec3::new(0.0, 0.0, 3.0), DVec3::Z, DVec3::X)?, 1.0)?;
+/// let mut m = Model::new(Tolerance::new(1e-9)?);
+/// let s = sweeps::add_lofted_solid(&mut m, &[s0, s1], 1)?;
+/// let shell = m.solid(s)?.shells[0];
+/// assert!(check::check_closed_shell(&m, shell)?.is_empty());
+/// let exact = std::f64::consts::PI * 3.0 * (4.0 + 2.0 + 1.0) / 3.0;
+/// assert!((mass::shell_volume(&m, shell)? - exact).abs() < 1e-9 * exact);
+/// # Ok::<(), knotwork::Error>(())
+/// ```
+pub fn add_lofted_solid(
+    model: &mut Model,
+    sections: &[NurbsCurve3],
+    degree: usize,
+) -> Result<SolidId> {
+    if sections.len() < 2 {
+        return Err(Error::TooFewPoints {
+            what: "a lofted solid's sections",
+            min: 2,
+            count: sections.len(),
+        });
+    }
+    let tol = model.tolerance().get();
+    for (i, c) in sections.iter().enumerate() {
+        let (a, b) = c.domain();
+        if (c.point(a)? - c.point(b)?).length() > tol {
+            return Err(Error::IncompatibleSections {
+                index: i,
+                expected: "closed",
+                found: "open",
+            });
+        }
+    }
+    let last = sections.len() - 1;
+    let (a0, c0) = area_vector(&sections[0])?;
+    let (a1, c1) = area_vector(&sections[last])?;
+    let along = c1 - c0;
+    let (n0, n1) = (
+        a0.try_normalize().ok_or(Error::Degenerate {
+            what: "loft section",
+            why: "the first section encloses no area",
+        })?,
+        a1.try_normalize().ok_or(Error::Degenerate {
+            what: "loft section",
+            why: "the last section encloses no area",
+        })?,
+    );
+    for (c, n, centre) in [(&sections[0], n0, c0), (&sections[last], n1, c1)] {
+        if c.control_points()
+            .iter()
+            .any(|p| (*p - centre).dot(n).abs() > tol)
+        {
+            return Err(Error::Degenerate {
+                what: "loft section",
+                why: "the end sections must be planar for their caps",
+            });
+        }
+    }
+    if along.dot(n0) == 0.0 {
+        return Err(Error::Degenerate {
+            what: "loft",
+            why: "the first section's plane contains the direction to the last",
+        });
+    }
+    let sections: Vec<NurbsCurve3> = if along.dot(n0) > 0.0 {
+        sections.to_vec()
+    } else {
+        sections.iter().map(|c| c.reversed()).collect()
+    };
+    let d0 = n0 * along.dot(n0).signum();
+    let d1 = n1 * along.dot(n1).signum();
+    let surface = crate::construct::loft(&sections, degree, tol)?;
+    // u along the sections (closed: a seam), v from the first to the last
+    let (side, e) = faces::add_closed_patch(model, surface)?;
+    let x0 = (sections[0].point(sections[0].domain().0)? - c0)
+        .try_normalize()
+        .unwrap_or(DVec3::X);
+    let bottom = Frame::new(c0, -d0, x0)?;
+    let top = Frame::new(c1, d1, x0)?;
+    let b = primitives::add_cap(model, bottom, e[0], true)?;
+    let t = primitives::add_cap(model, top, e[2], false)?;
+    let shell = model.add_shell(vec![side, b, t])?;
+    model.add_solid(vec![shell])
+}
