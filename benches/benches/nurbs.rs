@@ -4,7 +4,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use knotwork::math::DVec3;
 use knotwork::Direction;
-use knotwork_benches::{unit_params, workload_curve, workload_surface};
+use knotwork_tests::workloads::{unit_params, workload_curve, workload_surface};
 use std::hint::black_box;
 
 fn curve(c: &mut Criterion) {

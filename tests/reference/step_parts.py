@@ -277,7 +277,7 @@ def check(a, b, file="step_parts.json", what="step parts"):
 # must still differ (a file that now imports clean comes off the list)
 KNOWN_DIFFERENCES = {
     # OCCT reads its own file of this union to 886.90 (its shell "incorrectly oriented,
-    # corrected"), knotwork to the closed form 1791.68 (tests/tests/step_deviations.rs),
+    # corrected"), knotwork to the closed form 1791.68 (tests/tests/integration/step_deviations.rs),
     # and OCCT reads knotwork's file of it the way it reads its own
     "data_sphere_union_box": "OCCT misreads the sphere's face round both poles",
     # faces bounded by B-splines up to 0.08 mm off their surfaces (those edges keep

@@ -1,6 +1,8 @@
 //! Shared helpers for knotwork's integration and reference tests: random spline
 //! strategies and deviation measures.
 
+pub mod workloads;
+
 use knotwork::math::{DVec3, DVec4};
 use knotwork::nurbs::{NurbsCurve3, NurbsSurface3};
 use knotwork::topology::sweeps;
@@ -195,12 +197,12 @@ pub fn hpoint(p: DVec3, w: f64) -> DVec4 {
 
 /// The bumpy bicubic sheet of the `mesh_trimmed` workload (the benches' definition).
 pub fn bumpy_sheet() -> NurbsSurface3 {
-    knotwork_benches::workload_trimmed_surface()
+    crate::workloads::workload_trimmed_surface()
 }
 
 /// The boundary of the uv rectangle `lo..hi` (the benches' definition).
 pub fn rectangle_loop(lo: glam::DVec2, hi: glam::DVec2) -> Vec<knotwork::nurbs::NurbsCurve2> {
-    knotwork_benches::rectangle_loop(lo, hi).expect("a rectangle's sides are valid curves")
+    crate::workloads::rectangle_loop(lo, hi).expect("a rectangle's sides are valid curves")
 }
 
 /// The 60 x 40 plate with round holes `(x, y, r)` (clockwise circles about +z),

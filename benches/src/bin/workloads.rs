@@ -10,7 +10,7 @@ use knotwork::tessellate;
 use knotwork::topology::mass;
 use knotwork::topology::primitives;
 use knotwork::Direction;
-use knotwork_benches::{unit_params, workload_curve, workload_surface};
+use knotwork_tests::workloads::{unit_params, workload_curve, workload_surface};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -279,7 +279,7 @@ fn mesh_workloads(reps: usize) {
         mesh.map(|m| (s, m))
     };
 
-    match knotwork_benches::workload_trimmed_face() {
+    match knotwork_tests::workloads::workload_trimmed_face() {
         Ok((model, face)) => {
             for d in [0.01, 0.001] {
                 let o = options(d);
@@ -298,7 +298,7 @@ fn mesh_workloads(reps: usize) {
     let teapot =
         std::env::var("KNOTWORK_TEAPOT").unwrap_or_else(|_| "../shared/data/teapot.bpt".into());
     match std::fs::read_to_string(&teapot) {
-        Ok(text) => match knotwork_benches::teapot_model(&text) {
+        Ok(text) => match knotwork_tests::workloads::teapot_model(&text) {
             Ok((model, sewn)) => {
                 let o = options(0.001);
                 if let Some((s, mesh)) =
@@ -457,7 +457,7 @@ fn step_read(reps: usize) {
         eprintln!("step_read skipped: {path} not found (run from the project root)");
         return;
     };
-    let Some(text) = knotwork_benches::step_read_file(&single) else {
+    let Some(text) = knotwork_tests::workloads::step_read_file(&single) else {
         return fail("step_read: the part file has no data section");
     };
     // read and build, timed; the volume of what was read is the checksum, computed after

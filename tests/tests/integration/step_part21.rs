@@ -4,7 +4,7 @@
 
 use knotwork_io::step::part21::{parse, Param};
 
-const OCCT: &str = include_str!("../data/step/cut_box_cylinder.step");
+const OCCT: &str = include_str!("../../data/step/cut_box_cylinder.step");
 
 fn wrap(data: &str) -> String {
     format!("ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_SCHEMA(('CONFIG_CONTROL_DESIGN'));\nENDSEC;\nDATA;\n{data}\nENDSEC;\nEND-ISO-10303-21;\n")

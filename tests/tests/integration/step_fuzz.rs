@@ -30,7 +30,7 @@ fn inputs() -> Vec<(String, Vec<u8>)> {
     .collect();
     // one of knotwork's own: the bracket (lines, arcs, B-splines, three holes)
     let (m, _) = knotwork_io::json::parse_model(
-        include_str!("../../cli/src/defaults/bracket.json"),
+        include_str!("../../../cli/src/defaults/bracket.json"),
         "bracket.json",
     )
     .unwrap();

@@ -1,5 +1,5 @@
-//! The geometry of the anchor workloads (`../shared/anchors/WORKLOADS.md`), shared by the
-//! `workloads` binary and the criterion benches.
+//! The geometry of the anchor workloads (`../shared/anchors/WORKLOADS.md`): fixtures of
+//! the tests, and what the `workloads` binary and the criterion benches measure.
 
 use knotwork::geometry::circle_uv;
 use knotwork::geometry::SurfaceGeom;

@@ -222,7 +222,7 @@ proptest! {
 
 #[test]
 fn teapot_patches_sew_into_one_shell_and_mesh_without_cracks() {
-    let text = include_str!("../data/teapot.bpt");
+    let text = include_str!("../../data/teapot.bpt");
     let patches = knotwork_io::bpt::read_bpt("teapot.bpt", text).unwrap();
     assert_eq!(patches.len(), 32);
     let mut m = Model::new(Tolerance::new(1e-6).unwrap());
@@ -353,7 +353,7 @@ fn points_classify_against_solids() {
 fn points_in_the_holes_of_the_bracket_are_outside() {
     use knotwork::tessellate::{PointClass, SolidClassifier};
     let (m, _) = knotwork_io::json::parse_model(
-        include_str!("../../cli/src/defaults/bracket.json"),
+        include_str!("../../../cli/src/defaults/bracket.json"),
         "bracket",
     )
     .unwrap();

@@ -370,7 +370,7 @@ fn a_face_bounded_by_b_spline_meridians_ending_at_the_poles_reads_with_them() {
     // hand): the meridians are B-spline curves (here exact rational half circles) ending
     // at the poles, one of them along the sphere's seam; the pcurves meet each pole at
     // the angle the curve comes in from
-    let text = include_str!("../data/step/bspline_wedge.step");
+    let text = include_str!("../../data/step/bspline_wedge.step");
     let r = read_step("bspline_wedge.step", text).unwrap_or_else(|e| panic!("{e}"));
     let (a, v) = area_volume(&r);
     let (ea, ev) = (2.0 * PI * 9.0, PI * 27.0 / 3.0);
@@ -490,7 +490,7 @@ fn a_fillet_band_bounded_as_occt_writes_it_is_the_band() {
     // the disc of make_filleted_disc.py: radius 10, height 4, both rims filleted with
     // radius 1.5. Its section (r, z) is the rectangle [0, 10] x [-2, 2] less two corners
     // (a square of side 1.5 less a quarter disc); area and volume by Pappus' theorems
-    let text = include_str!("../data/step/filleted_disc.step");
+    let text = include_str!("../../data/step/filleted_disc.step");
     let r = read_step("filleted_disc.step", text).unwrap_or_else(|e| panic!("{e}"));
     let (big, half, f) = (10.0f64, 2.0f64, 1.5f64);
     let c = big - f;
@@ -551,7 +551,7 @@ fn a_sphere_face_over_its_seam_and_through_both_poles_is_seven_eighths_of_it() {
     // OCCT's union of a box and a sphere on its corner (tests/data/step/
     // make_sphere_union_box.py): the loop's chains between the poles are shifted by
     // whole turns together; the closed forms (OCCT itself reads the file back wrong)
-    let text = include_str!("../data/step/sphere_union_box.step");
+    let text = include_str!("../../data/step/sphere_union_box.step");
     let r = read_step("sphere_union_box.step", text).unwrap();
     let (a, v) = area_volume(&r);
     let ea = 600.0 - 27.0 * PI + 7.0 / 8.0 * 4.0 * PI * 36.0;

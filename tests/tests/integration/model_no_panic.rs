@@ -29,7 +29,7 @@ fn numbers(v: &Value, out: &mut Vec<String>, path: String) {
 
 fn written_bracket() -> Value {
     let (m, _) = parse_model(
-        include_str!("../../cli/src/defaults/bracket.json"),
+        include_str!("../../../cli/src/defaults/bracket.json"),
         "bracket",
     )
     .unwrap();

@@ -101,7 +101,7 @@ fn cases() -> Vec<(&'static str, Model)> {
     );
     out.push(("plate_with_holes", m));
     // the CLI's default bracket (lines, arcs and a B-spline edge, three holes)
-    let text = include_str!("../../cli/src/defaults/bracket.json");
+    let text = include_str!("../../../cli/src/defaults/bracket.json");
     let (m, _) = knotwork_io::json::parse_model(text, "bracket.json").unwrap();
     out.push(("bracket", m));
     // an open shell: a trimmed B-spline sheet with holes (edges given only in uv)
@@ -119,8 +119,8 @@ fn cases() -> Vec<(&'static str, Model)> {
     m.add_shell(vec![f]).unwrap();
     out.push(("trimmed_sheet", m));
     // the teapot's 32 patches sewn into one open shell
-    let text = include_str!("../data/teapot.bpt");
-    let (m, _) = knotwork_benches::teapot_model(text).unwrap();
+    let text = include_str!("../../data/teapot.bpt");
+    let (m, _) = knotwork_tests::workloads::teapot_model(text).unwrap();
     out.push(("teapot", m));
     out
 }
@@ -248,7 +248,7 @@ fn nurbs_geometry_reads_back_bit_for_bit() {
 
 #[test]
 fn json_to_step_to_json_keeps_nurbs_geometry() {
-    let text = include_str!("../../cli/src/defaults/bracket.json");
+    let text = include_str!("../../../cli/src/defaults/bracket.json");
     let (m, units) = knotwork_io::json::parse_model(text, "bracket.json").unwrap();
     let (_, back) = roundtrip("units", &m, units);
     assert_eq!(back.units, units);

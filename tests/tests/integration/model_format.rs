@@ -45,7 +45,7 @@ fn trimmed_and_extruded_round_trip() {
     });
     faces::add_trimmed_face(&mut m, plane, &[outer, vec![hole]]).unwrap();
     let (bracket, _) = parse_model(
-        include_str!("../../cli/src/defaults/bracket.json"),
+        include_str!("../../../cli/src/defaults/bracket.json"),
         "bracket",
     )
     .unwrap();
@@ -56,7 +56,7 @@ fn trimmed_and_extruded_round_trip() {
 #[test]
 fn sewn_teapot_round_trips() {
     let patches =
-        knotwork_io::bpt::read_bpt("teapot.bpt", include_str!("../data/teapot.bpt")).unwrap();
+        knotwork_io::bpt::read_bpt("teapot.bpt", include_str!("../../data/teapot.bpt")).unwrap();
     let mut m = Model::new(Tolerance::new(1e-6).unwrap());
     let faces: Vec<_> = patches
         .into_iter()
@@ -95,7 +95,7 @@ fn reading_is_strict_and_names_the_place() {
 fn schema_names_every_field_the_reader_knows() {
     // the schema's top-level properties are exactly the fields of a written document
     let schema: serde_json::Value =
-        serde_json::from_str(include_str!("../../docs/schema/model.schema.json")).unwrap();
+        serde_json::from_str(include_str!("../../../docs/schema/model.schema.json")).unwrap();
     let mut props: Vec<String> = schema["properties"]
         .as_object()
         .unwrap()
