@@ -4,7 +4,7 @@
 use crate::model_input::{is_step, load};
 use crate::output::print;
 use crate::Failure;
-use knotwork_io::step::write::{write_step_file, Bodies, WriteOptions};
+use knotwork_io::step::{write_step_file, Bodies, WriteOptions};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

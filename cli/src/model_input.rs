@@ -8,7 +8,7 @@ use knotwork::math::Tolerance;
 use knotwork::topology::faces;
 use knotwork::topology::{FaceId, Model};
 use knotwork_io::json::{parse_geometry, parse_model, Geometry, Units};
-use knotwork_io::step::read::Repair;
+use knotwork_io::step::Repair;
 use std::path::Path;
 
 /// The default model: a bracket plate extruded from a profile of lines, arcs and a
@@ -85,7 +85,7 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
         ),
     };
     if file.is_some_and(is_step) || bytes.trim_ascii_start().starts_with(b"ISO-10303-21") {
-        let r = knotwork_io::step::read::read_step(&name, &bytes)
+        let r = knotwork_io::step::read_step(&name, &bytes)
             .map_err(|e| Failure::Input(e.to_string()))?;
         if r.model.counts().faces == 0 {
             return Err(Failure::NoShape(format!(

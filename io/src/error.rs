@@ -43,13 +43,15 @@ pub enum IoError {
         line: usize,
         message: String,
     },
-    /// A STEP entity instance is malformed or refers to what it may not.
+    /// A STEP entity instance is malformed, refers to what it may not, or builds what
+    /// the kernel refuses (`fault` says which, with the kernel's typed error).
     #[error("{path}: line {line}: #{id}: {message}")]
     Entity {
         path: String,
         id: u64,
         line: usize,
         message: String,
+        fault: EntityFault,
     },
     /// A model holds something a format cannot express (named by its kind and index).
     #[error("cannot write {what}: {message}")]
@@ -61,4 +63,39 @@ pub enum IoError {
         #[source]
         source: std::io::Error,
     },
+}
+
+/// Why a STEP entity could not be read.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum EntityFault {
+    /// Its text, its parameters or the entities it refers to are not what the schema
+    /// allows.
+    Malformed,
+    /// The kernel refused what it builds.
+    Refused(knotwork::Error),
+    /// Its edge lies farther from its face than a pcurve may follow at the model's
+    /// tolerance.
+    OffFace,
+}
+
+impl IoError {
+    /// True when reading failed on a distance that a wider model tolerance may hold
+    /// (an edge missing its vertex, a pcurve off its edge, a loop open by a gap, an edge
+    /// off its face), rather than on the file's content.
+    pub fn is_tolerance_failure(&self) -> bool {
+        use knotwork::{Error, TrimError};
+        match self {
+            IoError::Entity { fault, .. } => matches!(
+                fault,
+                EntityFault::OffFace
+                    | EntityFault::Refused(
+                        Error::EdgeMissesVertex { .. }
+                            | Error::Trim(TrimError::PcurveMismatch { .. })
+                            | Error::Trim(TrimError::LoopNotClosed { .. })
+                    )
+            ),
+            _ => false,
+        }
+    }
 }

@@ -16,4 +16,4 @@ pub mod mesh;
 pub mod step;
 pub mod units;
 
-pub use error::IoError;
+pub use error::{EntityFault, IoError};

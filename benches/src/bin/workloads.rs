@@ -394,8 +394,8 @@ fn mesh_workloads(reps: usize) {
 /// OCCT's) written to a STEP file in the temp directory, text and file write timed
 /// (no fsync, as OCCT's writer does not); checksum the file's size. The file is read
 /// back, untimed, and must hold the same volume.
-fn step_write(reps: usize, r: &knotwork_io::step::read::StepModel) {
-    use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
+fn step_write(reps: usize, r: &knotwork_io::step::StepModel) {
+    use knotwork_io::step::{write_step, Bodies, WriteOptions};
     let path = std::env::temp_dir().join(format!("knotwork-plates-{}.step", std::process::id()));
     let bodies = Bodies {
         solids: r.solids.clone(),
@@ -417,9 +417,7 @@ fn step_write(reps: usize, r: &knotwork_io::step::read::StepModel) {
     });
     let back = std::fs::read_to_string(&path)
         .map_err(|e| e.to_string())
-        .and_then(|t| {
-            knotwork_io::step::read::read_step("plates.step", &t).map_err(|e| e.to_string())
-        });
+        .and_then(|t| knotwork_io::step::read_step("plates.step", &t).map_err(|e| e.to_string()));
     let _ = std::fs::remove_file(&path);
     match back {
         Ok(b) if b.solids.len() == 400 => {
@@ -463,7 +461,7 @@ fn step_read(reps: usize) {
     // read and build, timed; the volume of what was read is the checksum, computed after
     let mut last = None;
     let s = best_of(reps, || {
-        match knotwork_io::step::read::read_step("plates.step", &text) {
+        match knotwork_io::step::read_step("plates.step", &text) {
             Ok(r) => last = Some(r),
             Err(e) => fail(&format!("step_read: {e}")),
         }
@@ -489,7 +487,7 @@ fn step_read(reps: usize) {
         LIVE.store(0, Relaxed);
         PEAK.store(0, Relaxed);
         COUNTING.store(true, Relaxed);
-        let r = knotwork_io::step::read::read_step("plates.step", &text);
+        let r = knotwork_io::step::read_step("plates.step", &text);
         let peak = PEAK.load(Relaxed);
         drop(r);
         COUNTING.store(false, Relaxed);

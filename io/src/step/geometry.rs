@@ -69,6 +69,7 @@ impl<'a> StepGeometry<'a> {
             id: i.id,
             line: i.line,
             message: message.into(),
+            fault: crate::EntityFault::Malformed,
         }
     }
 
@@ -892,4 +893,155 @@ fn implicit_knots(kind: ImplicitKnots, n: usize, degree: usize) -> Result<Vec<f6
             k
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::StepGeometry;
+    use crate::step::part21::parse;
+
+    const OCCT: &str = include_str!("../../../tests/data/step/cut_box_cylinder.step");
+
+    fn wrap(data: &str) -> String {
+        format!("ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_SCHEMA(('CONFIG_CONTROL_DESIGN'));\nENDSEC;\nDATA;\n{data}\nENDSEC;\nEND-ISO-10303-21;\n")
+    }
+    use crate::step::part21::Param;
+    use knotwork::geometry::{CurveGeom, SurfaceGeom};
+
+    #[test]
+    fn the_occt_parts_geometry_maps() {
+        let x = parse("cut_box_cylinder.step", OCCT).unwrap();
+        let g = StepGeometry::new(&x, "cut_box_cylinder.step");
+        let (mut lines, mut circles, mut planes, mut cylinders, mut splines) = (0, 0, 0, 0, 0);
+        for i in &x.instances {
+            match i.records[0].0.as_str() {
+                "EDGE_CURVE" => {
+                    let Param::Ref(c) = i.records[0].1[3] else {
+                        panic!()
+                    };
+                    let curve = g.curve3(c, i).unwrap();
+                    match curve.geom {
+                        CurveGeom::Line(_) => {
+                            lines += 1;
+                            assert_eq!(curve.scale, 1.0);
+                        }
+                        CurveGeom::Ellipse(e) => {
+                            circles += 1;
+                            // the hole: radius 3 about the axis through (10, 10)
+                            assert_eq!(e.radii(), (3.0, 3.0));
+                            let o = e.frame().origin();
+                            assert!((o.x - 10.0).abs() < 1e-12 && (o.y - 10.0).abs() < 1e-12);
+                        }
+                        other => panic!("unexpected {other:?}"),
+                    }
+                }
+                "ADVANCED_FACE" => {
+                    let Param::Ref(s) = i.records[0].1[2] else {
+                        panic!()
+                    };
+                    match g.surface(s, i).unwrap() {
+                        SurfaceGeom::Plane(p) => {
+                            planes += 1;
+                            let f = p.frame;
+                            assert!(
+                                (f.z().length() - 1.0).abs() < 1e-15
+                                    && f.z().dot(f.x()).abs() < 1e-15
+                            );
+                        }
+                        SurfaceGeom::Cylinder(c) => {
+                            cylinders += 1;
+                            assert_eq!(c.radius(), 3.0);
+                        }
+                        other => panic!("unexpected {other:?}"),
+                    }
+                }
+                _ if i.record("RATIONAL_B_SPLINE_CURVE").is_some() => {
+                    // OCCT's pcurves of the hole on the planes: circles of radius 3 in uv
+                    let c = g.bspline2(i).unwrap();
+                    let (a, b) = c.domain();
+                    for k in 0..=16 {
+                        let p = c.point(a + (b - a) * k as f64 / 16.0).unwrap();
+                        let r = (p - knotwork::math::DVec2::new(10.0, 10.0)).length();
+                        assert!((r - 3.0).abs() < 1e-9, "{r}");
+                    }
+                    splines += 1;
+                }
+                _ => {}
+            }
+        }
+        assert_eq!((lines, circles, planes, cylinders), (13, 2, 6, 1));
+        assert_eq!(splines, 2);
+    }
+
+    #[test]
+    fn bad_geometry_names_the_instance_and_line() {
+        // (data, the instance to map, a surface?, what the error must say)
+        let cases = [
+            ("#1=CARTESIAN_POINT('',(0.,0.));\n#2=CIRCLE('',#3,1.);", 2, false, "#2: refers to #3"),
+            ("#1=DIRECTION('',(0.,0.,0.));\n#2=AXIS2_PLACEMENT_3D('',#3,#1,$);\n#3=CARTESIAN_POINT('',(0.,0.,0.));\n#4=PLANE('',#2);", 4, true, "#1: a direction of zero length"),
+            ("#1=SURFACE_CURVE('',#1,(),.PCURVE_S1.);", 1, false, "too deeply"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=B_SPLINE_CURVE_WITH_KNOTS('',99,(#1,#1),.UNSPECIFIED.,.F.,.F.,(2,2),(0.,1.),.UNSPECIFIED.);", 2, false, "degree 99"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=B_SPLINE_CURVE_WITH_KNOTS('',1,(#1,#1),.UNSPECIFIED.,.F.,.F.,(2,3),(0.,1.),.UNSPECIFIED.);", 2, false, "multiplicity 3"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=CIRCLE('',#1);", 2, false, "CIRCLE has 2 attributes"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=LINE('',#1,#1);", 2, false, "expected VECTOR"),
+            ("#1=CARTESIAN_POINT('',(0.,'x',0.));\n#3=LINE('',#1,#4);\n#4=VECTOR('',#5,1.);\n#5=DIRECTION('',(1.,0.,0.));", 3, false, "#1: a coordinate must be a number"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=LINE('',#1,#4);\n#4=VECTOR('',#5,-1.);\n#5=DIRECTION('',(1.,0.,0.));", 2, false, "magnitude must be positive"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=PLANE('',#1);", 2, true, "expected AXIS2_PLACEMENT_3D"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=CYLINDRICAL_SURFACE('',#3,-1.);\n#3=AXIS2_PLACEMENT_3D('',#1,$,$);", 2, true, "#2"),
+            ("#1=CARTESIAN_POINT('',(0.,0.,0.));\n#2=KLEIN_BOTTLE('',#1);", 2, true, "KLEIN_BOTTLE is not a supported surface"),
+        ];
+        for (data, id, surface, needle) in cases {
+            let text = wrap(data);
+            let x = parse("bad.stp", &text).unwrap();
+            let g = StepGeometry::new(&x, "bad.stp");
+            let me = x.get(id).unwrap();
+            let r = if surface {
+                g.surface(id, me).map(|_| ())
+            } else {
+                g.curve3(id, me).map(|_| ())
+            };
+            let e = r.unwrap_err().to_string();
+            assert!(e.contains(needle), "{needle}: {e}");
+            assert!(e.starts_with("bad.stp: line "), "{e}");
+        }
+    }
+
+    #[test]
+    fn analytic_and_spline_surfaces_map() {
+        use knotwork::math::DVec3;
+        let data = "#1=CARTESIAN_POINT('',(1.,2.,3.));\n#2=DIRECTION('',(0.,0.,2.));\n#3=DIRECTION('',(1.,0.,0.));\n\
+            #4=AXIS2_PLACEMENT_3D('',#1,#2,#3);\n#5=SPHERICAL_SURFACE('',#4,2.);\n#6=TOROIDAL_SURFACE('',#4,5.,1.);\n\
+            #7=CONICAL_SURFACE('',#4,3.,0.5);\n\
+            #10=CARTESIAN_POINT('',(0.,0.,0.));#11=CARTESIAN_POINT('',(0.,1.,0.));\n\
+            #12=CARTESIAN_POINT('',(1.,0.,0.));#13=CARTESIAN_POINT('',(1.,1.,1.));\n\
+            #14=(BOUNDED_SURFACE() B_SPLINE_SURFACE(1,1,((#10,#11),(#12,#13)),.UNSPECIFIED.,.F.,.F.,.F.)\n\
+              B_SPLINE_SURFACE_WITH_KNOTS((2,2),(2,2),(0.,1.),(0.,1.),.UNSPECIFIED.) GEOMETRIC_REPRESENTATION_ITEM()\n\
+              RATIONAL_B_SPLINE_SURFACE(((1.,1.),(1.,3.))) REPRESENTATION_ITEM('') SURFACE());\n\
+            #15=B_SPLINE_SURFACE_WITH_KNOTS('',1,1,((#10,#11),(#12,#13)),.UNSPECIFIED.,.F.,.F.,.F.,(2,2),(2,2),(0.,1.),(0.,1.),.UNSPECIFIED.);";
+        let x = parse("s.stp", wrap(data)).unwrap();
+        let g = StepGeometry::new(&x, "s.stp");
+        let at = |id: u64, u: f64, v: f64| {
+            g.surface(id, x.get(id).unwrap())
+                .unwrap()
+                .point(u, v)
+                .unwrap()
+        };
+        let o = DVec3::new(1.0, 2.0, 3.0);
+        assert!((at(5, 0.0, 0.0) - (o + DVec3::X * 2.0)).length() < 1e-14);
+        assert!((at(6, 0.0, 0.0) - (o + DVec3::X * 6.0)).length() < 1e-14);
+        // the cone: radius 3 at v = 0, growing by sin(0.5) per unit of v
+        assert!(
+            (at(7, 0.0, 1.0) - (o + DVec3::X * (3.0 + 0.5f64.sin()) + DVec3::Z * 0.5f64.cos()))
+                .length()
+                < 1e-14
+        );
+        // bilinear patch: the plain one passes (0.5, 0.5, 0.25); the weighted one is pulled
+        // towards the corner of weight 3: (1 + 3)/(1 + 1 + 1 + 3) of it at the middle
+        assert!((at(15, 0.5, 0.5) - DVec3::new(0.5, 0.5, 0.25)).length() < 1e-14);
+        let w = at(14, 0.5, 0.5);
+        assert!(
+            (w - DVec3::new(4.0 / 6.0, 4.0 / 6.0, 3.0 / 6.0)).length() < 1e-14,
+            "{w}"
+        );
+    }
 }

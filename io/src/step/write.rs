@@ -1392,3 +1392,50 @@ fn iso_curve(s: &SurfaceGeom, o: DVec2, d: DVec2) -> Option<Curve3> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reals_have_a_point_and_read_back_exactly() {
+        let mut out = String::new();
+        let mut buf = zmij_buffer();
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            100.0,
+            1e-7,
+            1.5e-300,
+            6.02e23,
+            std::f64::consts::PI,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ] {
+            out.clear();
+            push_real(&mut out, &mut buf, x);
+            assert!(out.contains('.'), "{out}");
+            assert!(!out.contains('e'), "{out}: exponents are written E");
+            let body = format!("#1=CARTESIAN_POINT('',({out},0.,0.));");
+            let text = format!(
+                "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_NAME('','',(''),(''),'','','');\nFILE_SCHEMA(('X'));\nENDSEC;\nDATA;\n{body}\nENDSEC;\nEND-ISO-10303-21;\n"
+            );
+            let x2 = crate::step::part21::parse("r.step", &text).unwrap();
+            let p = &x2.instances[0].records[0].1[1];
+            let crate::step::part21::Param::List(l) = p else {
+                panic!("{p:?}")
+            };
+            let crate::step::part21::Param::Real(r) = l[0] else {
+                panic!("{:?}", l[0])
+            };
+            assert_eq!(r.to_bits(), x.to_bits(), "{out}");
+        }
+    }
+
+    fn zmij_buffer() -> RealBuffer {
+        RealBuffer::new()
+    }
+}

@@ -251,7 +251,7 @@ fn occt_boolean_results_mesh_closed_within_the_tolerance() {
             env!("CARGO_MANIFEST_DIR")
         );
         let text = std::fs::read_to_string(path).unwrap();
-        let r = knotwork_io::step::read::read_step(name, text).unwrap();
+        let r = knotwork_io::step::read_step(name, text).unwrap();
         let m = &r.model;
         let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
         let area: f64 = faces.iter().map(|&f| mass::face_area(m, f).unwrap()).sum();

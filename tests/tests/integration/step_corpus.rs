@@ -17,8 +17,8 @@ use knotwork::topology::bbox;
 use knotwork::topology::check;
 use knotwork::topology::mass;
 use knotwork::topology::FaceId;
-use knotwork_io::step::read::{read_step, StepModel};
-use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
+use knotwork_io::step::{read_step, StepModel};
+use knotwork_io::step::{write_step, Bodies, WriteOptions};
 use knotwork_io::units::Units;
 use serde_json::Value;
 

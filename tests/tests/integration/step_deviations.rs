@@ -11,7 +11,7 @@ use knotwork::topology::bbox;
 use knotwork::topology::check;
 use knotwork::topology::mass;
 use knotwork::topology::FaceId;
-use knotwork_io::step::read::{read_step, StepModel};
+use knotwork_io::step::{read_step, StepModel};
 use knotwork_io::units::Units;
 use std::f64::consts::PI;
 
@@ -774,7 +774,7 @@ fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_file
     let widened = r
         .repairs
         .iter()
-        .find(|x| x.what == knotwork_io::step::read::EDGE_TOLERANCE_WIDENED)
+        .find(|x| x.what == knotwork_io::step::repair_kinds::EDGE_TOLERANCE_WIDENED)
         .expect("the widening is reported");
     assert_eq!(
         (widened.count, widened.entities.as_slice()),

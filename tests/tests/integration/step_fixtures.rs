@@ -6,7 +6,7 @@ use knotwork::topology::bbox;
 use knotwork::topology::check;
 use knotwork::topology::mass;
 use knotwork::topology::FaceId;
-use knotwork_io::step::read::read_step;
+use knotwork_io::step::read_step;
 use serde_json::Value;
 
 /// Parts whose edges knotwork counts otherwise than OCCT's reader, and why: the name and

@@ -7,8 +7,8 @@
 //! where it is on this machine.
 
 use knotwork::topology::check;
-use knotwork_io::step::read::read_step;
-use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
+use knotwork_io::step::read_step;
+use knotwork_io::step::{write_step, Bodies, WriteOptions};
 use proptest::prelude::*;
 
 fn inputs() -> Vec<(String, Vec<u8>)> {

@@ -4,7 +4,7 @@
 use knotwork::topology::check;
 use knotwork::topology::mass;
 use knotwork::topology::{FaceId, Model, SolidId};
-use knotwork_io::step::read::read_step;
+use knotwork_io::step::read_step;
 use std::f64::consts::PI;
 
 fn read(name: &str) -> Model {

@@ -15,8 +15,8 @@ use knotwork::topology::primitives;
 use knotwork::topology::sweeps;
 use knotwork::topology::{FaceId, Model};
 use knotwork_io::json::Units;
-use knotwork_io::step::read::{read_step, StepModel};
-use knotwork_io::step::write::{write_step, Bodies, WriteOptions};
+use knotwork_io::step::{read_step, StepModel};
+use knotwork_io::step::{write_step, Bodies, WriteOptions};
 
 fn new_model() -> Model {
     Model::new(Tolerance::new(1e-7).unwrap())
@@ -284,48 +284,6 @@ fn units_and_tolerance_are_written() {
 }
 
 #[test]
-fn reals_have_a_point_and_read_back_exactly() {
-    let mut out = String::new();
-    let mut buf = zmij_buffer();
-    for x in [
-        0.0,
-        -0.0,
-        1.0,
-        -2.5,
-        100.0,
-        1e-7,
-        1.5e-300,
-        6.02e23,
-        std::f64::consts::PI,
-        f64::MAX,
-        f64::MIN_POSITIVE,
-        5e-324,
-    ] {
-        out.clear();
-        knotwork_io::step::write::push_real(&mut out, &mut buf, x);
-        assert!(out.contains('.'), "{out}");
-        assert!(!out.contains('e'), "{out}: exponents are written E");
-        let body = format!("#1=CARTESIAN_POINT('',({out},0.,0.));");
-        let text = format!(
-            "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_NAME('','',(''),(''),'','','');\nFILE_SCHEMA(('X'));\nENDSEC;\nDATA;\n{body}\nENDSEC;\nEND-ISO-10303-21;\n"
-        );
-        let x2 = knotwork_io::step::part21::parse("r.step", &text).unwrap();
-        let p = &x2.instances[0].records[0].1[1];
-        let knotwork_io::step::part21::Param::List(l) = p else {
-            panic!("{p:?}")
-        };
-        let knotwork_io::step::part21::Param::Real(r) = l[0] else {
-            panic!("{:?}", l[0])
-        };
-        assert_eq!(r.to_bits(), x.to_bits(), "{out}");
-    }
-}
-
-fn zmij_buffer() -> knotwork_io::step::write::RealBuffer {
-    knotwork_io::step::write::RealBuffer::new()
-}
-
-#[test]
 fn writing_nothing_is_an_error() {
     let m = new_model();
     let e = write_step(&m, &Bodies::all(&m), &WriteOptions::default()).unwrap_err();
@@ -388,7 +346,7 @@ fn export_for_occt() {
             ..WriteOptions::default()
         };
         let path = dir.join(format!("{name}.step"));
-        knotwork_io::step::write::write_step_file(&path, m, &Bodies::all(m), &options).unwrap();
+        knotwork_io::step::write_step_file(&path, m, &Bodies::all(m), &options).unwrap();
         let solids = m.counts().solids;
         // in mm, as OCCT reads every file
         let k = units.mm();

@@ -14,7 +14,7 @@ use super::geometry::StepGeometry;
 use super::part21::{parse, Exchange, Instance, Param};
 use super::pcurves;
 use crate::json::Units;
-use crate::IoError;
+use crate::{EntityFault, IoError};
 use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::topology::check;
@@ -223,10 +223,9 @@ pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoErro
         first
     };
     let start = first.model.tolerance().get();
-    let failed = first.tolerance_failure.clone();
     let err = match first.read() {
         Ok(m) => return Ok(m),
-        Err(e) if failed.get() => e,
+        Err(e) if e.is_tolerance_failure() => e,
         Err(e) => return Err(e),
     };
     let mut tolerance = start;
@@ -234,10 +233,9 @@ pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoErro
         tolerance *= WIDEN_BY;
         let mut r = Reader::new(&x, path, Some(tolerance))?;
         r.fit_tolerance = Some(start);
-        let failed = r.tolerance_failure.clone();
         match r.read() {
             Ok(m) => return Ok(m),
-            Err(_) if failed.get() => continue,
+            Err(e) if e.is_tolerance_failure() => continue,
             Err(e) => return Err(e),
         }
     }
@@ -295,8 +293,6 @@ struct Reader<'a> {
     edges: HashMap<u64, ReadEdge>,
     unsupported: BTreeMap<String, usize>,
     file_uncertainty: f64,
-    /// Set when a kernel check failed on a distance (the tolerance may be too tight).
-    tolerance_failure: std::rc::Rc<std::cell::Cell<bool>>,
     /// What projected pcurves are fitted to, where the model's tolerance was widened
     /// (a few edges off their faces): the tolerance the reading started at.
     fit_tolerance: Option<f64>,
@@ -368,7 +364,6 @@ impl<'a> Reader<'a> {
             edges: HashMap::new(),
             unsupported: BTreeMap::new(),
             file_uncertainty,
-            tolerance_failure: Default::default(),
             fit_tolerance: None,
             repairs: Default::default(),
         })
@@ -420,22 +415,12 @@ impl<'a> Reader<'a> {
 
     fn kerr(&self, i: &Instance) -> impl Fn(knotwork::Error) -> IoError + '_ {
         let (id, line) = (i.id, i.line);
-        move |e| {
-            use knotwork::TrimError;
-            if matches!(
-                e,
-                knotwork::Error::EdgeMissesVertex { .. }
-                    | knotwork::Error::Trim(TrimError::PcurveMismatch { .. })
-                    | knotwork::Error::Trim(TrimError::LoopNotClosed { .. })
-            ) {
-                self.tolerance_failure.set(true);
-            }
-            IoError::Entity {
-                path: self.g.path.to_string(),
-                id,
-                line,
-                message: e.to_string(),
-            }
+        move |e| IoError::Entity {
+            path: self.g.path.to_string(),
+            id,
+            line,
+            message: e.to_string(),
+            fault: EntityFault::Refused(e),
         }
     }
 
@@ -973,8 +958,13 @@ impl<'a> Reader<'a> {
                     Ok((d, _)) => format!("the curve is {d:.3e} away from the surface"),
                 };
                 // an edge off its surface by more than the limit, most likely
-                self.tolerance_failure.set(true);
-                return Err(self.g.error(i, format!("no pcurve for the edge: {why}")));
+                return Err(IoError::Entity {
+                    path: self.g.path.to_string(),
+                    id: i.id,
+                    line: i.line,
+                    message: format!("no pcurve for the edge: {why}"),
+                    fault: EntityFault::OffFace,
+                });
             }
         };
         // on a closed B-spline surface, a pcurve along the seam has a twin a "period"
