@@ -182,7 +182,7 @@ impl<'a> Lexer<'a> {
         Ok(self.s.get(self.i).copied())
     }
 
-    fn expect(&mut self, c: u8) -> Result<(), IoError> {
+    fn require(&mut self, c: u8) -> Result<(), IoError> {
         match self.peek()? {
             Some(x) if x == c => {
                 self.i += 1;
@@ -422,9 +422,9 @@ impl<'a> Lexer<'a> {
             Some(c) if c == b'+' || c == b'-' || c.is_ascii_digit() => self.number(),
             Some(c) if c.is_ascii_alphabetic() => {
                 let name = self.keyword()?;
-                self.expect(b'(')?;
+                self.require(b'(')?;
                 let inner = self.param(depth + 1)?;
-                self.expect(b')')?;
+                self.require(b')')?;
                 Ok(Param::Typed(name, Box::new(inner)))
             }
             Some(c) => Err(self.error(format!("unexpected `{}` in a parameter list", c as char))),
@@ -467,7 +467,7 @@ impl<'a> Lexer<'a> {
     /// `NAME(params)`.
     fn record(&mut self) -> Result<(String, Vec<Param>), IoError> {
         let name = self.keyword()?;
-        self.expect(b'(')?;
+        self.require(b'(')?;
         Ok((name, self.list_rest(1)?))
     }
 }
@@ -499,29 +499,29 @@ pub fn parse(path: &str, text: impl AsRef<[u8]>) -> Result<Exchange, IoError> {
             "a STEP file starts with ISO-10303-21; this one with `{magic}`"
         )));
     }
-    lx.expect(b';')?;
+    lx.require(b';')?;
     if lx.keyword()? != "HEADER" {
         return Err(lx.error("expected the HEADER section"));
     }
-    lx.expect(b';')?;
+    lx.require(b';')?;
     let mut header = Vec::new();
     loop {
         let save = (lx.i, lx.line);
         let k = lx.keyword()?;
         if k == "ENDSEC" {
-            lx.expect(b';')?;
+            lx.require(b';')?;
             break;
         }
         (lx.i, lx.line) = save;
         header.push(lx.record()?);
-        lx.expect(b';')?;
+        lx.require(b';')?;
     }
     let mut instances: Vec<Instance> = Vec::new();
     loop {
         let k = lx.keyword()?;
         match k.as_str() {
             "END-ISO-10303-21" => {
-                lx.expect(b';')?;
+                lx.require(b';')?;
                 break;
             }
             "DATA" => {
@@ -530,7 +530,7 @@ pub fn parse(path: &str, text: impl AsRef<[u8]>) -> Result<Exchange, IoError> {
                     lx.i += 1;
                     lx.list_rest(1)?;
                 }
-                lx.expect(b';')?;
+                lx.require(b';')?;
                 data_section(&mut lx, &mut instances)?;
             }
             other => {
@@ -567,7 +567,7 @@ fn data_section(lx: &mut Lexer, out: &mut Vec<Instance>) -> Result<(), IoError> 
             Some(_) => {
                 let k = lx.keyword()?;
                 if k == "ENDSEC" {
-                    lx.expect(b';')?;
+                    lx.require(b';')?;
                     return Ok(());
                 }
                 return Err(lx.error(format!(
@@ -598,7 +598,7 @@ fn data_section(lx: &mut Lexer, out: &mut Vec<Instance>) -> Result<(), IoError> 
             },
             other => other,
         };
-        lx.expect(b'=').map_err(in_instance)?;
+        lx.require(b'=').map_err(in_instance)?;
         let records = if lx.peek()? == Some(b'(') {
             lx.i += 1;
             let mut rs = Vec::new();
@@ -618,7 +618,7 @@ fn data_section(lx: &mut Lexer, out: &mut Vec<Instance>) -> Result<(), IoError> 
         } else {
             vec![lx.record().map_err(in_instance)?]
         };
-        lx.expect(b';').map_err(in_instance)?;
+        lx.require(b';').map_err(in_instance)?;
         out.push(Instance { id, line, records });
     }
 }

@@ -71,32 +71,32 @@ impl Reader<'_> {
             let g = StepGeometry {
                 length: c.and_then(|c| c.length_mm).unwrap_or(1.0) / self.units.mm(),
                 angle_unit: c.map_or(1.0, |c| c.angle),
-                ..self.g
+                ..self.geometry
             };
             g.placement3(id, from)
         };
-        for i in &self.x.instances {
+        for i in &self.exchange.instances {
             if let (Some(rr), Some(t)) = (
                 i.record("REPRESENTATION_RELATIONSHIP"),
                 i.record("REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION"),
             ) {
                 if rr.len() != 4 || t.len() != 1 {
-                    return Err(self.g.error(
+                    return Err(self.geometry.error(
                         i,
                         "a representation relationship with the wrong number of attributes",
                     ));
                 }
                 let (rep_1, rep_2) = (
-                    self.g.reference(i, &rr[2], "rep_1")?,
-                    self.g.reference(i, &rr[3], "rep_2")?,
+                    self.geometry.reference(i, &rr[2], "rep_1")?,
+                    self.geometry.reference(i, &rr[3], "rep_2")?,
                 );
                 let ti = self
-                    .g
-                    .get(i, self.g.reference(i, &t[0], "the transformation")?)?;
-                let tp = self.g.simple(ti, "ITEM_DEFINED_TRANSFORMATION", 4)?;
+                    .geometry
+                    .get(i, self.geometry.reference(i, &t[0], "the transformation")?)?;
+                let tp = self.geometry.simple(ti, "ITEM_DEFINED_TRANSFORMATION", 4)?;
                 let (a, b) = (
-                    self.g.reference(ti, &tp[2], "transform_item_1")?,
-                    self.g.reference(ti, &tp[3], "transform_item_2")?,
+                    self.geometry.reference(ti, &tp[2], "transform_item_1")?,
+                    self.geometry.reference(ti, &tp[3], "transform_item_2")?,
                 );
                 // which is the assembly: the product structure says (the relating
                 // product of the usage the relationship is the shape of); without one,
@@ -126,23 +126,25 @@ impl Reader<'_> {
                 // two representations of one shape (a product's and its B-rep's): the
                 // second is wherever the first is placed
                 let (a, b) = (
-                    self.g.reference(i, &p[2], "rep_1")?,
-                    self.g.reference(i, &p[3], "rep_2")?,
+                    self.geometry.reference(i, &p[2], "rep_1")?,
+                    self.geometry.reference(i, &p[3], "rep_2")?,
                 );
                 if a != b {
                     up.push((b, a, Placement::IDENTITY));
                 }
             }
             if i.records[0].0 == "MAPPED_ITEM" && !i.is_complex() {
-                let p = self.g.simple(i, "MAPPED_ITEM", 3)?;
+                let p = self.geometry.simple(i, "MAPPED_ITEM", 3)?;
                 let map = self
-                    .g
-                    .get(i, self.g.reference(i, &p[1], "the mapping source")?)?;
-                let mp = self.g.simple(map, "REPRESENTATION_MAP", 2)?;
-                let mapped = self.g.reference(map, &mp[1], "the mapped representation")?;
-                let origin = self.g.reference(map, &mp[0], "the mapping origin")?;
+                    .geometry
+                    .get(i, self.geometry.reference(i, &p[1], "the mapping source")?)?;
+                let mp = self.geometry.simple(map, "REPRESENTATION_MAP", 2)?;
+                let mapped = self
+                    .geometry
+                    .reference(map, &mp[1], "the mapped representation")?;
+                let origin = self.geometry.reference(map, &mp[0], "the mapping origin")?;
                 let origin = placement(origin, map, mapped)?;
-                let target = self.g.reference(i, &p[2], "the mapping target")?;
+                let target = self.geometry.reference(i, &p[2], "the mapping target")?;
                 // the representation holding the mapped item is the parent
                 for (&rep, r) in reps {
                     if r.items.contains(&i.id) {
@@ -175,14 +177,17 @@ impl Reader<'_> {
             .collect();
         while let Some((rep, m, depth)) = stack.pop() {
             if depth > 32 || out.len() > 1_000_000 {
-                let i = self.x.get(rep).unwrap_or(&self.x.instances[0]);
-                return Err(self.g.error(
+                let i = self
+                    .exchange
+                    .get(rep)
+                    .unwrap_or(&self.exchange.instances[0]);
+                return Err(self.geometry.error(
                     i,
                     "an assembly nests too deeply (a cycle of representations?)",
                 ));
             }
             for &item in reps.get(&rep).map(|r| r.items.as_slice()).unwrap_or(&[]) {
-                if let Some(i) = self.x.get(item) {
+                if let Some(i) = self.exchange.get(item) {
                     if matches!(
                         i.records[0].0.as_str(),
                         "MANIFOLD_SOLID_BREP" | "BREP_WITH_VOIDS" | "SHELL_BASED_SURFACE_MODEL"
@@ -215,7 +220,7 @@ impl Reader<'_> {
     /// the representation of the assembly: the shape of the usage's relating product
     /// definition.
     fn assembly_of_relationships(&self) -> HashMap<u64, u64> {
-        let x = self.x;
+        let x = self.exchange;
         let refs = |i: &Instance, name: &str, k: usize| -> Option<u64> {
             match i.record(name)?.get(k)? {
                 Param::Ref(r) => Some(*r),

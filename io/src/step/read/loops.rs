@@ -120,7 +120,7 @@ impl Reader<'_> {
             .map(|((edge, reversed, cands), c)| {
                 let pcurve = c
                     .or_else(|| cands.into_iter().next())
-                    .ok_or_else(|| self.g.error(i, "an edge without a pcurve"))?;
+                    .ok_or_else(|| self.geometry.error(i, "an edge without a pcurve"))?;
                 Ok(Coedge {
                     edge,
                     reversed,
@@ -273,7 +273,7 @@ impl Reader<'_> {
         }
         let combinations = 3usize.checked_pow(shifted as u32).unwrap_or(usize::MAX);
         if combinations > MAX_POLE_COMBINATIONS {
-            return Err(self.g.error(
+            return Err(self.geometry.error(
                 i,
                 format!("a loop through a pole {shifted} times: too many ways round to try"),
             ));
@@ -383,7 +383,7 @@ impl Reader<'_> {
         }
         let ((ka, axis, ga), (kb, axis_b, gb)) = (wrapping[0], wrapping[1]);
         if axis != axis_b || ga.signum() == gb.signum() {
-            return Err(self.g.error(
+            return Err(self.geometry.error(
                 i,
                 "two loops wrap round the surface in the same sense: not the two sides of a band",
             ));
@@ -564,7 +564,7 @@ impl Reader<'_> {
             let spans: Vec<(f64, f64)> =
                 boxes.iter().map(|(lo, hi)| (lo[axis], hi[axis])).collect();
             start[axis] = clear_of(&spans, p).ok_or_else(|| {
-                self.g.error(
+                self.geometry.error(
                     i,
                     "the holes of a face on a closed surface leave no room for its seam",
                 )

@@ -278,8 +278,8 @@ fn points_extent(x: &Exchange) -> f64 {
 }
 
 struct Reader<'a> {
-    g: StepGeometry<'a>,
-    x: &'a Exchange,
+    geometry: StepGeometry<'a>,
+    exchange: &'a Exchange,
     model: Model,
     units: Units,
     /// Every representation context's units, by id.
@@ -353,8 +353,8 @@ impl<'a> Reader<'a> {
             }
         })?);
         Ok(Reader {
-            g,
-            x,
+            geometry: g,
+            exchange: x,
             model,
             units,
             contexts,
@@ -382,7 +382,7 @@ impl<'a> Reader<'a> {
     /// The parser's departures and the reader's repairs, for [`StepModel::repairs`].
     fn repair_list(&self) -> Vec<Repair> {
         let mut out: Vec<Repair> = self
-            .x
+            .exchange
             .deviations
             .iter()
             .map(|d| Repair {
@@ -409,14 +409,14 @@ impl<'a> Reader<'a> {
             length_mm: None,
             angle: 1.0,
         });
-        self.g.length = c.length_mm.unwrap_or(1.0) / self.units.mm();
-        self.g.angle_unit = c.angle;
+        self.geometry.length = c.length_mm.unwrap_or(1.0) / self.units.mm();
+        self.geometry.angle_unit = c.angle;
     }
 
     fn kerr(&self, i: &Instance) -> impl Fn(knotwork::Error) -> IoError + '_ {
         let (id, line) = (i.id, i.line);
         move |e| IoError::Entity {
-            path: self.g.path.to_string(),
+            path: self.geometry.path.to_string(),
             id,
             line,
             message: e.to_string(),
@@ -425,7 +425,7 @@ impl<'a> Reader<'a> {
     }
 
     fn read(mut self) -> Result<StepModel, IoError> {
-        for i in &self.x.instances {
+        for i in &self.exchange.instances {
             for (name, _) in &i.records {
                 if !KNOWN.contains(&name.as_str()) {
                     *self.unsupported.entry(name.clone()).or_default() += 1;
@@ -434,18 +434,18 @@ impl<'a> Reader<'a> {
         }
         // every body once, where its own representation puts it; bodies by instance id
         let mut bodies: BTreeMap<u64, Body> = BTreeMap::new();
-        for i in &self.x.instances {
+        for i in &self.exchange.instances {
             if BODIES.contains(&i.records[0].0.as_str()) {
                 let c = self.body_context.get(&i.id).map(|(_, c)| *c);
                 self.enter_context(c);
-                if self.g.length != 1.0 {
+                if self.geometry.length != 1.0 {
                     self.repaired(LENGTHS_SCALED, i.id);
                 }
             }
             match i.records[0].0.as_str() {
                 "MANIFOLD_SOLID_BREP" if !i.is_complex() => {
-                    let p = self.g.simple(i, "MANIFOLD_SOLID_BREP", 2)?;
-                    let shell = self.g.reference(i, &p[1], "the outer shell")?;
+                    let p = self.geometry.simple(i, "MANIFOLD_SOLID_BREP", 2)?;
+                    let shell = self.geometry.reference(i, &p[1], "the outer shell")?;
                     let (faces, si) = self.shell_faces(shell, i, 0)?;
                     // a closed shell of several bodies that share no edge: one solid each
                     let parts = components::connected_faces(&self.model, &faces, |_| true)
@@ -461,20 +461,20 @@ impl<'a> Reader<'a> {
                     bodies.insert(i.id, Body::Solids(solids));
                 }
                 "BREP_WITH_VOIDS" if !i.is_complex() => {
-                    let p = self.g.simple(i, "BREP_WITH_VOIDS", 3)?;
+                    let p = self.geometry.simple(i, "BREP_WITH_VOIDS", 3)?;
                     let mut list =
-                        vec![self.shell(self.g.reference(i, &p[1], "the outer shell")?, i)?];
-                    for v in self.g.list(i, &p[2], "the voids")? {
-                        list.push(self.shell(self.g.reference(i, v, "a void")?, i)?);
+                        vec![self.shell(self.geometry.reference(i, &p[1], "the outer shell")?, i)?];
+                    for v in self.geometry.list(i, &p[2], "the voids")? {
+                        list.push(self.shell(self.geometry.reference(i, v, "a void")?, i)?);
                     }
                     let s = self.model.add_solid(list).map_err(self.kerr(i))?;
                     bodies.insert(i.id, Body::Solids(vec![s]));
                 }
                 "SHELL_BASED_SURFACE_MODEL" if !i.is_complex() => {
-                    let p = self.g.simple(i, "SHELL_BASED_SURFACE_MODEL", 2)?;
+                    let p = self.geometry.simple(i, "SHELL_BASED_SURFACE_MODEL", 2)?;
                     let mut list = Vec::new();
-                    for s in self.g.list(i, &p[1], "the shells")? {
-                        let sh = self.shell(self.g.reference(i, s, "a shell")?, i)?;
+                    for s in self.geometry.list(i, &p[1], "the shells")? {
+                        let sh = self.shell(self.geometry.reference(i, s, "a shell")?, i)?;
                         // kept a shell, as the file says, but a closed one is worth a word
                         if check::check_closed_shell(&self.model, sh)
                             .map_err(self.kerr(i))?
@@ -524,10 +524,10 @@ impl<'a> Reader<'a> {
         }
         for (body, m) in placements {
             let Some(b) = bodies.get(&body) else { continue };
-            let i = self
-                .x
-                .get(body)
-                .ok_or_else(|| self.g.error(&self.x.instances[0], "a body vanished"))?;
+            let i = self.exchange.get(body).ok_or_else(|| {
+                self.geometry
+                    .error(&self.exchange.instances[0], "a body vanished")
+            })?;
             match b {
                 Body::Solids(l) => {
                     for &s in l {
@@ -570,22 +570,25 @@ impl<'a> Reader<'a> {
         from: &Instance,
         depth: usize,
     ) -> Result<(Vec<FaceId>, &'a Instance), IoError> {
-        let i = self.g.get(from, id)?;
+        let i = self.geometry.get(from, id)?;
         let name = i.records[0].0.as_str();
         match name {
             "CLOSED_SHELL" | "OPEN_SHELL" => {
-                let p = self.g.simple(i, name, 2)?;
+                let p = self.geometry.simple(i, name, 2)?;
                 let mut faces = Vec::new();
-                for f in self.g.list(i, &p[1], "the faces")? {
-                    faces.push(self.face(self.g.reference(i, f, "a face")?, i)?);
+                for f in self.geometry.list(i, &p[1], "the faces")? {
+                    faces.push(self.face(self.geometry.reference(i, f, "a face")?, i)?);
                 }
                 Ok((faces, i))
             }
             "ORIENTED_CLOSED_SHELL" if depth < 4 => {
-                let p = self.g.simple(i, name, 4)?;
+                let p = self.geometry.simple(i, name, 4)?;
                 let forward = matches!(&p[3], Param::Enum(e) if e == "T");
-                let (faces, _) =
-                    self.shell_faces(self.g.reference(i, &p[2], "the shell")?, i, depth + 1)?;
+                let (faces, _) = self.shell_faces(
+                    self.geometry.reference(i, &p[2], "the shell")?,
+                    i,
+                    depth + 1,
+                )?;
                 if !forward {
                     for &f in &faces {
                         let r = self.model.face(f).map_err(self.kerr(i))?.reversed;
@@ -594,7 +597,9 @@ impl<'a> Reader<'a> {
                 }
                 Ok((faces, i))
             }
-            other => Err(self.g.error(i, format!("expected a shell, found {other}"))),
+            other => Err(self
+                .geometry
+                .error(i, format!("expected a shell, found {other}"))),
         }
     }
 
@@ -602,9 +607,11 @@ impl<'a> Reader<'a> {
         if let Some(&v) = self.vertices.get(&id) {
             return Ok(v);
         }
-        let i = self.g.get(from, id)?;
-        let p = self.g.simple(i, "VERTEX_POINT", 2)?;
-        let point = self.g.point3(self.g.reference(i, &p[1], "the point")?, i)?;
+        let i = self.geometry.get(from, id)?;
+        let p = self.geometry.simple(i, "VERTEX_POINT", 2)?;
+        let point = self
+            .geometry
+            .point3(self.geometry.reference(i, &p[1], "the point")?, i)?;
         let v = self.model.add_vertex(point).map_err(self.kerr(i))?;
         self.vertices.insert(id, v);
         Ok(v)
@@ -639,7 +646,9 @@ impl<'a> Reader<'a> {
                 }
             }
             CurveGeom::OnSurface(_) => {
-                return Err(self.g.error(i, "a curve on a surface as an edge's curve"))
+                return Err(self
+                    .geometry
+                    .error(i, "a curve on a surface as an edge's curve"))
             }
         })
     }
@@ -648,22 +657,22 @@ impl<'a> Reader<'a> {
         if let Some(e) = self.edges.get(&id) {
             return Ok(*e);
         }
-        let i = self.g.get(from, id)?;
-        let p = self.g.simple(i, "EDGE_CURVE", 5)?;
+        let i = self.geometry.get(from, id)?;
+        let p = self.geometry.simple(i, "EDGE_CURVE", 5)?;
         let (f1, f2) = (
-            self.g.reference(i, &p[1], "the start vertex")?,
-            self.g.reference(i, &p[2], "the end vertex")?,
+            self.geometry.reference(i, &p[1], "the start vertex")?,
+            self.geometry.reference(i, &p[2], "the end vertex")?,
         );
         let v1 = self.vertex(f1, i)?;
         let v2 = self.vertex(f2, i)?;
-        let curve_entity = self.g.reference(i, &p[3], "the curve")?;
-        if let Some(conic) = self.g.unbounded_conic(curve_entity, i)? {
+        let curve_entity = self.geometry.reference(i, &p[3], "the curve")?;
+        if let Some(conic) = self.geometry.unbounded_conic(curve_entity, i)? {
             return self.conic_edge(id, i, &conic, (f1, f2), (v1, v2), &p[4], curve_entity);
         }
-        let curve = self.g.curve3(curve_entity, i)?;
+        let curve = self.geometry.curve3(curve_entity, i)?;
         let same = match &p[4] {
             Param::Enum(e) => e == "T",
-            _ => return Err(self.g.error(i, "same_sense must be .T. or .F.")),
+            _ => return Err(self.geometry.error(i, "same_sense must be .T. or .F.")),
         };
         let (p1, p2) = (
             self.model.vertex(v1).map_err(self.kerr(i))?.point,
@@ -709,7 +718,7 @@ impl<'a> Reader<'a> {
             g => (g, (t1, t2), curve.scale),
         };
         if t2 <= t1 {
-            return Err(self.g.error(
+            return Err(self.geometry.error(
                 i,
                 "the edge's vertices are in the wrong order along its curve",
             ));
@@ -743,11 +752,11 @@ impl<'a> Reader<'a> {
     ) -> Result<ReadEdge, IoError> {
         let same = match sense {
             Param::Enum(e) => e == "T",
-            _ => return Err(self.g.error(i, "same_sense must be .T. or .F.")),
+            _ => return Err(self.geometry.error(i, "same_sense must be .T. or .F.")),
         };
         if f1 == f2 {
             return Err(self
-                .g
+                .geometry
                 .error(i, "an edge on an open conic from a vertex to itself"));
         }
         let (p1, p2) = (
@@ -761,7 +770,7 @@ impl<'a> Reader<'a> {
             std::mem::swap(&mut start, &mut end);
         }
         if t2 <= t1 {
-            return Err(self.g.error(
+            return Err(self.geometry.error(
                 i,
                 "the edge's vertices are in the wrong order along its curve",
             ));
@@ -799,17 +808,17 @@ impl<'a> Reader<'a> {
         if !e.scale.is_finite() {
             return Ok(Vec::new());
         }
-        let sc = self.g.get(i, e.curve_entity)?;
+        let sc = self.geometry.get(i, e.curve_entity)?;
         let name = sc.records[0].0.as_str();
         if !matches!(name, "SURFACE_CURVE" | "SEAM_CURVE") || sc.is_complex() {
             return Ok(Vec::new());
         }
-        let p = self.g.simple(sc, name, 4)?;
+        let p = self.geometry.simple(sc, name, 4)?;
         let edge = self.model.edge(e.edge).map_err(self.kerr(i))?;
         let curve = self.model.curve(edge.curve).map_err(self.kerr(i))?;
         let range = edge.range;
         let scale = e.scale;
-        let au = self.g.angle_unit;
+        let au = self.geometry.angle_unit;
         let (su, sv) = match surface {
             SurfaceGeom::Plane(_) | SurfaceGeom::Nurbs(_) => (1.0, 1.0),
             SurfaceGeom::Cylinder(_) => (au, 1.0),
@@ -818,26 +827,31 @@ impl<'a> Reader<'a> {
         };
         let map = |q: DVec2| DVec2::new(q.x * su, q.y * sv);
         let mut out = Vec::new();
-        for g in self.g.list(sc, &p[2], "the associated geometry")? {
-            let pi = self.g.get(sc, self.g.reference(sc, g, "a pcurve")?)?;
+        for g in self.geometry.list(sc, &p[2], "the associated geometry")? {
+            let pi = self
+                .geometry
+                .get(sc, self.geometry.reference(sc, g, "a pcurve")?)?;
             if pi.records[0].0 != "PCURVE" || pi.is_complex() {
                 continue;
             }
-            let pp = self.g.simple(pi, "PCURVE", 3)?;
-            if self.g.reference(pi, &pp[1], "the basis surface")? != surface_id {
+            let pp = self.geometry.simple(pi, "PCURVE", 3)?;
+            if self.geometry.reference(pi, &pp[1], "the basis surface")? != surface_id {
                 continue;
             }
-            let rep = self
-                .g
-                .get(pi, self.g.reference(pi, &pp[2], "the representation")?)?;
-            let rp = self.g.simple(rep, "DEFINITIONAL_REPRESENTATION", 3)?;
-            let Some(first) = self.g.list(rep, &rp[1], "the items")?.first() else {
+            let rep = self.geometry.get(
+                pi,
+                self.geometry.reference(pi, &pp[2], "the representation")?,
+            )?;
+            let rp = self
+                .geometry
+                .simple(rep, "DEFINITIONAL_REPRESENTATION", 3)?;
+            let Some(first) = self.geometry.list(rep, &rp[1], "the items")?.first() else {
                 continue;
             };
             // the file's parameter is t / scale
             let step_domain = (range.0 / scale, range.1 / scale);
-            let Some(c2) = self.g.curve2(
-                self.g.reference(rep, first, "a 2D curve")?,
+            let Some(c2) = self.geometry.curve2(
+                self.geometry.reference(rep, first, "a 2D curve")?,
                 rep,
                 step_domain,
             )?
@@ -959,7 +973,7 @@ impl<'a> Reader<'a> {
                 };
                 // an edge off its surface by more than the limit, most likely
                 return Err(IoError::Entity {
-                    path: self.g.path.to_string(),
+                    path: self.geometry.path.to_string(),
                     id: i.id,
                     line: i.line,
                     message: format!("no pcurve for the edge: {why}"),
@@ -998,20 +1012,24 @@ impl<'a> Reader<'a> {
     /// Points along every edge of a face's bounds (which reads the edges).
     fn bound_points(&mut self, bounds: &Param, i: &'a Instance) -> Result<Vec<DVec3>, IoError> {
         let mut out = Vec::new();
-        for b in self.g.list(i, bounds, "the bounds")? {
-            let bi = self.g.get(i, self.g.reference(i, b, "a bound")?)?;
-            let bp = self.g.simple(bi, bi.records[0].0.as_str(), 3)?;
-            let li = self.g.get(bi, self.g.reference(bi, &bp[1], "the loop")?)?;
+        for b in self.geometry.list(i, bounds, "the bounds")? {
+            let bi = self
+                .geometry
+                .get(i, self.geometry.reference(i, b, "a bound")?)?;
+            let bp = self.geometry.simple(bi, bi.records[0].0.as_str(), 3)?;
+            let li = self
+                .geometry
+                .get(bi, self.geometry.reference(bi, &bp[1], "the loop")?)?;
             if li.records[0].0 != "EDGE_LOOP" {
                 continue;
             }
-            let lp = self.g.simple(li, "EDGE_LOOP", 2)?;
-            for oe in self.g.list(li, &lp[1], "the edges")? {
+            let lp = self.geometry.simple(li, "EDGE_LOOP", 2)?;
+            for oe in self.geometry.list(li, &lp[1], "the edges")? {
                 let oi = self
-                    .g
-                    .get(li, self.g.reference(li, oe, "an oriented edge")?)?;
-                let op = self.g.simple(oi, "ORIENTED_EDGE", 5)?;
-                let e = self.edge(self.g.reference(oi, &op[3], "the edge")?, oi)?;
+                    .geometry
+                    .get(li, self.geometry.reference(li, oe, "an oriented edge")?)?;
+                let op = self.geometry.simple(oi, "ORIENTED_EDGE", 5)?;
+                let e = self.edge(self.geometry.reference(oi, &op[3], "the edge")?, oi)?;
                 let edge = self.model.edge(e.edge).map_err(self.kerr(oi))?;
                 let c = self.model.curve(edge.curve).map_err(self.kerr(oi))?;
                 for k in 0..=16 {
@@ -1024,36 +1042,42 @@ impl<'a> Reader<'a> {
     }
 
     fn face(&mut self, id: u64, from: &Instance) -> Result<FaceId, IoError> {
-        let i = self.g.get(from, id)?;
+        let i = self.geometry.get(from, id)?;
         let kind = i.records[0].0.as_str();
         if kind != "ADVANCED_FACE" && kind != "FACE_SURFACE" {
-            return Err(self.g.error(i, format!("expected a face, found {kind}")));
+            return Err(self
+                .geometry
+                .error(i, format!("expected a face, found {kind}")));
         }
-        let p = self.g.simple(i, kind, 4)?;
-        let surface_id = self.g.reference(i, &p[2], "the surface")?;
-        let (surface, file_params) = if self.g.is_swept(surface_id, i)? {
+        let p = self.geometry.simple(i, kind, 4)?;
+        let surface_id = self.geometry.reference(i, &p[2], "the surface")?;
+        let (surface, file_params) = if self.geometry.is_swept(surface_id, i)? {
             let points = self.bound_points(&p[1], i)?;
-            self.g.swept_surface(surface_id, i, &points)?
+            self.geometry.swept_surface(surface_id, i, &points)?
         } else {
-            (self.g.surface(surface_id, i)?, true)
+            (self.geometry.surface(surface_id, i)?, true)
         };
         // pcurves are looked up by their surface's entity; none fit a re-parametrized one
         let pcurve_surface = if file_params { surface_id } else { 0 };
         let same = matches!(&p[3], Param::Enum(e) if e == "T");
         let periods = surface.periods();
-        let bounds = self.g.list(i, &p[1], "the bounds")?;
+        let bounds = self.geometry.list(i, &p[1], "the bounds")?;
         let mut loops: Vec<(bool, Vec<Coedge>)> = Vec::new();
         for b in bounds {
-            let bi = self.g.get(i, self.g.reference(i, b, "a bound")?)?;
+            let bi = self
+                .geometry
+                .get(i, self.geometry.reference(i, b, "a bound")?)?;
             let kind = bi.records[0].0.as_str();
             if kind != "FACE_BOUND" && kind != "FACE_OUTER_BOUND" {
                 return Err(self
-                    .g
+                    .geometry
                     .error(bi, format!("expected a face bound, found {kind}")));
             }
-            let bp = self.g.simple(bi, kind, 3)?;
+            let bp = self.geometry.simple(bi, kind, 3)?;
             let bound_forward = matches!(&bp[2], Param::Enum(e) if e == "T");
-            let li = self.g.get(bi, self.g.reference(bi, &bp[1], "the loop")?)?;
+            let li = self
+                .geometry
+                .get(bi, self.geometry.reference(bi, &bp[1], "the loop")?)?;
             if li.records[0].0 == "VERTEX_LOOP" && bounds.len() > 1 {
                 // a point beside other bounds (OCCT marks a pole of a sphere less a cap
                 // so): it bounds nothing, the other loops bound the face
@@ -1063,7 +1087,7 @@ impl<'a> Reader<'a> {
             if li.records[0].0 == "VERTEX_LOOP" {
                 // a closed surface bounded by a point: all of a sphere
                 if !matches!(surface, SurfaceGeom::Sphere(_)) {
-                    return Err(self.g.error(
+                    return Err(self.geometry.error(
                         li,
                         "a vertex loop bounds only a whole sphere here (one bound on a sphere)",
                     ));
@@ -1079,15 +1103,15 @@ impl<'a> Reader<'a> {
                     .map_err(self.kerr(i))?;
                 return Ok(f);
             }
-            let lp = self.g.simple(li, "EDGE_LOOP", 2)?;
+            let lp = self.geometry.simple(li, "EDGE_LOOP", 2)?;
             let mut uses = Vec::new();
-            for oe in self.g.list(li, &lp[1], "the edges")? {
+            for oe in self.geometry.list(li, &lp[1], "the edges")? {
                 let oi = self
-                    .g
-                    .get(li, self.g.reference(li, oe, "an oriented edge")?)?;
-                let op = self.g.simple(oi, "ORIENTED_EDGE", 5)?;
+                    .geometry
+                    .get(li, self.geometry.reference(li, oe, "an oriented edge")?)?;
+                let op = self.geometry.simple(oi, "ORIENTED_EDGE", 5)?;
                 let forward = matches!(&op[4], Param::Enum(e) if e == "T");
-                let id = self.g.reference(oi, &op[3], "the edge")?;
+                let id = self.geometry.reference(oi, &op[3], "the edge")?;
                 let e = self.edge(id, oi)?;
                 let (cands, off) = self.pcurves(&e, pcurve_surface, &surface, oi)?;
                 if let Some(distance) = off {
@@ -1138,7 +1162,7 @@ impl<'a> Reader<'a> {
             loops.push((kind == "FACE_OUTER_BOUND", coedges));
         }
         if loops.is_empty() {
-            return Err(self.g.error(i, "a face without bounds"));
+            return Err(self.geometry.error(i, "a face without bounds"));
         }
         if periods != (None, None) && self.join_wrapping_loops(&mut loops, &surface, i)? {
             // the joined loop is the outer one
@@ -1198,7 +1222,7 @@ impl<'a> Reader<'a> {
                 ids.push(lid);
             }
         }
-        let outer_id = outer_id.ok_or_else(|| self.g.error(i, "no outer loop"))?;
+        let outer_id = outer_id.ok_or_else(|| self.geometry.error(i, "no outer loop"))?;
         self.model
             .add_face(sid, outer_id, ids, !same)
             .map_err(self.kerr(i))
