@@ -8,6 +8,8 @@
 //! - [`units`]: the length units a model's numbers are in.
 //! - [`atomic`]: writing a file so that readers never see a half-written one.
 
+#![warn(missing_docs)]
+
 pub mod atomic;
 pub mod bpt;
 mod error;

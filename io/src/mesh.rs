@@ -19,9 +19,13 @@ use std::path::Path;
 /// A mesh file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MeshFormat {
+    /// Binary STL.
     Stl,
+    /// Wavefront OBJ with normals.
     Obj,
+    /// Binary little-endian PLY with normals.
     Ply,
+    /// Binary glTF 2.0.
     Glb,
 }
 

@@ -9,13 +9,19 @@ use serde::{Deserialize, Serialize};
 pub enum Units {
     /// Micrometre.
     Um,
+    /// Millimetre.
     Mm,
+    /// Centimetre.
     Cm,
+    /// Decimetre.
     Dm,
+    /// Metre.
     M,
+    /// Kilometre.
     Km,
     /// A thousandth of an inch.
     Mil,
+    /// The international inch, 25.4 mm.
     Inch,
     /// The international foot, 12 inches.
     Ft,
@@ -24,6 +30,7 @@ pub enum Units {
 }
 
 impl Units {
+    /// Every unit, smallest first.
     pub const ALL: [Units; 10] = [
         Units::Um,
         Units::Mm,

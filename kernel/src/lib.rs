@@ -17,6 +17,8 @@
 //!
 //! The kernel does no I/O.
 
+#![warn(missing_docs)]
+
 pub mod construct;
 pub mod error;
 pub mod geometry;

@@ -8,33 +8,47 @@ use std::path::Path;
 
 /// The serde form of a geometry document, field for field as in `docs/format.md`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(tag = "type", rename_all = "snake_case")]
 pub enum GeometryDoc {
-    /// A NURBS curve; 2D control points make a curve in the plane (a trim curve).
-    NurbsCurve {
-        degree: usize,
-        knots: Vec<f64>,
-        control_points: Vec<Vec<f64>>,
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        weights: Option<Vec<f64>>,
-    },
-    /// A NURBS surface; `control_points[i][j]` has u index i and v index j.
-    NurbsSurface {
-        degree_u: usize,
-        degree_v: usize,
-        knots_u: Vec<f64>,
-        knots_v: Vec<f64>,
-        control_points: Vec<Vec<Vec<f64>>>,
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        weights: Option<Vec<Vec<f64>>>,
-    },
+    /// A NURBS curve.
+    NurbsCurve(NurbsCurveDoc),
+    /// A NURBS surface.
+    NurbsSurface(NurbsSurfaceDoc),
+}
+
+/// A NURBS curve's document; 2D control points make a curve in the plane (a trim curve).
+/// Geometry, model curves and pcurves all use this one form.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NurbsCurveDoc {
+    pub degree: usize,
+    pub knots: Vec<f64>,
+    pub control_points: Vec<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<f64>>,
+}
+
+/// A NURBS surface's document; `control_points[i][j]` has u index i and v index j.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NurbsSurfaceDoc {
+    pub degree_u: usize,
+    pub degree_v: usize,
+    pub knots_u: Vec<f64>,
+    pub knots_v: Vec<f64>,
+    pub control_points: Vec<Vec<Vec<f64>>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weights: Option<Vec<Vec<f64>>>,
 }
 
 /// A validated geometry read from a document.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Geometry {
+    /// A 2D NURBS curve (a pcurve, a profile in a plane).
     Curve2(NurbsCurve2),
+    /// A 3D NURBS curve.
     Curve3(NurbsCurve3),
+    /// A NURBS surface.
     Surface(NurbsSurface3),
 }
 
@@ -73,130 +87,158 @@ impl GeometryDoc {
     /// used in messages.
     pub fn to_geometry(&self, path: &str) -> Result<Geometry, IoError> {
         match self {
-            GeometryDoc::NurbsCurve {
-                degree,
-                knots,
-                control_points,
-                weights,
-            } => {
-                let dim = control_points.first().map_or(3, |p| p.len());
-                for (i, p) in control_points.iter().enumerate() {
-                    if p.len() != dim || !(dim == 2 || dim == 3) {
-                        return Err(shape(
-                            path,
-                            format!("control_points[{i}]"),
-                            format!(
-                                "has {} coordinates; every point needs 2 or 3, all the same",
-                                p.len()
-                            ),
-                        ));
-                    }
-                }
-                let wrap = |e: knotwork::Error| {
-                    let f = curve_field(&e);
-                    field_err(path, f)(e)
-                };
-                if dim == 2 {
-                    let pts = control_points
-                        .iter()
-                        .map(|p| DVec2::new(p[0], p[1]))
-                        .collect();
-                    NurbsCurve2::new(*degree, knots.clone(), pts, weights.clone())
-                        .map(Geometry::Curve2)
-                        .map_err(wrap)
-                } else {
-                    let pts = control_points
-                        .iter()
-                        .map(|p| DVec3::new(p[0], p[1], p[2]))
-                        .collect();
-                    NurbsCurve3::new(*degree, knots.clone(), pts, weights.clone())
-                        .map(Geometry::Curve3)
-                        .map_err(wrap)
-                }
-            }
-            GeometryDoc::NurbsSurface {
-                degree_u,
-                degree_v,
-                knots_u,
-                knots_v,
-                control_points,
-                weights,
-            } => {
-                let mut net = Vec::with_capacity(control_points.len());
-                for (i, row) in control_points.iter().enumerate() {
-                    let mut r = Vec::with_capacity(row.len());
-                    for (j, p) in row.iter().enumerate() {
-                        if p.len() != 3 {
-                            return Err(shape(
-                                path,
-                                format!("control_points[{i}][{j}]"),
-                                format!("has {} coordinates, expected 3", p.len()),
-                            ));
-                        }
-                        r.push(DVec3::new(p[0], p[1], p[2]));
-                    }
-                    net.push(r);
-                }
-                NurbsSurface3::from_net(
-                    *degree_u,
-                    *degree_v,
-                    knots_u.clone(),
-                    knots_v.clone(),
-                    &net,
-                    weights.as_deref(),
-                )
-                .map(Geometry::Surface)
-                .map_err(|e| {
-                    let f = surface_field(&e);
-                    field_err(path, &f)(e)
-                })
-            }
+            GeometryDoc::NurbsCurve(c) => c.to_geometry(path),
+            GeometryDoc::NurbsSurface(s) => s.to_geometry(path).map(Geometry::Surface),
         }
     }
 
     /// The document form of kernel geometry (weights omitted when all are 1).
     pub fn from_geometry(g: &Geometry) -> GeometryDoc {
         match g {
-            Geometry::Curve2(c) => GeometryDoc::NurbsCurve {
-                degree: c.degree(),
-                knots: c.knots().as_slice().to_vec(),
-                control_points: c.control_points().iter().map(|p| vec![p.x, p.y]).collect(),
-                weights: c.is_rational().then(|| c.weights()),
-            },
-            Geometry::Curve3(c) => GeometryDoc::NurbsCurve {
-                degree: c.degree(),
-                knots: c.knots().as_slice().to_vec(),
-                control_points: c
-                    .control_points()
-                    .iter()
-                    .map(|p| vec![p.x, p.y, p.z])
-                    .collect(),
-                weights: c.is_rational().then(|| c.weights()),
-            },
-            Geometry::Surface(s) => {
-                let (nu, nv) = (s.count_u(), s.count_v());
-                GeometryDoc::NurbsSurface {
-                    degree_u: s.degree_u(),
-                    degree_v: s.degree_v(),
-                    knots_u: s.knots_u().as_slice().to_vec(),
-                    knots_v: s.knots_v().as_slice().to_vec(),
-                    control_points: (0..nu)
-                        .map(|i| {
-                            (0..nv)
-                                .map(|j| {
-                                    let p = s.control_point(i, j);
-                                    vec![p.x, p.y, p.z]
-                                })
-                                .collect()
-                        })
-                        .collect(),
-                    weights: s.is_rational().then(|| {
-                        (0..nu)
-                            .map(|i| (0..nv).map(|j| s.weight(i, j)).collect())
-                            .collect()
-                    }),
+            Geometry::Curve2(c) => GeometryDoc::NurbsCurve(NurbsCurveDoc::from_curve2(c)),
+            Geometry::Curve3(c) => GeometryDoc::NurbsCurve(NurbsCurveDoc::from_curve3(c)),
+            Geometry::Surface(s) => GeometryDoc::NurbsSurface(NurbsSurfaceDoc::from_surface(s)),
+        }
+    }
+}
+
+impl NurbsCurveDoc {
+    /// Validates the document into a 2D or 3D curve (by its points' dimension).
+    pub fn to_geometry(&self, path: &str) -> Result<Geometry, IoError> {
+        let NurbsCurveDoc {
+            degree,
+            knots,
+            control_points,
+            weights,
+        } = self;
+        {
+            let dim = control_points.first().map_or(3, |p| p.len());
+            for (i, p) in control_points.iter().enumerate() {
+                if p.len() != dim || !(dim == 2 || dim == 3) {
+                    return Err(shape(
+                        path,
+                        format!("control_points[{i}]"),
+                        format!(
+                            "has {} coordinates; every point needs 2 or 3, all the same",
+                            p.len()
+                        ),
+                    ));
                 }
             }
+            let wrap = |e: knotwork::Error| {
+                let f = curve_field(&e);
+                field_err(path, f)(e)
+            };
+            if dim == 2 {
+                let pts = control_points
+                    .iter()
+                    .map(|p| DVec2::new(p[0], p[1]))
+                    .collect();
+                NurbsCurve2::new(*degree, knots.clone(), pts, weights.clone())
+                    .map(Geometry::Curve2)
+                    .map_err(wrap)
+            } else {
+                let pts = control_points
+                    .iter()
+                    .map(|p| DVec3::new(p[0], p[1], p[2]))
+                    .collect();
+                NurbsCurve3::new(*degree, knots.clone(), pts, weights.clone())
+                    .map(Geometry::Curve3)
+                    .map_err(wrap)
+            }
+        }
+    }
+
+    /// The document of a 2D curve.
+    pub fn from_curve2(c: &NurbsCurve2) -> Self {
+        NurbsCurveDoc {
+            degree: c.degree(),
+            knots: c.knots().as_slice().to_vec(),
+            control_points: c.control_points().iter().map(|p| vec![p.x, p.y]).collect(),
+            weights: c.is_rational().then(|| c.weights()),
+        }
+    }
+
+    /// The document of a 3D curve.
+    pub fn from_curve3(c: &NurbsCurve3) -> Self {
+        NurbsCurveDoc {
+            degree: c.degree(),
+            knots: c.knots().as_slice().to_vec(),
+            control_points: c
+                .control_points()
+                .iter()
+                .map(|p| vec![p.x, p.y, p.z])
+                .collect(),
+            weights: c.is_rational().then(|| c.weights()),
+        }
+    }
+}
+
+impl NurbsSurfaceDoc {
+    /// Validates the document into a surface.
+    pub fn to_geometry(&self, path: &str) -> Result<NurbsSurface3, IoError> {
+        let NurbsSurfaceDoc {
+            degree_u,
+            degree_v,
+            knots_u,
+            knots_v,
+            control_points,
+            weights,
+        } = self;
+        {
+            let mut net = Vec::with_capacity(control_points.len());
+            for (i, row) in control_points.iter().enumerate() {
+                let mut r = Vec::with_capacity(row.len());
+                for (j, p) in row.iter().enumerate() {
+                    if p.len() != 3 {
+                        return Err(shape(
+                            path,
+                            format!("control_points[{i}][{j}]"),
+                            format!("has {} coordinates, expected 3", p.len()),
+                        ));
+                    }
+                    r.push(DVec3::new(p[0], p[1], p[2]));
+                }
+                net.push(r);
+            }
+            NurbsSurface3::from_net(
+                *degree_u,
+                *degree_v,
+                knots_u.clone(),
+                knots_v.clone(),
+                &net,
+                weights.as_deref(),
+            )
+            .map_err(|e| {
+                let f = surface_field(&e);
+                field_err(path, &f)(e)
+            })
+        }
+    }
+
+    /// The document of a surface (weights omitted when all are 1).
+    pub fn from_surface(s: &NurbsSurface3) -> Self {
+        let (nu, nv) = (s.count_u(), s.count_v());
+        NurbsSurfaceDoc {
+            degree_u: s.degree_u(),
+            degree_v: s.degree_v(),
+            knots_u: s.knots_u().as_slice().to_vec(),
+            knots_v: s.knots_v().as_slice().to_vec(),
+            control_points: (0..nu)
+                .map(|i| {
+                    (0..nv)
+                        .map(|j| {
+                            let p = s.control_point(i, j);
+                            vec![p.x, p.y, p.z]
+                        })
+                        .collect()
+                })
+                .collect(),
+            weights: s.is_rational().then(|| {
+                (0..nu)
+                    .map(|i| (0..nv).map(|j| s.weight(i, j)).collect())
+                    .collect()
+            }),
         }
     }
 }

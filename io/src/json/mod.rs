@@ -7,13 +7,12 @@ mod features;
 mod geometry;
 mod model;
 
-pub use features::{AxisDoc, FeatureDoc, FrameDoc, FrameRuleDoc, ParametricDoc, FEATURE_TYPES};
-pub use geometry::{parse_geometry, read_geometry, to_json, Geometry, GeometryDoc};
-pub use model::{
-    model_doc, model_to_json, parse_model, read_model, CoedgeDoc, CurveDoc, EdgeDoc, FaceDoc,
-    ModelDoc, PcurveDoc, ShellDoc, SolidDoc, SolidFeatureDoc, SurfaceDoc, Units, VertexDoc,
-    MODEL_VERSION,
-};
+pub use features::FEATURE_TYPES;
+pub use geometry::{parse_geometry, read_geometry, to_json, Geometry};
+pub use model::{model_to_json, parse_model, read_model, Units, MODEL_VERSION};
+
+use features::FeatureDoc;
+use geometry::GeometryDoc;
 
 use crate::IoError;
 use serde_json::Value;

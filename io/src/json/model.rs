@@ -12,7 +12,7 @@
 //! constructors when the document is read (they are written back as the B-rep they made).
 
 use super::features::{AxisDoc, FrameDoc};
-use super::geometry::{Geometry, GeometryDoc};
+use super::geometry::{Geometry, NurbsCurveDoc, NurbsSurfaceDoc};
 use crate::IoError;
 use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
 use knotwork::geometry::{CurveGeom, CurveOnSurface, Pcurve, SurfaceGeom};
@@ -36,13 +36,7 @@ pub use crate::units::Units;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum CurveDoc {
-    NurbsCurve {
-        degree: usize,
-        knots: Vec<f64>,
-        control_points: Vec<Vec<f64>>,
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        weights: Option<Vec<f64>>,
-    },
+    NurbsCurve(NurbsCurveDoc),
     /// `origin + t direction`, unit direction.
     Line {
         origin: [f64; 3],
@@ -66,13 +60,7 @@ pub enum CurveDoc {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PcurveDoc {
     /// 2D control points.
-    NurbsCurve {
-        degree: usize,
-        knots: Vec<f64>,
-        control_points: Vec<Vec<f64>>,
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        weights: Option<Vec<f64>>,
-    },
+    NurbsCurve(NurbsCurveDoc),
     /// `origin + t direction`, `t` in `domain`.
     #[serde(rename = "line_2d")]
     Line2d {
@@ -95,15 +83,7 @@ pub enum PcurveDoc {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum SurfaceDoc {
-    NurbsSurface {
-        degree_u: usize,
-        degree_v: usize,
-        knots_u: Vec<f64>,
-        knots_v: Vec<f64>,
-        control_points: Vec<Vec<Vec<f64>>>,
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        weights: Option<Vec<Vec<f64>>>,
-    },
+    NurbsSurface(NurbsSurfaceDoc),
     Plane {
         frame: FrameDoc,
     },
@@ -298,40 +278,17 @@ impl Cx<'_> {
     }
 
     fn nurbs_curve(&self, field: &str, doc: &CurveDoc) -> Result<Geometry, IoError> {
-        let CurveDoc::NurbsCurve {
-            degree,
-            knots,
-            control_points,
-            weights,
-        } = doc
-        else {
+        let CurveDoc::NurbsCurve(c) = doc else {
             return Err(self.shape(field, "expected a nurbs_curve"));
         };
-        GeometryDoc::NurbsCurve {
-            degree: *degree,
-            knots: knots.clone(),
-            control_points: control_points.clone(),
-            weights: weights.clone(),
-        }
-        .to_geometry(&format!("{} ({field})", self.path))
+        c.to_geometry(&format!("{} ({field})", self.path))
     }
 
     fn pcurve(&self, field: &str, doc: &PcurveDoc) -> Result<Pcurve, IoError> {
         let v2 = |a: [f64; 2]| DVec2::new(a[0], a[1]);
         match doc {
-            PcurveDoc::NurbsCurve {
-                degree,
-                knots,
-                control_points,
-                weights,
-            } => {
-                let g = GeometryDoc::NurbsCurve {
-                    degree: *degree,
-                    knots: knots.clone(),
-                    control_points: control_points.clone(),
-                    weights: weights.clone(),
-                }
-                .to_geometry(&format!("{} ({field})", self.path))?;
+            PcurveDoc::NurbsCurve(c) => {
+                let g = c.to_geometry(&format!("{} ({field})", self.path))?;
                 match g {
                     Geometry::Curve2(c) => Ok(Pcurve::Nurbs(c)),
                     _ => Err(self.shape(field, "a pcurve needs 2D control points")),
@@ -364,27 +321,8 @@ impl Cx<'_> {
     fn surface(&self, field: &str, doc: &SurfaceDoc) -> Result<SurfaceGeom, IoError> {
         let f = |name: &str| format!("{field}.{name}");
         Ok(match doc {
-            SurfaceDoc::NurbsSurface {
-                degree_u,
-                degree_v,
-                knots_u,
-                knots_v,
-                control_points,
-                weights,
-            } => {
-                let g = GeometryDoc::NurbsSurface {
-                    degree_u: *degree_u,
-                    degree_v: *degree_v,
-                    knots_u: knots_u.clone(),
-                    knots_v: knots_v.clone(),
-                    control_points: control_points.clone(),
-                    weights: weights.clone(),
-                }
-                .to_geometry(&format!("{} ({field})", self.path))?;
-                match g {
-                    Geometry::Surface(s) => SurfaceGeom::Nurbs(s),
-                    _ => return Err(self.shape(field, "expected a surface")),
-                }
+            SurfaceDoc::NurbsSurface(n) => {
+                SurfaceGeom::Nurbs(n.to_geometry(&format!("{} ({field})", self.path))?)
             }
             SurfaceDoc::Plane { frame } => SurfaceGeom::Plane(Plane {
                 frame: self.frame(&f("frame"), frame)?,
@@ -425,41 +363,9 @@ fn frame_doc(f: &Frame) -> FrameDoc {
     }
 }
 
-/// The model form of a NURBS curve document (2D for pcurves, 3D for edges).
-fn nurbs_curve_doc(g: Geometry) -> CurveDoc {
-    match GeometryDoc::from_geometry(&g) {
-        GeometryDoc::NurbsCurve {
-            degree,
-            knots,
-            control_points,
-            weights,
-        } => CurveDoc::NurbsCurve {
-            degree,
-            knots,
-            control_points,
-            weights,
-        },
-        // callers pass curves, and a curve's document is a curve document
-        GeometryDoc::NurbsSurface { .. } => unreachable!("a curve's document is a curve"),
-    }
-}
-
 fn pcurve_doc(c: &Pcurve) -> PcurveDoc {
     match c {
-        Pcurve::Nurbs(n) => match nurbs_curve_doc(Geometry::Curve2(n.clone())) {
-            CurveDoc::NurbsCurve {
-                degree,
-                knots,
-                control_points,
-                weights,
-            } => PcurveDoc::NurbsCurve {
-                degree,
-                knots,
-                control_points,
-                weights,
-            },
-            _ => unreachable!("a NURBS curve's document is a NURBS curve document"),
-        },
+        Pcurve::Nurbs(n) => PcurveDoc::NurbsCurve(NurbsCurveDoc::from_curve2(n)),
         Pcurve::Line(l) => PcurveDoc::Line2d {
             origin: l.origin().to_array(),
             direction: l.direction().to_array(),
@@ -476,29 +382,12 @@ fn pcurve_doc(c: &Pcurve) -> PcurveDoc {
 }
 
 fn curve3_doc(c: &NurbsCurve3) -> CurveDoc {
-    nurbs_curve_doc(Geometry::Curve3(c.clone()))
+    CurveDoc::NurbsCurve(NurbsCurveDoc::from_curve3(c))
 }
 
 fn surface_doc(s: &SurfaceGeom) -> SurfaceDoc {
     match s {
-        SurfaceGeom::Nurbs(n) => match GeometryDoc::from_geometry(&Geometry::Surface(n.clone())) {
-            GeometryDoc::NurbsSurface {
-                degree_u,
-                degree_v,
-                knots_u,
-                knots_v,
-                control_points,
-                weights,
-            } => SurfaceDoc::NurbsSurface {
-                degree_u,
-                degree_v,
-                knots_u,
-                knots_v,
-                control_points,
-                weights,
-            },
-            GeometryDoc::NurbsCurve { .. } => unreachable!("a surface's document is a surface"),
-        },
+        SurfaceGeom::Nurbs(n) => SurfaceDoc::NurbsSurface(NurbsSurfaceDoc::from_surface(n)),
         SurfaceGeom::Plane(p) => SurfaceDoc::Plane {
             frame: frame_doc(&p.frame),
         },

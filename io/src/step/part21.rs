@@ -15,13 +15,17 @@ use crate::IoError;
 pub enum Param {
     /// `#12`
     Ref(u64),
+    /// An integer.
     Integer(i64),
+    /// A real (always with a '.' in the file).
     Real(f64),
+    /// A string, its escapes decoded.
     String(String),
     /// `.NAME.`, without the dots.
     Enum(String),
     /// `"..."` (hexadecimal digits, the first the count of unused bits).
     Binary(String),
+    /// `(...)`.
     List(Vec<Param>),
     /// A typed value such as `LENGTH_MEASURE(1.0)`.
     Typed(String, Box<Param>),
@@ -35,9 +39,11 @@ pub enum Param {
 /// partial records come in the file's order (alphabetical, by the standard).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Instance {
+    /// Its `#id`.
     pub id: u64,
     /// The line the instance starts on (1-based).
     pub line: usize,
+    /// Its records: one for a simple instance, the partial records of a complex one.
     pub records: Vec<(String, Vec<Param>)>,
 }
 
@@ -71,8 +77,11 @@ pub struct Exchange {
 /// and the line of its first occurrence.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Deviation {
+    /// The kind of departure.
     pub what: &'static str,
+    /// How often the file makes it.
     pub count: usize,
+    /// The line of its first occurrence.
     pub first_line: usize,
 }
 
@@ -82,6 +91,7 @@ pub const TRAILING_COMMA: &str = "a comma before the closing parenthesis of a li
 /// Bytes outside ASCII in a string, which Part 21 spells with escapes: read as UTF-8
 /// where they are that, else one ISO 8859-1 character per byte.
 pub const RAW_UTF8: &str = "UTF-8 bytes in a string (Part 21 wants \\X2\\ escapes)";
+/// Bytes outside ASCII in a string that are not UTF-8: one ISO 8859-1 character per byte.
 pub const RAW_LATIN1: &str = "ISO 8859-1 bytes in a string (Part 21 wants \\X\\ or \\S\\ escapes)";
 
 impl Exchange {

@@ -7,9 +7,13 @@ use crate::{Error, Result};
 /// Corner data of a bicubic Hermite patch: point, `S_u`, `S_v` and twist `S_uv`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HermiteCorner {
+    /// The corner point.
     pub point: DVec3,
+    /// The u derivative `S_u`.
     pub du: DVec3,
+    /// The v derivative `S_v`.
     pub dv: DVec3,
+    /// The twist `S_uv`.
     pub twist: DVec3,
 }
 

@@ -11,23 +11,52 @@ use std::f64::consts::TAU;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ParametricCurve {
     /// `(r cos t, r sin t, pitch t / 2pi)`, `t` in `[0, 2pi turns]`.
-    Helix { radius: f64, pitch: f64, turns: f64 },
+    Helix {
+        /// The radius.
+        radius: f64,
+        /// The rise per turn.
+        pitch: f64,
+        /// The number of turns.
+        turns: f64,
+    },
     /// `(a + b t)(cos t, sin t, 0)`, `t` in `[0, 2pi turns]`.
-    ArchimedesSpiral { a: f64, b: f64, turns: f64 },
+    ArchimedesSpiral {
+        /// The radius at t = 0.
+        a: f64,
+        /// The growth of the radius per radian.
+        b: f64,
+        /// The number of turns.
+        turns: f64,
+    },
     /// Viviani's curve, the sphere-cylinder intersection:
     /// `a (1 + cos t, sin t, 2 sin(t/2))`, `t` in `[0, 4pi]`.
-    Viviani { a: f64 },
+    Viviani {
+        /// The cylinder's radius (half the sphere's).
+        a: f64,
+    },
     /// `(A sin(a t + delta), B sin(b t), 0)`, `t` in `[0, 2pi]`.
     Lissajous {
+        /// The amplitude in x.
         amp_x: f64,
+        /// The amplitude in y.
         amp_y: f64,
+        /// The frequency in x.
         a: f64,
+        /// The frequency in y.
         b: f64,
+        /// The phase of x.
         delta: f64,
     },
     /// The superellipse `|x/a|^n + |y/b|^n = 1`:
     /// `(a sgn(cos t)|cos t|^(2/n), b sgn(sin t)|sin t|^(2/n), 0)`, `t` in `[0, 2pi]`.
-    Superquadric { a: f64, b: f64, n: f64 },
+    Superquadric {
+        /// The semi-axis in x.
+        a: f64,
+        /// The semi-axis in y.
+        b: f64,
+        /// The exponent.
+        n: f64,
+    },
     /// Fay's butterfly: `r(t) = e^cos t - 2 cos 4t - sin^5(t/12)`, `(r sin t, r cos t, 0)`,
     /// `t` in `[0, 24pi]`.
     Butterfly,

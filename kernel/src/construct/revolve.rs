@@ -14,6 +14,7 @@ pub struct Axis {
 }
 
 impl Axis {
+    /// The axis through `origin` along `direction` (normalized; not zero).
     pub fn new(origin: DVec3, direction: DVec3) -> Result<Self> {
         if !(origin.is_finite() && direction.is_finite()) {
             return Err(Error::NotFinite { what: "axis" });
@@ -23,9 +24,11 @@ impl Axis {
         })?;
         Ok(Axis { origin, direction })
     }
+    /// A point on the axis.
     pub fn origin(&self) -> DVec3 {
         self.origin
     }
+    /// The unit direction.
     pub fn direction(&self) -> DVec3 {
         self.direction
     }

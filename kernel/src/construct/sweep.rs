@@ -20,6 +20,7 @@ pub enum FrameRule {
 /// What a sweep produced and how well.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepReport {
+    /// How the swept surface was fitted and the error it measured.
     pub approximation: Approximation,
     /// Trajectory parameters where the Frenet normal flips (inflections); always empty
     /// for rotation-minimizing frames.
@@ -50,10 +51,9 @@ fn frames(path: &NurbsCurve3, rule: FrameRule, ts: &[f64]) -> Result<(Vec<Moving
     let mut out = Vec::with_capacity(ts.len());
     let mut flips = Vec::new();
     let d0 = path.derivatives(ts[0], 2)?;
-    let t0 = d0[1].try_normalize().ok_or(Error::Degenerate {
-        what: "sweep trajectory",
-        why: "the tangent vanishes",
-    })?;
+    let t0 = d0[1]
+        .try_normalize()
+        .ok_or(Error::SingularTangent { t: ts[0] })?;
     // initial normal: the principal normal where defined, else any vector orthogonal to t
     let n0 = (d0[2] - t0 * d0[2].dot(t0))
         .try_normalize()
@@ -65,10 +65,9 @@ fn frames(path: &NurbsCurve3, rule: FrameRule, ts: &[f64]) -> Result<(Vec<Moving
     });
     for w in ts.windows(2) {
         let d = path.derivatives(w[1], 2)?;
-        let t1 = d[1].try_normalize().ok_or(Error::Degenerate {
-            what: "sweep trajectory",
-            why: "the tangent vanishes",
-        })?;
+        let t1 = d[1]
+            .try_normalize()
+            .ok_or(Error::SingularTangent { t: w[1] })?;
         let prev = out[out.len() - 1];
         let r = match rule {
             FrameRule::RotationMinimizing => {

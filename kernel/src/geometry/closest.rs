@@ -48,8 +48,9 @@ pub struct CurveProjection<P> {
 /// The result of projecting a point onto a surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfaceProjection {
-    /// Parameters of the closest point.
+    /// The u parameter of the closest point.
     pub u: f64,
+    /// The v parameter of the closest point.
     pub v: f64,
     /// The closest point on the surface.
     pub point: DVec3,

@@ -9,7 +9,9 @@ use crate::Result;
 /// A curve an edge can lie on.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CurveGeom {
+    /// A NURBS curve.
     Nurbs(NurbsCurve3),
+    /// A line, parametrized by length.
     Line(Line),
     /// A circle or an ellipse, angle-parametrized.
     Ellipse(Ellipse),
@@ -21,7 +23,9 @@ pub enum CurveGeom {
 /// A uv curve on a surface, evaluated through it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveOnSurface {
+    /// The surface.
     pub surface: SurfaceGeom,
+    /// The curve in its parameter plane.
     pub pcurve: Pcurve,
 }
 

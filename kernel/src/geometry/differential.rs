@@ -8,6 +8,7 @@ use crate::{Error, Result};
 /// The Frenet frame and curvatures of a curve at a parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurveFrame {
+    /// The point.
     pub point: DVec3,
     /// Unit tangent `C' / |C'|`.
     pub tangent: DVec3,
@@ -22,13 +23,10 @@ pub struct CurveFrame {
 }
 
 impl NurbsCurve3 {
-    /// The unit tangent at `u`; [`Error::Degenerate`] where the derivative vanishes.
+    /// The unit tangent at `u`; [`Error::SingularTangent`] where the derivative vanishes.
     pub fn unit_tangent(&self, u: f64) -> Result<DVec3> {
         let d = self.derivatives(u, 1)?;
-        d[1].try_normalize().ok_or(Error::Degenerate {
-            what: "curve tangent",
-            why: "the first derivative vanishes",
-        })
+        d[1].try_normalize().ok_or(Error::SingularTangent { t: u })
     }
 
     /// Curvature at `u` (0 on straight pieces).
@@ -36,15 +34,12 @@ impl NurbsCurve3 {
         let d = self.derivatives(u, 2)?;
         let l = d[1].length();
         if l == 0.0 {
-            return Err(Error::Degenerate {
-                what: "curve curvature",
-                why: "the first derivative vanishes",
-            });
+            return Err(Error::SingularTangent { t: u });
         }
         Ok(d[1].cross(d[2]).length() / (l * l * l))
     }
 
-    /// The Frenet frame at `u`; [`Error::Degenerate`] where the curvature is zero (the
+    /// The Frenet frame at `u`; [`Error::ZeroCurvature`] where the curvature is zero (the
     /// normal is undefined there: straight pieces and inflections).
     pub fn frenet_frame(&self, u: f64) -> Result<CurveFrame> {
         let d = self.derivatives(u, 3)?;
@@ -53,16 +48,10 @@ impl NurbsCurve3 {
         let l = c1.length();
         let bl = b.length();
         if l == 0.0 {
-            return Err(Error::Degenerate {
-                what: "Frenet frame",
-                why: "the first derivative vanishes",
-            });
+            return Err(Error::SingularTangent { t: u });
         }
         if bl <= 1e-14 * l * d[2].length().max(l) {
-            return Err(Error::Degenerate {
-                what: "Frenet frame",
-                why: "the curvature is zero, so the normal is undefined",
-            });
+            return Err(Error::ZeroCurvature { t: u });
         }
         let t = c1 / l;
         let bn = b / bl;
@@ -80,6 +69,7 @@ impl NurbsCurve3 {
 /// Curvature of a surface at a point: fundamental forms and the curvatures they give.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfaceCurvature {
+    /// The point.
     pub point: DVec3,
     /// Unit normal `S_u x S_v / |S_u x S_v|`.
     pub normal: DVec3,
@@ -99,17 +89,14 @@ pub struct SurfaceCurvature {
 }
 
 impl NurbsSurface3 {
-    /// Curvature at `(u, v)`; [`Error::Degenerate`] where the normal is undefined.
+    /// Curvature at `(u, v)`; [`Error::SingularNormal`] where the normal is undefined.
     pub fn curvature(&self, u: f64, v: f64) -> Result<SurfaceCurvature> {
         let d = self.derivatives(u, v, 2)?;
         let (su, sv) = (d[1][0], d[0][1]);
         let n = su.cross(sv);
         let nl = n.length();
         if nl <= f64::MIN_POSITIVE {
-            return Err(Error::Degenerate {
-                what: "surface curvature",
-                why: "the partial derivatives are parallel",
-            });
+            return Err(Error::SingularNormal { u, v });
         }
         let n = n / nl;
         let (e, f, g) = (su.dot(su), su.dot(sv), sv.dot(sv));

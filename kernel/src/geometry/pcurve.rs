@@ -11,8 +11,11 @@ use std::f64::consts::FRAC_PI_2;
 /// forms are built only through their checked constructors.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pcurve {
+    /// A NURBS curve in the parameter plane.
     Nurbs(NurbsCurve2),
+    /// A line.
     Line(UvLine),
+    /// A circle parametrized by angle.
     Circle(UvCircle),
 }
 

@@ -23,10 +23,7 @@ pub trait ParametricSurface {
         d[1][0]
             .cross(d[0][1])
             .try_normalize()
-            .ok_or(Error::Degenerate {
-                what: "surface normal",
-                why: "the partial derivatives are parallel",
-            })
+            .ok_or(Error::SingularNormal { u, v })
     }
     /// The periods of the parameters (`None`: that parameter is not periodic).
     fn periods(&self) -> (Option<f64>, Option<f64>) {
@@ -50,11 +47,17 @@ impl ParametricSurface for NurbsSurface3 {
 /// A surface a face can lie on.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SurfaceGeom {
+    /// A NURBS surface.
     Nurbs(NurbsSurface3),
+    /// A plane.
     Plane(Plane),
+    /// A circular cylinder.
     Cylinder(Cylinder),
+    /// A circular cone.
     Cone(Cone),
+    /// A sphere.
     Sphere(Sphere),
+    /// A torus.
     Torus(Torus),
 }
 

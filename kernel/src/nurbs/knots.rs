@@ -233,7 +233,7 @@ impl KnotVector {
             .collect()
     }
 
-    /// Checks that `u` is finite and within the domain ([`PARAMETER_SLACK`] outside it
+    /// Checks that `u` is finite and within the domain (`PARAMETER_SLACK` outside it
     /// counts as its end).
     pub fn check_parameter(&self, u: f64) -> Result<()> {
         if !u.is_finite() {

@@ -472,17 +472,14 @@ impl NurbsSurface3 {
         self.map_points(|p| m.transform_point3(p))
     }
 
-    /// The unit normal `S_u x S_v / |S_u x S_v|` at `(u, v)`; [`Error::Degenerate`] where
-    /// the partial derivatives are parallel (a pole or a cusp).
+    /// The unit normal `S_u x S_v / |S_u x S_v|` at `(u, v)`; [`Error::SingularNormal`]
+    /// where the partial derivatives are parallel (a pole or a cusp).
     pub fn normal(&self, u: f64, v: f64) -> Result<DVec3> {
         let d = self.derivatives(u, v, 1)?;
         let n = d[1][0].cross(d[0][1]);
         let len = n.length();
         if len <= f64::MIN_POSITIVE || !len.is_finite() {
-            return Err(Error::Degenerate {
-                what: "surface normal",
-                why: "the partial derivatives are parallel",
-            });
+            return Err(Error::SingularNormal { u, v });
         }
         Ok(n / len)
     }

@@ -18,7 +18,9 @@ const MESH_SHARE: f64 = 1e-3;
 /// Where a point is relative to a solid.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PointClass {
+    /// Inside the solid, farther than the tolerance from its boundary.
     Inside,
+    /// Outside the solid, farther than the tolerance from its boundary.
     Outside,
     /// Within the model tolerance of the boundary.
     OnBoundary,

@@ -1,9 +1,9 @@
 //! Layer 6: tessellation of B-rep faces into one indexed triangle mesh.
 //!
-//! Each edge is discretized once ([`edge`]); each face takes those points as the
+//! Each edge is discretized once (`edge`); each face takes those points as the
 //! constraints of a constrained Delaunay triangulation in its parameter plane, adds
 //! interior points and refines until its triangles are within the chordal and angular
-//! tolerances ([`face`]). Faces sharing an edge share its mesh vertices (the same
+//! tolerances (`face`). Faces sharing an edge share its mesh vertices (the same
 //! indices), so a closed shell gives a closed mesh without welding. Faces are meshed in
 //! parallel and assembled in face order: the output is the same for any thread count.
 
@@ -83,10 +83,15 @@ impl MeshOptions {
 /// A seam or pole vertex appears once per uv it has, all with the same position index.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceMesh {
+    /// The face.
     pub face: FaceId,
+    /// Per local vertex, its index into [`Mesh::positions`].
     pub vertices: Vec<u32>,
+    /// Per local vertex, its parameters on the face's surface.
     pub uv: Vec<DVec2>,
+    /// Per local vertex, the unit normal, oriented like the face.
     pub normals: Vec<DVec3>,
+    /// Triangles over the local vertices.
     pub triangles: Vec<[u32; 3]>,
     /// The work its refinement took, within the face's budget.
     pub work: RefineWork,
@@ -104,10 +109,15 @@ pub struct FaceMesh {
 /// tolerances (only with [`MeshOptions::best_effort`]; otherwise that is an error).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct RefineWork {
+    /// Refinement passes run.
     pub passes: usize,
+    /// Points inserted.
     pub inserted: usize,
+    /// The face's budget of points.
     pub budget: usize,
+    /// Triangles kept beyond the angle because they are within the tolerance.
     pub angle_waived: usize,
+    /// Triangles still outside the tolerances.
     pub unmet: usize,
 }
 
@@ -115,7 +125,9 @@ pub struct RefineWork {
 /// edges, and per face its triangles and normals.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
+    /// The shared mesh positions.
     pub positions: Vec<DVec3>,
+    /// Per face, its part of the mesh.
     pub faces: Vec<FaceMesh>,
 }
 

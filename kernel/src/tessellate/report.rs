@@ -12,6 +12,7 @@ use rayon::prelude::*;
 /// Figures of a mesh, all measured on it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshReport {
+    /// Triangles.
     pub triangles: usize,
     /// Positions used by at least one triangle.
     pub vertices: usize,
@@ -25,6 +26,7 @@ pub struct MeshReport {
     pub edges_used_once: usize,
     /// Undirected mesh edges used by more than two triangles (non-manifold).
     pub edges_used_more: usize,
+    /// The total area of the triangles.
     pub area: f64,
     /// The volume enclosed, by the divergence theorem over the oriented triangles
     /// (meaningful for closed meshes).

@@ -16,7 +16,9 @@ const POLISH_STEPS: usize = 30;
 /// An axis-aligned box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoundingBox {
+    /// The smallest coordinates.
     pub min: DVec3,
+    /// The largest coordinates.
     pub max: DVec3,
 }
 

@@ -11,12 +11,23 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum ShellProblem {
     /// A closed shell needs every edge used exactly twice.
-    EdgeUseCount { edge: EdgeId, uses: usize },
+    EdgeUseCount {
+        /// The edge.
+        edge: EdgeId,
+        /// How many loops use it.
+        uses: usize,
+    },
     /// The two uses run the same way: the faces' orientations disagree.
-    EdgeSameDirection { edge: EdgeId },
+    EdgeSameDirection {
+        /// The edge.
+        edge: EdgeId,
+    },
     /// `V - E + F - (L - F) = 2 (S - G)` fails for a single closed shell of genus `G`
     /// (`L - F` counts the holes of faces).
-    EulerPoincare { value: i64 },
+    EulerPoincare {
+        /// `V - E + F - (L - F)` as counted.
+        value: i64,
+    },
 }
 
 impl std::fmt::Display for ShellProblem {

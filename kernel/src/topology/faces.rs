@@ -46,7 +46,7 @@ pub fn add_trimmed_face(
     add_trimmed_face_on(model, surface, &loops)
 }
 
-/// [`Model::add_trimmed_face`] with pcurves of any kind (analytic lines and circles
+/// [`add_trimmed_face`] with pcurves of any kind (analytic lines and circles
 /// too).
 pub fn add_trimmed_face_on(
     model: &mut Model,
@@ -135,7 +135,7 @@ pub fn add_closed_patch(
     Ok((model.add_face(sid, l, vec![], false)?, eids))
 }
 
-/// [`Model::add_closed_patch`] for any surface over the parameter box `domain`: the
+/// [`add_closed_patch`] for any surface over the parameter box `domain`: the
 /// sides' 3D curves are the surface along them ([`CurveGeom::OnSurface`]), exact for
 /// analytic surfaces too.
 pub fn add_closed_box_face(

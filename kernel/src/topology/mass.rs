@@ -339,7 +339,7 @@ pub fn face_volume_term(model: &Model, face: FaceId, about: DVec3) -> Result<f64
 
 /// The face's divergence-theorem first-moment terms `∫∫ (x² n_x, y² n_y, z² n_z) / 2
 /// dA` in coordinates relative to `about` (oriented like
-/// [`Model::face_volume_term`]): summed over a closed shell they are
+/// [`face_volume_term`]): summed over a closed shell they are
 /// `∫ (x, y, z) - about dV`.
 pub fn face_moment_term(model: &Model, face: FaceId, about: DVec3) -> Result<DVec3> {
     let sign = if model.face(face)?.reversed {
@@ -357,7 +357,7 @@ pub fn face_moment_term(model: &Model, face: FaceId, about: DVec3) -> Result<DVe
 }
 
 /// The volume enclosed by a closed shell (divergence theorem over its faces, about
-/// [`Model::shell_reference_point`]).
+/// [`shell_reference_point`]).
 pub fn shell_volume(model: &Model, shell: ShellId) -> Result<f64> {
     let about = shell_reference_point(model, shell)?;
     let mut v = 0.0;

@@ -13,7 +13,9 @@ use crate::{Error, Result};
 /// A vertex: a point and the tolerance within which edges meet it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vertex {
+    /// Where it is.
     pub point: DVec3,
+    /// How far the edges meeting it may end from `point`.
     pub tolerance: f64,
 }
 
@@ -21,28 +23,41 @@ pub struct Vertex {
 /// tolerance within which its pcurves follow it (at least the model's).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Edge {
+    /// The 3D curve.
     pub curve: CurveId,
+    /// The piece of the curve's parameter range the edge covers.
     pub range: (f64, f64),
+    /// The vertex at `range.0`.
     pub start: VertexId,
+    /// The vertex at `range.1`.
     pub end: VertexId,
+    /// How far its pcurves may lie from its curve.
     pub tolerance: f64,
 }
 
 /// The sizes of a model's topology arenas: ids run from 0 below each.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Counts {
+    /// Vertices.
     pub vertices: usize,
+    /// Edges.
     pub edges: usize,
+    /// Faces.
     pub faces: usize,
+    /// Shells.
     pub shells: usize,
+    /// Solids.
     pub solids: usize,
 }
 
 /// The sizes of a model's loop, curve and surface arenas.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct GeometryCounts {
+    /// Trim loops.
     pub loops: usize,
+    /// Curves.
     pub curves: usize,
+    /// Surfaces.
     pub surfaces: usize,
 }
 
@@ -51,14 +66,18 @@ pub struct GeometryCounts {
 /// `reversed` says the loop runs the edge from its end to its start.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Coedge {
+    /// The edge used.
     pub edge: EdgeId,
+    /// Whether the loop runs the edge from its end to its start.
     pub reversed: bool,
+    /// The edge in the face's parameter plane.
     pub pcurve: crate::geometry::Pcurve,
 }
 
 /// A closed chain of edge uses.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Loop {
+    /// The edge uses, in order round the loop.
     pub coedges: Vec<Coedge>,
 }
 
@@ -66,21 +85,27 @@ pub struct Loop {
 /// flips the face's normal against the surface's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Face {
+    /// The surface it lies on.
     pub surface: SurfaceId,
+    /// The outer loop (counter-clockwise in uv).
     pub outer: LoopId,
+    /// The holes (clockwise in uv).
     pub holes: Vec<LoopId>,
+    /// Whether the face's outward normal is the surface normal reversed.
     pub reversed: bool,
 }
 
 /// A connected set of faces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shell {
+    /// The faces.
     pub faces: Vec<FaceId>,
 }
 
 /// A solid bounded by shells (the first the outer one).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solid {
+    /// The outer shell first, then the shells of voids.
     pub shells: Vec<ShellId>,
 }
 
@@ -210,11 +235,13 @@ impl Model {
         Ok(VertexId(self.vertices.len() as u32 - 1))
     }
 
+    /// Adds a curve edges can lie on.
     pub fn add_curve(&mut self, c: CurveGeom) -> CurveId {
         self.curves.push(c);
         CurveId(self.curves.len() as u32 - 1)
     }
 
+    /// Adds a surface faces can lie on.
     pub fn add_surface(&mut self, s: SurfaceGeom) -> SurfaceId {
         self.surfaces.push(s);
         SurfaceId(self.surfaces.len() as u32 - 1)
@@ -267,6 +294,7 @@ impl Model {
         Ok(())
     }
 
+    /// Adds a loop of edge uses (its pcurves are checked when a face takes it).
     pub fn add_loop(&mut self, coedges: Vec<Coedge>) -> Result<LoopId> {
         for c in &coedges {
             self.edge(c.edge)?;
@@ -377,6 +405,7 @@ impl Model {
         Ok(classify(&loops, uv))
     }
 
+    /// Adds a shell of faces that exist.
     pub fn add_shell(&mut self, faces: Vec<FaceId>) -> Result<ShellId> {
         for &f in &faces {
             self.face(f)?;
@@ -385,6 +414,7 @@ impl Model {
         Ok(ShellId(self.shells.len() as u32 - 1))
     }
 
+    /// Adds a solid of shells that exist, the outer one first.
     pub fn add_solid(&mut self, shells: Vec<ShellId>) -> Result<SolidId> {
         for &s in &shells {
             self.shell(s)?;

@@ -81,9 +81,8 @@ pub fn add_extruded_solid(
         let (p, q) = (samples[i], samples[(i + 1) % samples.len()]);
         normal += p.cross(q);
     }
-    let normal = normal.try_normalize().ok_or(Error::Degenerate {
-        what: "profile",
-        why: "its outer loop encloses no area",
+    let normal = normal.try_normalize().ok_or(Error::NoArea {
+        what: "the profile's outer loop",
     })?;
     let origin = samples[0];
     let tol = model.tolerance().get();
@@ -91,10 +90,7 @@ pub fn add_extruded_solid(
         for c in l {
             for p in c.control_points() {
                 if (*p - origin).dot(normal).abs() > tol {
-                    return Err(Error::Degenerate {
-                        what: "profile",
-                        why: "its curves do not lie in one plane",
-                    });
+                    return Err(Error::NotPlanar { what: "profile" });
                 }
             }
         }
@@ -497,13 +493,11 @@ pub fn add_lofted_solid(
     let (a1, c1) = area_vector(&sections[last])?;
     let along = c1 - c0;
     let (n0, n1) = (
-        a0.try_normalize().ok_or(Error::Degenerate {
-            what: "loft section",
-            why: "the first section encloses no area",
+        a0.try_normalize().ok_or(Error::NoArea {
+            what: "the first loft section",
         })?,
-        a1.try_normalize().ok_or(Error::Degenerate {
-            what: "loft section",
-            why: "the last section encloses no area",
+        a1.try_normalize().ok_or(Error::NoArea {
+            what: "the last loft section",
         })?,
     );
     for (c, n, centre) in [(&sections[0], n0, c0), (&sections[last], n1, c1)] {
@@ -511,9 +505,8 @@ pub fn add_lofted_solid(
             .iter()
             .any(|p| (*p - centre).dot(n).abs() > tol)
         {
-            return Err(Error::Degenerate {
-                what: "loft section",
-                why: "the end sections must be planar for their caps",
+            return Err(Error::NotPlanar {
+                what: "a loft end section (for its cap)",
             });
         }
     }

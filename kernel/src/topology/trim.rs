@@ -354,7 +354,9 @@ pub(crate) fn validate_loops(loops: &[Vec<Traversal>], gap: f64) -> Result<(), T
 /// Where a uv point lies with respect to a face's loops.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Classification {
+    /// Inside the outer loop and outside every hole.
     Inside,
+    /// Outside the face's region.
     Outside,
 }
 

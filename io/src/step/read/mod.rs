@@ -39,8 +39,11 @@ pub const DEFAULT_UNCERTAINTY: f64 = 1e-7;
 /// What a STEP file held.
 #[derive(Debug)]
 pub struct StepModel {
+    /// The B-rep read.
     pub model: Model,
+    /// The unit of the model's lengths (the file's, or the one asked for).
     pub units: Units,
+    /// The solids, in the file's order.
     pub solids: Vec<SolidId>,
     /// Shells not inside a solid (`SHELL_BASED_SURFACE_MODEL`, open shells).
     pub shells: Vec<ShellId>,
@@ -58,7 +61,9 @@ pub struct StepModel {
 /// One kind of departure or repair: how often, and the entities (or the line) where.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Repair {
+    /// The kind, one of [`crate::step::repair_kinds`] or a Part 21 departure.
     pub what: String,
+    /// How often it occurred.
     pub count: usize,
     /// The first few entities it concerns (`#id`s), at most [`MAX_REPAIR_IDS`].
     pub entities: Vec<u64>,
@@ -69,25 +74,35 @@ pub struct Repair {
 /// How many entity ids a [`Repair`] lists.
 pub const MAX_REPAIR_IDS: usize = 8;
 
-/// Repairs the reader makes, as [`Repair::what`] names them.
+/// A closed shell in a surface model, read as the shell the file says.
 pub const CLOSED_SURFACE_MODEL: &str =
     "a closed shell in a surface model: it encloses a volume, but is read as the shell the file says";
+/// A closed shell of bodies that share no edge, split into one solid per body.
 pub const SHELL_SPLIT: &str =
     "a closed shell of several bodies that share no edge, read as one solid each";
+/// A band's bound with its reversed flag ignored, the seam's pcurves pairing with the listed uses.
 pub const BAND_FLAG_IGNORED: &str = "a band round a periodic surface bounded as listed, its bound's reversed flag ignored (the seam's pcurves pair with the listed uses)";
+/// A hole wound like its outer loop, read the other way round.
 pub const HOLE_REVERSED: &str = "a hole wound like its face's outer loop, read the other way round";
+/// An edge through a closed B-spline curve's seam, made one curve.
 pub const SEAM_CROSSED: &str =
     "an edge on a closed B-spline curve that runs through the curve's seam, made one curve";
+/// A pcurve's domain moved onto its edge's range.
 pub const PCURVE_DOMAIN_MOVED: &str =
     "a pcurve's domain moved onto its edge's range (the two differed by rounding)";
+/// A body no placement reaches, kept where its representation puts it.
 pub const BODY_UNPLACED: &str =
     "a body that no placement of the assembly reaches, kept where its representation puts it";
+/// An edge off its face beyond the model's tolerance, given a tolerance of its own.
 pub const EDGE_TOLERANCE_WIDENED: &str =
     "an edge off its face by more than the model's tolerance, given a tolerance of its own that covers the distance";
+/// A vertex loop that bounds nothing, dropped.
 pub const VERTEX_BOUND_DROPPED: &str =
     "a vertex loop beside a face's other bounds, a point of the face that bounds nothing, dropped";
+/// A face bounded only by holes on a closed surface, given the surface's seams and poles as its outer loop.
 pub const NATURAL_BOUNDARY_ADDED: &str =
     "a face on a closed surface bounded only by holes, given the surface's seams and poles as its outer loop";
+/// A body's lengths scaled from its context's unit into the model's.
 pub const LENGTHS_SCALED: &str =
     "a body's lengths scaled into the model's unit from its context's (another unit, or one of no common size)";
 

@@ -64,6 +64,7 @@ impl Default for WriteOptions {
 /// The bodies a file holds.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Bodies {
+    /// Solids written as `MANIFOLD_SOLID_BREP`s (with voids as `BREP_WITH_VOIDS`).
     pub solids: Vec<SolidId>,
     /// Shells written as surface models (open or closed, outside any solid).
     pub shells: Vec<ShellId>,

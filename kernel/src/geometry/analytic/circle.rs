@@ -36,9 +36,11 @@ impl Ellipse {
     pub fn circle(frame: Frame, radius: f64) -> Result<Self> {
         Ellipse::new(frame, radius, radius)
     }
+    /// The frame: centre at its origin, major axis along x, normal z.
     pub fn frame(&self) -> &Frame {
         &self.frame
     }
+    /// The radii along x and y (equal for a circle).
     pub fn radii(&self) -> (f64, f64) {
         (self.major, self.minor)
     }

@@ -35,12 +35,15 @@ impl Cone {
             semi_angle,
         })
     }
+    /// The frame: the axis is its z axis.
     pub fn frame(&self) -> &Frame {
         &self.frame
     }
+    /// The radius at v = 0.
     pub fn radius(&self) -> f64 {
         self.radius
     }
+    /// The semi-angle between the generatrix and the axis.
     pub fn semi_angle(&self) -> f64 {
         self.semi_angle
     }

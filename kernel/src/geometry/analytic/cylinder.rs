@@ -22,9 +22,11 @@ impl Cylinder {
         }
         Ok(Cylinder { frame, radius })
     }
+    /// The frame: the axis is its z axis.
     pub fn frame(&self) -> &Frame {
         &self.frame
     }
+    /// The radius.
     pub fn radius(&self) -> f64 {
         self.radius
     }

@@ -37,9 +37,11 @@ impl Line {
         Ok(Line { origin, direction })
     }
 
+    /// The point at t = 0.
     pub fn origin(&self) -> DVec3 {
         self.origin
     }
+    /// The unit direction.
     pub fn direction(&self) -> DVec3 {
         self.direction
     }

@@ -9,6 +9,7 @@ use crate::Result;
 /// A plane through the frame's origin, spanned by its x and y axes; normal z.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plane {
+    /// The plane's frame: u along x, v along y.
     pub frame: Frame,
 }
 

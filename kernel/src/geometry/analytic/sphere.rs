@@ -17,15 +17,18 @@ pub struct Sphere {
 }
 
 impl Sphere {
+    /// A sphere about the frame's origin; `radius > 0`.
     pub fn new(frame: Frame, radius: f64) -> Result<Self> {
         if !(radius.is_finite() && radius > 0.0) {
             return Err(Error::InvalidRadius { value: radius });
         }
         Ok(Sphere { frame, radius })
     }
+    /// The frame: centre at its origin, poles along z.
     pub fn frame(&self) -> &Frame {
         &self.frame
     }
+    /// The radius.
     pub fn radius(&self) -> f64 {
         self.radius
     }

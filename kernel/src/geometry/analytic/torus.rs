@@ -31,12 +31,15 @@ impl Torus {
             minor,
         })
     }
+    /// The frame: the axis is its z axis.
     pub fn frame(&self) -> &Frame {
         &self.frame
     }
+    /// The radius of the centre circle of the tube.
     pub fn major_radius(&self) -> f64 {
         self.major
     }
+    /// The radius of the tube.
     pub fn minor_radius(&self) -> f64 {
         self.minor
     }
