@@ -1,9 +1,9 @@
 //! File formats for knotwork. This crate reads and writes files; the kernel knows
 //! nothing of them.
 //!
-//! - [`json`]: the JSON forms of curves and surfaces (`docs/format.md`).
+//! - [`json`]: the JSON forms of curves, surfaces and models (`docs/format.md`).
 //! - [`bpt`]: Bezier patch files (Newell's teapot format).
-//! - [`step`]: STEP Part 21 files (the exchange structure so far).
+//! - [`step`]: STEP AP203/AP214/AP242 files, read and written (`docs/step.md`).
 //! - [`mesh`]: mesh export (STL, OBJ, PLY, glb).
 //! - [`units`]: the length units a model's numbers are in.
 //! - [`atomic`]: writing a file so that readers never see a half-written one.

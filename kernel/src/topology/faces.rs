@@ -5,7 +5,7 @@
 
 use super::ids::{EdgeId, FaceId, VertexId};
 use super::model::{Coedge, Model};
-use super::trim::{validate_loops, Traversal};
+use super::trim::{validate_loops, PcurveUse};
 use crate::geometry::Pcurve;
 use crate::geometry::{CurveGeom, CurveOnSurface, SurfaceGeom};
 use crate::math::DVec2;
@@ -56,11 +56,11 @@ pub fn add_trimmed_face_on(
     if loops.is_empty() {
         return Err(crate::error::TrimError::EmptyLoop { loop_index: 0 }.into());
     }
-    let traversals: Vec<Vec<Traversal>> = loops
+    let traversals: Vec<Vec<PcurveUse>> = loops
         .iter()
         .map(|l| {
             l.iter()
-                .map(|c| Traversal {
+                .map(|c| PcurveUse {
                     curve: c,
                     range: c.domain(),
                     reversed: false,

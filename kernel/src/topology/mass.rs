@@ -9,7 +9,7 @@
 
 use super::ids::{FaceId, ShellId};
 use super::model::Model;
-use super::trim::Traversal;
+use super::trim::PcurveUse;
 use crate::geometry::Pcurve;
 use crate::geometry::SurfaceGeom;
 use crate::math::{gauss_legendre, DVec2, DVec3};
@@ -162,7 +162,7 @@ fn face_integral(
 ) -> Result<f64> {
     let fc = model.face(face)?;
     let surface: &SurfaceGeom = model.surface(fc.surface)?;
-    let mut loops: Vec<Vec<Traversal>> = Vec::new();
+    let mut loops: Vec<Vec<PcurveUse>> = Vec::new();
     for &l in std::iter::once(&fc.outer).chain(&fc.holes) {
         loops.push(model.traversals_of(l)?);
     }

@@ -4,7 +4,7 @@
 //! sewing, checks) are modules beside it taking `&Model` or `&mut Model`.
 
 use super::ids::*;
-use super::trim::{classify, validate_loops, Classification, Traversal};
+use super::trim::{classify_in_loops, validate_loops, Classification, PcurveUse};
 use crate::error::TrimError;
 use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::math::{DVec2, DVec3, Tolerance};
@@ -303,16 +303,16 @@ impl Model {
         Ok(LoopId(self.loops.len() as u32 - 1))
     }
 
-    pub(crate) fn traversals_of(&self, l: LoopId) -> Result<Vec<Traversal<'_>>> {
+    pub(crate) fn traversals_of(&self, l: LoopId) -> Result<Vec<PcurveUse<'_>>> {
         self.traversals(l)
     }
 
-    fn traversals(&self, l: LoopId) -> Result<Vec<Traversal<'_>>> {
+    fn traversals(&self, l: LoopId) -> Result<Vec<PcurveUse<'_>>> {
         self.loop_(l)?
             .coedges
             .iter()
             .map(|c| {
-                Ok(Traversal {
+                Ok(PcurveUse {
                     curve: &c.pcurve,
                     range: self.edge(c.edge)?.range,
                     reversed: c.reversed,
@@ -402,7 +402,7 @@ impl Model {
         for &h in &f.holes {
             loops.push(self.traversals(h)?);
         }
-        Ok(classify(&loops, uv))
+        Ok(classify_in_loops(&loops, uv))
     }
 
     /// Adds a shell of faces that exist.

@@ -12,15 +12,20 @@ use crate::math::{gauss_legendre, DVec2};
 /// Samples per knot span of a pcurve when it is turned into a polyline.
 pub(crate) const POLYLINE_SAMPLES: usize = 16;
 
-/// A pcurve traversed forwards or backwards over `[a, b]`.
+/// One use of a pcurve by a loop: the pcurve, the parameter range it is used over, and
+/// whether the loop runs it backwards (from `range.1` to `range.0`).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Traversal<'a> {
+pub struct PcurveUse<'a> {
+    /// The pcurve.
     pub curve: &'a Pcurve,
+    /// The range of its parameter the loop uses.
     pub range: (f64, f64),
+    /// Whether the loop runs it backwards.
     pub reversed: bool,
 }
 
-impl Traversal<'_> {
+impl PcurveUse<'_> {
+    /// Where the use starts.
     pub fn start(&self) -> DVec2 {
         let t = if self.reversed {
             self.range.1
@@ -29,6 +34,7 @@ impl Traversal<'_> {
         };
         self.curve.point(t).unwrap_or(DVec2::NAN)
     }
+    /// Where the use ends.
     pub fn end(&self) -> DVec2 {
         let t = if self.reversed {
             self.range.0
@@ -81,23 +87,9 @@ impl Traversal<'_> {
     }
 }
 
-/// One edge use in a loop given without a model: the pcurve, the parameter range it is
-/// used over, and whether the loop runs it backwards.
-pub type PcurveUse<'a> = (&'a Pcurve, (f64, f64), bool);
-
 /// The signed area enclosed by a loop (positive when counter-clockwise).
 pub fn loop_signed_area(coedges: &[PcurveUse]) -> f64 {
-    coedges
-        .iter()
-        .map(|&(curve, range, reversed)| {
-            Traversal {
-                curve,
-                range,
-                reversed,
-            }
-            .x_dy()
-        })
-        .sum()
+    coedges.iter().map(PcurveUse::x_dy).sum()
 }
 
 /// Whether segments ab and cd cross: an end on the other segment's line counts on its
@@ -129,7 +121,7 @@ struct Polyline {
     pieces: Vec<(usize, f64, f64)>,
 }
 
-fn loop_polyline(loop_: &[Traversal]) -> Polyline {
+fn loop_polyline(loop_: &[PcurveUse]) -> Polyline {
     let mut points = Vec::new();
     let mut pieces = Vec::new();
     let mut params = Vec::new();
@@ -161,16 +153,16 @@ const CROSSING_DEPTH: usize = 48;
 /// counting as a crossing.
 #[allow(clippy::too_many_arguments)]
 fn curves_cross(
-    p: &Traversal,
+    p: &PcurveUse,
     (a, b): (f64, f64),
-    q: &Traversal,
+    q: &PcurveUse,
     (c, d): (f64, f64),
     gap: f64,
     junctions: &[DVec2],
     depth: usize,
     budget: &mut usize,
 ) -> bool {
-    let at = |t: &Traversal, u: f64| t.curve.point(u).unwrap_or(DVec2::NAN);
+    let at = |t: &PcurveUse, u: f64| t.curve.point(u).unwrap_or(DVec2::NAN);
     let (pa, pb, qc, qd) = (at(p, a), at(p, b), at(q, c), at(q, d));
     if !segments_cross(pa, pb, qc, qd) {
         return false;
@@ -203,8 +195,8 @@ fn curves_cross(
 /// it passed, or edges meet at a corner within the tolerance the loop's ends are joined
 /// with) touch there; they do not cross.
 fn first_crossing(
-    (lp, p): (&[Traversal], &Polyline),
-    (lq, q): (&[Traversal], &Polyline),
+    (lp, p): (&[PcurveUse], &Polyline),
+    (lq, q): (&[PcurveUse], &Polyline),
     same: bool,
     gap: f64,
     junctions: &[DVec2],
@@ -283,7 +275,7 @@ fn winding(poly: &[DVec2], p: DVec2) -> i32 {
 
 /// Validates loops given as traversals: loop 0 outer (counter-clockwise), the rest holes
 /// (clockwise). `gap` is the largest allowed distance between consecutive ends in uv.
-pub(crate) fn validate_loops(loops: &[Vec<Traversal>], gap: f64) -> Result<(), TrimError> {
+pub(crate) fn validate_loops(loops: &[Vec<PcurveUse>], gap: f64) -> Result<(), TrimError> {
     for (li, l) in loops.iter().enumerate() {
         if l.is_empty() {
             return Err(TrimError::EmptyLoop { loop_index: li });
@@ -362,7 +354,7 @@ pub enum Classification {
 
 /// Classifies `p` against loops (outer first, then holes) by winding numbers of their
 /// polylines: inside the outer loop and outside every hole is inside the face.
-pub(crate) fn classify(loops: &[Vec<Traversal>], p: DVec2) -> Classification {
+pub fn classify_in_loops(loops: &[Vec<PcurveUse>], p: DVec2) -> Classification {
     let mut polys = loops.iter().map(|l| loop_polyline(l).points);
     let Some(outer) = polys.next() else {
         return Classification::Outside;
@@ -376,21 +368,4 @@ pub(crate) fn classify(loops: &[Vec<Traversal>], p: DVec2) -> Classification {
         }
     }
     Classification::Inside
-}
-
-/// Classifies `p` against loops given as `(pcurve, range, reversed)` lists.
-pub fn classify_in_loops(loops: &[Vec<PcurveUse>], p: DVec2) -> Classification {
-    let t: Vec<Vec<Traversal>> = loops
-        .iter()
-        .map(|l| {
-            l.iter()
-                .map(|&(curve, range, reversed)| Traversal {
-                    curve,
-                    range,
-                    reversed,
-                })
-                .collect()
-        })
-        .collect();
-    classify(&t, p)
 }

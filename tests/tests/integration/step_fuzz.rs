@@ -202,3 +202,28 @@ proptest! {
         read_or_fail_typed(name, text, &ms)?;
     }
 }
+
+/// The fuzzer's case: an uncertainty of 1e300 made every point one, so a loop read back
+/// from knotwork's own file of it ran the wrong way. A file's uncertainty above a tenth
+/// of its extent is refused, naming the entity.
+#[test]
+fn an_uncertainty_coarser_than_the_model_is_refused_naming_its_entity() {
+    let files = inputs();
+    let (name, text) = files
+        .iter()
+        .find(|(n, _)| n == "sphere_corner_cut")
+        .unwrap();
+    let ms = [
+        Mutation::Number(6270768986537838822, "3"),
+        Mutation::Number(4011051052330382812, "1.E300"),
+    ];
+    let mut t = text.to_vec();
+    for m in &ms {
+        t = apply(&t, m);
+    }
+    let e = read_step(name, &t).unwrap_err().to_string();
+    assert!(e.contains("#225") && e.contains("uncertainty 1e300"), "{e}");
+    read_or_fail_typed(name, text, &ms).unwrap();
+    // the file as OCCT wrote it still reads
+    assert!(read_step(name, text).is_ok());
+}

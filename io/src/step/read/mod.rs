@@ -229,9 +229,20 @@ pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoErro
     let x = parse(path, text)?;
     // an uncertainty finer than f64 coordinates of the model's size resolve (some
     // writers state 1e-17 m) starts at the finest tolerance they do
-    let floor = FINEST_RELATIVE_TOLERANCE * points_extent(&x);
+    let extent = points_extent(&x);
+    let floor = FINEST_RELATIVE_TOLERANCE * extent;
     let first = Reader::new(&x, path, None)?;
     let stated = first.model.tolerance().get();
+    if let Some(i) = first.uncertainty_entity {
+        if stated > COARSEST_RELATIVE_TOLERANCE * extent {
+            return Err(first.geometry.error(
+                i,
+                format!(
+                    "the uncertainty {stated:e} is more than {COARSEST_RELATIVE_TOLERANCE} of the extent {extent:e} of the file's points: every point would be within it of every other"
+                ),
+            ));
+        }
+    }
     let first = if stated < floor {
         Reader::new(&x, path, Some(floor))?
     } else {
@@ -261,6 +272,9 @@ pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoErro
 /// a thousand times f64's resolution of coordinates that size, what closest-point and
 /// intersection computations hold to.
 const FINEST_RELATIVE_TOLERANCE: f64 = 1e-12;
+
+/// The coarsest uncertainty a file may state, relative to the extent of its points.
+const COARSEST_RELATIVE_TOLERANCE: f64 = 0.1;
 
 /// The diagonal of the box of the file's 3D points (in the file's numbers; 0 without
 /// any).
@@ -308,6 +322,8 @@ struct Reader<'a> {
     edges: HashMap<u64, ReadEdge>,
     unsupported: BTreeMap<String, usize>,
     file_uncertainty: f64,
+    /// The entity stating the uncertainty the model is read with.
+    uncertainty_entity: Option<&'a Instance>,
     /// What projected pcurves are fitted to, where the model's tolerance was widened
     /// (a few edges off their faces): the tolerance the reading started at.
     fit_tolerance: Option<f64>,
@@ -344,14 +360,16 @@ impl<'a> Reader<'a> {
             .collect();
         let units = units::model_unit(&lengths);
         let mut tolerance = f64::INFINITY;
+        let mut uncertainty_entity = None;
         for i in &x.instances {
             if let Some(u) = i.record("UNCERTAINTY_MEASURE_WITH_UNIT") {
                 if let (Some(v), Some(unit)) = (u.first(), u.get(1)) {
                     let v = g.real(i, v, "the uncertainty")?;
                     let unit = units::length_mm(&g, g.reference(i, unit, "its unit")?, i)?;
                     let v = v * unit / units.mm();
-                    if v > 0.0 {
-                        tolerance = tolerance.min(v);
+                    if v > 0.0 && v < tolerance {
+                        tolerance = v;
+                        uncertainty_entity = Some(i);
                     }
                 }
             }
@@ -379,6 +397,7 @@ impl<'a> Reader<'a> {
             edges: HashMap::new(),
             unsupported: BTreeMap::new(),
             file_uncertainty,
+            uncertainty_entity,
             fit_tolerance: None,
             repairs: Default::default(),
         })
@@ -1297,7 +1316,11 @@ impl Reader<'_> {
                     .edge(c.edge)
                     .map(|e| e.range)
                     .unwrap_or((0.0, 1.0));
-                (&c.pcurve, r, c.reversed)
+                knotwork::topology::PcurveUse {
+                    curve: &c.pcurve,
+                    range: r,
+                    reversed: c.reversed,
+                }
             })
             .collect();
         knotwork::topology::loop_signed_area(&uses)
