@@ -221,110 +221,193 @@ pub fn add_revolved_solid(
     axis: &crate::construct::Axis,
     angle: f64,
 ) -> Result<SolidId> {
-    use crate::construct::revolve;
-    use crate::Direction::{U, V};
-    use std::f64::consts::TAU;
-    if profile.is_empty() {
-        return Err(crate::error::TrimError::EmptyLoop { loop_index: 0 }.into());
+    let mut r = Revolution::new(model.tolerance().get(), profile, axis, angle)?;
+    r.add_vertices(model)?;
+    r.add_arcs(model)?;
+    let mut faces = Vec::with_capacity(r.curves.len() + 2);
+    let (mut start_cap, mut end_cap) = (Vec::new(), Vec::new());
+    for k in 0..r.curves.len() {
+        if let Some(f) = r.add_side(model, k, &mut start_cap, &mut end_cap)? {
+            faces.push(f);
+        }
     }
-    if !(angle.is_finite() && angle > 0.0 && angle <= TAU) {
-        return Err(Error::AngleOutOfRange { angle });
+    if !r.full {
+        faces.extend(r.add_caps(model, start_cap, end_cap)?);
     }
-    let full = angle >= TAU;
-    let (o, z) = (axis.origin(), axis.direction());
-    let tol = model.tolerance().get();
-    let radial = |p: DVec3| {
-        let d = p - o;
-        d - z * d.dot(z)
-    };
-    // the half-plane of the profile: (r, h) coordinates
-    let ref_dir = profile
-        .iter()
-        .flat_map(|c| c.control_points().iter())
-        .map(|p| radial(*p))
-        .find(|r| r.length() > tol)
-        .map(|r| r.normalize())
-        .ok_or(Error::ProfileOnAxis)?;
-    let to_rh = |p: DVec3| DVec2::new((p - o).dot(ref_dir), (p - o).dot(z));
-    for c in profile {
-        for p in c.control_points() {
-            let d = *p - o;
-            let off = d - ref_dir * d.dot(ref_dir) - z * d.dot(z);
-            if off.length() > tol {
-                return Err(Error::Degenerate {
-                    what: "revolution profile",
-                    why: "it must lie in one plane through the axis",
-                });
+    let shell = model.add_shell(faces)?;
+    model.add_solid(vec![shell])
+}
+
+/// A profile turning about an axis, built up vertex, edge, loop, face: the profile
+/// checked and made counter-clockwise in its half-plane's (r, h) coordinates, then the
+/// entities each stage adds.
+struct Revolution<'a> {
+    axis: &'a crate::construct::Axis,
+    angle: f64,
+    full: bool,
+    tol: f64,
+    /// The direction from the axis to the profile's half-plane.
+    ref_dir: DVec3,
+    /// The profile, counter-clockwise in (r, h).
+    curves: Vec<NurbsCurve3>,
+    /// Per curve, its surface of revolution (`None`: the curve lies along the axis).
+    surfaces: Vec<Option<crate::nurbs::NurbsSurface3>>,
+    /// Per curve, the vertex at its start at angle 0 and at the end angle.
+    v0: Vec<VertexId>,
+    v1: Vec<VertexId>,
+    /// Per curve start off the axis, the arc its vertex sweeps (shared by neighbours).
+    arcs: Vec<Option<EdgeId>>,
+}
+
+impl<'a> Revolution<'a> {
+    /// Checks the profile (closed chain in one plane through the axis, off it) and
+    /// orients it; computes the surfaces. Adds nothing to a model.
+    fn new(
+        tol: f64,
+        profile: &[NurbsCurve3],
+        axis: &'a crate::construct::Axis,
+        angle: f64,
+    ) -> Result<Self> {
+        use std::f64::consts::TAU;
+        if profile.is_empty() {
+            return Err(crate::error::TrimError::EmptyLoop { loop_index: 0 }.into());
+        }
+        if !(angle.is_finite() && angle > 0.0 && angle <= TAU) {
+            return Err(Error::AngleOutOfRange { angle });
+        }
+        let (o, z) = (axis.origin(), axis.direction());
+        let radial = |p: DVec3| {
+            let d = p - o;
+            d - z * d.dot(z)
+        };
+        // the half-plane of the profile: (r, h) coordinates
+        let ref_dir = profile
+            .iter()
+            .flat_map(|c| c.control_points().iter())
+            .map(|p| radial(*p))
+            .find(|r| r.length() > tol)
+            .map(|r| r.normalize())
+            .ok_or(Error::ProfileOnAxis)?;
+        for c in profile {
+            for p in c.control_points() {
+                let d = *p - o;
+                let off = d - ref_dir * d.dot(ref_dir) - z * d.dot(z);
+                if off.length() > tol {
+                    return Err(Error::Degenerate {
+                        what: "revolution profile",
+                        why: "it must lie in one plane through the axis",
+                    });
+                }
             }
         }
-    }
-    // make the profile counter-clockwise in (r, h)
-    let mut area = 0.0;
-    for c in profile {
-        let (a, b) = c.domain();
-        let n = PROFILE_SAMPLES;
-        for k in 0..n {
-            let p = to_rh(c.point(crate::math::sample_param(a, b, k, n))?);
-            let q = to_rh(c.point(crate::math::sample_param(a, b, k + 1, n))?);
-            area += p.x * q.y - q.x * p.y;
-        }
-    }
-    let curves: Vec<NurbsCurve3> = if area > 0.0 {
-        profile.to_vec()
-    } else {
-        profile.iter().rev().map(|c| c.reversed()).collect()
-    };
-    let n = curves.len();
-    let on_axis = |p: DVec3| radial(p).length() <= tol;
-    let along_axis = |c: &NurbsCurve3| c.control_points().iter().all(|p| on_axis(*p));
-    // vertices at the start of each curve, at angle 0 and at the end angle
-    let rotation = glam::DQuat::from_axis_angle(z, angle);
-    let rotate = |p: DVec3| o + rotation * (p - o);
-    let mut v0: Vec<VertexId> = Vec::with_capacity(n);
-    let mut v1: Vec<VertexId> = Vec::with_capacity(n);
-    for c in &curves {
-        let p = c.point(c.domain().0)?;
-        let a = model.add_vertex(p)?;
-        v0.push(a);
-        v1.push(if full || on_axis(p) {
-            a
-        } else {
-            model.add_vertex(rotate(p))?
-        });
-    }
-    // the surfaces, and the arcs the off-axis vertices sweep (shared by neighbours)
-    let mut surfaces = Vec::with_capacity(n);
-    for c in &curves {
-        surfaces.push(if along_axis(c) {
-            None
-        } else {
-            Some(revolve(c, axis, angle)?)
-        });
-    }
-    let mut arcs: Vec<Option<EdgeId>> = vec![None; n];
-    for k in 0..n {
-        let p = model.vertex(v0[k])?.point;
-        if on_axis(p) {
-            continue;
-        }
-        // a surface starting at this vertex, or the one ending at it
-        let arc = match (&surfaces[k], &surfaces[(k + n - 1) % n]) {
-            (Some(s), _) => s.iso_curve(V, s.domain().1 .0)?,
-            (None, Some(s)) => s.iso_curve(V, s.domain().1 .1)?,
-            (None, None) => continue,
+        let mut r = Revolution {
+            axis,
+            angle,
+            full: angle >= TAU,
+            tol,
+            ref_dir,
+            curves: Vec::new(),
+            surfaces: Vec::new(),
+            v0: Vec::new(),
+            v1: Vec::new(),
+            arcs: Vec::new(),
         };
-        let cid = model.add_curve(CurveGeom::Nurbs(arc));
-        arcs[k] = Some(model.add_edge(cid, (0.0, 1.0), v0[k], v1[k])?);
+        // make the profile counter-clockwise in (r, h)
+        let mut area = 0.0;
+        for c in profile {
+            let (a, b) = c.domain();
+            let n = PROFILE_SAMPLES;
+            for k in 0..n {
+                let p = r.to_rh(c.point(crate::math::sample_param(a, b, k, n))?);
+                let q = r.to_rh(c.point(crate::math::sample_param(a, b, k + 1, n))?);
+                area += p.x * q.y - q.x * p.y;
+            }
+        }
+        r.curves = if area > 0.0 {
+            profile.to_vec()
+        } else {
+            profile.iter().rev().map(|c| c.reversed()).collect()
+        };
+        for c in &r.curves {
+            let along_axis = c.control_points().iter().all(|p| r.on_axis(*p));
+            r.surfaces.push(if along_axis {
+                None
+            } else {
+                Some(crate::construct::revolve(c, axis, angle)?)
+            });
+        }
+        Ok(r)
     }
-    let mut faces: Vec<FaceId> = Vec::new();
-    let (mut start_cap, mut end_cap) = (Vec::new(), Vec::new());
-    let start_frame = Frame::new(o, ref_dir.cross(z), ref_dir)?;
-    for k in 0..n {
-        let next = (k + 1) % n;
-        let c = &curves[k];
+
+    fn to_rh(&self, p: DVec3) -> DVec2 {
+        let (o, z) = (self.axis.origin(), self.axis.direction());
+        DVec2::new((p - o).dot(self.ref_dir), (p - o).dot(z))
+    }
+
+    fn on_axis(&self, p: DVec3) -> bool {
+        let (o, z) = (self.axis.origin(), self.axis.direction());
+        let d = p - o;
+        (d - z * d.dot(z)).length() <= self.tol
+    }
+
+    fn rotation(&self) -> glam::DQuat {
+        glam::DQuat::from_axis_angle(self.axis.direction(), self.angle)
+    }
+
+    /// The vertices at the start of each curve, at angle 0 and at the end angle (one
+    /// vertex on the axis or for a full turn).
+    fn add_vertices(&mut self, model: &mut Model) -> Result<()> {
+        let (o, rotation) = (self.axis.origin(), self.rotation());
+        for c in &self.curves {
+            let p = c.point(c.domain().0)?;
+            let a = model.add_vertex(p)?;
+            self.v0.push(a);
+            self.v1.push(if self.full || self.on_axis(p) {
+                a
+            } else {
+                model.add_vertex(o + rotation * (p - o))?
+            });
+        }
+        Ok(())
+    }
+
+    /// The arcs the off-axis vertices sweep, each from a surface starting or ending there.
+    fn add_arcs(&mut self, model: &mut Model) -> Result<()> {
+        use crate::Direction::V;
+        let n = self.curves.len();
+        self.arcs = vec![None; n];
+        for k in 0..n {
+            let p = model.vertex(self.v0[k])?.point;
+            if self.on_axis(p) {
+                continue;
+            }
+            let arc = match (&self.surfaces[k], &self.surfaces[(k + n - 1) % n]) {
+                (Some(s), _) => s.iso_curve(V, s.domain().1 .0)?,
+                (None, Some(s)) => s.iso_curve(V, s.domain().1 .1)?,
+                (None, None) => continue,
+            };
+            let cid = model.add_curve(CurveGeom::Nurbs(arc));
+            self.arcs[k] = Some(model.add_edge(cid, (0.0, 1.0), self.v0[k], self.v1[k])?);
+        }
+        Ok(())
+    }
+
+    /// Curve `k`'s side face on its surface (its profile edges at both ends, the arcs or
+    /// poles between), and its uses in the caps; a curve along the axis adds only a cap
+    /// edge.
+    fn add_side(
+        &self,
+        model: &mut Model,
+        k: usize,
+        start_cap: &mut Vec<Coedge>,
+        end_cap: &mut Vec<Coedge>,
+    ) -> Result<Option<FaceId>> {
+        use crate::Direction::{U, V};
+        let next = (k + 1) % self.curves.len();
+        let c = &self.curves[k];
         let range = c.domain();
         let uv_cap = {
-            let pts: Vec<DVec2> = c.control_points().iter().map(|p| to_rh(*p)).collect();
+            let pts: Vec<DVec2> = c.control_points().iter().map(|p| self.to_rh(*p)).collect();
             NurbsCurve2::new(
                 c.degree(),
                 c.knots().as_slice().to_vec(),
@@ -332,9 +415,10 @@ pub fn add_revolved_solid(
                 c.is_rational().then(|| c.weights()),
             )?
         };
-        let Some(s) = &surfaces[k] else {
+        let (v0, v1) = (&self.v0, &self.v1);
+        let Some(s) = &self.surfaces[k] else {
             // along the axis: an edge of the caps only
-            if !full {
+            if !self.full {
                 let cid = model.add_curve(CurveGeom::Nurbs(c.clone()));
                 let e = model.add_edge(cid, range, v0[k], v0[next])?;
                 start_cap.push(Coedge {
@@ -348,14 +432,14 @@ pub fn add_revolved_solid(
                     pcurve: uv_cap.into(),
                 });
             }
-            continue;
+            return Ok(None);
         };
         let (a, b) = range;
         let first = {
             let cid = model.add_curve(CurveGeom::Nurbs(c.clone()));
             model.add_edge(cid, range, v0[k], v0[next])?
         };
-        let last = if full {
+        let last = if self.full {
             first
         } else {
             let cid = model.add_curve(CurveGeom::Nurbs(s.iso_curve(U, 1.0)?));
@@ -363,7 +447,7 @@ pub fn add_revolved_solid(
         };
         // bottom (v = a) and top (v = b): the arcs, or a pole
         let side = |me: &mut Model, at: usize, v: f64| -> Result<EdgeId> {
-            match arcs[at] {
+            match self.arcs[at] {
                 Some(e) => Ok(e),
                 None => {
                     let cid = me.add_curve(CurveGeom::Nurbs(s.iso_curve(V, v)?));
@@ -398,8 +482,8 @@ pub fn add_revolved_solid(
         let sid = model.add_surface(SurfaceGeom::Nurbs(s.clone()));
         let l = model.add_loop(coedges)?;
         // counter-clockwise in (r, h): S_u x S_v points out of the material
-        faces.push(model.add_face(sid, l, vec![], false)?);
-        if !full {
+        let face = model.add_face(sid, l, vec![], false)?;
+        if !self.full {
             start_cap.push(Coedge {
                 edge: first,
                 reversed: false,
@@ -411,19 +495,30 @@ pub fn add_revolved_solid(
                 pcurve: uv_cap.into(),
             });
         }
+        Ok(Some(face))
     }
-    if !full {
-        // the start cap faces against the turn, the end cap with it
-        let end_frame = Frame::new(o, rotation * start_frame.z(), rotation * ref_dir)?;
+
+    /// The planar caps of a partial turn: the start cap faces against the turn, the end
+    /// cap with it.
+    fn add_caps(
+        &self,
+        model: &mut Model,
+        start_cap: Vec<Coedge>,
+        end_cap: Vec<Coedge>,
+    ) -> Result<[FaceId; 2]> {
+        let (o, z) = (self.axis.origin(), self.axis.direction());
+        let rotation = self.rotation();
+        let start_frame = Frame::new(o, self.ref_dir.cross(z), self.ref_dir)?;
+        let end_frame = Frame::new(o, rotation * start_frame.z(), rotation * self.ref_dir)?;
         let ss = model.add_surface(SurfaceGeom::Plane(Plane { frame: start_frame }));
         let es = model.add_surface(SurfaceGeom::Plane(Plane { frame: end_frame }));
         let sl = model.add_loop(start_cap)?;
         let el = model.add_loop(end_cap)?;
-        faces.push(model.add_face(ss, sl, vec![], false)?);
-        faces.push(model.add_face(es, el, vec![], true)?);
+        Ok([
+            model.add_face(ss, sl, vec![], false)?,
+            model.add_face(es, el, vec![], true)?,
+        ])
     }
-    let shell = model.add_shell(faces)?;
-    model.add_solid(vec![shell])
 }
 
 /// Newell's normal of a closed curve's samples (its area vector; zero when it encloses

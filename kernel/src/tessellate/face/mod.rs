@@ -1,0 +1,297 @@
+//! One trimmed face: its boundary points (taken from the shared edge discretizations),
+//! interior points laid out in rows whose spacing follows the surface's curvature, a
+//! constrained Delaunay triangulation of both (spade), then refinement until every
+//! triangle's centroid and edge midpoints are within the tolerances of the surface.
+
+mod boundary;
+mod density;
+mod parity;
+mod plane_map;
+mod refine;
+mod rows;
+
+use super::edge::EdgeSamples;
+use super::sampler::{Sample, Sampler};
+use super::{MeshOptions, RefineWork, MAX_FACE_POINTS, REFINE_SHARE};
+use crate::geometry::SurfaceGeom;
+use crate::math::{DVec2, DVec3};
+use crate::topology::{FaceId, Model};
+use crate::{Error, Result};
+use spade::handles::FixedFaceHandle;
+use spade::{ConstrainedDelaunayTriangulation, HasPosition, Point2, Triangulation};
+use std::collections::{HashSet, VecDeque};
+
+use boundary::*;
+use density::*;
+use parity::*;
+use plane_map::*;
+use refine::*;
+use rows::*;
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    uv: Point2<f64>,
+    id: u32,
+}
+
+impl HasPosition for Node {
+    type Scalar = f64;
+    fn position(&self) -> Point2<f64> {
+        self.uv
+    }
+}
+
+/// Per triangle: whether it lies outside the trim loops. Refinement only inserts points
+/// inside, and the cavity an insertion retriangulates is bounded by constraint edges, so
+/// every triangle it creates or reuses is inside: the default is right for new ones.
+#[derive(Debug, Clone, Copy, Default)]
+struct Outside(bool);
+
+type Cdt = ConstrainedDelaunayTriangulation<Node, (), (), Outside>;
+
+/// A multiplicative hasher for the small integer keys of refinement (the default
+/// SipHash costs more than the geometry it guards).
+#[derive(Default, Clone, Copy)]
+struct IdHasher(u64);
+
+impl std::hash::Hasher for IdHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(b as u64);
+        }
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.write_u64(i as u64);
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.write_u64(i as u64);
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.0 = (self.0.rotate_left(26) ^ i).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+type IdSet<T> = HashSet<T, std::hash::BuildHasherDefault<IdHasher>>;
+
+/// A face's mesh before global numbering: per local vertex its shared id (boundary) or
+/// none (interior), uv, position and normal; triangles counter-clockwise seen from the
+/// side the face's normal points to.
+pub(super) struct LocalMesh {
+    pub global: Vec<Option<u32>>,
+    pub uv: Vec<DVec2>,
+    pub points: Vec<DVec3>,
+    pub normals: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+    pub work: RefineWork,
+    pub tolerance: f64,
+}
+
+fn err(face: FaceId, why: impl Into<String>) -> Error {
+    Error::Tessellation {
+        face: face.index(),
+        why: why.into(),
+    }
+}
+
+struct Vertices {
+    global: Vec<Option<u32>>,
+    uv: Vec<DVec2>,
+    points: Vec<DVec3>,
+    normals: Vec<DVec3>,
+    /// How far off the surface the model places the point beyond its own tolerance: a
+    /// boundary point on an edge or vertex with a tolerance of its own; zero elsewhere.
+    offset: Vec<f64>,
+}
+
+impl Vertices {
+    fn push(&mut self, global: Option<u32>, uv: DVec2, point: DVec3, normal: DVec3) -> u32 {
+        self.push_off(global, uv, point, normal, 0.0)
+    }
+
+    fn push_off(
+        &mut self,
+        global: Option<u32>,
+        uv: DVec2,
+        point: DVec3,
+        normal: DVec3,
+        offset: f64,
+    ) -> u32 {
+        self.global.push(global);
+        self.uv.push(uv);
+        self.points.push(point);
+        self.normals.push(normal);
+        self.offset.push(offset);
+        (self.uv.len() - 1) as u32
+    }
+}
+
+/// Meshes one face.
+pub(super) fn mesh_face(
+    model: &Model,
+    face: FaceId,
+    edges: &[Option<EdgeSamples>],
+    ids: &[Vec<u32>],
+    o: &MeshOptions,
+) -> Result<LocalMesh> {
+    let f = model.face(face)?;
+    let surface = model.surface(f.surface)?;
+    let mut loops = boundary(model, face, edges, ids)?;
+    let all = loops.iter().flatten();
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for p in all {
+        lo = lo.min(p.uv);
+        hi = hi.max(p.uv);
+    }
+    if !(lo.is_finite() && hi.is_finite()) || loops.iter().any(|l| l.len() < 2) {
+        return Err(err(face, "a trim loop has fewer than two points"));
+    }
+    let sampler = Sampler::new(surface, f.reversed, 0.5 * (lo + hi));
+    merge_vertex_stutter(&mut loops, &sampler, o.tolerance.get());
+
+    let segments = |loops: &[Vec<BoundaryPoint>]| -> Vec<(DVec2, DVec2)> {
+        loops
+            .iter()
+            .flat_map(|l| (0..l.len()).map(move |i| (l[i].uv, l[(i + 1) % l.len()].uv)))
+            .collect()
+    };
+    let (rows, plane, kappa) = if matches!(surface, SurfaceGeom::Plane(_)) {
+        // flat: the boundary alone triangulates it exactly
+        (Vec::new(), PlaneMap::identity(), 0.0)
+    } else {
+        rows(&sampler, surface, lo, hi, o)?
+    };
+    let segs = segments(&loops);
+    let mut row_points: Vec<(f64, Vec<DVec2>)> = Vec::with_capacity(rows.len());
+    for r in &rows {
+        let mut pts = Vec::new();
+        inside_points(r, &segs, &mut pts);
+        row_points.push((r.v, pts));
+    }
+    expand_poles(&mut loops, &row_points);
+    if loops.iter().any(|l| l.len() < 3) {
+        return Err(err(face, "a trim loop has fewer than three points"));
+    }
+
+    let mut vx = Vertices {
+        global: Vec::new(),
+        uv: Vec::new(),
+        points: Vec::new(),
+        normals: Vec::new(),
+        offset: Vec::new(),
+    };
+    let model_tolerance = model.tolerance().get();
+    let mut nodes = Vec::new();
+    let mut constraints = Vec::new();
+    // a loop through one vertex twice (two boundary curves tangent there) has the same
+    // boundary point twice, to rounding of its pcurves' ends: one node
+    let mut placed: std::collections::HashMap<u32, Vec<(BoundaryPoint, usize)>> =
+        Default::default();
+    let tolerance = o.tolerance.get();
+    for l in &loops {
+        let mut ring = Vec::with_capacity(l.len());
+        for p in l {
+            let at = placed.entry(p.global).or_default();
+            let found = at
+                .iter()
+                .find(|(q, _)| one_point(&sampler, q, p, tolerance))
+                .map(|&(_, node)| node);
+            let node = match found {
+                Some(node) => node,
+                None => {
+                    let n = sampler.sample(p.uv).normal;
+                    let offset = if p.slack > model_tolerance {
+                        p.slack
+                    } else {
+                        0.0
+                    };
+                    let id = vx.push_off(Some(p.global), p.uv, p.point, n, offset);
+                    nodes.push(Node {
+                        uv: plane.map(p.uv),
+                        id,
+                    });
+                    at.push((*p, nodes.len() - 1));
+                    nodes.len() - 1
+                }
+            };
+            ring.push(node);
+        }
+        for k in 0..ring.len() {
+            constraints.push([ring[k], ring[(k + 1) % ring.len()]]);
+        }
+    }
+    for (_, pts) in &row_points {
+        for &uv in pts {
+            let s = sampler.sample(uv);
+            let id = vx.push(None, uv, s.point, s.normal);
+            nodes.push(Node {
+                uv: plane.map(uv),
+                id,
+            });
+        }
+    }
+    let count = nodes.len();
+    let triangulate = |plane: &PlaneMap| -> Result<(Cdt, usize)> {
+        let placed: Vec<Node> = nodes
+            .iter()
+            .map(|n| Node {
+                uv: plane.map(vx.uv[n.id as usize]),
+                id: n.id,
+            })
+            .collect();
+        let mut conflicts = 0usize;
+        let cdt = Cdt::try_bulk_load_cdt(placed, constraints.clone(), |_| conflicts += 1)
+            .map_err(|e| err(face, format!("triangulation failed: {e:?}")))?;
+        Ok((cdt, conflicts))
+    };
+    let (mut cdt, mut conflicts) = triangulate(&plane)?;
+    // the stretched plane bends chords that cross an axis map's breakpoints, so boundary
+    // curves a hair apart (tangent at a vertex) can cross in it though their chords do
+    // not in uv: then the plane of the map's overall stretch, where chords stay straight
+    let plane = if conflicts > 0 && !plane.is_linear() {
+        let linear = plane.linear();
+        (cdt, conflicts) = triangulate(&linear)?;
+        linear
+    } else {
+        plane
+    };
+    if conflicts > 0 {
+        return Err(err(
+            face,
+            format!("{conflicts} boundary segments cross at the tolerance's discretization"),
+        ));
+    }
+    if cdt.num_vertices() != count {
+        return Err(err(face, "boundary points coincide in the parameter plane"));
+    }
+
+    mark_outside(&mut cdt);
+    let work = if matches!(surface, SurfaceGeom::Plane(_)) {
+        // a plane's triangles lie on it, with its one normal
+        RefineWork::default()
+    } else {
+        refine(
+            &mut cdt, &mut vx, &sampler, &plane, kappa, f.reversed, o, face,
+        )?
+    };
+
+    let mut triangles = Vec::new();
+    for t in cdt.inner_faces() {
+        if t.data().0 {
+            continue;
+        }
+        let [a, b, c] = t.vertices().map(|v| v.data().id);
+        triangles.push(if f.reversed { [a, c, b] } else { [a, b, c] });
+    }
+    Ok(LocalMesh {
+        global: vx.global,
+        uv: vx.uv,
+        points: vx.points,
+        normals: vx.normals,
+        triangles,
+        work,
+        tolerance: o.tolerance.get() + vx.offset.iter().fold(0.0, |a: f64, &b| a.max(b)),
+    })
+}
