@@ -99,6 +99,48 @@ impl<T> Ord for Queued<T> {
     }
 }
 
+/// A best answer so far, whose distance prunes the search.
+trait Best {
+    fn distance(&self) -> f64;
+}
+
+impl<P> Best for CurveProjection<P> {
+    fn distance(&self) -> f64 {
+        self.distance
+    }
+}
+
+impl Best for SurfaceProjection {
+    fn distance(&self) -> f64 {
+        self.distance
+    }
+}
+
+/// Branch and bound, nearest first: pops the piece of smallest bound and lets `visit`
+/// improve `best` and queue its sub-pieces, until every piece left is bounded away by
+/// the best distance, or [`MAX_PIECES`] have been examined.
+fn nearest_first<B: Best, T>(
+    best: &mut B,
+    mut open: BinaryHeap<Queued<T>>,
+    mut visit: impl FnMut(&mut B, T, &mut BinaryHeap<Queued<T>>) -> Result<()>,
+) -> Result<()> {
+    let mut examined = 0;
+    while let Some(Queued(lb, piece)) = open.pop() {
+        if lb >= best.distance() || examined >= MAX_PIECES {
+            break; // every other piece is farther still (or the budget is spent)
+        }
+        examined += 1;
+        visit(best, piece, &mut open)?;
+    }
+    Ok(())
+}
+
+/// Whether `t` lies on an end of the piece's range `(lo, hi)` that is inside the
+/// domain `(a, b)`: a best answer there may hide a better one beyond the piece's edge.
+fn on_inner_end(t: f64, (lo, hi): (f64, f64), (a, b): (f64, f64)) -> bool {
+    (t == lo && lo > a) || (t == hi && hi < b)
+}
+
 /// The two halves of a Bezier curve at t = 1/2 (de Casteljau).
 fn de_casteljau_halves<P: ControlPoint>(pts: &[P]) -> (Vec<P>, Vec<P>) {
     let n = pts.len();
@@ -334,12 +376,7 @@ impl<H: Homogeneous> NurbsCurve<H> {
                 open.push(Queued(bound(&p, &piece.pts), piece));
             }
         }
-        let mut examined = 0;
-        while let Some(Queued(lb, piece)) = open.pop() {
-            if lb >= best.distance || examined >= MAX_PIECES {
-                break; // every other piece is farther still (or the budget is spent)
-            }
-            examined += 1;
+        nearest_first(&mut best, open, |best, piece, open| {
             let CurvePiece {
                 depth,
                 t: (t0, t1),
@@ -366,7 +403,7 @@ impl<H: Homogeneous> NurbsCurve<H> {
                     pts,
                 };
                 open.push(Queued(bound(&p, &piece.pts), piece));
-                continue;
+                return Ok(());
             }
             if depth >= MAX_DEPTH || curve_is_flat(&pts) {
                 let seed = flat_seed(&pts, &p, t0, t1);
@@ -375,7 +412,7 @@ impl<H: Homogeneous> NurbsCurve<H> {
                 let d = (q - p).norm();
                 let improved = d < best.distance;
                 if improved {
-                    best = CurveProjection {
+                    *best = CurveProjection {
                         parameter: u,
                         point: q,
                         distance: d,
@@ -383,9 +420,9 @@ impl<H: Homogeneous> NurbsCurve<H> {
                 }
                 // A new best at an inner end of the piece may hide a better point inside
                 // it: look closer unless at full depth.
-                let inner = (u == t0 && t0 > a) || (u == t1 && t1 < b);
+                let inner = on_inner_end(u, (t0, t1), (a, b));
                 if !(improved && inner) || d == 0.0 || depth >= MAX_DEPTH {
-                    continue;
+                    return Ok(());
                 }
             }
             let (l, r) = de_casteljau_halves(&pts);
@@ -400,7 +437,8 @@ impl<H: Homogeneous> NurbsCurve<H> {
                 };
                 open.push(Queued(bound(&p, &piece.pts), piece));
             }
-        }
+            Ok(())
+        })?;
         Ok(best)
     }
 
@@ -558,12 +596,7 @@ impl NurbsSurface3 {
                 open.push(Queued(bound(&p, &pa.net), pa));
             }
         }
-        let mut examined = 0;
-        while let Some(Queued(lb, pa)) = open.pop() {
-            if lb >= best.distance || examined >= MAX_PIECES {
-                break;
-            }
-            examined += 1;
+        nearest_first(&mut best, open, |best, pa, open| {
             if !pa.bezier {
                 let (a, b) = pa.spans;
                 let local = NurbsSurface3::from_parts(
@@ -583,7 +616,7 @@ impl NurbsSurface3 {
                     ..pa
                 };
                 open.push(Queued(bound(&p, &pa.net), pa));
-                continue;
+                return Ok(());
             }
             if pa.depth >= MAX_DEPTH || patch_is_flat(&pa.net, pu, pv) {
                 // Seed at the best of a 3 x 3 sample of the piece: on a long thin piece the
@@ -605,7 +638,7 @@ impl NurbsSurface3 {
                 let d = (q - p).length();
                 let improved = d < best.distance;
                 if improved {
-                    best = SurfaceProjection {
+                    *best = SurfaceProjection {
                         u,
                         v,
                         point: q,
@@ -614,13 +647,9 @@ impl NurbsSurface3 {
                 }
                 // A new best on the piece's inner boundary may be a corner artefact of the
                 // piece's twist, not of the surface: look closer unless at full depth.
-                let inner = |t: f64, (lo, hi): (f64, f64), (a, b): (f64, f64)| {
-                    (t == lo && lo > a) || (t == hi && hi < b)
-                };
-                let ((du0, du1), (dv0, dv1)) = self.domain();
-                let on_inner = inner(u, pa.u, (du0, du1)) || inner(v, pa.v, (dv0, dv1));
+                let on_inner = on_inner_end(u, pa.u, (u0, u1)) || on_inner_end(v, pa.v, (v0, v1));
                 if !(improved && on_inner) || d == 0.0 || pa.depth >= MAX_DEPTH {
-                    continue;
+                    return Ok(());
                 }
             }
             // Split across the longer direction of the net.
@@ -636,7 +665,8 @@ impl NurbsSurface3 {
                 };
                 open.push(Queued(bound(&p, &child.net), child));
             }
-        }
+            Ok(())
+        })?;
         Ok(best)
     }
 
