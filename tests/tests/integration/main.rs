@@ -24,6 +24,7 @@ mod step_fuzz;
 mod step_part21;
 mod step_read_occt;
 mod step_roundtrip;
+mod surface_intersection;
 mod sweeps_and_lofts;
 mod tessellate;
 mod topology;

@@ -1,0 +1,81 @@
+//! Where two surfaces meet, in closed form: the pairs whose sections are lines, circles
+//! and ellipses (plane with plane, sphere, cylinder, cone and torus in their special
+//! positions; sphere with sphere; parallel cylinders; a sphere on a cylinder's axis).
+//! Every special configuration (parallel, coincident, tangent, coaxial, concentric) is
+//! detected with the caller's tolerance and answered exactly; a pair or position the
+//! closed forms do not cover is [`Error::Unsupported`], never an approximation.
+//!
+//! These are the face-face answers of the Boolean operations' intersection stage, before
+//! the sections are bounded by the faces' trims.
+
+mod plane;
+mod quadric;
+
+use crate::geometry::{CurveGeom, SurfaceGeom};
+use crate::math::{DVec3, Tolerance};
+use crate::{Error, Result};
+
+/// Below this sine of the angle between two directions they are parallel: the closed
+/// forms divide by it.
+const PARALLEL_SINE: f64 = 1e-12;
+
+/// One curve along which two surfaces meet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionCurve {
+    /// The curve: a line, or a circle or ellipse, exact.
+    pub curve: CurveGeom,
+    /// Whether the surfaces touch along it without crossing (a plane tangent to a
+    /// cylinder, a sphere inscribed in a cylinder).
+    pub tangent: bool,
+}
+
+/// How two surfaces meet.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SurfaceIntersection {
+    /// They do not meet.
+    Empty,
+    /// They are one surface (coplanar planes, equal spheres, equal coaxial cylinders): the
+    /// faces on them overlap wherever their trims do.
+    Coincident,
+    /// They touch at isolated points (tangent spheres, a plane tangent to a sphere).
+    Points(Vec<DVec3>),
+    /// They meet along these curves.
+    Curves(Vec<SectionCurve>),
+}
+
+/// Intersects two surfaces in closed form, within `tolerance`.
+pub fn intersect_surfaces(
+    a: &SurfaceGeom,
+    b: &SurfaceGeom,
+    tolerance: Tolerance,
+) -> Result<SurfaceIntersection> {
+    use SurfaceGeom as S;
+    let tol = tolerance.get();
+    match (a, b) {
+        (S::Plane(p), S::Plane(q)) => plane::plane_plane(p, q, tol),
+        (S::Plane(p), S::Sphere(s)) | (S::Sphere(s), S::Plane(p)) => plane::plane_sphere(p, s, tol),
+        (S::Plane(p), S::Cylinder(c)) | (S::Cylinder(c), S::Plane(p)) => {
+            plane::plane_cylinder(p, c, tol)
+        }
+        (S::Plane(p), S::Cone(c)) | (S::Cone(c), S::Plane(p)) => plane::plane_cone(p, c, tol),
+        (S::Plane(p), S::Torus(t)) | (S::Torus(t), S::Plane(p)) => plane::plane_torus(p, t, tol),
+        (S::Sphere(s), S::Sphere(r)) => quadric::sphere_sphere(s, r, tol),
+        (S::Cylinder(c), S::Cylinder(d)) => quadric::cylinder_cylinder(c, d, tol),
+        (S::Sphere(s), S::Cylinder(c)) | (S::Cylinder(c), S::Sphere(s)) => {
+            quadric::sphere_cylinder(s, c, tol)
+        }
+        _ => Err(unsupported("this pair of surfaces")),
+    }
+}
+
+fn unsupported(why: &'static str) -> Error {
+    Error::Unsupported {
+        what: "a closed-form surface intersection",
+        why,
+    }
+}
+
+/// A unit vector orthogonal to the unit `n`: the frame x axis of a section circle.
+fn orthogonal(n: DVec3) -> DVec3 {
+    n.any_orthonormal_vector()
+}

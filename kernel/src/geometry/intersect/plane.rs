@@ -1,0 +1,192 @@
+//! A plane with a plane, a sphere, a cylinder, a cone or a torus.
+
+use super::{orthogonal, unsupported, SectionCurve, SurfaceIntersection, PARALLEL_SINE};
+use crate::geometry::{Cone, CurveGeom, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
+use crate::math::DVec3;
+use crate::Result;
+
+fn line(origin: DVec3, direction: DVec3, tangent: bool) -> Result<SectionCurve> {
+    Ok(SectionCurve {
+        curve: CurveGeom::Line(Line::new(origin, direction)?),
+        tangent,
+    })
+}
+
+fn circle(
+    center: DVec3,
+    normal: DVec3,
+    x: DVec3,
+    radius: f64,
+    tangent: bool,
+) -> Result<SectionCurve> {
+    Ok(SectionCurve {
+        curve: CurveGeom::Ellipse(Ellipse::circle(Frame::new(center, normal, x)?, radius)?),
+        tangent,
+    })
+}
+
+/// Two planes: a line, or nothing (parallel), or one plane.
+pub(super) fn plane_plane(p: &Plane, q: &Plane, tol: f64) -> Result<SurfaceIntersection> {
+    let (n1, n2) = (p.frame.z(), q.frame.z());
+    let u = n1.cross(n2);
+    let s = u.length();
+    if s <= PARALLEL_SINE {
+        let gap = (q.frame.origin() - p.frame.origin()).dot(n1);
+        return Ok(if gap.abs() <= tol {
+            SurfaceIntersection::Coincident
+        } else {
+            SurfaceIntersection::Empty
+        });
+    }
+    // the point of both planes nearest the origin, then moved along the line to the
+    // foot of the first plane's origin (coordinates of the model's size)
+    let (h1, h2) = (n1.dot(p.frame.origin()), n2.dot(q.frame.origin()));
+    let c = n1.dot(n2);
+    let x0 = (n1 * (h1 - h2 * c) + n2 * (h2 - h1 * c)) / (s * s);
+    let dir = u / s;
+    let x0 = x0 + dir * (p.frame.origin() - x0).dot(dir);
+    Ok(SurfaceIntersection::Curves(vec![line(x0, dir, false)?]))
+}
+
+/// A plane and a sphere: a circle, a tangent point, or nothing.
+pub(super) fn plane_sphere(p: &Plane, s: &Sphere, tol: f64) -> Result<SurfaceIntersection> {
+    let n = p.frame.z();
+    let c = s.frame().origin();
+    let d = (c - p.frame.origin()).dot(n);
+    let r = s.radius();
+    let foot = c - n * d;
+    if d.abs() > r + tol {
+        return Ok(SurfaceIntersection::Empty);
+    }
+    if r - d.abs() <= tol {
+        return Ok(SurfaceIntersection::Points(vec![foot]));
+    }
+    let rho = (r * r - d * d).sqrt();
+    Ok(SurfaceIntersection::Curves(vec![circle(
+        foot,
+        n,
+        orthogonal(n),
+        rho,
+        false,
+    )?]))
+}
+
+/// A plane and a cylinder: an ellipse (a circle across the axis), or along the axis two
+/// lines, one tangent line, or nothing.
+pub(super) fn plane_cylinder(p: &Plane, c: &Cylinder, tol: f64) -> Result<SurfaceIntersection> {
+    let n = p.frame.z();
+    let (o, z) = (c.frame().origin(), c.frame().z());
+    let r = c.radius();
+    let cos = n.dot(z);
+    if cos.abs() <= PARALLEL_SINE {
+        // the plane runs along the axis, `e` away from it
+        let e = (o - p.frame.origin()).dot(n);
+        if e.abs() > r + tol {
+            return Ok(SurfaceIntersection::Empty);
+        }
+        let foot = o - n * e;
+        if r - e.abs() <= tol {
+            return Ok(SurfaceIntersection::Curves(vec![line(foot, z, true)?]));
+        }
+        let w = z.cross(n).normalize();
+        let h = (r * r - e * e).sqrt();
+        return Ok(SurfaceIntersection::Curves(vec![
+            line(foot + w * h, z, false)?,
+            line(foot - w * h, z, false)?,
+        ]));
+    }
+    // the axis meets the plane at the section's centre
+    let t = (p.frame.origin() - o).dot(n) / cos;
+    let center = o + z * t;
+    let across = z.cross(n);
+    if across.length() <= PARALLEL_SINE {
+        return Ok(SurfaceIntersection::Curves(vec![circle(
+            center,
+            z,
+            c.frame().x(),
+            r,
+            false,
+        )?]));
+    }
+    // minor axis r across the axis' tilt, major r / |cos| along it, in the plane
+    let minor_dir = across.normalize();
+    let major_dir = n.cross(minor_dir).normalize();
+    let frame = Frame::new(center, n, major_dir)?;
+    Ok(SurfaceIntersection::Curves(vec![SectionCurve {
+        curve: CurveGeom::Ellipse(Ellipse::new(frame, r / cos.abs(), r)?),
+        tangent: false,
+    }]))
+}
+
+/// A plane across a cone's axis: a circle, or the apex.
+pub(super) fn plane_cone(p: &Plane, c: &Cone, tol: f64) -> Result<SurfaceIntersection> {
+    let n = p.frame.z();
+    let f = c.frame();
+    let cos = n.dot(f.z());
+    if n.cross(f.z()).length() > PARALLEL_SINE {
+        return Err(unsupported(
+            "a plane not across the cone's axis (its sections are conics other than circles)",
+        ));
+    }
+    // height of the plane along the axis, and the cone's radius there
+    let h = (p.frame.origin() - f.origin()).dot(n) / cos;
+    let a = c.semi_angle();
+    let radius = (c.radius() + h / a.cos() * a.sin()).abs();
+    let center = f.origin() + f.z() * h;
+    if radius <= tol {
+        return Ok(SurfaceIntersection::Points(vec![center]));
+    }
+    Ok(SurfaceIntersection::Curves(vec![circle(
+        center,
+        f.z(),
+        f.x(),
+        radius,
+        false,
+    )?]))
+}
+
+/// A plane across a torus' axis (up to two circles, a tangent circle, nothing) or
+/// through it (the two meridian circles).
+pub(super) fn plane_torus(p: &Plane, t: &Torus, tol: f64) -> Result<SurfaceIntersection> {
+    let n = p.frame.z();
+    let f = t.frame();
+    let (big, small) = (t.major_radius(), t.minor_radius());
+    if n.cross(f.z()).length() <= PARALLEL_SINE {
+        let h = (p.frame.origin() - f.origin()).dot(f.z());
+        let center = f.origin() + f.z() * h;
+        if h.abs() > small + tol {
+            return Ok(SurfaceIntersection::Empty);
+        }
+        if small - h.abs() <= tol {
+            return Ok(SurfaceIntersection::Curves(vec![circle(
+                center,
+                f.z(),
+                f.x(),
+                big,
+                true,
+            )?]));
+        }
+        let w = (small * small - h * h).sqrt();
+        if big - w <= tol {
+            return Err(unsupported(
+                "a plane cutting a torus' tube across its axis (a spindle section)",
+            ));
+        }
+        return Ok(SurfaceIntersection::Curves(vec![
+            circle(center, f.z(), f.x(), big + w, false)?,
+            circle(center, f.z(), f.x(), big - w, false)?,
+        ]));
+    }
+    let through_axis =
+        n.dot(f.z()).abs() <= PARALLEL_SINE && (f.origin() - p.frame.origin()).dot(n).abs() <= tol;
+    if !through_axis {
+        return Err(unsupported(
+            "a plane neither across nor through a torus' axis (Villarceau and spiric sections)",
+        ));
+    }
+    let w = f.z().cross(n).normalize();
+    Ok(SurfaceIntersection::Curves(vec![
+        circle(f.origin() + w * big, n, w, small, false)?,
+        circle(f.origin() - w * big, n, w, small, false)?,
+    ]))
+}

@@ -1,0 +1,275 @@
+//! Closed-form surface intersections: every section lies on both surfaces, its size is the
+//! closed form's, and the special configurations (parallel, coincident, tangent, coaxial)
+//! come out as such; pairs without a closed form are typed errors.
+
+use knotwork::geometry::{
+    intersect_surfaces, Cone, CurveGeom, Cylinder, Frame, Plane, SectionCurve, Sphere, SurfaceGeom,
+    SurfaceIntersection, Torus,
+};
+use knotwork::math::{DVec3, Tolerance};
+use knotwork::Error;
+use std::f64::consts::PI;
+
+const TOL: f64 = 1e-9;
+
+fn tol() -> Tolerance {
+    Tolerance::new(TOL).unwrap()
+}
+
+fn frame(o: [f64; 3], z: [f64; 3]) -> Frame {
+    Frame::from_normal(DVec3::from(o), DVec3::from(z)).unwrap()
+}
+
+fn plane(o: [f64; 3], n: [f64; 3]) -> SurfaceGeom {
+    SurfaceGeom::Plane(Plane { frame: frame(o, n) })
+}
+
+fn sphere(c: [f64; 3], r: f64) -> SurfaceGeom {
+    SurfaceGeom::Sphere(Sphere::new(frame(c, [0.0, 0.0, 1.0]), r).unwrap())
+}
+
+fn cylinder(o: [f64; 3], z: [f64; 3], r: f64) -> SurfaceGeom {
+    SurfaceGeom::Cylinder(Cylinder::new(frame(o, z), r).unwrap())
+}
+
+/// The distance from `p` to an analytic surface: through its closed-form parameters.
+fn off(s: &SurfaceGeom, p: DVec3) -> f64 {
+    let uv = s.analytic_parameters(p).unwrap();
+    (s.point(uv.x, uv.y).unwrap() - p).length()
+}
+
+/// What a section is, whichever way it runs: a line, or a conic's radii; and tangency.
+fn shape(c: &SectionCurve) -> (u8, [u64; 2], bool) {
+    match &c.curve {
+        CurveGeom::Line(_) => (0, [0, 0], c.tangent),
+        CurveGeom::Ellipse(e) => {
+            let (a, b) = e.radii();
+            (1, [a.to_bits(), b.to_bits()], c.tangent)
+        }
+        other => panic!("unexpected section {other:?}"),
+    }
+}
+
+/// Sections of `a` and `b`, each checked to lie on both at 64 samples; `b` with `a`
+/// gives the same sections (perhaps running the other way).
+fn sections(a: &SurfaceGeom, b: &SurfaceGeom) -> Vec<SectionCurve> {
+    let r = intersect_surfaces(a, b, tol()).unwrap();
+    let swapped = intersect_surfaces(b, a, tol()).unwrap();
+    let SurfaceIntersection::Curves(cs) = r else {
+        panic!("expected curves, got {r:?}")
+    };
+    let SurfaceIntersection::Curves(other) = swapped else {
+        panic!("expected curves the other way round, got {swapped:?}")
+    };
+    let mut x: Vec<_> = cs.iter().map(shape).collect();
+    let mut y: Vec<_> = other.iter().map(shape).collect();
+    x.sort();
+    y.sort();
+    assert_eq!(x, y, "the sections do not depend on the order");
+    for c in &other {
+        let p = c.curve.point(0.0).unwrap();
+        assert!(off(a, p) < 1e-9 && off(b, p) < 1e-9, "{p} is off: {c:?}");
+    }
+    for c in &cs {
+        for k in 0..64 {
+            let t = match &c.curve {
+                CurveGeom::Line(_) => -50.0 + 100.0 * k as f64 / 63.0,
+                _ => 2.0 * PI * k as f64 / 64.0,
+            };
+            let p = c.curve.point(t).unwrap();
+            assert!(off(a, p) < 1e-9 && off(b, p) < 1e-9, "{p} is off: {c:?}");
+        }
+    }
+    cs
+}
+
+fn radii(c: &SectionCurve) -> (f64, f64) {
+    match &c.curve {
+        CurveGeom::Ellipse(e) => e.radii(),
+        other => panic!("expected a conic, got {other:?}"),
+    }
+}
+
+fn lines(cs: &[SectionCurve]) -> usize {
+    cs.iter()
+        .filter(|c| matches!(c.curve, CurveGeom::Line(_)))
+        .count()
+}
+
+#[test]
+fn planes_meet_in_a_line_or_are_parallel_or_one() {
+    let a = plane([1.0, 2.0, 3.0], [1.0, 0.2, -0.3]);
+    let b = plane([-4.0, 0.5, 2.0], [0.1, 1.0, 0.7]);
+    let cs = sections(&a, &b);
+    assert_eq!(lines(&cs), 1);
+    let p = plane([0.0, 0.0, 1.0], [0.0, 0.0, 1.0]);
+    let q = plane([5.0, -3.0, 2.0], [0.0, 0.0, -1.0]);
+    let same = plane([5.0, -3.0, 1.0], [0.0, 0.0, -1.0]);
+    assert_eq!(
+        intersect_surfaces(&p, &q, tol()).unwrap(),
+        SurfaceIntersection::Empty
+    );
+    assert_eq!(
+        intersect_surfaces(&p, &same, tol()).unwrap(),
+        SurfaceIntersection::Coincident
+    );
+}
+
+#[test]
+fn a_plane_cuts_a_sphere_in_a_circle_of_the_closed_form_radius_or_touches_it() {
+    let s = sphere([1.0, -1.0, 2.0], 5.0);
+    let n = DVec3::new(1.0, 2.0, 2.0).normalize();
+    for d in [0.0, 1.5, 3.0, -4.9] {
+        let o = DVec3::new(1.0, -1.0, 2.0) + n * d;
+        let cs = sections(&plane(o.to_array(), n.to_array()), &s);
+        let want = (25.0f64 - d * d).sqrt();
+        let (r1, r2) = radii(&cs[0]);
+        assert!(
+            (r1 - want).abs() < 1e-12 && (r2 - want).abs() < 1e-12,
+            "{d}"
+        );
+    }
+    let touch = DVec3::new(1.0, -1.0, 2.0) + n * 5.0;
+    let SurfaceIntersection::Points(at) =
+        intersect_surfaces(&plane(touch.to_array(), n.to_array()), &s, tol()).unwrap()
+    else {
+        panic!("a tangent plane touches at a point")
+    };
+    assert!(at.len() == 1 && (at[0] - touch).length() < 1e-14);
+    let away = DVec3::new(1.0, -1.0, 2.0) + n * 5.1;
+    assert_eq!(
+        intersect_surfaces(&plane(away.to_array(), n.to_array()), &s, tol()).unwrap(),
+        SurfaceIntersection::Empty
+    );
+}
+
+#[test]
+fn a_plane_cuts_a_cylinder_in_an_ellipse_a_circle_or_lines_along_the_axis() {
+    let c = cylinder([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 2.0);
+    // across the axis: the circle of the radius
+    let cs = sections(&plane([0.0, 0.0, 3.0], [0.0, 0.0, 1.0]), &c);
+    assert_eq!(radii(&cs[0]), (2.0, 2.0));
+    // tilted by 60 degrees: semi-axes r / cos 60 = 4 and r
+    let n = [0.0, (PI / 3.0).sin(), (PI / 3.0).cos()];
+    let cs = sections(&plane([0.0, 0.0, 1.0], n), &c);
+    let (a, b) = radii(&cs[0]);
+    assert!(
+        (a - 4.0).abs() < 1e-12 && (b - 2.0).abs() < 1e-12,
+        "{a} {b}"
+    );
+    // along the axis, 1 from it: two lines 2 sqrt(3) apart; at 2, one tangent line
+    let cs = sections(&plane([1.0, 0.0, 0.0], [1.0, 0.0, 0.0]), &c);
+    assert_eq!(lines(&cs), 2);
+    let (CurveGeom::Line(l0), CurveGeom::Line(l1)) = (&cs[0].curve, &cs[1].curve) else {
+        panic!()
+    };
+    assert!(((l0.origin() - l1.origin()).length() - 2.0 * 3f64.sqrt()).abs() < 1e-12);
+    let cs = sections(&plane([2.0, 0.0, 0.0], [1.0, 0.0, 0.0]), &c);
+    assert!(cs.len() == 1 && cs[0].tangent);
+    assert_eq!(
+        intersect_surfaces(&plane([2.5, 0.0, 0.0], [1.0, 0.0, 0.0]), &c, tol()).unwrap(),
+        SurfaceIntersection::Empty
+    );
+}
+
+#[test]
+fn a_plane_across_a_cone_or_a_torus_cuts_circles() {
+    let cone = SurfaceGeom::Cone(
+        Cone::new(frame([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), 1.0, PI / 6.0).unwrap(),
+    );
+    // at height 3 the radius is 1 + 3 tan 30
+    let cs = sections(&plane([0.0, 0.0, 3.0], [0.0, 0.0, 1.0]), &cone);
+    let want = 1.0 + 3.0 * (PI / 6.0).tan();
+    assert!((radii(&cs[0]).0 - want).abs() < 1e-12);
+    let apex = -1.0 / (PI / 6.0).tan();
+    assert!(matches!(
+        intersect_surfaces(&plane([0.0, 0.0, apex], [0.0, 0.0, 1.0]), &cone, tol()).unwrap(),
+        SurfaceIntersection::Points(_)
+    ));
+    let torus =
+        SurfaceGeom::Torus(Torus::new(frame([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), 10.0, 3.0).unwrap());
+    let cs = sections(&plane([0.0, 0.0, 1.0], [0.0, 0.0, 1.0]), &torus);
+    let w = 8f64.sqrt();
+    let mut r: Vec<f64> = cs.iter().map(|c| radii(c).0).collect();
+    r.sort_by(f64::total_cmp);
+    assert!((r[0] - (10.0 - w)).abs() < 1e-12 && (r[1] - (10.0 + w)).abs() < 1e-12);
+    let cs = sections(&plane([0.0, 0.0, 3.0], [0.0, 0.0, 1.0]), &torus);
+    assert!(cs.len() == 1 && cs[0].tangent && radii(&cs[0]).0 == 10.0);
+    // through the axis: the two meridian circles of the tube
+    let cs = sections(&plane([0.0, 0.0, 0.0], [0.0, 1.0, 0.0]), &torus);
+    assert!(cs.len() == 2 && cs.iter().all(|c| radii(c) == (3.0, 3.0)));
+}
+
+#[test]
+fn spheres_meet_in_a_circle_touch_or_are_one() {
+    let a = sphere([0.0, 0.0, 0.0], 5.0);
+    let b = sphere([6.0, 0.0, 0.0], 5.0);
+    let cs = sections(&a, &b);
+    assert!((radii(&cs[0]).0 - 4.0).abs() < 1e-12);
+    let touching = sphere([10.0, 0.0, 0.0], 5.0);
+    assert_eq!(
+        intersect_surfaces(&a, &touching, tol()).unwrap(),
+        SurfaceIntersection::Points(vec![DVec3::new(5.0, 0.0, 0.0)])
+    );
+    let inside = sphere([1.0, 0.0, 0.0], 2.0);
+    assert_eq!(
+        intersect_surfaces(&a, &inside, tol()).unwrap(),
+        SurfaceIntersection::Empty
+    );
+    let within = sphere([3.0, 0.0, 0.0], 2.0);
+    assert_eq!(
+        intersect_surfaces(&a, &within, tol()).unwrap(),
+        SurfaceIntersection::Points(vec![DVec3::new(5.0, 0.0, 0.0)])
+    );
+    assert_eq!(
+        intersect_surfaces(&a, &sphere([0.0, 0.0, 0.0], 5.0), tol()).unwrap(),
+        SurfaceIntersection::Coincident
+    );
+}
+
+#[test]
+fn parallel_cylinders_meet_in_lines_and_a_sphere_on_the_axis_in_circles() {
+    let a = cylinder([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 2.0);
+    let b = cylinder([3.0, 0.0, 5.0], [0.0, 0.0, -1.0], 2.0);
+    assert_eq!(lines(&sections(&a, &b)), 2);
+    let touching = cylinder([4.0, 0.0, 0.0], [0.0, 0.0, 1.0], 2.0);
+    let cs = sections(&a, &touching);
+    assert!(cs.len() == 1 && cs[0].tangent);
+    assert_eq!(
+        intersect_surfaces(&a, &cylinder([0.0, 0.0, 7.0], [0.0, 0.0, 1.0], 2.0), tol()).unwrap(),
+        SurfaceIntersection::Coincident
+    );
+    // a sphere of radius 2.5 on the axis: circles of radius 2 at heights +-1.5
+    let s = sphere([0.0, 0.0, 4.0], 2.5);
+    let cs = sections(&a, &s);
+    assert_eq!(cs.len(), 2);
+    let mut z: Vec<f64> = cs
+        .iter()
+        .map(|c| match &c.curve {
+            CurveGeom::Ellipse(e) => e.frame().origin().z,
+            _ => panic!(),
+        })
+        .collect();
+    z.sort_by(f64::total_cmp);
+    assert!(
+        (z[0] - 2.5).abs() < 1e-12 && (z[1] - 5.5).abs() < 1e-12,
+        "{z:?}"
+    );
+    let inscribed = sections(&a, &sphere([0.0, 0.0, 1.0], 2.0));
+    assert!(inscribed.len() == 1 && inscribed[0].tangent);
+}
+
+#[test]
+fn pairs_without_a_closed_form_are_typed_errors() {
+    let a = cylinder([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 2.0);
+    let crossing = cylinder([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 2.0);
+    assert!(matches!(
+        intersect_surfaces(&a, &crossing, tol()),
+        Err(Error::Unsupported { .. })
+    ));
+    let off_axis = sphere([1.0, 0.0, 0.0], 3.0);
+    assert!(matches!(
+        intersect_surfaces(&a, &off_axis, tol()),
+        Err(Error::Unsupported { .. })
+    ));
+}
