@@ -23,7 +23,10 @@ pub use continuity::{classify_joint, Continuity};
 pub use curve::{CurveGeom, CurveOnSurface};
 pub use differential::{CurveFrame, SurfaceCurvature};
 pub use frame::Frame;
-pub use intersect::{intersect_surfaces, SectionCurve, SurfaceIntersection};
+pub use intersect::{
+    intersect_curve_surface, intersect_surfaces, CurveHit, CurveIntersection, SectionCurve,
+    SurfaceIntersection,
+};
 pub use pcurve::{Pcurve, UvCircle, UvLine};
 pub use placement::Placement;
 pub use surface::{ParametricSurface, SurfaceGeom};

@@ -273,3 +273,120 @@ fn pairs_without_a_closed_form_are_typed_errors() {
         Err(Error::Unsupported { .. })
     ));
 }
+
+mod curves {
+    use super::*;
+    use knotwork::geometry::{intersect_curve_surface, CurveIntersection, Ellipse, Line};
+
+    fn hits(c: &CurveGeom, s: &SurfaceGeom) -> CurveIntersection {
+        let r = intersect_curve_surface(c, s, tol()).unwrap();
+        if let CurveIntersection::Points(h) = &r {
+            for x in h {
+                assert!((c.point(x.t).unwrap() - x.point).length() < 1e-12);
+                assert!(off(s, x.point) < 1e-9, "{x:?} is off the surface");
+            }
+            assert!(h.windows(2).all(|w| w[0].t < w[1].t), "in parameter order");
+        }
+        r
+    }
+
+    fn count(r: &CurveIntersection) -> (usize, usize) {
+        match r {
+            CurveIntersection::Points(h) => (h.len(), h.iter().filter(|x| x.tangent).count()),
+            _ => (0, 0),
+        }
+    }
+
+    fn line(o: [f64; 3], d: [f64; 3]) -> CurveGeom {
+        CurveGeom::Line(Line::new(DVec3::from(o), DVec3::from(d)).unwrap())
+    }
+
+    #[test]
+    fn lines_meet_planes_spheres_and_cylinders_where_the_closed_forms_say() {
+        let p = plane([0.0, 0.0, 2.0], [0.0, 0.0, 1.0]);
+        assert_eq!(
+            count(&hits(&line([1.0, 1.0, 0.0], [1.0, 2.0, 3.0]), &p)),
+            (1, 0)
+        );
+        assert_eq!(
+            hits(&line([0.0, 0.0, 2.0], [1.0, 1.0, 0.0]), &p),
+            CurveIntersection::OnSurface
+        );
+        assert_eq!(
+            hits(&line([0.0, 0.0, 3.0], [1.0, 1.0, 0.0]), &p),
+            CurveIntersection::Empty
+        );
+        let s = sphere([1.0, 2.0, 3.0], 2.0);
+        let r = hits(&line([1.0, 2.0, 3.0], [0.3, -0.4, 1.0]), &s);
+        assert_eq!(count(&r), (2, 0));
+        let CurveIntersection::Points(h) = &r else {
+            panic!()
+        };
+        assert!((h[1].t - h[0].t - 4.0).abs() < 1e-12, "a diameter apart");
+        assert_eq!(
+            count(&hits(&line([3.0, 2.0, 0.0], [0.0, 0.0, 1.0]), &s)),
+            (1, 1)
+        );
+        assert_eq!(
+            hits(&line([3.1, 2.0, 0.0], [0.0, 0.0, 1.0]), &s),
+            CurveIntersection::Empty
+        );
+        let c = cylinder([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 2.0);
+        assert_eq!(
+            count(&hits(&line([-5.0, 0.5, 1.0], [1.0, 0.1, 0.7]), &c)),
+            (2, 0)
+        );
+        assert_eq!(
+            count(&hits(&line([-5.0, 2.0, 1.0], [1.0, 0.0, 0.7]), &c)),
+            (1, 1)
+        );
+        assert_eq!(
+            hits(&line([2.0, 0.0, 0.0], [0.0, 0.0, -1.0]), &c),
+            CurveIntersection::OnSurface
+        );
+        assert_eq!(
+            hits(&line([1.0, 0.0, 0.0], [0.0, 0.0, 1.0]), &c),
+            CurveIntersection::Empty
+        );
+    }
+
+    #[test]
+    fn circles_meet_planes_at_the_closed_form_angles() {
+        let circle = CurveGeom::Ellipse(Ellipse::circle(Frame::WORLD, 2.0).unwrap());
+        // the plane x = 1 cuts the circle of radius 2 at +-60 degrees
+        let r = hits(&circle, &plane([1.0, 0.0, 0.0], [1.0, 0.0, 0.0]));
+        let CurveIntersection::Points(h) = &r else {
+            panic!("{r:?}")
+        };
+        let mut t: Vec<f64> = h.iter().map(|x| x.t).collect();
+        t.sort_by(f64::total_cmp);
+        assert!(
+            (t[0] - PI / 3.0).abs() < 1e-12 && (t[1] - 5.0 * PI / 3.0).abs() < 1e-12,
+            "{t:?}"
+        );
+        assert_eq!(
+            count(&hits(&circle, &plane([-2.0, 0.0, 0.0], [1.0, 0.0, 0.0]))),
+            (1, 1)
+        );
+        assert_eq!(
+            hits(&circle, &plane([0.0, 0.0, 0.0], [0.0, 0.0, -1.0])),
+            CurveIntersection::OnSurface
+        );
+        assert_eq!(
+            hits(&circle, &plane([0.0, 0.0, 1.0], [0.0, 0.0, 1.0])),
+            CurveIntersection::Empty
+        );
+        // an ellipse of semi-axes 3 and 1, tilted: its points on the plane
+        let f = Frame::new(
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(0.2, 0.3, 1.0),
+            DVec3::X,
+        )
+        .unwrap();
+        let e = CurveGeom::Ellipse(Ellipse::new(f, 3.0, 1.0).unwrap());
+        assert_eq!(
+            count(&hits(&e, &plane([0.0, 0.0, 1.2], [0.1, 0.0, 1.0]))),
+            (2, 0)
+        );
+    }
+}

@@ -8,8 +8,11 @@
 //! These are the face-face answers of the Boolean operations' intersection stage, before
 //! the sections are bounded by the faces' trims.
 
+mod curve_surface;
 mod plane;
 mod quadric;
+
+pub use curve_surface::{intersect_curve_surface, CurveHit, CurveIntersection};
 
 use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::math::{DVec3, Tolerance};
