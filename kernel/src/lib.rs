@@ -13,12 +13,14 @@
 //! - [`topology`]: the B-rep arena (vertices, edges, loops, faces, shells, solids), trim
 //!   loops, checks, and the operations on it (primitives, sweeps, mass properties,
 //!   sewing);
-//! - [`tessellate`]: watertight meshes of faces, shells and solids.
+//! - [`tessellate`]: watertight meshes of faces, shells and solids;
+//! - [`boolean`]: Boolean operations on solids (union, difference, intersection).
 //!
 //! The kernel does no I/O.
 
 #![warn(missing_docs)]
 
+pub mod boolean;
 pub mod construct;
 pub mod error;
 pub mod geometry;

@@ -15,7 +15,7 @@ pub use periodic::nearest_turn;
 pub use quadrature::gauss_legendre;
 pub use sample::sample_param;
 pub use solve::solve_dense;
-pub use sweep::overlapping_boxes;
+pub use sweep::{overlapping_boxes, BoxCorner};
 pub use tolerance::Tolerance;
 
 pub use glam::{DVec2, DVec3, DVec4};

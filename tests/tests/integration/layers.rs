@@ -1,6 +1,6 @@
 //! The kernel's layers hold: no module imports one above it, in the order the crate's
-//! documentation gives (math, nurbs, geometry, construct, topology, tessellate; the
-//! error types below them all).
+//! documentation gives (math, nurbs, geometry, construct, topology, tessellate, boolean;
+//! the error types below them all).
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -16,6 +16,7 @@ const LAYERS: &[(&str, usize)] = &[
     ("topology", 5),
     ("implicit", 5),
     ("tessellate", 6),
+    ("boolean", 7),
 ];
 
 /// What the crate root re-exports from `error`, usable by every layer.

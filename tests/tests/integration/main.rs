@@ -1,6 +1,7 @@
 //! The integration tests, one binary: each module is one area of the kernel, its IO or
 //! its OCCT reference checks.
 
+mod boolean;
 mod constructors;
 mod fast_eval;
 mod format_doc;

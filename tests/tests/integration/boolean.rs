@@ -1,0 +1,86 @@
+//! The Boolean operations' stages on solids built in the kernel.
+
+use knotwork::boolean::broad_phase::{candidate_pairs, face_box};
+use knotwork::geometry::Frame;
+use knotwork::math::{DVec3, Tolerance};
+use knotwork::topology::{primitives, FaceId, Model};
+
+fn faces(m: &Model, solid: knotwork::topology::SolidId) -> Vec<FaceId> {
+    let shell = m.solid(solid).unwrap().shells[0];
+    m.shell(shell).unwrap().faces.clone()
+}
+
+fn overlap((a, b): (DVec3, DVec3), (c, d): (DVec3, DVec3)) -> bool {
+    a.cmple(d).all() && c.cmple(b).all()
+}
+
+#[test]
+fn the_broad_phase_finds_exactly_the_pairs_whose_face_boxes_overlap() {
+    let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+    let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(2.0, 2.0, 2.0)).unwrap();
+    let b = primitives::add_box(
+        &mut m,
+        DVec3::new(1.0, 0.5, -1.0),
+        DVec3::new(3.0, 1.5, 1.0),
+    )
+    .unwrap();
+    let s = primitives::add_sphere(
+        &mut m,
+        Frame::new(DVec3::new(2.0, 2.0, 2.0), DVec3::Z, DVec3::X).unwrap(),
+        0.7,
+    )
+    .unwrap();
+    let t = primitives::add_torus(
+        &mut m,
+        Frame::new(DVec3::new(9.0, 0.0, 0.0), DVec3::Y, DVec3::X).unwrap(),
+        2.0,
+        0.5,
+    )
+    .unwrap();
+    let (fa, mut fb) = (faces(&m, a), faces(&m, b));
+    fb.extend(faces(&m, s));
+    fb.extend(faces(&m, t));
+    let pairs = candidate_pairs(&m, &fa, &fb).unwrap();
+    let mut brute = Vec::new();
+    for &x in &fa {
+        for &y in &fb {
+            if overlap(face_box(&m, x).unwrap(), face_box(&m, y).unwrap()) {
+                brute.push((x, y));
+            }
+        }
+    }
+    brute.sort_unstable();
+    assert_eq!(pairs, brute);
+    // none reaches the torus 5 away
+    let torus_faces = faces(&m, t);
+    assert!(pairs.iter().all(|(_, y)| !torus_faces.contains(y)));
+    assert!(!pairs.is_empty());
+    // the boxes hold their faces: the sphere's box is its own, widened a hair
+    let (lo, hi) = face_box(&m, faces(&m, s)[0]).unwrap();
+    assert!((lo - DVec3::splat(1.3)).abs().max_element() < 1e-6, "{lo}");
+    assert!((hi - DVec3::splat(2.7)).abs().max_element() < 1e-6, "{hi}");
+    assert!(lo.cmple(DVec3::splat(1.3)).all() && hi.cmpge(DVec3::splat(2.7)).all());
+}
+
+#[test]
+fn boxes_apart_have_no_candidates_and_touching_ones_do() {
+    let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+    let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE).unwrap();
+    let b =
+        primitives::add_box(&mut m, DVec3::new(1.5, 0.0, 0.0), DVec3::new(2.5, 1.0, 1.0)).unwrap();
+    let c =
+        primitives::add_box(&mut m, DVec3::new(1.0, 0.0, 0.0), DVec3::new(2.0, 1.0, 1.0)).unwrap();
+    assert!(candidate_pairs(&m, &faces(&m, a), &faces(&m, b))
+        .unwrap()
+        .is_empty());
+    let touching = candidate_pairs(&m, &faces(&m, a), &faces(&m, c)).unwrap();
+    // A's face x = 1 touches the five faces of C that reach x = 1 (all but x = 2)
+    let x1 = faces(&m, a)
+        .into_iter()
+        .find(|&f| {
+            let (lo, hi) = face_box(&m, f).unwrap();
+            lo.x > 0.5 && hi.x < 1.5
+        })
+        .unwrap();
+    assert_eq!(touching.iter().filter(|(x, _)| *x == x1).count(), 5);
+}
