@@ -378,6 +378,17 @@ pub enum Error {
         /// Why, and what to do instead.
         why: &'static str,
     },
+    /// A pair of faces a Boolean operation meets in a configuration the kernel does not
+    /// handle yet (named, never approximated).
+    #[error("faces {} and {}: {what} is not supported: {why}", faces.0, faces.1)]
+    UnsupportedFacePair {
+        /// The two faces' indices.
+        faces: (usize, usize),
+        /// The case.
+        what: &'static str,
+        /// Why.
+        why: &'static str,
+    },
     /// A face's trim loops are invalid.
     #[error("trim: {0}")]
     Trim(#[from] TrimError),

@@ -4,6 +4,8 @@
 //! forms the intersection stages use are in [`crate::geometry`]
 //! ([`crate::geometry::intersect_surfaces`], [`crate::geometry::intersect_curve_surface`]).
 //!
-//! - [`broad_phase`]: which faces of two sets can meet, by boxes that surely hold them.
+//! - [`broad_phase`]: which faces of two sets can meet, by boxes that surely hold them;
+//! - [`section`]: the section edges of two faces, bounded by both faces' trims.
 
 pub mod broad_phase;
+pub mod section;

@@ -12,6 +12,7 @@ mod curve;
 mod differential;
 mod frame;
 mod intersect;
+mod iso_curve;
 mod pcurve;
 mod placement;
 mod surface;
@@ -27,6 +28,7 @@ pub use intersect::{
     intersect_curve_surface, intersect_surfaces, CurveHit, CurveIntersection, SectionCurve,
     SurfaceIntersection,
 };
+pub use iso_curve::IsoCurve;
 pub use pcurve::{Pcurve, UvCircle, UvLine};
 pub use placement::Placement;
 pub use surface::{ParametricSurface, SurfaceGeom};

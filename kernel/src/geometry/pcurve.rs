@@ -134,6 +134,23 @@ impl Pcurve {
         }))
     }
 
+    /// `(origin, direction)` of `origin + t direction` when the pcurve is a straight line
+    /// (analytic, or a degree-1 NURBS segment, the form [`Pcurve::segment`] builds).
+    pub fn as_line(&self) -> Option<(DVec2, DVec2)> {
+        match self {
+            Pcurve::Line(l) => Some((l.origin, l.direction)),
+            Pcurve::Nurbs(n)
+                if n.degree() == 1 && n.control_points().len() == 2 && !n.is_rational() =>
+            {
+                let (a, b) = n.domain();
+                let c = n.control_points();
+                let d = (c[1] - c[0]) / (b - a);
+                Some((c[0] - d * a, d))
+            }
+            _ => None,
+        }
+    }
+
     /// The parameter range.
     pub fn domain(&self) -> (f64, f64) {
         match self {

@@ -84,3 +84,89 @@ fn boxes_apart_have_no_candidates_and_touching_ones_do() {
         .unwrap();
     assert_eq!(touching.iter().filter(|(x, _)| *x == x1).count(), 5);
 }
+
+mod sections {
+    use super::*;
+    use knotwork::boolean::section::{section_edges, FaceSection, SectionEdge};
+    use knotwork::geometry::CurveGeom;
+
+    /// Every section edge of two solids' faces, each checked to lie on both faces'
+    /// surfaces at its ends and middle.
+    fn all_sections(m: &Model, a: &[FaceId], b: &[FaceId]) -> Vec<SectionEdge> {
+        let mut out = Vec::new();
+        for (x, y) in candidate_pairs(m, a, b).unwrap() {
+            if let FaceSection::Edges(e) = section_edges(m, x, y).unwrap() {
+                out.extend(e);
+            }
+        }
+        for e in &out {
+            for f in [e.faces.0, e.faces.1] {
+                let s = m.surface(m.face(f).unwrap().surface).unwrap();
+                for t in [e.range.0, 0.5 * (e.range.0 + e.range.1), e.range.1] {
+                    let p = e.curve.point(t).unwrap();
+                    let uv = s.analytic_parameters(p).unwrap();
+                    assert!((s.point(uv.x, uv.y).unwrap() - p).length() < 1e-9);
+                }
+            }
+        }
+        out
+    }
+
+    fn length(e: &SectionEdge) -> f64 {
+        let (t0, t1) = e.range;
+        match &e.curve {
+            CurveGeom::Line(_) => t1 - t0,
+            CurveGeom::Ellipse(c) => c.radii().0 * (t1 - t0),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn two_boxes_meet_along_the_six_edges_of_their_common_box_that_join_their_faces() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::splat(2.0)).unwrap();
+        let b = primitives::add_box(
+            &mut m,
+            DVec3::new(1.0, 0.5, -1.0),
+            DVec3::new(3.0, 1.5, 1.0),
+        )
+        .unwrap();
+        let s = all_sections(&m, &faces(&m, a), &faces(&m, b));
+        // the common box [1, 2] x [0.5, 1.5] x [0, 1]: six of its unit edges run between
+        // a face of A and a face of B
+        assert_eq!(s.len(), 6, "{s:#?}");
+        assert!(s
+            .iter()
+            .all(|e| (length(e) - 1.0).abs() < 1e-12 && !e.tangent));
+    }
+
+    #[test]
+    fn a_cylinder_through_a_box_meets_its_top_and_bottom_in_whole_circles() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::splat(2.0)).unwrap();
+        let frame = Frame::new(DVec3::new(1.0, 1.0, -1.0), DVec3::Z, DVec3::X).unwrap();
+        let c = primitives::add_cylinder(&mut m, frame, 0.5, 4.0).unwrap();
+        let s = all_sections(&m, &faces(&m, a), &faces(&m, c));
+        let total: f64 = s.iter().map(length).sum();
+        assert!(
+            (total - 2.0 * std::f64::consts::PI).abs() < 1e-12,
+            "{total}: {s:#?}"
+        );
+        assert!(s.iter().all(|e| matches!(e.curve, CurveGeom::Ellipse(_))));
+    }
+
+    #[test]
+    fn boxes_sharing_a_face_plane_meet_on_one_domain() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE).unwrap();
+        let b = primitives::add_box(&mut m, DVec3::new(0.5, 0.0, 0.0), DVec3::new(1.5, 1.0, 1.0))
+            .unwrap();
+        let same = candidate_pairs(&m, &faces(&m, a), &faces(&m, b))
+            .unwrap()
+            .into_iter()
+            .filter(|&(x, y)| section_edges(&m, x, y).unwrap() == FaceSection::SameDomain)
+            .count();
+        // the bottoms, tops, fronts and backs lie in common planes
+        assert_eq!(same, 4);
+    }
+}

@@ -390,3 +390,49 @@ mod curves {
         );
     }
 }
+
+#[test]
+fn iso_lines_of_analytic_surfaces_are_their_exact_lines_and_circles() {
+    use knotwork::math::DVec2;
+    let f = Frame::new(
+        DVec3::new(1.0, -2.0, 0.5),
+        DVec3::new(0.3, 0.2, 1.0),
+        DVec3::X,
+    )
+    .unwrap();
+    let surfaces = [
+        SurfaceGeom::Plane(Plane { frame: f }),
+        SurfaceGeom::Cylinder(Cylinder::new(f, 2.0).unwrap()),
+        SurfaceGeom::Cone(Cone::new(f, 1.5, 0.4).unwrap()),
+        SurfaceGeom::Sphere(Sphere::new(f, 3.0).unwrap()),
+        SurfaceGeom::Torus(Torus::new(f, 5.0, 1.5).unwrap()),
+    ];
+    let lines = [
+        (DVec2::new(0.3, -0.7), DVec2::new(1.0, 0.0)),
+        (DVec2::new(-1.2, 0.4), DVec2::new(-2.5, 0.0)),
+        (DVec2::new(2.0, -0.9), DVec2::new(0.0, 0.5)),
+        (DVec2::new(0.7, 1.1), DVec2::new(0.0, -1.0)),
+        // below the cone's apex (a negative radius: the circle turned half a turn)
+        (DVec2::new(0.2, -6.0), DVec2::new(1.0, 0.0)),
+    ];
+    for s in &surfaces {
+        for &(o, d) in &lines {
+            let iso = s.iso_curve(o, d).unwrap_or_else(|| panic!("{s:?} {o} {d}"));
+            for k in 0..9 {
+                let t = -1.0 + 0.25 * k as f64;
+                let p = s.point(o.x + t * d.x, o.y + t * d.y).unwrap();
+                let q = iso.curve.point(iso.offset + iso.scale * t).unwrap();
+                assert!(
+                    (p - q).length() < 1e-12,
+                    "{s:?} at {o} + {t} {d}: {p} vs {q}"
+                );
+                assert!((iso.line_parameter(iso.offset + iso.scale * t) - t).abs() < 1e-12);
+            }
+        }
+    }
+    // a diagonal on a curved surface, and a sphere's pole, have no closed form
+    assert!(surfaces[1].iso_curve(DVec2::ZERO, DVec2::ONE).is_none());
+    assert!(surfaces[3]
+        .iso_curve(DVec2::new(0.0, PI / 2.0), DVec2::X)
+        .is_none());
+}

@@ -58,23 +58,6 @@ pub(super) fn circle(
     })
 }
 
-/// `origin + t direction` when a pcurve is such a line (analytic, or a degree 1 NURBS
-/// segment, the form closed faces' sides have).
-pub(super) fn pcurve_line(p: &Pcurve) -> Option<(DVec2, DVec2)> {
-    match p {
-        Pcurve::Line(l) => Some((l.origin(), l.direction())),
-        Pcurve::Nurbs(n)
-            if n.degree() == 1 && n.control_points().len() == 2 && !n.is_rational() =>
-        {
-            let (a, b) = n.domain();
-            let c = n.control_points();
-            let d = (c[1] - c[0]) / (b - a);
-            Some((c[0] - d * a, d))
-        }
-        _ => None,
-    }
-}
-
 impl<'m> Writer<'m> {
     /// STEP's knot lists: multiplicities and distinct values.
     pub(super) fn knot_lists(knots: &KnotVector) -> (Vec<usize>, Vec<f64>) {
@@ -374,7 +357,7 @@ impl<'m> Writer<'m> {
                     .map_err(kernel(what.to_string()))?;
                 Some(Curve3::Nurbs(c))
             }
-            (s, p) => pcurve_line(p).and_then(|(o, d)| iso_curve(s, o, d)),
+            (s, p) => p.as_line().and_then(|(o, d)| iso_curve(s, o, d)),
         };
         if let Some(c) = exact {
             return Ok(c);
