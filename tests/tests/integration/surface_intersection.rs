@@ -39,12 +39,12 @@ fn off(s: &SurfaceGeom, p: DVec3) -> f64 {
 }
 
 /// What a section is, whichever way it runs: a line, or a conic's radii; and tangency.
-fn shape(c: &SectionCurve) -> (u8, [u64; 2], bool) {
+fn shape(c: &SectionCurve) -> (u8, [f64; 2], bool) {
     match &c.curve {
-        CurveGeom::Line(_) => (0, [0, 0], c.tangent),
+        CurveGeom::Line(_) => (0, [0.0, 0.0], c.tangent),
         CurveGeom::Ellipse(e) => {
             let (a, b) = e.radii();
-            (1, [a.to_bits(), b.to_bits()], c.tangent)
+            (1, [a, b], c.tangent)
         }
         other => panic!("unexpected section {other:?}"),
     }
@@ -63,9 +63,19 @@ fn sections(a: &SurfaceGeom, b: &SurfaceGeom) -> Vec<SectionCurve> {
     };
     let mut x: Vec<_> = cs.iter().map(shape).collect();
     let mut y: Vec<_> = other.iter().map(shape).collect();
-    x.sort();
-    y.sort();
-    assert_eq!(x, y, "the sections do not depend on the order");
+    let key = |s: &(u8, [f64; 2], bool)| (s.0, s.1[0], s.1[1]);
+    x.sort_by(|p, q| key(p).partial_cmp(&key(q)).unwrap());
+    y.sort_by(|p, q| key(p).partial_cmp(&key(q)).unwrap());
+    assert_eq!(x.len(), y.len(), "the sections do not depend on the order");
+    for (p, q) in x.iter().zip(&y) {
+        assert!(
+            p.0 == q.0
+                && p.2 == q.2
+                && (p.1[0] - q.1[0]).abs() < 1e-12
+                && (p.1[1] - q.1[1]).abs() < 1e-12,
+            "the sections do not depend on the order: {x:?} vs {y:?}"
+        );
+    }
     for c in &other {
         let p = c.curve.point(0.0).unwrap();
         assert!(off(a, p) < 1e-9 && off(b, p) < 1e-9, "{p} is off: {c:?}");
@@ -435,4 +445,73 @@ fn iso_lines_of_analytic_surfaces_are_their_exact_lines_and_circles() {
     assert!(surfaces[3]
         .iso_curve(DVec2::new(0.0, PI / 2.0), DVec2::X)
         .is_none());
+}
+
+#[test]
+fn surfaces_of_revolution_about_one_axis_meet_in_the_circles_their_meridians_cross_at() {
+    let z = [0.0, 0.0, 1.0];
+    let cone =
+        |o: [f64; 3], r: f64, a: f64| SurfaceGeom::Cone(Cone::new(frame(o, z), r, a).unwrap());
+    let torus = SurfaceGeom::Torus(Torus::new(frame([0.0, 0.0, 0.0], z), 10.0, 3.0).unwrap());
+    let heights = |cs: &[SectionCurve]| -> Vec<(f64, f64)> {
+        let mut h: Vec<(f64, f64)> = cs
+            .iter()
+            .map(|c| match &c.curve {
+                CurveGeom::Ellipse(e) => (e.frame().origin().z, e.radii().0),
+                other => panic!("{other:?}"),
+            })
+            .collect();
+        h.sort_by(|a, b| a.0.total_cmp(&b.0));
+        h
+    };
+    let close = |got: Vec<(f64, f64)>, want: &[(f64, f64)]| {
+        assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (g.0 - w.0).abs() < 1e-12 && (g.1 - w.1).abs() < 1e-12,
+                "{got:?} vs {want:?}"
+            );
+        }
+    };
+    // a cylinder of radius 2 round a cone of radius 1 at 30 degrees: radius 2 at v = 2
+    // (height sqrt 3) and, on the other nappe, at v = -6 (height -3 sqrt 3)
+    let k = cone([0.0, 0.0, 0.0], 1.0, PI / 6.0);
+    let c2 = cylinder([0.0, 0.0, 5.0], z, 2.0);
+    close(
+        heights(&sections(&k, &c2)),
+        &[(-3.0 * 3f64.sqrt(), 2.0), (3f64.sqrt(), 2.0)],
+    );
+    // a 45 degree cone from its apex and a sphere of radius 2 about it: r = h = sqrt 2
+    let apex = cone([0.0, 0.0, 0.0], 0.0, PI / 4.0);
+    let s = 2f64.sqrt();
+    close(
+        heights(&sections(&apex, &sphere([0.0, 0.0, 0.0], 2.0))),
+        &[(-s, s), (s, s)],
+    );
+    // a torus R 10 r 3 and a cylinder of radius 12: (12 - 10)^2 + h^2 = 9; radius 13
+    // touches the tube's outer equator
+    let w = 5f64.sqrt();
+    close(
+        heights(&sections(&torus, &cylinder([0.0, 0.0, 0.0], z, 12.0))),
+        &[(-w, 12.0), (w, 12.0)],
+    );
+    let touch = sections(&torus, &cylinder([0.0, 0.0, 0.0], z, 13.0));
+    assert!(touch.len() == 1 && touch[0].tangent);
+    // the torus and a sphere of radius 10 about its centre: a = 191 / 20 from the axis
+    let a = 191.0 / 20.0;
+    let h = (100.0f64 - a * a).sqrt();
+    close(
+        heights(&sections(&torus, &sphere([0.0, 0.0, 0.0], 10.0))),
+        &[(-h, a), (h, a)],
+    );
+    // two cones about one axis: radii 1 + v sin 30 and 3 - v' sin 20 at equal heights
+    let k2 = SurfaceGeom::Cone(Cone::new(frame([0.0, 0.0, 0.0], z), 3.0, -PI / 9.0).unwrap());
+    let cs = sections(&k, &k2);
+    assert!(!cs.is_empty());
+    // the cylinder about the axis and a sphere off it, or a cone tilted: not coaxial,
+    // no closed form
+    assert!(intersect_surfaces(&c2, &sphere([1.0, 0.0, 0.0], 3.0), tol()).is_err());
+    let tilted =
+        SurfaceGeom::Cone(Cone::new(frame([0.0, 0.0, 0.0], [0.0, 1.0, 1.0]), 1.0, 0.3).unwrap());
+    assert!(intersect_surfaces(&c2, &tilted, tol()).is_err());
 }

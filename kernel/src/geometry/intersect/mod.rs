@@ -1,6 +1,7 @@
 //! Where two surfaces meet, in closed form: the pairs whose sections are lines, circles
-//! and ellipses (plane with plane, sphere, cylinder, cone and torus in their special
-//! positions; sphere with sphere; parallel cylinders; a sphere on a cylinder's axis).
+//! and ellipses (plane with plane, sphere and cylinder, and with a torus through its
+//! axis; sphere with sphere; parallel cylinders; and any two surfaces of revolution
+//! about one axis: planes across it, spheres centred on it, cylinders, cones, tori).
 //! Every special configuration (parallel, coincident, tangent, coaxial, concentric) is
 //! detected with the caller's tolerance and answered exactly; a pair or position the
 //! closed forms do not cover is [`Error::Unsupported`], never an approximation.
@@ -8,6 +9,7 @@
 //! These are the face-face answers of the Boolean operations' intersection stage, before
 //! the sections are bounded by the faces' trims.
 
+mod coaxial;
 mod curve_surface;
 mod plane;
 mod quadric;
@@ -54,6 +56,11 @@ pub fn intersect_surfaces(
 ) -> Result<SurfaceIntersection> {
     use SurfaceGeom as S;
     let tol = tolerance.get();
+    if let Some(axis) = coaxial::Axis::of(a).or_else(|| coaxial::Axis::of(b)) {
+        if let Some(r) = coaxial::coaxial(a, b, &axis, tol)? {
+            return Ok(r);
+        }
+    }
     match (a, b) {
         (S::Plane(p), S::Plane(q)) => plane::plane_plane(p, q, tol),
         (S::Plane(p), S::Sphere(s)) | (S::Sphere(s), S::Plane(p)) => plane::plane_sphere(p, s, tol),

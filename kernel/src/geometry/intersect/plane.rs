@@ -118,65 +118,19 @@ pub(super) fn plane_cylinder(p: &Plane, c: &Cylinder, tol: f64) -> Result<Surfac
     }]))
 }
 
-/// A plane across a cone's axis: a circle, or the apex.
-pub(super) fn plane_cone(p: &Plane, c: &Cone, tol: f64) -> Result<SurfaceIntersection> {
-    let n = p.frame.z();
-    let f = c.frame();
-    let cos = n.dot(f.z());
-    if n.cross(f.z()).length() > PARALLEL_SINE {
-        return Err(unsupported(
-            "a plane not across the cone's axis (its sections are conics other than circles)",
-        ));
-    }
-    // height of the plane along the axis, and the cone's radius there
-    let h = (p.frame.origin() - f.origin()).dot(n) / cos;
-    let a = c.semi_angle();
-    let radius = (c.radius() + h / a.cos() * a.sin()).abs();
-    let center = f.origin() + f.z() * h;
-    if radius <= tol {
-        return Ok(SurfaceIntersection::Points(vec![center]));
-    }
-    Ok(SurfaceIntersection::Curves(vec![circle(
-        center,
-        f.z(),
-        f.x(),
-        radius,
-        false,
-    )?]))
+/// A plane and a cone not about one axis (the coaxial case is a circle).
+pub(super) fn plane_cone(_: &Plane, _: &Cone, _: f64) -> Result<SurfaceIntersection> {
+    Err(unsupported(
+        "a plane not across the cone's axis (its sections are conics other than circles)",
+    ))
 }
 
-/// A plane across a torus' axis (up to two circles, a tangent circle, nothing) or
-/// through it (the two meridian circles).
+/// A plane through a torus' axis: the two meridian circles (across the axis the
+/// coaxial case answers).
 pub(super) fn plane_torus(p: &Plane, t: &Torus, tol: f64) -> Result<SurfaceIntersection> {
     let n = p.frame.z();
     let f = t.frame();
     let (big, small) = (t.major_radius(), t.minor_radius());
-    if n.cross(f.z()).length() <= PARALLEL_SINE {
-        let h = (p.frame.origin() - f.origin()).dot(f.z());
-        let center = f.origin() + f.z() * h;
-        if h.abs() > small + tol {
-            return Ok(SurfaceIntersection::Empty);
-        }
-        if small - h.abs() <= tol {
-            return Ok(SurfaceIntersection::Curves(vec![circle(
-                center,
-                f.z(),
-                f.x(),
-                big,
-                true,
-            )?]));
-        }
-        let w = (small * small - h * h).sqrt();
-        if big - w <= tol {
-            return Err(unsupported(
-                "a plane cutting a torus' tube across its axis (a spindle section)",
-            ));
-        }
-        return Ok(SurfaceIntersection::Curves(vec![
-            circle(center, f.z(), f.x(), big + w, false)?,
-            circle(center, f.z(), f.x(), big - w, false)?,
-        ]));
-    }
     let through_axis =
         n.dot(f.z()).abs() <= PARALLEL_SINE && (f.origin() - p.frame.origin()).dot(n).abs() <= tol;
     if !through_axis {

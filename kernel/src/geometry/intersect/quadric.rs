@@ -1,5 +1,5 @@
-//! Two spheres, two cylinders with parallel axes, and a sphere centred on a cylinder's
-//! axis: circles, lines, tangent points, coincidence.
+//! Two spheres, and two cylinders with parallel axes: circles, lines, tangent points,
+//! coincidence.
 
 use super::{orthogonal, unsupported, SectionCurve, SurfaceIntersection, PARALLEL_SINE};
 use crate::geometry::{CurveGeom, Cylinder, Ellipse, Frame, Line, Sphere};
@@ -97,34 +97,9 @@ pub(super) fn cylinder_cylinder(
     })
 }
 
-/// A sphere centred on a cylinder's axis: two circles, a tangent circle, or nothing.
-/// Off the axis the section is a quartic, left to the marcher.
-pub(super) fn sphere_cylinder(s: &Sphere, c: &Cylinder, tol: f64) -> Result<SurfaceIntersection> {
-    let (o, z) = (c.frame().origin(), c.frame().z());
-    let center = s.frame().origin();
-    let along = (center - o).dot(z);
-    let foot = o + z * along;
-    if (center - foot).length() > tol {
-        return Err(unsupported(
-            "a sphere whose centre is off the cylinder's axis (the section is a quartic)",
-        ));
-    }
-    let (rs, rc) = (s.radius(), c.radius());
-    if rs < rc - tol {
-        return Ok(SurfaceIntersection::Empty);
-    }
-    let circle = |at: DVec3, tangent: bool| -> Result<SectionCurve> {
-        Ok(SectionCurve {
-            curve: CurveGeom::Ellipse(Ellipse::circle(Frame::new(at, z, c.frame().x())?, rc)?),
-            tangent,
-        })
-    };
-    if rs - rc <= tol {
-        return Ok(SurfaceIntersection::Curves(vec![circle(foot, true)?]));
-    }
-    let h = (rs * rs - rc * rc).sqrt();
-    Ok(SurfaceIntersection::Curves(vec![
-        circle(foot + z * h, false)?,
-        circle(foot - z * h, false)?,
-    ]))
+/// A sphere off a cylinder's axis (centred on it, the coaxial case answers).
+pub(super) fn sphere_cylinder(_: &Sphere, _: &Cylinder, _: f64) -> Result<SurfaceIntersection> {
+    Err(unsupported(
+        "a sphere whose centre is off the cylinder's axis (the section is a quartic)",
+    ))
 }
