@@ -515,3 +515,60 @@ fn surfaces_of_revolution_about_one_axis_meet_in_the_circles_their_meridians_cro
         SurfaceGeom::Cone(Cone::new(frame([0.0, 0.0, 0.0], [0.0, 1.0, 1.0]), 1.0, 0.3).unwrap());
     assert!(intersect_surfaces(&c2, &tilted, tol()).is_err());
 }
+
+mod random {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn unit() -> impl Strategy<Value = DVec3> {
+        (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0)
+            .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.05)
+            .prop_map(|(x, y, z)| DVec3::new(x, y, z).normalize())
+    }
+
+    fn point() -> impl Strategy<Value = DVec3> {
+        (-5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(x, y, z)| DVec3::new(x, y, z))
+    }
+
+    /// A plane, a sphere or a cylinder anywhere.
+    fn surface() -> impl Strategy<Value = SurfaceGeom> {
+        (0u8..3, point(), unit(), 0.5f64..4.0).prop_map(|(kind, o, z, r)| {
+            let f = Frame::from_normal(o, z).unwrap();
+            match kind {
+                0 => SurfaceGeom::Plane(Plane { frame: f }),
+                1 => SurfaceGeom::Sphere(Sphere::new(f, r).unwrap()),
+                _ => SurfaceGeom::Cylinder(Cylinder::new(f, r).unwrap()),
+            }
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        /// Whatever the pair, a closed-form answer's sections lie on both surfaces, its
+        /// touching points too; a pair without one is a typed error.
+        #[test]
+        fn closed_form_sections_lie_on_both_surfaces(a in surface(), b in surface()) {
+            match intersect_surfaces(&a, &b, tol()) {
+                Ok(SurfaceIntersection::Curves(cs)) => {
+                    for c in &cs {
+                        for k in 0..16 {
+                            let t = match &c.curve {
+                                CurveGeom::Line(_) => -20.0 + 40.0 * k as f64 / 15.0,
+                                _ => 2.0 * PI * k as f64 / 16.0,
+                            };
+                            let p = c.curve.point(t).unwrap();
+                            prop_assert!(off(&a, p) < 1e-8 && off(&b, p) < 1e-8, "{p}: {c:?}");
+                        }
+                    }
+                }
+                Ok(SurfaceIntersection::Points(ps)) => {
+                    for p in ps {
+                        prop_assert!(off(&a, p) < 1e-8 && off(&b, p) < 1e-8, "{p}");
+                    }
+                }
+                Ok(_) => {}
+                Err(e) => prop_assert!(matches!(e, Error::Unsupported { .. }), "{e}"),
+            }
+        }
+    }
+}
