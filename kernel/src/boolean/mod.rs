@@ -5,7 +5,10 @@
 //! ([`crate::geometry::intersect_surfaces`], [`crate::geometry::intersect_curve_surface`]).
 //!
 //! - [`broad_phase`]: which faces of two sets can meet, by boxes that surely hold them;
-//! - [`section`]: the section edges of two faces, bounded by both faces' trims.
+//! - [`section`]: the section edges of two faces, bounded by both faces' trims;
+//! - [`paves`]: the shared store: every section end placed once as a vertex, and the
+//!   parameters where operand edges are split.
 
 pub mod broad_phase;
+pub mod paves;
 pub mod section;

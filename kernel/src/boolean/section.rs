@@ -8,7 +8,7 @@ use crate::geometry::{
     SurfaceIntersection,
 };
 use crate::math::{nearest_turn, DVec2, DVec3};
-use crate::topology::{Classification, FaceId, Model};
+use crate::topology::{Classification, EdgeId, FaceId, Model};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
 
@@ -23,6 +23,21 @@ pub struct SectionEdge {
     pub range: (f64, f64),
     /// Whether the faces touch along it without crossing.
     pub tangent: bool,
+    /// Where it starts and ends on the faces' boundaries: the boundary edges crossing
+    /// the other surface there (one or more: at a corner several edges meet). Empty
+    /// for a closed section no boundary crosses.
+    pub ends: [Vec<EdgeHit>; 2],
+}
+
+/// Where a boundary edge crosses the other face's surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeHit {
+    /// The edge.
+    pub edge: EdgeId,
+    /// The edge's parameter there.
+    pub t: f64,
+    /// The point.
+    pub point: DVec3,
 }
 
 /// How two faces meet.
@@ -49,27 +64,48 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
     let mut out = Vec::new();
     for c in curves {
         // where either face's boundary crosses the other's surface
-        let mut cuts = Vec::new();
+        let mut hits: Vec<(f64, EdgeHit)> = Vec::new();
         for (face, other) in [(a, sb), (b, sa)] {
-            for p in boundary_hits(model, face, other).map_err(|e| named(e, a, b))? {
-                cuts.push(parameter(&c.curve, p)?);
+            for h in boundary_hits(model, face, other).map_err(|e| named(e, a, b))? {
+                hits.push((parameter(&c.curve, h.point)?, h));
             }
         }
-        cuts.sort_by(f64::total_cmp);
-        cuts.dedup_by(|x, y| (*x - *y).abs() <= tol.get());
-        let pieces: Vec<(f64, f64)> = match &c.curve {
+        hits.sort_by(|x, y| x.0.total_cmp(&y.0));
+        // hits within the tolerance of each other along the section are one cut
+        let mut cuts: Vec<(f64, Vec<EdgeHit>)> = Vec::new();
+        for (t, h) in hits {
+            match cuts.last_mut() {
+                Some((at, group)) if t - *at <= tol.get() => group.push(h),
+                _ => cuts.push((t, vec![h])),
+            }
+        }
+        if matches!(c.curve, CurveGeom::Ellipse(_)) && cuts.len() > 1 {
+            let (first, last) = (cuts[0].0, cuts[cuts.len() - 1].0);
+            if first + TAU - last <= tol.get() {
+                let (_, tail) = cuts.pop().unwrap_or_default();
+                cuts[0].1.extend(tail);
+            }
+        }
+        let pieces: Vec<Piece> = match &c.curve {
             CurveGeom::Ellipse(_) => match cuts.len() {
-                0 => vec![(0.0, TAU)],
-                _ => (0..cuts.len())
+                0 => vec![((0.0, TAU), [Vec::new(), Vec::new()])],
+                n => (0..n)
                     .map(|k| {
-                        let next = cuts.get(k + 1).copied().unwrap_or(cuts[0] + TAU);
-                        (cuts[k], next)
+                        let (t0, h0) = &cuts[k];
+                        let (t1, h1) = match cuts.get(k + 1) {
+                            Some((t, h)) => (*t, h),
+                            None => (cuts[0].0 + TAU, &cuts[0].1),
+                        };
+                        ((*t0, t1), [h0.clone(), h1.clone()])
                     })
                     .collect(),
             },
-            _ => cuts.windows(2).map(|w| (w[0], w[1])).collect(),
+            _ => cuts
+                .windows(2)
+                .map(|w| ((w[0].0, w[1].0), [w[0].1.clone(), w[1].1.clone()]))
+                .collect(),
         };
-        for (t0, t1) in pieces {
+        for ((t0, t1), ends) in pieces {
             if t1 - t0 <= tol.get() {
                 continue;
             }
@@ -80,12 +116,16 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
                     curve: c.curve.clone(),
                     range: (t0, t1),
                     tangent: c.tangent,
+                    ends,
                 });
             }
         }
     }
     Ok(FaceSection::Edges(out))
 }
+
+/// A piece of a section curve between two cuts: its range and the hits at its ends.
+type Piece = ((f64, f64), [Vec<EdgeHit>; 2]);
 
 fn named(e: Error, a: FaceId, b: FaceId) -> Error {
     match e {
@@ -120,8 +160,8 @@ fn closed_form(curve: &CurveGeom) -> Result<(CurveGeom, f64, f64)> {
     }
 }
 
-/// The points where the boundary edges of `face` cross `surface`, within their ranges.
-fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<Vec<DVec3>> {
+/// Where the boundary edges of `face` cross `surface`, within their ranges.
+fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<Vec<EdgeHit>> {
     let tol = model.tolerance();
     let f = model.face(face)?;
     let mut out = Vec::new();
@@ -140,7 +180,11 @@ fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<V
                     t = nearest_turn(t, 0.5 * (r0 + r1), Some(TAU / scale.abs()));
                 }
                 if t >= r0 - tol.get() && t <= r1 + tol.get() {
-                    out.push(h.point);
+                    out.push(EdgeHit {
+                        edge: c.edge,
+                        t: t.clamp(r0, r1),
+                        point: h.point,
+                    });
                 }
             }
         }

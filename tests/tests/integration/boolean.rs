@@ -170,3 +170,91 @@ mod sections {
         assert_eq!(same, 4);
     }
 }
+
+mod paves {
+    use super::*;
+    use knotwork::boolean::paves::{fill, VertexRef};
+    use std::collections::BTreeMap;
+
+    #[test]
+    fn two_boxes_place_each_section_end_once_and_split_the_edges_that_pierce() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::splat(2.0)).unwrap();
+        let b = primitives::add_box(
+            &mut m,
+            DVec3::new(1.0, 0.5, -1.0),
+            DVec3::new(3.0, 1.5, 1.0),
+        )
+        .unwrap();
+        let p = fill(&m, &faces(&m, a), &faces(&m, b)).unwrap();
+        // the section loop round the common box: 6 edges through 6 new vertices, each the
+        // end of two section edges
+        assert_eq!(p.sections.len(), 6);
+        assert_eq!(p.points.len(), 6);
+        let mut uses: BTreeMap<VertexRef, usize> = BTreeMap::new();
+        for (e, ends) in &p.sections {
+            let [v0, v1] = ends.expect("an open section ends at vertices");
+            for (v, t) in [(v0, e.range.0), (v1, e.range.1)] {
+                *uses.entry(v).or_default() += 1;
+                let VertexRef::New(i) = v else {
+                    panic!("no operand vertex lies on the loop")
+                };
+                assert!((p.points[i] - e.curve.point(t).unwrap()).length() < 1e-12);
+            }
+        }
+        assert_eq!(uses.len(), 6);
+        assert!(uses.values().all(|&n| n == 2), "{uses:?}");
+        // A's edge along y at x = 2, z = 0 is split twice; four edges of B once each
+        let counts: Vec<usize> = p.splits.values().map(Vec::len).collect();
+        assert_eq!(counts.iter().sum::<usize>(), 6, "{:?}", p.splits);
+        assert_eq!(counts.iter().filter(|&&n| n == 2).count(), 1);
+        // every pave lies on its edge at its parameter
+        for (&e, paves) in &p.splits {
+            let edge = m.edge(e).unwrap();
+            for &(t, v) in paves {
+                let VertexRef::New(i) = v else { panic!() };
+                let q = m.curve(edge.curve).unwrap().point(t).unwrap();
+                assert!((q - p.points[i]).length() < 1e-12);
+            }
+        }
+        assert!(p.same_domain.is_empty());
+    }
+
+    #[test]
+    fn a_cylinder_through_a_box_closes_each_circle_at_its_seam() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::splat(2.0)).unwrap();
+        let frame = Frame::new(DVec3::new(1.0, 1.0, -1.0), DVec3::Z, DVec3::X).unwrap();
+        let c = primitives::add_cylinder(&mut m, frame, 0.5, 4.0).unwrap();
+        let p = fill(&m, &faces(&m, a), &faces(&m, c)).unwrap();
+        // two circles, each from and back to the point where the seam pierces the face
+        assert_eq!(p.sections.len(), 2);
+        for (_, ends) in &p.sections {
+            let [v0, v1] = ends.expect("the seam cuts the circle");
+            assert_eq!(v0, v1);
+        }
+        assert_eq!(p.points.len(), 2);
+        // the seam is the one edge split, at both piercings
+        assert_eq!(p.splits.len(), 1);
+        assert_eq!(p.splits.values().next().unwrap().len(), 2);
+    }
+
+    #[test]
+    fn boxes_sharing_planes_report_them_and_sections_ending_at_corners_reuse_the_corners() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE).unwrap();
+        let b = primitives::add_box(&mut m, DVec3::new(0.5, 0.0, 0.0), DVec3::new(1.5, 1.0, 1.0))
+            .unwrap();
+        let p = fill(&m, &faces(&m, a), &faces(&m, b)).unwrap();
+        assert_eq!(p.same_domain.len(), 4);
+        // the sections along the shared planes run between corners of A and of B: each
+        // end is the operand's own vertex, none is placed anew
+        assert!(!p.sections.is_empty());
+        assert!(p.points.is_empty(), "{:?}", p.points);
+        for (_, ends) in &p.sections {
+            let [v0, v1] = ends.expect("a straight section has two ends");
+            assert!(matches!(v0, VertexRef::Operand(_)) && matches!(v1, VertexRef::Operand(_)));
+            assert_ne!(v0, v1, "a straight section joins two vertices");
+        }
+    }
+}
