@@ -530,22 +530,24 @@ mod random {
         (-5.0f64..5.0, -5.0f64..5.0, -5.0f64..5.0).prop_map(|(x, y, z)| DVec3::new(x, y, z))
     }
 
-    /// A plane, a sphere or a cylinder anywhere.
+    /// A plane, a sphere, a cylinder or a cone anywhere.
     fn surface() -> impl Strategy<Value = SurfaceGeom> {
-        (0u8..3, point(), unit(), 0.5f64..4.0).prop_map(|(kind, o, z, r)| {
+        (0u8..4, point(), unit(), 0.5f64..4.0).prop_map(|(kind, o, z, r)| {
             let f = Frame::from_normal(o, z).unwrap();
             match kind {
                 0 => SurfaceGeom::Plane(Plane { frame: f }),
                 1 => SurfaceGeom::Sphere(Sphere::new(f, r).unwrap()),
-                _ => SurfaceGeom::Cylinder(Cylinder::new(f, r).unwrap()),
+                2 => SurfaceGeom::Cylinder(Cylinder::new(f, r).unwrap()),
+                _ => SurfaceGeom::Cone(Cone::new(f, r, 0.1 + r / 5.0).unwrap()),
             }
         })
     }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
-        /// Whatever the pair, a closed-form answer's sections lie on both surfaces, its
-        /// touching points too; a pair without one is a typed error.
+        /// Whatever the pair (a cone's ellipses and generators too), a closed-form
+        /// answer's sections lie on both surfaces, its touching points too; a pair
+        /// without one is a typed error.
         #[test]
         fn closed_form_sections_lie_on_both_surfaces(a in surface(), b in surface()) {
             match intersect_surfaces(&a, &b, tol()) {
@@ -571,4 +573,54 @@ mod random {
             }
         }
     }
+}
+
+#[test]
+fn a_plane_cuts_a_cone_in_an_ellipse_or_through_its_apex_in_generators() {
+    let f = Frame::new(
+        DVec3::new(1.0, 2.0, -1.0),
+        DVec3::new(0.2, -0.1, 1.0),
+        DVec3::X,
+    )
+    .unwrap();
+    let cone = SurfaceGeom::Cone(Cone::new(f, 1.0, PI / 6.0).unwrap());
+    let SurfaceGeom::Cone(k) = &cone else {
+        unreachable!()
+    };
+    let (apex, z) = (k.apex(), f.z());
+    let tilted = |by: f64| {
+        let x = f.x();
+        (z * by.cos() + x * by.sin()).normalize()
+    };
+    // tilted 40 degrees from across the axis (steeper than the 60 degree generators):
+    // an ellipse on the nappe the plane crosses; a 50 degree tilt too
+    for by in [0.7, 50f64.to_radians()] {
+        let o = apex + z * 4.0;
+        let cs = sections(&plane(o.to_array(), tilted(by).to_array()), &cone);
+        assert_eq!(cs.len(), 1);
+        let (a, b) = radii(&cs[0]);
+        assert!(a > b, "the major axis is along the tilt: {a} {b}");
+    }
+    // at 70 degrees the plane is shallower than the generators: a hyperbola
+    let steep = intersect_surfaces(
+        &plane((apex + z * 4.0).to_array(), tilted(1.3).to_array()),
+        &cone,
+        tol(),
+    );
+    assert!(matches!(steep, Err(Error::Unsupported { .. })), "{steep:?}");
+    // through the apex: two generators when the plane holds the axis' direction closely
+    // enough, one tangent generator at exactly 60 degrees, else the apex alone
+    let cs = sections(&plane(apex.to_array(), tilted(PI / 2.0).to_array()), &cone);
+    assert_eq!(lines(&cs), 2);
+    let touch = sections(&plane(apex.to_array(), tilted(PI / 3.0).to_array()), &cone);
+    assert!(touch.len() == 1 && touch[0].tangent, "{touch:?}");
+    assert_eq!(
+        intersect_surfaces(
+            &plane(apex.to_array(), tilted(0.5).to_array()),
+            &cone,
+            tol()
+        )
+        .unwrap(),
+        SurfaceIntersection::Points(vec![apex])
+    );
 }

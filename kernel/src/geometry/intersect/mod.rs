@@ -1,6 +1,6 @@
 //! Where two surfaces meet, in closed form: the pairs whose sections are lines, circles
-//! and ellipses (plane with plane, sphere and cylinder, and with a torus through its
-//! axis; sphere with sphere; parallel cylinders; and any two surfaces of revolution
+//! and ellipses (plane with plane, sphere and cylinder, a cone's ellipses and
+//! generators, and a torus through its axis; sphere with sphere; parallel cylinders; and any two surfaces of revolution
 //! about one axis: planes across it, spheres centred on it, cylinders, cones, tori).
 //! Every special configuration (parallel, coincident, tangent, coaxial, concentric) is
 //! detected with the caller's tolerance and answered exactly; a pair or position the

@@ -118,11 +118,69 @@ pub(super) fn plane_cylinder(p: &Plane, c: &Cylinder, tol: f64) -> Result<Surfac
     }]))
 }
 
-/// A plane and a cone not about one axis (the coaxial case is a circle).
-pub(super) fn plane_cone(_: &Plane, _: &Cone, _: f64) -> Result<SurfaceIntersection> {
-    Err(unsupported(
-        "a plane not across the cone's axis (its sections are conics other than circles)",
-    ))
+/// Below this difference of cosines a plane through a cone's apex touches it along a
+/// generator rather than crossing it.
+const GENERATOR_COSINE: f64 = 1e-12;
+
+/// A plane and a cone not about one axis (the coaxial case is a circle): through the
+/// apex, the generators in the plane (two, one tangent, or the apex alone); elsewhere,
+/// the ellipse where the plane is steeper than the generators. The parabolas and
+/// hyperbolas of shallower planes are not bounded curves of a kind the kernel has.
+pub(super) fn plane_cone(p: &Plane, c: &Cone, tol: f64) -> Result<SurfaceIntersection> {
+    let n = p.frame.z();
+    let z = c.frame().z();
+    let apex = c.apex();
+    let (sa, ca) = (c.semi_angle().abs().sin(), c.semi_angle().abs().cos());
+    let nz = n.dot(z);
+    if (apex - p.frame.origin()).dot(n).abs() <= tol {
+        // directions u of the plane with (u . z)^2 = cos^2 a
+        let (e1, e2) = (p.frame.x(), p.frame.y());
+        let (z1, z2) = (e1.dot(z), e2.dot(z));
+        let rho = z1.hypot(z2);
+        if rho < ca - GENERATOR_COSINE {
+            return Ok(SurfaceIntersection::Points(vec![apex]));
+        }
+        let phi = z2.atan2(z1);
+        let dir = |t: f64| e1 * t.cos() + e2 * t.sin();
+        if rho - ca <= GENERATOR_COSINE {
+            return Ok(SurfaceIntersection::Curves(vec![line(
+                apex,
+                dir(phi),
+                true,
+            )?]));
+        }
+        let delta = (ca / rho).acos();
+        return Ok(SurfaceIntersection::Curves(vec![
+            line(apex, dir(phi - delta), false)?,
+            line(apex, dir(phi + delta), false)?,
+        ]));
+    }
+    if nz.abs() <= sa + GENERATOR_COSINE {
+        return Err(unsupported(
+            "a plane no steeper than the cone's generators (its section is a parabola or a hyperbola)",
+        ));
+    }
+    // the major axis runs along the axis' shadow m in the plane, between the two
+    // generators of the axial plane; the minor axis across it
+    let m = (z - n * nz).normalize();
+    let t0 = (p.frame.origin() - apex).dot(n) / nz;
+    let c0 = apex + z * t0;
+    let (mz, k) = (m.dot(z), (sa / ca).powi(2));
+    let (qa, qb, qc) = (1.0 - mz * mz * (1.0 + k), -2.0 * t0 * mz * k, -t0 * t0 * k);
+    let root = (qb * qb - 4.0 * qa * qc).max(0.0).sqrt();
+    let (s1, s2) = ((-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa));
+    let center = c0 + m * (0.5 * (s1 + s2));
+    let major = 0.5 * (s2 - s1).abs();
+    let q = center - apex;
+    let height = q.dot(z);
+    let off_axis = (q - z * height).length();
+    let radius = height.abs() * sa / ca;
+    let minor = (radius * radius - off_axis * off_axis).max(0.0).sqrt();
+    let frame = Frame::new(center, n, m)?;
+    Ok(SurfaceIntersection::Curves(vec![SectionCurve {
+        curve: CurveGeom::Ellipse(Ellipse::new(frame, major, minor)?),
+        tangent: false,
+    }]))
 }
 
 /// A plane through a torus' axis: the two meridian circles (across the axis the
