@@ -1,8 +1,9 @@
 //! Pcurves of edges read from a file, in the kernel's parameters of the face's surface:
 //! exact where the edge runs along an affine line of the parameter plane (lines and
 //! circles on planes, cylinders, cones, spheres, tori) or is a circle in a plane's uv,
-//! and by projection and a fitted C1 cubic otherwise. Also the pieces loops need after
-//! that: the periods of a surface and the poles where STEP leaves out degenerate edges.
+//! and by projection and a fitted C1 cubic otherwise, with the seam copies and pole
+//! ends that closed surfaces need (their periods and poles are the kernel's
+//! `SurfaceGeom::seam_periods` and `is_pole`).
 
 use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use knotwork::math::{nearest_turn, DVec2, DVec3};
@@ -18,29 +19,6 @@ pub fn pcurve_box(p: &Pcurve, (a, b): (f64, f64)) -> knotwork::Result<(DVec2, DV
         hi = hi.max(q);
     }
     Ok((lo, hi))
-}
-
-/// A NURBS surface's closed directions as periods (`u1 - u0` where its u = u0 and u = u1
-/// boundaries coincide, likewise v): not periodic parameters, but where a seam's two
-/// pcurves lie a "period" apart.
-pub fn closed_periods(s: &SurfaceGeom, tol: f64) -> (Option<f64>, Option<f64>) {
-    let SurfaceGeom::Nurbs(n) = s else {
-        return (None, None);
-    };
-    let ((u0, u1), (v0, v1)) = n.domain();
-    let p = |u: f64, v: f64| s.derivatives1_clamped(u, v)[0][0];
-    let closed = |a: &dyn Fn(f64) -> DVec3, b: &dyn Fn(f64) -> DVec3| {
-        (0..=8).all(|k| {
-            let t = k as f64 / 8.0;
-            (a(t) - b(t)).length() <= tol
-        })
-    };
-    let in_v = |t: f64| v0 + (v1 - v0) * t;
-    let in_u = |t: f64| u0 + (u1 - u0) * t;
-    (
-        closed(&|t| p(u0, in_v(t)), &|t| p(u1, in_v(t))).then_some(u1 - u0),
-        closed(&|t| p(in_u(t), v0), &|t| p(in_u(t), v1)).then_some(v1 - v0),
-    )
 }
 
 /// Rounds a rate to exactly 0 or +-1 when it is that within rounding (iso-lines keep
@@ -298,10 +276,7 @@ pub fn projected_pcurve(
     accept: f64,
 ) -> Result<Pcurve, String> {
     let tol = accept;
-    let (pu, pv) = match s {
-        SurfaceGeom::Nurbs(_) => closed_periods(s, tol),
-        _ => s.periods(),
-    };
+    let (pu, pv) = s.seam_periods(tol);
     let mut segments = 8;
     // each round seeds its projections from the last round's fit; only the very first
     // point needs a global search

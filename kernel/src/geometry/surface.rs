@@ -84,6 +84,30 @@ impl SurfaceGeom {
         self.parametric().periods()
     }
 
+    /// How far apart the two pcurves of a seam lie in each parameter: the periods of an
+    /// analytic surface, and for a NURBS surface the span of each direction whose two
+    /// boundaries coincide within `tol` (a closed surface, though its parameters are
+    /// not periodic).
+    pub fn seam_periods(&self, tol: f64) -> (Option<f64>, Option<f64>) {
+        let SurfaceGeom::Nurbs(n) = self else {
+            return self.periods();
+        };
+        let ((u0, u1), (v0, v1)) = n.domain();
+        let p = |u: f64, v: f64| self.derivatives1_clamped(u, v)[0][0];
+        let closed = |a: &dyn Fn(f64) -> DVec3, b: &dyn Fn(f64) -> DVec3| {
+            (0..=8).all(|k| {
+                let t = k as f64 / 8.0;
+                (a(t) - b(t)).length() <= tol
+            })
+        };
+        let in_v = |t: f64| v0 + (v1 - v0) * t;
+        let in_u = |t: f64| u0 + (u1 - u0) * t;
+        (
+            closed(&|t| p(u0, in_v(t)), &|t| p(u1, in_v(t))).then_some(u1 - u0),
+            closed(&|t| p(in_u(t), v0), &|t| p(in_u(t), v1)).then_some(v1 - v0),
+        )
+    }
+
     /// A NURBS surface's parameters must lie in its knot domain; analytic surfaces take
     /// any parameters.
     fn check_parameters(&self, u: f64, v: f64) -> Result<()> {

@@ -1020,7 +1020,7 @@ impl<'a> Reader<'a> {
         let mut out = vec![p.clone()];
         if let SurfaceGeom::Nurbs(n) = surface {
             let ((u0, u1), (v0, v1)) = n.domain();
-            let (pu, pv) = pcurves::closed_periods(surface, tol);
+            let (pu, pv) = surface.seam_periods(tol);
             let (lo, hi) = pcurves::pcurve_box(&p, range).map_err(self.kerr(i))?;
             let on = |a: f64, b: f64, x: f64, span: f64| {
                 (a - x).abs() <= 1e-9 * span && (b - x).abs() <= 1e-9 * span
