@@ -16,7 +16,8 @@ import sys
 from pathlib import Path
 
 FIXTURES = ["curves.json", "surfaces.json", "conics.json", "analytic.json", "revolution.json",
-            "ruled.json", "extrusion.json", "coons.json", "loft.json", "sweep.json", "brep.json"]
+            "ruled.json", "extrusion.json", "coons.json", "loft.json", "sweep.json", "brep.json",
+            "boolean.json"]
 
 
 def occ():
@@ -676,13 +677,146 @@ def brep():
     return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
 
 
+def booleans():
+    """OCCT's Booleans (BRepAlgoAPI) of primitives, the reference of knotwork's: volume,
+    area, solid and face counts, validity, and the face count after unifying coplanar
+    pieces (ShapeUpgrade's UnifySameDomain: a box union sharing a face has 6 faces, not
+    10). Each operand is a primitive with its placement, so knotwork builds the same
+    solids; a difference is the first operand minus all the others, an intersection
+    the common part of all."""
+    from OCP import BRepAlgoAPI, BRepPrimAPI, BRepCheck, ShapeUpgrade, TopAbs, TopExp, gp
+    from OCP.TopTools import TopTools_ListOfShape
+
+    def box(lo, hi):
+        return {"type": "box", "min": lo, "max": hi}
+
+    def cyl(o, z, r, h):
+        return {"type": "cylinder", "origin": o, "axis": z, "radius": r, "height": h}
+
+    def sph(c, r):
+        return {"type": "sphere", "center": c, "radius": r}
+
+    def cone(o, z, r1, r2, h):
+        return {"type": "cone", "origin": o, "axis": z, "radius1": r1, "radius2": r2, "height": h}
+
+    def tor(c, z, big, small):
+        return {"type": "torus", "center": c, "axis": z, "major": big, "minor": small}
+
+    def shape(d):
+        t = d["type"]
+        if t == "box":
+            return BRepPrimAPI.BRepPrimAPI_MakeBox(gp.gp_Pnt(*d["min"]), gp.gp_Pnt(*d["max"])).Shape()
+        if t == "sphere":
+            return BRepPrimAPI.BRepPrimAPI_MakeSphere(gp.gp_Pnt(*d["center"]), d["radius"]).Shape()
+        if t == "torus":
+            ax = gp.gp_Ax2(gp.gp_Pnt(*d["center"]), gp.gp_Dir(*d["axis"]))
+            return BRepPrimAPI.BRepPrimAPI_MakeTorus(ax, d["major"], d["minor"]).Shape()
+        ax = gp.gp_Ax2(gp.gp_Pnt(*d["origin"]), gp.gp_Dir(*d["axis"]))
+        if t == "cylinder":
+            return BRepPrimAPI.BRepPrimAPI_MakeCylinder(ax, d["radius"], d["height"]).Shape()
+        return BRepPrimAPI.BRepPrimAPI_MakeCone(ax, d["radius1"], d["radius2"], d["height"]).Shape()
+
+    def count(s, kind):
+        m = TopExp.TopExp_Explorer(s, kind)
+        n = 0
+        while m.More():
+            n += 1
+            m.Next()
+        return n
+
+    def boolean(op, first, others):
+        algo = {"union": BRepAlgoAPI.BRepAlgoAPI_Fuse, "difference": BRepAlgoAPI.BRepAlgoAPI_Cut,
+                "intersection": BRepAlgoAPI.BRepAlgoAPI_Common}[op]()
+        args, tools = TopTools_ListOfShape(), TopTools_ListOfShape()
+        args.Append(first)
+        for s in others:
+            tools.Append(s)
+        algo.SetArguments(args)
+        algo.SetTools(tools)
+        algo.Build()
+        if not algo.IsDone():
+            raise RuntimeError(f"OCCT's {op} failed")
+        return algo.Shape()
+
+    def run(op, operands):
+        shapes = [shape(d) for d in operands]
+        if op == "intersection":
+            # OCCT's Common with several tools is the first operand with the union of the
+            # tools: the intersection of all is taken one operand at a time
+            result = shapes[0]
+            for s in shapes[1:]:
+                result = boolean(op, result, [s])
+        else:
+            # the first operand with (or without) all the others, in one operation
+            result = boolean(op, shapes[0], shapes[1:])
+        rec = {"solids": count(result, TopAbs.TopAbs_SOLID),
+               "faces": count(result, TopAbs.TopAbs_FACE),
+               "valid": BRepCheck.BRepCheck_Analyzer(result).IsValid()}
+        # coplanar pieces of one surface merged, as the face count a user expects
+        # (UnifySameDomain also merges equal spheres about other centres, which breaks
+        # the result: then there is no such count)
+        unify = ShapeUpgrade.ShapeUpgrade_UnifySameDomain(result, True, True, False)
+        unify.Build()
+        unified = unify.Shape()
+        ok = BRepCheck.BRepCheck_Analyzer(unified).IsValid()
+        rec["faces_unified"] = count(unified, TopAbs.TopAbs_FACE) if ok else None
+        if rec["solids"] > 0:
+            rec.update(props_record(result))
+        return rec
+
+    z = [0.0, 0.0, 1.0]
+    x = [1.0, 0.0, 0.0]
+    y = [0.0, 1.0, 0.0]
+    plate = box([0.0, 0.0, 0.0], [100.0, 100.0, 5.0])
+    grid = [cyl([5.0 + 10.0 * i, 5.0 + 10.0 * j, -1.0], z, 2.0, 7.0) for i in range(10) for j in range(10)]
+    specs = [
+        ("fuse_boxes_sharing_a_face", "union", [box([0, 0, 0], [1, 1, 1]), box([1, 0, 0], [2, 1, 1])]),
+        ("fuse_boxes_overlapping", "union", [box([0, 0, 0], [2, 2, 2]), box([1, 0.5, -1], [3, 1.5, 1])]),
+        ("fuse_boxes_coplanar_tops", "union", [box([0, 0, 0], [2, 2, 1]), box([1, 1, 0], [3, 3, 1])]),
+        ("common_boxes_overlapping", "intersection", [box([0, 0, 0], [2, 2, 2]), box([1, 0.5, -1], [3, 1.5, 1])]),
+        ("common_boxes_touching", "intersection", [box([0, 0, 0], [1, 1, 1]), box([1, 0, 0], [2, 1, 1])]),
+        ("cut_box_box_corner", "difference", [box([0, 0, 0], [2, 2, 2]), box([1, 1, 1], [3, 3, 3])]),
+        ("cut_slot_in_two", "difference", [box([0, 0, 0], [3, 1, 1]), box([1, -1, -1], [2, 2, 2])]),
+        ("cut_box_inner_void", "difference", [box([0, 0, 0], [3, 3, 3]), box([1, 1, 1], [2, 2, 2])]),
+        ("cut_through_hole", "difference", [box([0, 0, 0], [4, 4, 2]), cyl([2, 2, -1], z, 1.0, 4.0)]),
+        ("cut_blind_hole", "difference", [box([0, 0, 0], [4, 4, 2]), cyl([2, 2, 1], z, 1.0, 2.0)]),
+        ("fuse_boss", "union", [box([0, 0, 0], [4, 4, 2]), cyl([2, 2, 2], z, 1.0, 1.5)]),
+        ("fuse_boss_sunk", "union", [box([0, 0, 0], [4, 4, 2]), cyl([2, 2, 1], z, 1.0, 2.5)]),
+        ("cut_tangent_cylinder", "difference", [box([0, 0, 0], [4, 4, 2]), cyl([1, 2, -1], z, 1.0, 4.0)]),
+        ("common_box_sphere", "intersection", [box([0, 0, 0], [2, 2, 2]), sph([1, 1, 1], 1.2)]),
+        ("cut_box_sphere_corner", "difference", [box([0, 0, 0], [2, 2, 2]), sph([2, 2, 2], 1.0)]),
+        ("fuse_spheres", "union", [sph([0, 0, 0], 2.0), sph([3, 0, 0], 2.0)]),
+        ("common_spheres_lens", "intersection", [sph([0, 0, 0], 2.0), sph([3, 0, 0], 2.0)]),
+        ("cut_sphere_sphere", "difference", [sph([0, 0, 0], 2.0), sph([3, 0, 0], 2.0)]),
+        ("common_spheres_touching", "intersection", [sph([0, 0, 0], 1.0), sph([2, 0, 0], 1.0)]),
+        ("cut_sphere_pole_on_box", "difference", [box([-2, -2, -2], [2, 2, 1]), sph([0, 0, 2], 1.0)]),
+        ("common_steinmetz", "intersection", [cyl([0, 0, -3], z, 1.0, 6.0), cyl([-3, 0, 0], x, 1.0, 6.0)]),
+        ("common_cylinders_unequal", "intersection", [cyl([0, 0, -3], z, 1.0, 6.0), cyl([-3, 0, 0], x, 0.6, 6.0)]),
+        ("common_tricylinder", "intersection", [cyl([0, 0, -3], z, 1.0, 6.0), cyl([-3, 0, 0], x, 1.0, 6.0),
+                                                cyl([0, -3, 0], y, 1.0, 6.0)]),
+        ("fuse_crossing_cylinders", "union", [cyl([0, 0, -3], z, 1.0, 6.0), cyl([-3, 0, 0], x, 1.0, 6.0)]),
+        ("cut_box_cone_countersink", "difference", [box([-3, -3, -2], [3, 3, 0]), cone([0, 0, -1], z, 0.5, 1.5, 1.0)]),
+        ("common_cone_cylinder", "intersection", [cone([0, 0, 0], z, 2.0, 0.0, 4.0), cyl([0, 0, -1], z, 1.0, 6.0)]),
+        ("cut_box_torus", "difference", [box([-5, -5, -1], [5, 5, 1]), tor([0, 0, 1], z, 3.0, 1.0)]),
+        ("common_torus_box_half", "intersection", [tor([0, 0, 0], z, 3.0, 1.0), box([-5, -5, 0], [5, 5, 5])]),
+        ("cut_sphere_cylinder_coaxial", "difference", [sph([0, 0, 0], 2.0), cyl([0, 0, -3], z, 1.0, 6.0)]),
+        ("drill_plate_100", "difference", [plate] + grid),
+    ]
+    cases = []
+    for name, op, operands in specs:
+        rec = {"name": name, "operation": op, "operands": operands}
+        rec.update(run(op, operands))
+        cases.append(rec)
+    return {"generator": "tests/reference/generate.py", "occt": occt_version(), "cases": cases}
+
+
 def write(out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     for name, fn in [("curves.json", curves), ("surfaces.json", surfaces), ("conics.json", conics),
                      ("analytic.json", analytic), ("revolution.json", revolution), ("ruled.json", ruled),
                      ("extrusion.json", extrusion), ("coons.json", coons), ("loft.json", loft),
-                     ("sweep.json", sweep), ("brep.json", brep)]:
+                     ("sweep.json", sweep), ("brep.json", brep), ("boolean.json", booleans)]:
         doc = fn()
         with open(out / name, "w") as f:
             # one case per line: compact, yet a diff still points at the case

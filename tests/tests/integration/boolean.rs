@@ -258,3 +258,72 @@ mod paves {
         }
     }
 }
+
+/// The Boolean reference fixture (OCCT's BRepAlgoAPI through cadquery) agrees with the
+/// closed forms wherever there is one: the cases the Boolean operations will be checked
+/// against are right, mathematics first.
+#[test]
+fn the_boolean_fixture_agrees_with_the_closed_forms() {
+    use std::f64::consts::PI;
+    let path = format!(
+        "{}/reference/fixtures/boolean.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let cases = doc["cases"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    let cap = |r: f64, h: f64| PI * h * h * (3.0 * r - h) / 3.0;
+    let ball = |r: f64| 4.0 / 3.0 * PI * r * r * r;
+    let lens = 11.0 * PI / 12.0;
+    let closed: &[(&str, f64)] = &[
+        ("fuse_boxes_sharing_a_face", 2.0),
+        ("fuse_boxes_overlapping", 11.0),
+        ("fuse_boxes_coplanar_tops", 7.0),
+        ("common_boxes_overlapping", 1.0),
+        ("cut_box_box_corner", 7.0),
+        ("cut_slot_in_two", 2.0),
+        ("cut_box_inner_void", 26.0),
+        ("cut_through_hole", 32.0 - 2.0 * PI),
+        ("cut_blind_hole", 32.0 - PI),
+        ("fuse_boss", 32.0 + 1.5 * PI),
+        ("fuse_boss_sunk", 32.0 + 1.5 * PI),
+        ("cut_tangent_cylinder", 32.0 - 2.0 * PI),
+        ("common_box_sphere", ball(1.2) - 6.0 * cap(1.2, 0.2)),
+        ("cut_box_sphere_corner", 8.0 - ball(1.0) / 8.0),
+        ("fuse_spheres", 2.0 * ball(2.0) - lens),
+        ("common_spheres_lens", lens),
+        ("cut_sphere_sphere", ball(2.0) - lens),
+        ("cut_sphere_pole_on_box", 48.0),
+        ("common_steinmetz", 16.0 / 3.0),
+        ("common_tricylinder", 8.0 * (2.0 - 2f64.sqrt())),
+        ("fuse_crossing_cylinders", 12.0 * PI - 16.0 / 3.0),
+        ("cut_box_cone_countersink", 72.0 - PI * 3.25 / 3.0),
+        ("common_cone_cylinder", 8.0 * PI / 3.0),
+        ("cut_box_torus", 200.0 - 3.0 * PI * PI),
+        ("common_torus_box_half", 3.0 * PI * PI),
+        ("cut_sphere_cylinder_coaxial", ball(3f64.sqrt())),
+        ("drill_plate_100", 50_000.0 - 100.0 * PI * 4.0 * 5.0),
+    ];
+    for &(name, want) in closed {
+        let c = cases
+            .iter()
+            .find(|c| c["name"] == name)
+            .unwrap_or_else(|| panic!("{name}"));
+        let got = c["volume"].as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-6 * want,
+            "{name}: OCCT {got} vs {want}"
+        );
+        assert_eq!(c["valid"], true, "{name}");
+    }
+    // results with no solid: touching boxes and touching spheres have an empty common part
+    for name in ["common_boxes_touching", "common_spheres_touching"] {
+        let c = cases.iter().find(|c| c["name"] == name).unwrap();
+        assert_eq!(c["solids"], 0, "{name}");
+    }
+    // a slot cuts a bar in two; a box union sharing a face has 6 faces once unified
+    let by = |name: &str| cases.iter().find(|c| c["name"] == name).unwrap();
+    assert_eq!(by("cut_slot_in_two")["solids"], 2);
+    assert_eq!(by("fuse_boxes_sharing_a_face")["faces_unified"], 6);
+}
