@@ -327,3 +327,103 @@ fn the_boolean_fixture_agrees_with_the_closed_forms() {
     assert_eq!(by("cut_slot_in_two")["solids"], 2);
     assert_eq!(by("fuse_boxes_sharing_a_face")["faces_unified"], 6);
 }
+
+/// Builds an operand of the Boolean fixture with knotwork's primitives (a frustum by
+/// revolving its trapezoid), and its volume in closed form.
+fn fixture_operand(m: &mut Model, d: &serde_json::Value) -> (knotwork::topology::SolidId, f64) {
+    use knotwork::construct::Axis;
+    use knotwork::geometry::line_segment;
+    use knotwork::topology::sweeps;
+    use std::f64::consts::PI;
+    let v = |k: &str| {
+        let a = d[k].as_array().unwrap();
+        DVec3::new(
+            a[0].as_f64().unwrap(),
+            a[1].as_f64().unwrap(),
+            a[2].as_f64().unwrap(),
+        )
+    };
+    let x = |k: &str| d[k].as_f64().unwrap();
+    match d["type"].as_str().unwrap() {
+        "box" => {
+            let (lo, hi) = (v("min"), v("max"));
+            let s = primitives::add_box(m, lo, hi).unwrap();
+            (s, (hi - lo).x * (hi - lo).y * (hi - lo).z)
+        }
+        "cylinder" => {
+            let f = Frame::from_normal(v("origin"), v("axis")).unwrap();
+            let (r, h) = (x("radius"), x("height"));
+            (
+                primitives::add_cylinder(m, f, r, h).unwrap(),
+                PI * r * r * h,
+            )
+        }
+        "sphere" => {
+            let f = Frame::from_normal(v("center"), DVec3::Z).unwrap();
+            let r = x("radius");
+            (
+                primitives::add_sphere(m, f, r).unwrap(),
+                4.0 / 3.0 * PI * r * r * r,
+            )
+        }
+        "torus" => {
+            let f = Frame::from_normal(v("center"), v("axis")).unwrap();
+            let (big, small) = (x("major"), x("minor"));
+            let s = primitives::add_torus(m, f, big, small).unwrap();
+            (s, 2.0 * PI * PI * big * small * small)
+        }
+        "cone" => {
+            let (o, z) = (v("origin"), v("axis").normalize());
+            let (r1, r2, h) = (x("radius1"), x("radius2"), x("height"));
+            let volume = PI * h * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0;
+            let s = if r2 == 0.0 {
+                primitives::add_cone(m, Frame::from_normal(o, z).unwrap(), r1, h).unwrap()
+            } else {
+                // the trapezoid (axis, r1 at the base, r2 at the top) turned about the axis
+                let w = z.any_orthonormal_vector();
+                let c = [o, o + w * r1, o + z * h + w * r2, o + z * h];
+                let profile: Vec<_> = (0..4)
+                    .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
+                    .collect();
+                let axis = Axis::new(o, z).unwrap();
+                sweeps::add_revolved_solid(m, &profile, &axis, 2.0 * PI).unwrap()
+            };
+            (s, volume)
+        }
+        other => panic!("unknown operand {other}"),
+    }
+}
+
+/// Every operand of the Boolean fixture builds in knotwork into a valid closed solid of
+/// its closed-form volume: the Boolean checks start from the same solids as OCCT's.
+#[test]
+fn the_boolean_fixture_operands_build_as_valid_solids_of_their_volume() {
+    use knotwork::topology::{check, mass};
+    let path = format!(
+        "{}/reference/fixtures/boolean.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let mut built = 0;
+    for c in doc["cases"].as_array().unwrap() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        for d in c["operands"].as_array().unwrap() {
+            let (s, want) = fixture_operand(&mut m, d);
+            let shell = m.solid(s).unwrap().shells[0];
+            assert!(
+                check::check_closed_shell(&m, shell).unwrap().is_empty(),
+                "{}",
+                c["name"]
+            );
+            let got = mass::shell_volume(&m, shell).unwrap();
+            assert!(
+                (got - want).abs() <= 1e-9 * want,
+                "{}: {got} vs {want}",
+                c["name"]
+            );
+            built += 1;
+        }
+    }
+    assert!(built >= 100, "{built}");
+}
