@@ -61,13 +61,16 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
         SurfaceIntersection::Coincident => return Ok(FaceSection::SameDomain),
         SurfaceIntersection::Curves(c) => c,
     };
+    // where either face's boundary crosses the other's surface: on one of the curves
+    let mut crossings = boundary_hits(model, a, sb).map_err(|e| named(e, a, b))?;
+    crossings.extend(boundary_hits(model, b, sa).map_err(|e| named(e, a, b))?);
     let mut out = Vec::new();
     for c in curves {
-        // where either face's boundary crosses the other's surface
         let mut hits: Vec<(f64, EdgeHit)> = Vec::new();
-        for (face, other) in [(a, sb), (b, sa)] {
-            for h in boundary_hits(model, face, other).map_err(|e| named(e, a, b))? {
-                hits.push((parameter(&c.curve, h.point)?, h));
+        for &h in &crossings {
+            let t = parameter(&c.curve, h.point)?;
+            if (c.curve.point(t)? - h.point).length() <= ON_CURVE * tol.get() {
+                hits.push((t, h));
             }
         }
         hits.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -123,6 +126,10 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
     }
     Ok(FaceSection::Edges(out))
 }
+
+/// How far, in model tolerances, a boundary crossing may lie from a section curve and
+/// still cut it: the crossing is computed on the edge, the curve from the surfaces.
+const ON_CURVE: f64 = 10.0;
 
 /// A piece of a section curve between two cuts: its range and the hits at its ends.
 type Piece = ((f64, f64), [Vec<EdgeHit>; 2]);
@@ -195,12 +202,8 @@ fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<V
 /// The parameter of a point on a section curve.
 fn parameter(curve: &CurveGeom, p: DVec3) -> Result<f64> {
     Ok(match curve {
-        CurveGeom::Line(l) => (p - l.origin()).dot(l.direction()),
-        CurveGeom::Ellipse(e) => {
-            let (a, b) = e.radii();
-            let q = e.frame().local(p);
-            (q.y / b).atan2(q.x / a).rem_euclid(TAU)
-        }
+        CurveGeom::Line(l) => l.parameter(p),
+        CurveGeom::Ellipse(e) => e.parameter(p),
         _ => {
             return Err(Error::Unsupported {
                 what: "a section curve",

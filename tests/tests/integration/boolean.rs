@@ -221,6 +221,38 @@ mod paves {
     }
 
     #[test]
+    fn a_cylinder_along_a_box_top_ends_each_section_line_at_its_own_crossings() {
+        // the top plane z = 2 holds the axis: two section lines y = 1 and y = 3, whose
+        // crossings with the box's edges must not cut each other
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(4.0, 4.0, 2.0)).unwrap();
+        let frame = Frame::new(DVec3::new(-1.0, 2.0, 2.0), DVec3::X, DVec3::Y).unwrap();
+        let c = primitives::add_cylinder(&mut m, frame, 1.0, 6.0).unwrap();
+        let p = fill(&m, &faces(&m, a), &faces(&m, c)).unwrap();
+        let mut total = 0.0;
+        for (e, ends) in &p.sections {
+            let [v0, v1] = ends.expect("every section here is cut by the box's edges");
+            for (v, t) in [(v0, e.range.0), (v1, e.range.1)] {
+                let at = match v {
+                    VertexRef::New(i) => p.points[i],
+                    VertexRef::Operand(id) => m.vertex(id).unwrap().point,
+                };
+                assert!((at - e.curve.point(t).unwrap()).length() < 1e-9, "{e:?}");
+            }
+            let (t0, t1) = e.range;
+            total += match &e.curve {
+                knotwork::geometry::CurveGeom::Ellipse(k) => k.radii().0 * (t1 - t0),
+                _ => t1 - t0,
+            };
+        }
+        // two lines of 4 on the top, two half circles on the ends
+        assert!(
+            (total - (8.0 + 2.0 * std::f64::consts::PI)).abs() < 1e-9,
+            "{total}"
+        );
+    }
+
+    #[test]
     fn a_cylinder_through_a_box_closes_each_circle_at_its_seam() {
         let mut m = Model::new(Tolerance::new(1e-7).unwrap());
         let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::splat(2.0)).unwrap();

@@ -655,18 +655,8 @@ impl<'a> Reader<'a> {
     /// point within tolerance of an end is that end exactly.
     fn parameter(&self, c: &CurveGeom, p: DVec3, i: &Instance) -> Result<f64, IoError> {
         Ok(match c {
-            CurveGeom::Line(l) => (p - l.origin()).dot(l.direction()),
-            CurveGeom::Ellipse(e) => {
-                let f = e.frame();
-                let (a, b) = e.radii();
-                let l = f.local(p);
-                let t = (l.y / b).atan2(l.x / a);
-                if t < 0.0 {
-                    t + TAU
-                } else {
-                    t
-                }
-            }
+            CurveGeom::Line(l) => l.parameter(p),
+            CurveGeom::Ellipse(e) => e.parameter(p),
             CurveGeom::Nurbs(n) => {
                 let (a, b) = n.domain();
                 let tol = self.model.tolerance().get();

@@ -44,6 +44,16 @@ impl Ellipse {
     pub fn radii(&self) -> (f64, f64) {
         (self.major, self.minor)
     }
+    /// The angle in `[0, 2 pi)` of a point on (or near) the ellipse, in closed form.
+    pub fn parameter(&self, p: DVec3) -> f64 {
+        let l = self.frame.local(p);
+        let t = (l.y / self.minor).atan2(l.x / self.major);
+        if t < 0.0 {
+            t + std::f64::consts::TAU
+        } else {
+            t
+        }
+    }
     /// Point, first and second derivative at angle `t`.
     pub fn derivatives2(&self, t: f64) -> [DVec3; 3] {
         let (s, c) = t.sin_cos();

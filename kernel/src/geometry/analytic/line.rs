@@ -45,6 +45,10 @@ impl Line {
     pub fn direction(&self) -> DVec3 {
         self.direction
     }
+    /// The parameter of the point of the line nearest `p`.
+    pub fn parameter(&self, p: DVec3) -> f64 {
+        (p - self.origin).dot(self.direction)
+    }
     /// The point at parameter `t` (arc length from the origin).
     pub fn point(&self, t: f64) -> DVec3 {
         self.origin + self.direction * t
