@@ -389,6 +389,37 @@ pub enum Error {
         /// Why.
         why: &'static str,
     },
+    /// A face a Boolean operation cannot split or place yet (named, never approximated).
+    #[error("face {face}: {what} is not supported: {why}")]
+    UnsupportedFace {
+        /// The face's index.
+        face: usize,
+        /// The case.
+        what: &'static str,
+        /// Why.
+        why: &'static str,
+    },
+    /// An operand of a Boolean operation is not a valid closed solid.
+    #[error("operand {operand} is not a valid closed solid: {why}")]
+    InvalidOperand {
+        /// The operand's position (0 for the first).
+        operand: usize,
+        /// What is wrong.
+        why: String,
+    },
+    /// A Boolean operation assembled a result that fails the shell check: a case it
+    /// mishandles, reported instead of returned.
+    #[error("the result is not a valid closed solid: {why}")]
+    InvalidResult {
+        /// What is wrong.
+        why: String,
+    },
+    /// No pcurve of a curve on a surface could be found or fitted.
+    #[error("no pcurve: {why}")]
+    NoPcurve {
+        /// Why.
+        why: String,
+    },
     /// A face's trim loops are invalid.
     #[error("trim: {0}")]
     Trim(#[from] TrimError),

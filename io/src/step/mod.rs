@@ -10,7 +10,6 @@
 mod conics;
 mod geometry;
 pub mod part21;
-mod pcurves;
 mod read;
 mod write;
 

@@ -1,14 +1,196 @@
 //! Layer 7: Boolean operations on solids, staged as OCCT's Boolean component is: first
 //! everything is intersected, in increasing dimension, into one shared store, then faces
-//! are split along the section edges, classified and selected per operation. The closed
-//! forms the intersection stages use are in [`crate::geometry`]
-//! ([`crate::geometry::intersect_surfaces`], [`crate::geometry::intersect_curve_surface`]).
+//! are split along the section edges, classified and selected per operation, and the
+//! kept pieces assembled. The closed forms the intersection stages use are in
+//! [`crate::geometry`] ([`crate::geometry::intersect_surfaces`],
+//! [`crate::geometry::intersect_curve_surface`]).
 //!
 //! - [`broad_phase`]: which faces of two sets can meet, by boxes that surely hold them;
 //! - [`section`]: the section edges of two faces, bounded by both faces' trims;
 //! - [`paves`]: the shared store: every section end placed once as a vertex, and the
-//!   parameters where operand edges are split.
+//!   parameters where operand edges are split;
+//! - [`split`]: each face cut into pieces along its section edges, in its uv plane;
+//! - [`classify`]: each piece inside, outside or on the other operand;
+//! - [`assemble`]: the kept pieces made into faces, shells and solids, checked.
+//!
+//! ```
+//! use knotwork::boolean::{boolean, Operation};
+//! use knotwork::math::{DVec3, Tolerance};
+//! use knotwork::topology::{mass, primitives, Model};
+//!
+//! let mut a = Model::new(Tolerance::new(1e-7)?);
+//! let box_a = primitives::add_box(&mut a, DVec3::ZERO, DVec3::splat(2.0))?;
+//! let mut b = Model::new(Tolerance::new(1e-7)?);
+//! let box_b = primitives::add_box(&mut b, DVec3::ONE, DVec3::splat(3.0))?;
+//! let common = boolean(Operation::Intersection, &[(&a, &[box_a]), (&b, &[box_b])])?;
+//! let shell = common.solid(common.solids()[0])?.shells[0];
+//! assert!((mass::shell_volume(&common, shell)? - 1.0).abs() < 1e-9);
+//! # Ok::<(), knotwork::Error>(())
+//! ```
 
+pub mod assemble;
 pub mod broad_phase;
+pub mod classify;
 pub mod paves;
 pub mod section;
+pub mod split;
+
+use crate::geometry::Placement;
+use crate::math::Tolerance;
+use crate::tessellate::{PointClass, SolidClassifier};
+use crate::topology::{check, placed, FaceId, Model, SolidId};
+use crate::{Error, Result};
+use assemble::Kept;
+
+/// A Boolean operation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Operation {
+    /// Everything inside any operand.
+    Union,
+    /// What is inside the first operand and inside none of the others.
+    Difference,
+    /// What is inside every operand.
+    Intersection,
+}
+
+/// The `op` of `operands`, each some solids of a model (taken together as one region),
+/// combined left to right: a new model holding the result's solids (none when the
+/// result is empty), valid and closed. Operands must be valid closed solids.
+pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model> {
+    let Some(((first, solids), rest)) = operands.split_first() else {
+        return Err(Error::InvalidOperand {
+            operand: 0,
+            why: "a Boolean operation needs at least one operand".into(),
+        });
+    };
+    for (k, (m, s)) in operands.iter().enumerate() {
+        check_operand(m, s, k)?;
+    }
+    let mut acc = copy_solids(first, solids, first.tolerance())?;
+    for (m, s) in rest {
+        let acc_solids = acc.solids();
+        acc = combine(op, (&acc, &acc_solids), (m, s))?;
+        if acc.solids().is_empty() && op != Operation::Union {
+            // nothing is left to take from or to share
+            break;
+        }
+    }
+    Ok(acc)
+}
+
+fn check_operand(m: &Model, solids: &[SolidId], k: usize) -> Result<()> {
+    for &s in solids {
+        for &sh in &m.solid(s)?.shells {
+            if let Some(p) = check::check_closed_shell(m, sh)?.first() {
+                return Err(Error::InvalidOperand {
+                    operand: k,
+                    why: format!("solid {}: {p}", s.index()),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn copy_solids(m: &Model, solids: &[SolidId], tol: Tolerance) -> Result<Model> {
+    let mut out = Model::new(tol);
+    for &s in solids {
+        placed::add_placed_solid(&mut out, m, s, &Placement::IDENTITY)?;
+    }
+    Ok(out)
+}
+
+fn faces_of(m: &Model, solids: &[SolidId]) -> Result<Vec<FaceId>> {
+    let mut out = Vec::new();
+    for &s in solids {
+        for &sh in &m.solid(s)?.shells {
+            out.extend(m.shell(sh)?.faces.iter().copied());
+        }
+    }
+    Ok(out)
+}
+
+/// Which pieces the operation keeps, by where each lies against the other operand:
+/// `Some(flip)` to keep it (turned when `flip`), `None` to drop it.
+fn keep(op: Operation, first: bool, class: PointClass) -> Option<bool> {
+    use Operation::*;
+    use PointClass::*;
+    match (op, first, class) {
+        (Union, _, Outside) | (Intersection, _, Inside) | (Difference, true, Outside) => {
+            Some(false)
+        }
+        (Difference, false, Inside) => Some(true),
+        _ => None,
+    }
+}
+
+/// Two operands combined: both copied into one work model, intersected, split,
+/// classified, selected and assembled.
+fn combine(op: Operation, a: (&Model, &[SolidId]), b: (&Model, &[SolidId])) -> Result<Model> {
+    let tol = if a.0.tolerance().get() >= b.0.tolerance().get() {
+        a.0.tolerance()
+    } else {
+        b.0.tolerance()
+    };
+    let mut work = Model::new(tol);
+    let mut sa = Vec::new();
+    for &s in a.1 {
+        sa.push(placed::add_placed_solid(
+            &mut work,
+            a.0,
+            s,
+            &Placement::IDENTITY,
+        )?);
+    }
+    let mut sb = Vec::new();
+    for &s in b.1 {
+        sb.push(placed::add_placed_solid(
+            &mut work,
+            b.0,
+            s,
+            &Placement::IDENTITY,
+        )?);
+    }
+    let (fa, fb) = (faces_of(&work, &sa)?, faces_of(&work, &sb)?);
+    let paves = paves::fill(&work, &fa, &fb)?;
+    if let Some(&(x, y)) = paves.same_domain.first() {
+        return Err(Error::UnsupportedFacePair {
+            faces: (x.index(), y.index()),
+            what: "faces on one surface",
+            why: "coincident faces are not merged yet",
+        });
+    }
+    let mut on_face: std::collections::BTreeMap<FaceId, Vec<usize>> = Default::default();
+    for (k, (sec, _)) in paves.sections.iter().enumerate() {
+        on_face.entry(sec.faces.0).or_default().push(k);
+        on_face.entry(sec.faces.1).or_default().push(k);
+    }
+    let classifiers_a = sa
+        .iter()
+        .map(|&s| SolidClassifier::new(&work, s))
+        .collect::<Result<Vec<_>>>()?;
+    let classifiers_b = sb
+        .iter()
+        .map(|&s| SolidClassifier::new(&work, s))
+        .collect::<Result<Vec<_>>>()?;
+    let mut kept = Vec::new();
+    for (first, faces, others) in [(true, &fa, &classifiers_b), (false, &fb, &classifiers_a)] {
+        for &f in faces {
+            let sections = on_face.get(&f).map(Vec::as_slice).unwrap_or(&[]);
+            for piece in split::split_face(&work, &paves, f, sections)? {
+                let class = classify::classify_piece(&work, others, &piece)?;
+                if class == PointClass::OnBoundary {
+                    return Err(Error::UnsupportedFace {
+                        face: f.index(),
+                        what: "a piece of a face on the other operand's boundary",
+                        why: "coincident faces are not merged yet",
+                    });
+                }
+                if let Some(flip) = keep(op, first, class) {
+                    kept.push(Kept { piece, flip });
+                }
+            }
+        }
+    }
+    assemble::assemble(&work, &paves, &kept)
+}

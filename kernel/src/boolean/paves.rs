@@ -27,9 +27,9 @@ pub struct Paves {
     /// Per operand edge a section crosses inside its range: the parameters where it is
     /// split, increasing, with the vertex there.
     pub splits: BTreeMap<EdgeId, Vec<(f64, VertexRef)>>,
-    /// The section edges, with the vertices they start and end at (`None`: a closed
-    /// section no boundary crosses).
-    pub sections: Vec<(SectionEdge, Option<[VertexRef; 2]>)>,
+    /// The section edges, with the vertices they start and end at (a closed section no
+    /// boundary crosses starts and ends at one new vertex, at the start of its range).
+    pub sections: Vec<(SectionEdge, [VertexRef; 2])>,
     /// Pairs of faces on one surface (their overlap is settled by the split stage).
     pub same_domain: Vec<(FaceId, FaceId)>,
 }
@@ -44,8 +44,12 @@ pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves>
             FaceSection::Edges(edges) => {
                 for e in edges {
                     let ends = match (&e.ends[0][..], &e.ends[1][..]) {
-                        ([], _) | (_, []) => None,
-                        (h0, h1) => Some([out.place(model, h0)?, out.place(model, h1)?]),
+                        ([], _) | (_, []) => {
+                            out.points.push(e.curve.point(e.range.0)?);
+                            let v = VertexRef::New(out.points.len() - 1);
+                            [v, v]
+                        }
+                        (h0, h1) => [out.place(model, h0)?, out.place(model, h1)?],
                     };
                     out.sections.push((e, ends));
                 }
@@ -62,7 +66,8 @@ pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves>
 impl Paves {
     /// The vertex of one section end (the boundary edges crossing there): the operand
     /// vertex an edge ends at, if the end is one, else the new vertex within the
-    /// tolerance of it, else a new one; a pave on every edge crossed inside its range.
+    /// tolerance of it, else a new one; a pave on every edge crossed inside its range
+    /// (an edge that passes through the other operand's vertex is split there too).
     fn place(&mut self, model: &Model, hits: &[EdgeHit]) -> Result<VertexRef> {
         let tol = model.tolerance().get();
         let mut at_vertex = None;
@@ -70,7 +75,7 @@ impl Paves {
             let e = model.edge(h.edge)?;
             for v in [e.start, e.end] {
                 let vx = model.vertex(v)?;
-                if (vx.point - h.point).length() <= vx.tolerance.max(tol) {
+                if at_vertex.is_none() && (vx.point - h.point).length() <= vx.tolerance.max(tol) {
                     at_vertex = Some(VertexRef::Operand(v));
                 }
             }
@@ -86,10 +91,14 @@ impl Paves {
                 }
             },
         };
-        if let VertexRef::New(_) = vertex {
-            for h in hits {
-                self.splits.entry(h.edge).or_default().push((h.t, vertex));
+        for h in hits {
+            let e = model.edge(h.edge)?;
+            if let VertexRef::Operand(v) = vertex {
+                if v == e.start || v == e.end {
+                    continue;
+                }
             }
+            self.splits.entry(h.edge).or_default().push((h.t, vertex));
         }
         Ok(vertex)
     }

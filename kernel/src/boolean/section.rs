@@ -4,7 +4,7 @@
 //! section edge ends exactly where the faces' boundaries say.
 
 use crate::geometry::{
-    intersect_curve_surface, intersect_surfaces, CurveGeom, CurveIntersection, SurfaceGeom,
+    intersect_curve_piece, intersect_surfaces, CurveGeom, CurveIntersection, SurfaceGeom,
     SurfaceIntersection,
 };
 use crate::math::{nearest_turn, DVec2, DVec3};
@@ -174,13 +174,19 @@ fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<V
     let mut out = Vec::new();
     for &l in std::iter::once(&f.outer).chain(&f.holes) {
         for c in &model.loop_(l)?.coedges {
+            // a pole's edge is a point: the edges meeting there cross for it
+            if crate::topology::check::is_degenerate(model, c.edge)? {
+                continue;
+            }
             let e = model.edge(c.edge)?;
             let (curve, offset, scale) = closed_form(model.curve(e.curve)?)?;
-            let CurveIntersection::Points(hits) = intersect_curve_surface(&curve, surface, tol)?
+            let (r0, r1) = e.range;
+            let (s0, s1) = (offset + scale * r0, offset + scale * r1);
+            let CurveIntersection::Points(hits) =
+                intersect_curve_piece(&curve, (s0.min(s1), s0.max(s1)), surface, tol)?
             else {
                 continue;
             };
-            let (r0, r1) = e.range;
             for h in hits {
                 let mut t = (h.t - offset) / scale;
                 if matches!(curve, CurveGeom::Ellipse(_)) {

@@ -198,6 +198,11 @@ impl Model {
         }
     }
 
+    /// The ids of every solid, in the order they were added.
+    pub fn solids(&self) -> Vec<SolidId> {
+        (0..self.solids.len()).map(SolidId::from_index).collect()
+    }
+
     /// How many loops, curves and surfaces (the arenas [`Model::counts`] leaves out).
     pub fn geometry_counts(&self) -> GeometryCounts {
         GeometryCounts {

@@ -193,7 +193,7 @@ mod paves {
         assert_eq!(p.points.len(), 6);
         let mut uses: BTreeMap<VertexRef, usize> = BTreeMap::new();
         for (e, ends) in &p.sections {
-            let [v0, v1] = ends.expect("an open section ends at vertices");
+            let [v0, v1] = *ends;
             for (v, t) in [(v0, e.range.0), (v1, e.range.1)] {
                 *uses.entry(v).or_default() += 1;
                 let VertexRef::New(i) = v else {
@@ -231,7 +231,7 @@ mod paves {
         let p = fill(&m, &faces(&m, a), &faces(&m, c)).unwrap();
         let mut total = 0.0;
         for (e, ends) in &p.sections {
-            let [v0, v1] = ends.expect("every section here is cut by the box's edges");
+            let [v0, v1] = *ends;
             for (v, t) in [(v0, e.range.0), (v1, e.range.1)] {
                 let at = match v {
                     VertexRef::New(i) => p.points[i],
@@ -262,7 +262,7 @@ mod paves {
         // two circles, each from and back to the point where the seam pierces the face
         assert_eq!(p.sections.len(), 2);
         for (_, ends) in &p.sections {
-            let [v0, v1] = ends.expect("the seam cuts the circle");
+            let [v0, v1] = *ends;
             assert_eq!(v0, v1);
         }
         assert_eq!(p.points.len(), 2);
@@ -284,31 +284,31 @@ mod paves {
         assert!(!p.sections.is_empty());
         assert!(p.points.is_empty(), "{:?}", p.points);
         for (_, ends) in &p.sections {
-            let [v0, v1] = ends.expect("a straight section has two ends");
+            let [v0, v1] = *ends;
             assert!(matches!(v0, VertexRef::Operand(_)) && matches!(v1, VertexRef::Operand(_)));
             assert_ne!(v0, v1, "a straight section joins two vertices");
         }
     }
 }
 
-/// The Boolean reference fixture (OCCT's BRepAlgoAPI through cadquery) agrees with the
-/// closed forms wherever there is one: the cases the Boolean operations will be checked
-/// against are right, mathematics first.
-#[test]
-fn the_boolean_fixture_agrees_with_the_closed_forms() {
-    use std::f64::consts::PI;
+/// The Boolean reference fixture (OCCT's BRepAlgoAPI through cadquery).
+fn fixture_cases() -> Vec<serde_json::Value> {
     let path = format!(
         "{}/reference/fixtures/boolean.json",
         env!("CARGO_MANIFEST_DIR")
     );
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let cases = doc["cases"].as_array().unwrap();
-    assert!(cases.len() >= 30);
+    doc["cases"].as_array().unwrap().clone()
+}
+
+/// The volumes of the fixture's results in closed form, where there is one.
+fn closed_form_volumes() -> Vec<(&'static str, f64)> {
+    use std::f64::consts::PI;
     let cap = |r: f64, h: f64| PI * h * h * (3.0 * r - h) / 3.0;
     let ball = |r: f64| 4.0 / 3.0 * PI * r * r * r;
     let lens = 11.0 * PI / 12.0;
-    let closed: &[(&str, f64)] = &[
+    vec![
         ("fuse_boxes_sharing_a_face", 2.0),
         ("fuse_boxes_overlapping", 11.0),
         ("fuse_boxes_coplanar_tops", 7.0),
@@ -336,8 +336,17 @@ fn the_boolean_fixture_agrees_with_the_closed_forms() {
         ("common_torus_box_half", 3.0 * PI * PI),
         ("cut_sphere_cylinder_coaxial", ball(3f64.sqrt())),
         ("drill_plate_100", 50_000.0 - 100.0 * PI * 4.0 * 5.0),
-    ];
-    for &(name, want) in closed {
+    ]
+}
+
+/// The Boolean reference fixture agrees with the closed forms wherever there is one:
+/// the cases the Boolean operations are checked against are right, mathematics first.
+#[test]
+fn the_boolean_fixture_agrees_with_the_closed_forms() {
+    let cases = fixture_cases();
+    assert!(cases.len() >= 30);
+    let closed = closed_form_volumes();
+    for &(name, want) in &closed {
         let c = cases
             .iter()
             .find(|c| c["name"] == name)
@@ -458,4 +467,108 @@ fn the_boolean_fixture_operands_build_as_valid_solids_of_their_volume() {
         }
     }
     assert!(built >= 100, "{built}");
+}
+
+/// Runs a fixture case through knotwork: each operand built in its own model.
+fn run_fixture_case(
+    c: &serde_json::Value,
+) -> knotwork::Result<(Model, Vec<knotwork::topology::SolidId>)> {
+    use knotwork::boolean::{boolean, Operation};
+    let op = match c["operation"].as_str().unwrap() {
+        "union" => Operation::Union,
+        "difference" => Operation::Difference,
+        "intersection" => Operation::Intersection,
+        other => panic!("{other}"),
+    };
+    let mut models = Vec::new();
+    for d in c["operands"].as_array().unwrap() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let (s, _) = fixture_operand(&mut m, d);
+        models.push((m, [s]));
+    }
+    let operands: Vec<(&Model, &[knotwork::topology::SolidId])> =
+        models.iter().map(|(m, s)| (m, &s[..])).collect();
+    let out = boolean(op, &operands)?;
+    let solids = out.solids();
+    Ok((out, solids))
+}
+
+/// The fixture cases knotwork's Booleans compute: the rest must be refused with a
+/// typed error that names the case (never a panic, never a wrong solid).
+const COMPUTED: &[&str] = &[
+    "fuse_boxes_overlapping",
+    "common_boxes_overlapping",
+    "cut_box_box_corner",
+    "cut_slot_in_two",
+    "cut_box_inner_void",
+    "cut_through_hole",
+    "cut_blind_hole",
+    "fuse_boss_sunk",
+    "common_box_sphere",
+    "fuse_spheres",
+    "common_spheres_lens",
+    "cut_sphere_sphere",
+    "common_spheres_touching",
+    "cut_sphere_pole_on_box",
+    "common_cone_cylinder",
+    "cut_sphere_cylinder_coaxial",
+];
+
+/// Each computed fixture case gives OCCT's number of solids and faces, a volume within
+/// 1e-9 of the closed form (relative), OCCT's area within 1e-6, every shell valid and
+/// closed; the others are typed refusals.
+#[test]
+fn boolean_results_match_the_closed_forms_and_occt() {
+    use knotwork::topology::{check, mass};
+    let closed = closed_form_volumes();
+    for c in fixture_cases() {
+        let name = c["name"].as_str().unwrap();
+        if name == "drill_plate_100" {
+            continue;
+        }
+        let result = run_fixture_case(&c);
+        if !COMPUTED.contains(&name) {
+            match result {
+                Err(
+                    knotwork::Error::Unsupported { .. }
+                    | knotwork::Error::UnsupportedFace { .. }
+                    | knotwork::Error::UnsupportedFacePair { .. },
+                ) => {}
+                Err(knotwork::Error::InvalidResult { why }) => {
+                    println!("{name}: refused, the result fails its check: {why}")
+                }
+                Err(other) => panic!("{name}: an untyped refusal: {other}"),
+                Ok(_) => panic!("{name} computes now: check it and add it to COMPUTED"),
+            }
+            continue;
+        }
+        let (m, solids) = result.unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(solids.len() as u64, c["solids"].as_u64().unwrap(), "{name}");
+        let (mut volume, mut area, mut faces) = (0.0, 0.0, 0);
+        for &s in &solids {
+            for &sh in &m.solid(s).unwrap().shells {
+                assert!(
+                    check::check_closed_shell(&m, sh).unwrap().is_empty(),
+                    "{name}"
+                );
+                volume += mass::shell_volume(&m, sh).unwrap();
+                area += mass::shell_area(&m, sh).unwrap();
+                faces += m.shell(sh).unwrap().faces.len();
+            }
+        }
+        assert_eq!(faces as u64, c["faces"].as_u64().unwrap(), "{name}");
+        match closed.iter().find(|(n, _)| *n == name) {
+            Some(&(_, want)) => assert!(
+                (volume - want).abs() <= 1e-9 * want,
+                "{name}: volume {volume} vs {want}"
+            ),
+            None => assert_eq!(c["solids"], 0, "{name}: no closed form"),
+        }
+        if let Some(occt) = c["area"].as_f64() {
+            assert!(
+                (area - occt).abs() <= 1e-6 * occt,
+                "{name}: area {area} vs OCCT {occt}"
+            );
+        }
+    }
 }

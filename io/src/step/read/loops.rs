@@ -4,8 +4,8 @@
 
 use super::Reader;
 use crate::step::part21::Instance;
-use crate::step::pcurves;
 use crate::IoError;
+use knotwork::geometry::pcurve_fit as pcurves;
 use knotwork::math::{nearest_turn, DVec2};
 use knotwork::topology::faces;
 

@@ -12,9 +12,9 @@ mod units;
 use super::conics::UnboundedConic;
 use super::geometry::StepGeometry;
 use super::part21::{parse, Exchange, Instance, Param};
-use super::pcurves;
 use crate::json::Units;
 use crate::{EntityFault, IoError};
+use knotwork::geometry::pcurve_fit as pcurves;
 use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use knotwork::math::{DVec2, DVec3, Tolerance};
 use knotwork::topology::check;
@@ -978,7 +978,11 @@ impl<'a> Reader<'a> {
         // the file's pcurve within the limit
         let limit = EDGE_OFF_FACE_LIMIT * self.accept_tolerance();
         let projected = pcurves::projected_pcurve(surface, curve, range, fit, limit)
-            .map(|p| (pcurves::deviation(surface, curve, &p, range), p));
+            .map(|p| (pcurves::deviation(surface, curve, &p, range), p))
+            .map_err(|e| match e {
+                knotwork::Error::NoPcurve { why } => why,
+                other => other.to_string(),
+            });
         let (p, off) = match projected {
             Ok((d, p)) if d <= tol => (p, None),
             Ok((d, p)) if d <= limit => (p, Some(d * EDGE_OFF_FACE_MARGIN)),

@@ -283,8 +283,8 @@ impl<'m> Writer<'m> {
                 let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
                 for c in &l.coedges {
                     let r = m.edge(c.edge).map_err(kernel(what()))?.range;
-                    let (a, b) =
-                        crate::step::pcurves::pcurve_box(&c.pcurve, r).map_err(kernel(what()))?;
+                    let (a, b) = knotwork::geometry::pcurve_fit::pcurve_box(&c.pcurve, r)
+                        .map_err(kernel(what()))?;
                     lo = lo.min(a.x);
                     hi = hi.max(b.x);
                     let along_u = matches!(&c.pcurve, Pcurve::Line(l) if l.direction().x == 0.0)

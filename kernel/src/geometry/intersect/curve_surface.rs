@@ -46,6 +46,23 @@ pub fn intersect_curve_surface(
     }
 }
 
+/// Where the piece `range` of a line or conic meets a surface: the closed form where
+/// there is one, else the roots of the surface's exact distance along the piece
+/// ([`super::implicit`]). Hits are within the piece, in its parameter.
+pub fn intersect_curve_piece(
+    curve: &CurveGeom,
+    range: (f64, f64),
+    surface: &SurfaceGeom,
+    tolerance: Tolerance,
+) -> Result<CurveIntersection> {
+    match intersect_curve_surface(curve, surface, tolerance) {
+        Err(crate::Error::Unsupported { .. }) => {
+            super::implicit::curve_surface_roots(curve, range, surface, tolerance.get())
+        }
+        other => other,
+    }
+}
+
 fn hits(mut h: Vec<CurveHit>) -> CurveIntersection {
     if h.is_empty() {
         return CurveIntersection::Empty;

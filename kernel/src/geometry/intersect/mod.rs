@@ -11,10 +11,14 @@
 
 mod coaxial;
 mod curve_surface;
+mod implicit;
 mod plane;
 mod quadric;
 
-pub use curve_surface::{intersect_curve_surface, CurveHit, CurveIntersection};
+pub use curve_surface::{
+    intersect_curve_piece, intersect_curve_surface, CurveHit, CurveIntersection,
+};
+pub use implicit::signed_distance;
 
 use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::math::{DVec3, Tolerance};

@@ -1,20 +1,20 @@
-//! Pcurves of edges read from a file, in the kernel's parameters of the face's surface:
-//! exact where the edge runs along an affine line of the parameter plane (lines and
-//! circles on planes, cylinders, cones, spheres, tori) or is a circle in a plane's uv,
-//! and by projection and a fitted C1 cubic otherwise, with the seam copies and pole
-//! ends that closed surfaces need (their periods and poles are the kernel's
-//! `SurfaceGeom::seam_periods` and `is_pole`).
+//! The pcurve of a 3D curve on a surface, in the surface's parameters: exact where the
+//! curve runs along an affine line of the parameter plane (lines and circles on planes,
+//! cylinders, cones, spheres, tori) or is a circle in a plane's uv, and by projection
+//! and a fitted C1 cubic otherwise, with the seam copies and pole ends that closed
+//! surfaces need ([`SurfaceGeom::seam_periods`], [`SurfaceGeom::is_pole`]). Edges read
+//! from a file and the section edges of a Boolean operation get their pcurves here.
 
-use knotwork::geometry::{CurveGeom, Pcurve, SurfaceGeom};
-use knotwork::math::{nearest_turn, DVec2, DVec3};
-use knotwork::nurbs::hermite_spline;
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
+use crate::math::{nearest_turn, DVec2, DVec3};
+use crate::nurbs::hermite_spline;
 
 /// The box of a pcurve over `range`, from 9 samples.
-pub fn pcurve_box(p: &Pcurve, (a, b): (f64, f64)) -> knotwork::Result<(DVec2, DVec2)> {
+pub fn pcurve_box(p: &Pcurve, (a, b): (f64, f64)) -> crate::Result<(DVec2, DVec2)> {
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);
     for k in 0..=8 {
-        let q = p.point(knotwork::math::sample_param(a, b, k, 8))?;
+        let q = p.point(crate::math::sample_param(a, b, k, 8))?;
         lo = lo.min(q);
         hi = hi.max(q);
     }
@@ -50,7 +50,7 @@ pub fn affine_pcurve(
     let mut ts = Vec::with_capacity(n);
     let mut uvs: Vec<DVec2> = Vec::with_capacity(n);
     for k in 1..n {
-        let t = knotwork::math::sample_param(t0, t1, k, n);
+        let t = crate::math::sample_param(t0, t1, k, n);
         let mut uv = s.analytic_parameters(c.point(t).ok()?)?;
         if s.is_pole(uv, tol) {
             continue;
@@ -109,7 +109,7 @@ pub fn plane_nurbs(s: &SurfaceGeom, c: &CurveGeom) -> Option<Pcurve> {
         .iter()
         .map(|p| f.local(*p).truncate())
         .collect();
-    knotwork::nurbs::NurbsCurve2::new(
+    crate::nurbs::NurbsCurve2::new(
         n.degree(),
         n.knots().as_slice().to_vec(),
         pts,
@@ -137,7 +137,7 @@ pub fn deviation(s: &SurfaceGeom, c: &CurveGeom, p: &Pcurve, (t0, t1): (f64, f64
     let (d0, d1) = p.domain();
     let mut worst: f64 = 0.0;
     for k in 0..=16 {
-        let t = knotwork::math::sample_param(t0, t1, k, 16);
+        let t = crate::math::sample_param(t0, t1, k, 16);
         let d = match (p.point(t.clamp(d0, d1)), c.point(t)) {
             (Ok(uv), Ok(q)) if inside(s, uv) => {
                 (s.derivatives1_clamped(uv.x, uv.y)[0][0] - q).length()
@@ -170,9 +170,9 @@ fn project(s: &SurfaceGeom, p: DVec3, seed: Option<DVec2>) -> Option<DVec2> {
 /// no points there (the curve stays in its control points' hull, and the fit is checked
 /// against the edge again after).
 fn inside_domain(
-    c: knotwork::nurbs::NurbsCurve2,
+    c: crate::nurbs::NurbsCurve2,
     ((u0, u1), (v0, v1)): ((f64, f64), (f64, f64)),
-) -> knotwork::Result<knotwork::nurbs::NurbsCurve2> {
+) -> crate::Result<crate::nurbs::NurbsCurve2> {
     let pts = c.control_points();
     let inside = |q: &DVec2| q.x >= u0 && q.x <= u1 && q.y >= v0 && q.y <= v1;
     if pts.iter().all(inside) {
@@ -271,6 +271,112 @@ fn pole_end(
 pub fn projected_pcurve(
     s: &SurfaceGeom,
     c: &CurveGeom,
+    range: (f64, f64),
+    fit: f64,
+    accept: f64,
+) -> crate::Result<Pcurve> {
+    projected(s, c, range, fit, accept).map_err(|why| crate::Error::NoPcurve { why })
+}
+
+/// The pcurve of `c` over `range` on `s`, a curve that lies on the surface within
+/// `tol`: the exact forms where they apply, else the projection fitted to half of
+/// `tol`; the surface along it is within `tol` of the curve at 17 samples.
+pub fn pcurve_on(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    range: (f64, f64),
+    tol: f64,
+) -> crate::Result<Pcurve> {
+    let exact = affine_pcurve(s, c, range, tol)
+        .or_else(|| plane_circle(s, c, range))
+        .or_else(|| plane_nurbs(s, c))
+        .filter(|p| deviation(s, c, p, range) <= tol);
+    if let Some(p) = exact {
+        return Ok(p);
+    }
+    if let Some(p) = on_analytic_surface(s, c, range, 0.5 * tol)? {
+        return Ok(p);
+    }
+    let p = projected_pcurve(s, c, range, 0.5 * tol, tol)?;
+    let off = deviation(s, c, &p, range);
+    if off <= tol {
+        Ok(p)
+    } else {
+        Err(crate::Error::NoPcurve {
+            why: format!("the curve is {off:.3e} away from the surface"),
+        })
+    }
+}
+
+/// Degree of the splines [`on_analytic_surface`] fits: the error falls as the sixth
+/// power of the spacing, so a smooth pcurve takes few spans.
+const ON_SURFACE_DEGREE: usize = 5;
+/// Most samples [`on_analytic_surface`] interpolates (one dense solve).
+const ON_SURFACE_MAX_SAMPLES: usize = 257;
+
+/// For a curve on an analytic surface away from its poles: the degree-5 spline
+/// through the curve's closed-form parameters at evenly spaced samples (periodic ones
+/// kept continuous), the samples doubled until the surface along it is within `fit` of
+/// the curve between them. `None` where a sample is at a pole or no sampling reaches
+/// `fit`.
+fn on_analytic_surface(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    (t0, t1): (f64, f64),
+    fit: f64,
+) -> crate::Result<Option<Pcurve>> {
+    if matches!(s, SurfaceGeom::Nurbs(_)) {
+        return Ok(None);
+    }
+    let (pu, pv) = s.periods();
+    let mut n = 16;
+    while n < ON_SURFACE_MAX_SAMPLES {
+        let mut params = Vec::with_capacity(n + 1);
+        let mut uvs: Vec<DVec2> = Vec::with_capacity(n + 1);
+        for k in 0..=n {
+            let t = crate::math::sample_param(t0, t1, k, n);
+            let Some(mut uv) = s.analytic_parameters(c.point(t)?) else {
+                return Ok(None);
+            };
+            if s.is_pole(uv, fit) {
+                return Ok(None);
+            }
+            if let Some(prev) = uvs.last() {
+                uv = DVec2::new(
+                    nearest_turn(uv.x, prev.x, pu),
+                    nearest_turn(uv.y, prev.y, pv),
+                );
+            }
+            params.push(t);
+            uvs.push(uv);
+        }
+        let knots = crate::nurbs::averaged_knots(&params, ON_SURFACE_DEGREE)?;
+        let pts = crate::nurbs::interpolate_points(&uvs, &params, &knots)?;
+        let spline = crate::nurbs::NurbsCurve2::new(
+            ON_SURFACE_DEGREE,
+            knots.as_slice().to_vec(),
+            pts,
+            None,
+        )?;
+        let mut err: f64 = 0.0;
+        for w in params.windows(2) {
+            for f in [0.25, 0.5, 0.75] {
+                let t = w[0] + (w[1] - w[0]) * f;
+                let uv = spline.point(t)?;
+                err = err.max((s.point(uv.x, uv.y)? - c.point(t)?).length());
+            }
+        }
+        if err <= fit {
+            return Ok(Some(Pcurve::Nurbs(spline)));
+        }
+        n *= 2;
+    }
+    Ok(None)
+}
+
+fn projected(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
     (t0, t1): (f64, f64),
     fit: f64,
     accept: f64,
@@ -289,7 +395,7 @@ pub fn projected_pcurve(
         let mut tans: Vec<DVec2> = Vec::with_capacity(segments + 1);
         let mut ts: Vec<f64> = Vec::with_capacity(segments + 1);
         for k in 0..=segments {
-            let t = knotwork::math::sample_param(t0, t1, k, segments);
+            let t = crate::math::sample_param(t0, t1, k, segments);
             let d = c.derivatives2(t).map_err(|e| e.to_string())?;
             let seed = match &previous {
                 Some(p) => p.point(t).ok(),
@@ -387,7 +493,7 @@ pub fn projected_pcurve(
         let (d0, d1) = p.domain();
         let mut err: f64 = 0.0;
         let checks = (0..=16)
-            .map(|k| knotwork::math::sample_param(t0, t1, k, 16))
+            .map(|k| crate::math::sample_param(t0, t1, k, 16))
             .chain(ts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
         for t in checks {
             let uv = p.point(t.clamp(d0, d1)).map_err(|e| e.to_string())?;

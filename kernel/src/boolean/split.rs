@@ -1,0 +1,378 @@
+//! Faces split along their section edges, in the parameter plane: the face's boundary
+//! edges cut at their paves (run the way the face's loops run them) and each section
+//! edge on the face in both directions make a graph of arcs between uv nodes; walking
+//! it with the face on the left, turning at each node to the arc next clockwise from
+//! the way back, traces the loops of the pieces. Loops that run counter-clockwise are
+//! outer loops; the clockwise ones are holes, each given to the smallest outer loop of
+//! another part of the graph that holds it (nesting, not the stored winding, decides).
+//! A vertex on a seam or a pole is one node per place it has in the plane.
+
+use super::paves::{Paves, VertexRef};
+use crate::geometry::pcurve_fit::{pcurve_box, pcurve_on};
+use crate::geometry::Pcurve;
+use crate::math::DVec2;
+use crate::topology::{
+    classify_in_loops, loop_signed_area, Classification, EdgeId, FaceId, Model, PcurveUse,
+};
+use crate::{Error, Result};
+use std::f64::consts::TAU;
+
+/// What a piece of a split face's boundary runs along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum PieceOf {
+    /// The operand edge between its `k`-th and `k + 1`-th pave (its ends count).
+    Edge(EdgeId, usize),
+    /// The section edge with this index in [`Paves::sections`].
+    Section(usize),
+}
+
+/// One use of a piece by a loop of a split face.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Arc {
+    /// The piece.
+    pub of: PieceOf,
+    /// The piece's range of its 3D curve's parameter.
+    pub range: (f64, f64),
+    /// Whether the loop runs it from `range.1` to `range.0`.
+    pub reversed: bool,
+    /// The piece on this face, parametrized like its 3D curve.
+    pub pcurve: Pcurve,
+    /// Its vertices where the loop enters and leaves it.
+    pub ends: [VertexRef; 2],
+}
+
+impl Arc {
+    fn pcurve_use(&self) -> PcurveUse<'_> {
+        PcurveUse {
+            curve: &self.pcurve,
+            range: self.range,
+            reversed: self.reversed,
+        }
+    }
+
+    /// The uv point at `s` of the way along it (0 where the loop enters it).
+    pub fn at(&self, s: f64) -> Result<DVec2> {
+        let (a, b) = self.range;
+        let s = if self.reversed { 1.0 - s } else { s };
+        let (d0, d1) = self.pcurve.domain();
+        self.pcurve.point((a + (b - a) * s).clamp(d0, d1))
+    }
+
+    /// The unit uv direction the loop runs it in at `s` of the way along.
+    fn direction(&self, s: f64) -> Result<DVec2> {
+        let (a, b) = self.range;
+        let s = if self.reversed { 1.0 - s } else { s };
+        let (d0, d1) = self.pcurve.domain();
+        let d = self
+            .pcurve
+            .derivatives((a + (b - a) * s).clamp(d0, d1), 1)?[1];
+        let d = if self.reversed { -d } else { d };
+        Ok(d.normalize_or_zero())
+    }
+}
+
+/// A piece of a split face: the face it came from and its loops, the outer one first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplitFace {
+    /// The operand face it is part of.
+    pub source: FaceId,
+    /// Its loops, outer first.
+    pub loops: Vec<Vec<Arc>>,
+}
+
+impl SplitFace {
+    /// Its loops as the pcurve uses the trim classification takes.
+    pub fn pcurve_uses(&self) -> Vec<Vec<PcurveUse<'_>>> {
+        self.loops
+            .iter()
+            .map(|l| l.iter().map(Arc::pcurve_use).collect())
+            .collect()
+    }
+}
+
+/// A piece of an operand edge between two paves: its parameter range and vertices.
+pub type EdgePiece = ((f64, f64), [VertexRef; 2]);
+
+/// The pieces of an operand edge between its paves, in the edge's direction.
+pub fn edge_pieces(model: &Model, paves: &Paves, edge: EdgeId) -> Result<Vec<EdgePiece>> {
+    let e = model.edge(edge)?;
+    let mut cuts = vec![(e.range.0, VertexRef::Operand(e.start))];
+    if let Some(split) = paves.splits.get(&edge) {
+        cuts.extend(split.iter().copied());
+    }
+    cuts.push((e.range.1, VertexRef::Operand(e.end)));
+    Ok(cuts
+        .windows(2)
+        .map(|w| ((w[0].0, w[1].0), [w[0].1, w[1].1]))
+        .collect())
+}
+
+fn unsupported(face: FaceId, why: &'static str) -> Error {
+    Error::UnsupportedFace {
+        face: face.index(),
+        what: "splitting a face along its section edges",
+        why,
+    }
+}
+
+/// How close, in model tolerances, a section edge's fitted pcurve follows it: far
+/// inside the tolerance, so the exact area and volume of the pieces (integrated over
+/// their uv regions) are not limited by the fit.
+const SECTION_PCURVE_SHARE: f64 = 1e-4;
+
+/// The pcurve of section `index` on `face`, moved by whole periods so that its middle
+/// lies in the face's parameter box.
+fn section_pcurve(model: &Model, paves: &Paves, face: FaceId, index: usize) -> Result<Pcurve> {
+    let f = model.face(face)?;
+    let s = model.surface(f.surface)?;
+    let (sec, _) = &paves.sections[index];
+    let pc = pcurve_on(
+        s,
+        &sec.curve,
+        sec.range,
+        SECTION_PCURVE_SHARE * model.tolerance().get(),
+    )?;
+    let mut lo = DVec2::splat(f64::INFINITY);
+    for c in &model.loop_(f.outer)?.coedges {
+        lo = lo.min(pcurve_box(&c.pcurve, model.edge(c.edge)?.range)?.0);
+    }
+    let mid = pc.point(0.5 * (sec.range.0 + sec.range.1))?;
+    let (pu, pv) = s.periods();
+    let shift = |x: f64, lo: f64, p: Option<f64>| match p {
+        // the slack keeps a middle on the box's lower side from going a period up
+        Some(p) => -p * ((x - lo + 1e-9 * p) / p).floor(),
+        None => 0.0,
+    };
+    let d = DVec2::new(shift(mid.x, lo.x, pu), shift(mid.y, lo.y, pv));
+    if d == DVec2::ZERO {
+        Ok(pc)
+    } else {
+        pc.translated(d)
+    }
+}
+
+/// A place of a vertex in the face's parameter plane.
+struct Node {
+    vertex: VertexRef,
+    uv: DVec2,
+}
+
+/// Splits `face` of `model` along the section edges `sections` (indices into
+/// `paves.sections`) into its pieces.
+pub fn split_face(
+    model: &Model,
+    paves: &Paves,
+    face: FaceId,
+    sections: &[usize],
+) -> Result<Vec<SplitFace>> {
+    let f = model.face(face)?;
+    let surface = model.surface(f.surface)?;
+    let mut arcs: Vec<Arc> = Vec::new();
+    for &l in std::iter::once(&f.outer).chain(&f.holes) {
+        for c in &model.loop_(l)?.coedges {
+            let mut pieces = edge_pieces(model, paves, c.edge)?;
+            if c.reversed {
+                pieces.reverse();
+            }
+            for (k, (range, ends)) in pieces.into_iter().enumerate() {
+                let k = if c.reversed {
+                    edge_pieces(model, paves, c.edge)?.len() - 1 - k
+                } else {
+                    k
+                };
+                arcs.push(Arc {
+                    of: PieceOf::Edge(c.edge, k),
+                    range,
+                    reversed: c.reversed,
+                    pcurve: c.pcurve.clone(),
+                    ends: if c.reversed { [ends[1], ends[0]] } else { ends },
+                });
+            }
+        }
+    }
+    // the arcs of a section come in twins: index i and i ^ 1 from here on
+    let first_section = arcs.len();
+    for &s in sections {
+        let pcurve = section_pcurve(model, paves, face, s)?;
+        let (sec, ends) = &paves.sections[s];
+        for reversed in [false, true] {
+            arcs.push(Arc {
+                of: PieceOf::Section(s),
+                range: sec.range,
+                reversed,
+                pcurve: pcurve.clone(),
+                ends: if reversed { [ends[1], ends[0]] } else { *ends },
+            });
+        }
+    }
+    let twin = |i: usize| -> Option<usize> {
+        (i >= first_section).then(|| first_section + ((i - first_section) ^ 1))
+    };
+
+    // the nodes: one per vertex and place in the plane
+    let (pu, pv) = surface.periods();
+    let radius = match (pu, pv) {
+        (None, None) => f64::INFINITY,
+        (a, b) => 0.25 * a.unwrap_or(f64::INFINITY).min(b.unwrap_or(f64::INFINITY)),
+    };
+    let mut nodes: Vec<Node> = Vec::new();
+    let mut node_of = |vertex: VertexRef, uv: DVec2| -> usize {
+        let near = nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.vertex == vertex && (n.uv - uv).length() <= radius)
+            .min_by(|a, b| (a.1.uv - uv).length().total_cmp(&(b.1.uv - uv).length()));
+        match near {
+            Some((i, _)) => i,
+            None => {
+                nodes.push(Node { vertex, uv });
+                nodes.len() - 1
+            }
+        }
+    };
+    let mut from = Vec::with_capacity(arcs.len());
+    let mut to = Vec::with_capacity(arcs.len());
+    for a in &arcs {
+        from.push(node_of(a.ends[0], a.at(0.0)?));
+        to.push(node_of(a.ends[1], a.at(1.0)?));
+    }
+    let mut leaving: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+    for (i, &n) in from.iter().enumerate() {
+        leaving[n].push(i);
+    }
+    // the directions that decide the turn: the tangent, and for arcs leaving along one
+    // tangent, the chord a little way along
+    const NEAR: f64 = 1e-2;
+    let mut out_dir = Vec::with_capacity(arcs.len());
+    let mut back_dir = Vec::with_capacity(arcs.len());
+    for a in &arcs {
+        let (p0, p1) = (a.at(0.0)?, a.at(1.0)?);
+        out_dir.push((a.direction(0.0)?, (a.at(NEAR)? - p0).normalize_or_zero()));
+        back_dir.push((
+            -a.direction(1.0)?,
+            (a.at(1.0 - NEAR)? - p1).normalize_or_zero(),
+        ));
+    }
+    let angle = |d: DVec2| d.y.atan2(d.x);
+    // clockwise turn from `r` to `d`, in [0, 2 pi)
+    let clockwise = |r: DVec2, d: DVec2| (angle(r) - angle(d)).rem_euclid(TAU);
+    const SAME: f64 = 1e-9;
+    let next = |i: usize| -> Option<usize> {
+        let (rt, rc) = back_dir[i];
+        let mut best: Option<(usize, f64, f64)> = None;
+        for &j in &leaving[to[i]] {
+            let (dt, dc) = out_dir[j];
+            let (mut ct, mut cc) = (clockwise(rt, dt), clockwise(rc, dc));
+            if ct > TAU - SAME {
+                ct = 0.0;
+            }
+            if Some(j) == twin(i) {
+                // back along the same section only at a dead end
+                ct = TAU;
+                cc = TAU;
+            }
+            let better = match best {
+                None => true,
+                Some((_, bt, bc)) => {
+                    if (ct - bt).abs() > SAME {
+                        ct < bt
+                    } else {
+                        cc < bc
+                    }
+                }
+            };
+            if better {
+                best = Some((j, ct, cc));
+            }
+        }
+        best.map(|b| b.0)
+    };
+
+    // trace the loops
+    let mut seen = vec![false; arcs.len()];
+    let mut loops: Vec<Vec<usize>> = Vec::new();
+    for start in 0..arcs.len() {
+        if seen[start] {
+            continue;
+        }
+        let mut l = vec![start];
+        seen[start] = true;
+        let mut cur = start;
+        loop {
+            let Some(n) = next(cur) else {
+                return Err(unsupported(face, "an arc ends where no other leaves"));
+            };
+            if n == start {
+                break;
+            }
+            if seen[n] || l.len() > arcs.len() {
+                return Err(unsupported(face, "the arcs do not close into loops"));
+            }
+            seen[n] = true;
+            l.push(n);
+            cur = n;
+        }
+        if l.iter().any(|&k| twin(k).is_some_and(|t| l.contains(&t))) {
+            return Err(unsupported(
+                face,
+                "a section edge ends inside the face (a loop runs it both ways)",
+            ));
+        }
+        loops.push(l);
+    }
+
+    // parts of the graph: nodes joined by arcs
+    let mut part: Vec<usize> = (0..nodes.len()).collect();
+    fn root(p: &mut [usize], mut k: usize) -> usize {
+        while p[k] != k {
+            p[k] = p[p[k]];
+            k = p[k];
+        }
+        k
+    }
+    for i in 0..arcs.len() {
+        let (a, b) = (root(&mut part, from[i]), root(&mut part, to[i]));
+        part[a] = b;
+    }
+    let areas: Vec<f64> = loops
+        .iter()
+        .map(|l| {
+            let uses: Vec<PcurveUse> = l.iter().map(|&k| arcs[k].pcurve_use()).collect();
+            loop_signed_area(&uses)
+        })
+        .collect();
+    let outers: Vec<usize> = (0..loops.len()).filter(|&k| areas[k] > 0.0).collect();
+    let mut holes_of: Vec<Vec<usize>> = vec![Vec::new(); loops.len()];
+    for h in (0..loops.len()).filter(|&k| areas[k] <= 0.0) {
+        let hp = root(&mut part, from[loops[h][0]]);
+        let probe = arcs[loops[h][0]].at(0.5)?;
+        let mut best: Option<usize> = None;
+        for &o in &outers {
+            if root(&mut part, from[loops[o][0]]) == hp {
+                continue;
+            }
+            let uses: Vec<PcurveUse> = loops[o].iter().map(|&k| arcs[k].pcurve_use()).collect();
+            if classify_in_loops(&[uses], probe) == Classification::Inside
+                && best.is_none_or(|b| areas[o] < areas[b])
+            {
+                best = Some(o);
+            }
+        }
+        match best {
+            Some(o) => holes_of[o].push(h),
+            None => return Err(unsupported(face, "a hole lies in no piece of the face")),
+        }
+    }
+    let mut out = Vec::with_capacity(outers.len());
+    for &o in &outers {
+        let mut ls = vec![loops[o].iter().map(|&k| arcs[k].clone()).collect()];
+        for &h in &holes_of[o] {
+            ls.push(loops[h].iter().map(|&k| arcs[k].clone()).collect());
+        }
+        out.push(SplitFace {
+            source: face,
+            loops: ls,
+        });
+    }
+    Ok(out)
+}
