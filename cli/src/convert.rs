@@ -4,8 +4,10 @@
 use crate::model_input::{is_step, load};
 use crate::output::print;
 use crate::Failure;
+use knotwork::topology::Model;
+use knotwork_io::json::Units;
 use knotwork_io::step::{write_step_file, Bodies, WriteOptions};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct ConvertArgs {
@@ -40,39 +42,50 @@ fn timestamp() -> String {
     )
 }
 
-pub fn run(a: ConvertArgs) -> Result<(), Failure> {
-    let to_step = is_step(&a.output);
-    let to_json = a
-        .output
+/// Refuses an output path that is neither `.json` nor `.step`/`.stp`.
+pub fn check_output_extension(path: &Path) -> Result<(), Failure> {
+    let to_json = path
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    if !(to_step || to_json) {
-        return Err(Failure::Input(format!(
+    if is_step(path) || to_json {
+        Ok(())
+    } else {
+        Err(Failure::Input(format!(
             "{}: the output must end in .json, .step or .stp",
-            a.output.display()
-        )));
+            path.display()
+        )))
     }
-    let l = load(a.file.as_deref())?;
-    let out = a.output.display().to_string();
-    if to_step {
-        let name = a
-            .output
+}
+
+/// Writes a model to `path` atomically: STEP or JSON by its extension.
+pub fn write_model(path: &Path, model: &Model, units: Units) -> Result<(), Failure> {
+    check_output_extension(path)?;
+    let out = path.display().to_string();
+    if is_step(path) {
+        let name = path
             .file_stem()
             .map_or("knotwork part".into(), |s| s.to_string_lossy().into_owned());
         let options = WriteOptions {
-            units: l.units,
+            units,
             name,
             timestamp: timestamp(),
         };
-        write_step_file(&a.output, &l.model, &Bodies::all(&l.model), &options)
-            .map_err(|e| Failure::Input(format!("{out}: {e}")))?;
+        write_step_file(path, model, &Bodies::all(model), &options)
+            .map_err(|e| Failure::Input(format!("{out}: {e}")))
     } else {
-        let text = knotwork_io::json::model_to_json(&l.model, l.units)
+        let text = knotwork_io::json::model_to_json(model, units)
             .map_err(|e| Failure::Input(format!("{out}: {e}")))?;
-        knotwork_io::atomic::write_atomic(&a.output, text.as_bytes())
-            .map_err(|e| Failure::Input(e.to_string()))?;
+        knotwork_io::atomic::write_atomic(path, text.as_bytes())
+            .map_err(|e| Failure::Input(e.to_string()))
     }
+}
+
+pub fn run(a: ConvertArgs) -> Result<(), Failure> {
+    check_output_extension(&a.output)?;
+    let l = load(a.file.as_deref())?;
+    let out = a.output.display().to_string();
+    write_model(&a.output, &l.model, l.units)?;
     let c = l.model.counts();
     let (v, e, f, sh, so) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
     let mut msg = format!(

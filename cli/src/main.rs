@@ -1,5 +1,6 @@
 //! `knotwork`: the command-line tool of the knotwork kernel. One file per subcommand.
 
+mod boolean;
 mod convert;
 mod eval;
 mod info;
@@ -33,6 +34,9 @@ enum Command {
     Convert(convert::ConvertArgs),
     /// Mesh a model (or the embedded default model) to a tolerance and write it.
     Mesh(mesh::MeshArgs),
+    /// Union, difference or intersection of the solids of several files, written
+    /// atomically.
+    Boolean(boolean::BooleanArgs),
 }
 
 /// How a command failed: bad input (exit 2) or a failed check (exit 1).
@@ -42,6 +46,8 @@ pub enum Failure {
     Check,
     /// The file was read but holds nothing to work on.
     NoShape(String),
+    /// The operation refused its input or could not handle it (the message says which).
+    Refused(String),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +65,7 @@ fn main() -> ExitCode {
         Command::Check(a) => info::run_check(a),
         Command::Mesh(a) => mesh::run(a),
         Command::Convert(a) => convert::run(a),
+        Command::Boolean(a) => boolean::run(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,
@@ -67,7 +74,7 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(Failure::Check) => ExitCode::from(1),
-        Err(Failure::NoShape(msg)) => {
+        Err(Failure::NoShape(msg)) | Err(Failure::Refused(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(1)
         }

@@ -14,6 +14,7 @@
 use super::features::{AxisDoc, FrameDoc};
 use super::geometry::{Geometry, NurbsCurveDoc, NurbsSurfaceDoc};
 use crate::IoError;
+use knotwork::boolean::{boolean, Operation};
 use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
 use knotwork::geometry::{CurveGeom, CurveOnSurface, Pcurve, SurfaceGeom};
 use knotwork::math::DVec2;
@@ -204,6 +205,18 @@ pub enum SolidFeatureDoc {
         sections: Vec<CurveDoc>,
         degree: usize,
     },
+    /// Everything inside any operand.
+    Union {
+        operands: Vec<SolidFeatureDoc>,
+    },
+    /// The first operand minus all the others.
+    Difference {
+        operands: Vec<SolidFeatureDoc>,
+    },
+    /// What is inside every operand.
+    Intersection {
+        operands: Vec<SolidFeatureDoc>,
+    },
 }
 
 /// The whole document.
@@ -271,6 +284,124 @@ impl Cx<'_> {
                 format!("{what} {i} does not exist (there are {len})"),
             ))
         }
+    }
+
+    /// Builds a solid feature into `m`: its solids (a Boolean's result may have none
+    /// or several).
+    fn feature(
+        &self,
+        m: &mut Model,
+        feature: &SolidFeatureDoc,
+        field: &str,
+    ) -> Result<Vec<knotwork::topology::SolidId>, IoError> {
+        let cx = self;
+        let built = match feature {
+            SolidFeatureDoc::Box { min, max } => primitives::add_box(m, v3(*min), v3(*max)),
+            SolidFeatureDoc::CylinderSolid {
+                frame,
+                radius,
+                height,
+            } => {
+                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                primitives::add_cylinder(m, fr, *radius, *height)
+            }
+            SolidFeatureDoc::ConeSolid {
+                frame,
+                radius,
+                height,
+            } => {
+                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                primitives::add_cone(m, fr, *radius, *height)
+            }
+            SolidFeatureDoc::SphereSolid { frame, radius } => {
+                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                primitives::add_sphere(m, fr, *radius)
+            }
+            SolidFeatureDoc::TorusSolid {
+                frame,
+                major,
+                minor,
+            } => {
+                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                primitives::add_torus(m, fr, *major, *minor)
+            }
+            SolidFeatureDoc::ExtrudedSolid { loops, vector } => {
+                let mut ls = Vec::with_capacity(loops.len());
+                for (li, l) in loops.iter().enumerate() {
+                    let mut cs = Vec::with_capacity(l.len());
+                    for (ci, c) in l.iter().enumerate() {
+                        cs.push(cx.curve3(&format!("{field}.loops[{li}][{ci}]"), c)?);
+                    }
+                    ls.push(cs);
+                }
+                sweeps::add_extruded_solid(m, &ls, v3(*vector))
+            }
+            SolidFeatureDoc::RevolvedSolid {
+                profile,
+                axis,
+                angle,
+            } => {
+                let mut cs = Vec::with_capacity(profile.len());
+                for (ci, c) in profile.iter().enumerate() {
+                    cs.push(cx.curve3(&format!("{field}.profile[{ci}]"), c)?);
+                }
+                let ax = knotwork::construct::Axis::new(v3(axis.origin), v3(axis.direction))
+                    .map_err(cx.field(format!("{field}.axis")))?;
+                sweeps::add_revolved_solid(m, &cs, &ax, *angle)
+            }
+            SolidFeatureDoc::LoftedSolid { sections, degree } => {
+                let mut cs = Vec::with_capacity(sections.len());
+                for (ci, c) in sections.iter().enumerate() {
+                    cs.push(cx.curve3(&format!("{field}.sections[{ci}]"), c)?);
+                }
+                sweeps::add_lofted_solid(m, &cs, *degree)
+            }
+            SolidFeatureDoc::Union { operands } => {
+                return self.boolean_feature(m, Operation::Union, operands, field)
+            }
+            SolidFeatureDoc::Difference { operands } => {
+                return self.boolean_feature(m, Operation::Difference, operands, field)
+            }
+            SolidFeatureDoc::Intersection { operands } => {
+                return self.boolean_feature(m, Operation::Intersection, operands, field)
+            }
+        };
+        Ok(vec![built.map_err(cx.field(field))?])
+    }
+
+    /// A Boolean feature: its operands built apart, so only the result joins `m`.
+    fn boolean_feature(
+        &self,
+        m: &mut Model,
+        op: Operation,
+        operands: &[SolidFeatureDoc],
+        field: &str,
+    ) -> Result<Vec<knotwork::topology::SolidId>, IoError> {
+        if operands.is_empty() {
+            return Err(self.shape(format!("{field}.operands"), "no operands"));
+        }
+        let mut built = Vec::with_capacity(operands.len());
+        for (k, o) in operands.iter().enumerate() {
+            let mut om = Model::new(m.tolerance());
+            let solids = self.feature(&mut om, o, &format!("{field}.operands[{k}]"))?;
+            built.push((om, solids));
+        }
+        let refs: Vec<(&Model, &[knotwork::topology::SolidId])> =
+            built.iter().map(|(om, s)| (om, &s[..])).collect();
+        let result = boolean(op, &refs).map_err(self.field(field))?;
+        let mut out = Vec::new();
+        for s in result.solids() {
+            out.push(
+                knotwork::topology::placed::add_placed_solid(
+                    m,
+                    &result,
+                    s,
+                    &knotwork::geometry::Placement::IDENTITY,
+                )
+                .map_err(self.field(field))?,
+            );
+        }
+        Ok(out)
     }
 
     fn frame(&self, field: &str, f: &FrameDoc) -> Result<Frame, IoError> {
@@ -697,72 +828,7 @@ impl ModelDoc {
                 .map_err(cx.field(format!("solids[{i}]")))?;
         }
         for (i, feature) in self.features.iter().enumerate() {
-            let field = format!("features[{i}]");
-            let built = match feature {
-                SolidFeatureDoc::Box { min, max } => {
-                    primitives::add_box(&mut m, v3(*min), v3(*max))
-                }
-                SolidFeatureDoc::CylinderSolid {
-                    frame,
-                    radius,
-                    height,
-                } => {
-                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    primitives::add_cylinder(&mut m, fr, *radius, *height)
-                }
-                SolidFeatureDoc::ConeSolid {
-                    frame,
-                    radius,
-                    height,
-                } => {
-                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    primitives::add_cone(&mut m, fr, *radius, *height)
-                }
-                SolidFeatureDoc::SphereSolid { frame, radius } => {
-                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    primitives::add_sphere(&mut m, fr, *radius)
-                }
-                SolidFeatureDoc::TorusSolid {
-                    frame,
-                    major,
-                    minor,
-                } => {
-                    let fr = cx.frame(&format!("{field}.frame"), frame)?;
-                    primitives::add_torus(&mut m, fr, *major, *minor)
-                }
-                SolidFeatureDoc::ExtrudedSolid { loops, vector } => {
-                    let mut ls = Vec::with_capacity(loops.len());
-                    for (li, l) in loops.iter().enumerate() {
-                        let mut cs = Vec::with_capacity(l.len());
-                        for (ci, c) in l.iter().enumerate() {
-                            cs.push(cx.curve3(&format!("{field}.loops[{li}][{ci}]"), c)?);
-                        }
-                        ls.push(cs);
-                    }
-                    sweeps::add_extruded_solid(&mut m, &ls, v3(*vector))
-                }
-                SolidFeatureDoc::RevolvedSolid {
-                    profile,
-                    axis,
-                    angle,
-                } => {
-                    let mut cs = Vec::with_capacity(profile.len());
-                    for (ci, c) in profile.iter().enumerate() {
-                        cs.push(cx.curve3(&format!("{field}.profile[{ci}]"), c)?);
-                    }
-                    let ax = knotwork::construct::Axis::new(v3(axis.origin), v3(axis.direction))
-                        .map_err(cx.field(format!("{field}.axis")))?;
-                    sweeps::add_revolved_solid(&mut m, &cs, &ax, *angle)
-                }
-                SolidFeatureDoc::LoftedSolid { sections, degree } => {
-                    let mut cs = Vec::with_capacity(sections.len());
-                    for (ci, c) in sections.iter().enumerate() {
-                        cs.push(cx.curve3(&format!("{field}.sections[{ci}]"), c)?);
-                    }
-                    sweeps::add_lofted_solid(&mut m, &cs, *degree)
-                }
-            };
-            built.map_err(cx.field(field))?;
+            cx.feature(&mut m, feature, &format!("features[{i}]"))?;
         }
         Ok(m)
     }

@@ -59,6 +59,20 @@ fn format_md_examples_parse() {
 fn example_files_parse() {
     for entry in std::fs::read_dir(format!("{}/examples", docs())).unwrap() {
         let p = entry.unwrap().path();
+        let text = std::fs::read_to_string(&p).unwrap();
+        if text.contains(r#""type": "model""#) {
+            let (m, _) = knotwork_io::json::parse_model(&text, &p.display().to_string())
+                .unwrap_or_else(|e| panic!("{e}"));
+            assert!(!m.solids().is_empty(), "{}", p.display());
+            // the drilled block: 40 x 40 x 20 less the hole of radius 8
+            if p.ends_with("drilled_block.json") {
+                let shell = m.solid(m.solids()[0]).unwrap().shells[0];
+                let v = knotwork::topology::mass::shell_volume(&m, shell).unwrap();
+                let exact = 32_000.0 - std::f64::consts::PI * 64.0 * 20.0;
+                assert!((v - exact).abs() <= 1e-9 * exact, "{v}");
+            }
+            continue;
+        }
         let g = knotwork_io::json::read_geometry(&p).unwrap_or_else(|e| panic!("{e}"));
         if let Geometry::Surface(s) = g {
             // the torus example: area 4 pi^2 R r

@@ -124,7 +124,54 @@ fn schema_names_every_field_the_reader_knows() {
         "sphere_solid",
         "torus_solid",
         "extruded_solid",
+        "union",
+        "difference",
+        "intersection",
     ] {
         assert!(names.contains(&t), "{t}");
     }
+}
+
+/// Boolean features evaluate when the document is read, nesting freely; only the
+/// result joins the model, an empty result adds no solid, and a case the Booleans
+/// refuse names the feature.
+#[test]
+fn boolean_features_build_their_result_only() {
+    use knotwork::topology::mass;
+    use knotwork_io::json::parse_model;
+    use std::f64::consts::PI;
+    let model = |features: &str| {
+        format!(
+            r#"{{"type": "model", "version": 1, "units": "mm", "tolerance": 1e-7,
+                "features": [{features}]}}"#
+        )
+    };
+    let cyl = r#"{"type": "cylinder_solid", "frame": {"origin": [2, 2, -1], "z": [0, 0, 1],
+                  "x": [1, 0, 0]}, "radius": 1, "height": 4}"#;
+    let plate = r#"{"type": "box", "min": [0, 0, 0], "max": [4, 4, 2]}"#;
+    let text = model(&format!(
+        r#"{{"type": "union", "operands": [
+             {{"type": "difference", "operands": [{plate}, {cyl}]}},
+             {{"type": "box", "min": [0.5, 0.5, 1], "max": [3.5, 3.5, 3]}}]}}"#
+    ));
+    let (m, _) = parse_model(&text, "t.json").unwrap();
+    assert_eq!(m.solids().len(), 1);
+    let shell = m.solid(m.solids()[0]).unwrap().shells[0];
+    // the plate with its hole, and the block over the hole: their common part is the
+    // block's lower half less the hole's piece in it
+    let want = (32.0 - 2.0 * PI) + 18.0 - (9.0 - PI);
+    let got = mass::shell_volume(&m, shell).unwrap();
+    assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
+    // apart: nothing in common
+    let text = model(
+        r#"{"type": "intersection", "operands": [
+             {"type": "box", "min": [0, 0, 0], "max": [1, 1, 1]},
+             {"type": "box", "min": [2, 0, 0], "max": [3, 1, 1]}]}"#,
+    );
+    assert!(parse_model(&text, "t.json").unwrap().0.solids().is_empty());
+    // an empty operand list is a shape error naming the field
+    let e = parse_model(&model(r#"{"type": "union", "operands": []}"#), "t.json")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("features[0].operands"), "{e}");
 }

@@ -1,0 +1,120 @@
+//! `knotwork boolean` end to end: a drilled block to STEP and JSON (read back with the
+//! same figures), the aliases, and every refusal with its exit code and nothing
+//! written: a case not handled yet (1), a file without solids, one operand, a missing
+//! file (2).
+
+mod common;
+
+use common::knotwork;
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+fn dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("kw-boolean-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(d: &std::path::Path, name: &str, features: &str) -> String {
+    let p = d.join(name);
+    let doc = format!(
+        r#"{{"type": "model", "version": 1, "units": "mm", "tolerance": 1e-7, "features": [{features}]}}"#
+    );
+    std::fs::write(&p, doc).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+const BLOCK: &str = r#"{"type": "box", "min": [0, 0, 0], "max": [40, 40, 20]}"#;
+const DRILL: &str = r#"{"type": "cylinder_solid", "frame": {"origin": [20, 20, -5],
+    "z": [0, 0, 1], "x": [1, 0, 0]}, "radius": 8, "height": 30}"#;
+
+#[test]
+fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
+    let d = dir("drill");
+    let (block, drill) = (
+        write(&d, "block.json", BLOCK),
+        write(&d, "drill.json", DRILL),
+    );
+    let want = 40.0 * 40.0 * 20.0 - PI * 64.0 * 20.0;
+    for (op, out) in [("difference", "drilled.step"), ("cut", "drilled.json")] {
+        let out = d.join(out);
+        let (code, text, err) = knotwork(&[
+            "boolean",
+            op,
+            &block,
+            &drill,
+            "-o",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(r["solids"], 1);
+        assert_eq!(r["faces"], 7);
+        assert_eq!(r["valid"], true);
+        let v = r["volume"].as_f64().unwrap();
+        assert!((v - want).abs() <= 1e-9 * want, "{v} vs {want}");
+        assert!(r["seconds"].as_f64().unwrap() >= 0.0);
+        // the written model reads back: same volume, valid
+        let (code, text, err) = knotwork(&["info", out.to_str().unwrap(), "--json"]);
+        assert_eq!(code, 0, "{err}");
+        let i: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(i["valid"], true);
+        let v = i["volume"].as_f64().unwrap();
+        assert!(
+            (v - want).abs() <= 1e-9 * want,
+            "{op}: read back {v} vs {want}"
+        );
+    }
+    // common: the part of the drill inside the block
+    let out = d.join("core.json");
+    let (code, text, err) = knotwork(&[
+        "boolean",
+        "common",
+        &block,
+        &drill,
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let v = r["volume"].as_f64().unwrap();
+    assert!((v - PI * 64.0 * 20.0).abs() <= 1e-9 * v, "{v}");
+}
+
+#[test]
+fn refusals_exit_with_their_code_and_write_nothing() {
+    let d = dir("refuse");
+    let block = write(&d, "block.json", BLOCK);
+    let out = d.join("out.json");
+    let o = out.to_str().unwrap();
+    // a block with itself: coincident faces, not handled yet: exit 1, the faces named
+    let (code, _, err) = knotwork(&["boolean", "union", &block, &block, "-o", o]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("faces ") && err.contains("not supported"),
+        "{err}"
+    );
+    // a file with no solid
+    let empty = write(&d, "empty.json", "");
+    let (code, _, err) = knotwork(&["boolean", "union", &block, &empty, "-o", o]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no solid"), "{err}");
+    // one operand; a missing file; a bad output extension
+    let (code, _, _) = knotwork(&["boolean", "union", &block, "-o", o]);
+    assert_eq!(code, 2);
+    let missing = d.join("missing.json");
+    let (code, _, err) = knotwork(&[
+        "boolean",
+        "union",
+        &block,
+        missing.to_str().unwrap(),
+        "-o",
+        o,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = knotwork(&["boolean", "union", &block, &block, "-o", "x.txt"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!out.exists());
+}
