@@ -211,3 +211,79 @@ fn renumber(s: &str, offset: u64) -> Option<String> {
     }
     Some(out)
 }
+
+/// One `boolean` workload of `WORKLOADS.md`: its name, the operation, the operands (one
+/// solid each, in a model of their own) and the result's volume in closed form.
+pub struct BooleanWorkload {
+    /// The workload's `op` name.
+    pub name: &'static str,
+    /// The operation.
+    pub op: knotwork::boolean::Operation,
+    /// The operands, each a model holding one solid.
+    pub operands: Vec<Model>,
+    /// The exact volume of the result.
+    pub volume: f64,
+}
+
+/// The `boolean` workloads: fuse_boxes, cut_box_cylinder, common_box_sphere and
+/// drill_plate_100 (one difference with 101 operands).
+pub fn boolean_workloads() -> knotwork::Result<Vec<BooleanWorkload>> {
+    use knotwork::boolean::Operation;
+    use knotwork::geometry::Frame;
+    use knotwork::topology::primitives;
+    use std::f64::consts::PI;
+    let tol = Tolerance::new(1e-7)?;
+    let solid = |f: &dyn Fn(&mut Model) -> knotwork::Result<knotwork::topology::SolidId>| {
+        let mut m = Model::new(tol);
+        f(&mut m).map(|_| m)
+    };
+    let block = |lo: DVec3, hi: DVec3| solid(&|m| primitives::add_box(m, lo, hi));
+    let drill = |x: f64, y: f64, z: f64, r: f64, h: f64| {
+        solid(&|m| {
+            let f = Frame::new(DVec3::new(x, y, z), DVec3::Z, DVec3::X)?;
+            primitives::add_cylinder(m, f, r, h)
+        })
+    };
+    let mut plate = vec![block(DVec3::ZERO, DVec3::new(100.0, 100.0, 5.0))?];
+    for i in 0..10 {
+        for j in 0..10 {
+            let (x, y) = (5.0 + 10.0 * i as f64, 5.0 + 10.0 * j as f64);
+            plate.push(drill(x, y, -1.0, 2.0, 7.0)?);
+        }
+    }
+    Ok(vec![
+        BooleanWorkload {
+            name: "fuse_boxes",
+            op: Operation::Union,
+            operands: vec![
+                block(DVec3::ZERO, DVec3::splat(10.0))?,
+                block(DVec3::splat(5.0), DVec3::splat(15.0))?,
+            ],
+            volume: 1875.0,
+        },
+        BooleanWorkload {
+            name: "cut_box_cylinder",
+            op: Operation::Difference,
+            operands: vec![
+                block(DVec3::ZERO, DVec3::new(20.0, 20.0, 10.0))?,
+                drill(10.0, 10.0, -1.0, 3.0, 12.0)?,
+            ],
+            volume: 4000.0 - 90.0 * PI,
+        },
+        BooleanWorkload {
+            name: "common_box_sphere",
+            op: Operation::Intersection,
+            operands: vec![
+                block(DVec3::ZERO, DVec3::splat(10.0))?,
+                solid(&|m| primitives::add_sphere(m, Frame::WORLD, 8.0))?,
+            ],
+            volume: 256.0 * PI / 3.0,
+        },
+        BooleanWorkload {
+            name: "drill_plate_100",
+            op: Operation::Difference,
+            operands: plate,
+            volume: 50_000.0 - 2000.0 * PI,
+        },
+    ])
+}

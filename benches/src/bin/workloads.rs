@@ -220,6 +220,7 @@ fn main() {
         ),
     );
     step_read(reps);
+    booleans(reps);
     // meshing runs on one thread, as the anchors do
     match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
         Ok(pool) => pool.install(|| mesh_workloads(reps)),
@@ -230,6 +231,60 @@ fn main() {
     }
     if check && FAILED.load(std::sync::atomic::Ordering::Relaxed) {
         std::process::exit(1);
+    }
+}
+
+/// `boolean`: each workload's operation timed whole (operands built outside the timing,
+/// as OCCT's are); checksum the result's volume, which must be the closed form's. A
+/// case the Booleans refuse with a typed error is reported and left out, not failed.
+fn booleans(reps: usize) {
+    use knotwork::topology::{check, Model};
+    let workloads = match knotwork_tests::workloads::boolean_workloads() {
+        Ok(w) => w,
+        Err(e) => return fail(&format!("boolean: {e}")),
+    };
+    for w in workloads {
+        let operands: Vec<(&Model, Vec<knotwork::topology::SolidId>)> =
+            w.operands.iter().map(|m| (m, m.solids())).collect();
+        let refs: Vec<(&Model, &[knotwork::topology::SolidId])> =
+            operands.iter().map(|(m, s)| (*m, &s[..])).collect();
+        let mut result = None;
+        let s = best_of(reps, || {
+            result = Some(knotwork::boolean::boolean(w.op, &refs));
+        });
+        let m = match result {
+            Some(Ok(m)) => m,
+            Some(Err(e)) => {
+                eprintln!("boolean {} left out: {e}", w.name);
+                continue;
+            }
+            None => continue,
+        };
+        let (mut volume, mut valid, mut faces) = (0.0, true, 0);
+        for sid in m.solids() {
+            let Ok(solid) = m.solid(sid) else { continue };
+            for &sh in &solid.shells {
+                valid &= check::check_closed_shell(&m, sh).is_ok_and(|p| p.is_empty());
+                volume += mass::shell_volume(&m, sh).unwrap_or(f64::NAN);
+                faces += m.shell(sh).map_or(0, |x| x.faces.len());
+            }
+        }
+        let err = (volume - w.volume).abs() / w.volume;
+        if err.is_nan() || err > 1e-9 || !valid {
+            fail(&format!(
+                "boolean {}: volume {volume} (exact {}), valid {valid}",
+                w.name, w.volume
+            ));
+        }
+        emit(
+            "boolean",
+            s,
+            volume,
+            &format!(
+                ",\"op\":\"{}\",\"faces\":{faces},\"valid\":{valid},\"volume_rel_error\":{err:.3e}",
+                w.name
+            ),
+        );
     }
 }
 

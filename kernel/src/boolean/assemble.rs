@@ -183,7 +183,9 @@ pub fn assemble(work: &Model, paves: &Paves, kept: &[Kept]) -> Result<Model> {
     let mut out = b.out;
     let mut outer: Vec<(ShellId, f64)> = Vec::new();
     let mut voids: Vec<ShellId> = Vec::new();
-    for part in components::connected_faces(&out, &faces, |_| true)? {
+    let parts = components::connected_faces(&out, &faces, |_| true)?;
+    let single = parts.len() == 1;
+    for part in parts {
         let shell = out.add_shell(part)?;
         let problems = check::check_closed_shell(&out, shell)?;
         if let Some(p) = problems.first() {
@@ -191,7 +193,13 @@ pub fn assemble(work: &Model, paves: &Paves, kept: &[Kept]) -> Result<Model> {
                 why: format!("{p}"),
             });
         }
-        let v = mass::shell_volume(&out, shell)?;
+        // one closed shell bounds a solid from outside (its faces keep the operands'
+        // outward sides); among several, the sign of the volume tells voids apart
+        let v = if single {
+            1.0
+        } else {
+            mass::shell_volume(&out, shell)?
+        };
         if v > 0.0 {
             outer.push((shell, v));
         } else {

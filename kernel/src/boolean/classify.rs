@@ -4,9 +4,9 @@
 //! is classified against the other operand's solids.
 
 use super::split::SplitFace;
-use crate::math::DVec2;
+use crate::math::{DVec2, DVec3};
 use crate::tessellate::{PointClass, SolidClassifier};
-use crate::topology::Model;
+use crate::topology::{bbox, Model, SolidId};
 use crate::{Error, Result};
 
 /// Samples along each arc of a piece's loops for the distance to its boundary.
@@ -89,27 +89,62 @@ pub fn interior_point(piece: &SplitFace) -> Result<DVec2> {
     })
 }
 
-/// Where the piece lies against the solids of the other operand: inside if inside any,
-/// on if on the boundary of one and inside none, else outside.
+/// The solids of one operand, prepared for classifying points: each meshed once, with
+/// its box, so a point outside a solid's box is outside it without a look at its mesh.
+pub struct OperandClassifier<'a> {
+    solids: Vec<(SolidClassifier<'a>, DVec3, DVec3)>,
+}
+
+impl<'a> OperandClassifier<'a> {
+    /// Prepares the solids `solids` of `model`.
+    pub fn new(model: &'a Model, solids: &[SolidId]) -> Result<Self> {
+        let tol = model.tolerance().get();
+        let mut out = Vec::with_capacity(solids.len());
+        for &s in solids {
+            let mut faces = Vec::new();
+            for &sh in &model.solid(s)?.shells {
+                faces.extend(model.shell(sh)?.faces.iter().copied());
+            }
+            let b = bbox::bounding_box(model, &faces)?;
+            let margin = DVec3::splat(2.0 * tol);
+            out.push((
+                SolidClassifier::new(model, s)?,
+                b.min - margin,
+                b.max + margin,
+            ));
+        }
+        Ok(OperandClassifier { solids: out })
+    }
+
+    /// Inside if inside any of the solids, on if on the boundary of one and inside
+    /// none, else outside.
+    pub fn classify(&self, p: DVec3) -> Result<PointClass> {
+        let mut on = false;
+        for (c, lo, hi) in &self.solids {
+            if p.cmplt(*lo).any() || p.cmpgt(*hi).any() {
+                continue;
+            }
+            match c.classify(p)? {
+                PointClass::Inside => return Ok(PointClass::Inside),
+                PointClass::OnBoundary => on = true,
+                PointClass::Outside => {}
+            }
+        }
+        Ok(if on {
+            PointClass::OnBoundary
+        } else {
+            PointClass::Outside
+        })
+    }
+}
+
+/// Where the piece lies against the other operand.
 pub fn classify_piece(
     model: &Model,
-    others: &[SolidClassifier],
+    other: &OperandClassifier,
     piece: &SplitFace,
 ) -> Result<PointClass> {
     let uv = interior_point(piece)?;
     let s = model.surface(model.face(piece.source)?.surface)?;
-    let p = s.point(uv.x, uv.y)?;
-    let mut on = false;
-    for c in others {
-        match c.classify(p)? {
-            PointClass::Inside => return Ok(PointClass::Inside),
-            PointClass::OnBoundary => on = true,
-            PointClass::Outside => {}
-        }
-    }
-    Ok(if on {
-        PointClass::OnBoundary
-    } else {
-        PointClass::Outside
-    })
+    other.classify(s.point(uv.x, uv.y)?)
 }

@@ -37,10 +37,11 @@ pub mod split;
 
 use crate::geometry::Placement;
 use crate::math::Tolerance;
-use crate::tessellate::{PointClass, SolidClassifier};
-use crate::topology::{check, placed, FaceId, Model, SolidId};
+use crate::tessellate::PointClass;
+use crate::topology::{bbox, check, placed, FaceId, Model, SolidId};
 use crate::{Error, Result};
 use assemble::Kept;
+use classify::OperandClassifier;
 
 /// A Boolean operation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -67,15 +68,55 @@ pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model
         check_operand(m, s, k)?;
     }
     let mut acc = copy_solids(first, solids, first.tolerance())?;
-    for (m, s) in rest {
+    for m in batches(op, rest)? {
         let acc_solids = acc.solids();
-        acc = combine(op, (&acc, &acc_solids), (m, s))?;
+        let tools = m.solids();
+        acc = combine(op, (&acc, &acc_solids), (&m, &tools))?;
         if acc.solids().is_empty() && op != Operation::Union {
             // nothing is left to take from or to share
             break;
         }
     }
     Ok(acc)
+}
+
+/// The operands after the first, in order, gathered into runs whose solids' boxes are
+/// apart (a union or difference with solids that cannot meet is one with all of them at
+/// once: the drills of a plate are one operand), each run copied into one model.
+fn batches(op: Operation, rest: &[(&Model, &[SolidId])]) -> Result<Vec<Model>> {
+    let mut out: Vec<(Model, Vec<(crate::math::DVec3, crate::math::DVec3)>)> = Vec::new();
+    for (m, solids) in rest {
+        let tol = m.tolerance();
+        let mut boxes = Vec::with_capacity(solids.len());
+        for &s in *solids {
+            let b = bbox::bounding_box(m, &faces_of(m, &[s])?)?;
+            let margin = crate::math::DVec3::splat(2.0 * tol.get());
+            boxes.push((b.min - margin, b.max + margin));
+        }
+        let apart = |a: &(crate::math::DVec3, crate::math::DVec3),
+                     b: &(crate::math::DVec3, crate::math::DVec3)| {
+            a.1.cmplt(b.0).any() || b.1.cmplt(a.0).any()
+        };
+        let joins = op != Operation::Intersection
+            && out.last().is_some_and(|(run, run_boxes)| {
+                run.tolerance() == tol
+                    && run_boxes.iter().all(|r| boxes.iter().all(|b| apart(r, b)))
+                    && boxes
+                        .iter()
+                        .enumerate()
+                        .all(|(i, a)| boxes[i + 1..].iter().all(|b| apart(a, b)))
+            });
+        if !joins {
+            out.push((Model::new(tol), Vec::new()));
+        }
+        let last = out.len() - 1;
+        let (run, run_boxes) = &mut out[last];
+        for &s in *solids {
+            placed::add_placed_solid(run, m, s, &Placement::IDENTITY)?;
+        }
+        run_boxes.extend(boxes);
+    }
+    Ok(out.into_iter().map(|(m, _)| m).collect())
 }
 
 fn check_operand(m: &Model, solids: &[SolidId], k: usize) -> Result<()> {
@@ -165,14 +206,8 @@ fn combine(op: Operation, a: (&Model, &[SolidId]), b: (&Model, &[SolidId])) -> R
         on_face.entry(sec.faces.0).or_default().push(k);
         on_face.entry(sec.faces.1).or_default().push(k);
     }
-    let classifiers_a = sa
-        .iter()
-        .map(|&s| SolidClassifier::new(&work, s))
-        .collect::<Result<Vec<_>>>()?;
-    let classifiers_b = sb
-        .iter()
-        .map(|&s| SolidClassifier::new(&work, s))
-        .collect::<Result<Vec<_>>>()?;
+    let classifiers_a = OperandClassifier::new(&work, &sa)?;
+    let classifiers_b = OperandClassifier::new(&work, &sb)?;
     let mut kept = Vec::new();
     for (first, faces, others) in [(true, &fa, &classifiers_b), (false, &fb, &classifiers_a)] {
         for &f in faces {

@@ -131,7 +131,15 @@ fn section_pcurve(model: &Model, paves: &Paves, face: FaceId, index: usize) -> R
         &sec.curve,
         sec.range,
         SECTION_PCURVE_SHARE * model.tolerance().get(),
-    )?;
+    )
+    .map_err(|e| match e {
+        Error::NoPcurve { .. } => Error::UnsupportedFace {
+            face: face.index(),
+            what: "the pcurve of a section edge",
+            why: "no spline through the section's parameters reached the fit (a pole near it)",
+        },
+        other => other,
+    })?;
     let mut lo = DVec2::splat(f64::INFINITY);
     for c in &model.loop_(f.outer)?.coedges {
         lo = lo.min(pcurve_box(&c.pcurve, model.edge(c.edge)?.range)?.0);

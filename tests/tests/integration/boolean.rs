@@ -572,3 +572,107 @@ fn boolean_results_match_the_closed_forms_and_occt() {
         }
     }
 }
+
+mod properties {
+    use super::*;
+    use knotwork::boolean::{boolean, Operation};
+    use knotwork::topology::{check, mass, SolidId};
+    use proptest::prelude::*;
+
+    /// A random solid: a box, a cylinder (axis along x, y or z) or a sphere, in the cube
+    /// [-1, 1]^3, at coordinates that make coincident faces improbable.
+    fn solid() -> impl Strategy<Value = (u8, [f64; 3], [f64; 3], u8)> {
+        (
+            0u8..3,
+            prop::array::uniform3(-1.0f64..1.0),
+            prop::array::uniform3(0.3f64..1.2),
+            0u8..3,
+        )
+    }
+
+    fn build(d: &(u8, [f64; 3], [f64; 3], u8)) -> (Model, f64) {
+        use std::f64::consts::PI;
+        let (kind, c, s, axis) = *d;
+        let c = DVec3::from_array(c);
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let volume = match kind {
+            0 => {
+                let h = DVec3::from_array(s) * 0.5;
+                primitives::add_box(&mut m, c - h, c + h).unwrap();
+                8.0 * h.x * h.y * h.z
+            }
+            1 => {
+                let z = [DVec3::X, DVec3::Y, DVec3::Z][axis as usize];
+                let (r, h) = (0.5 * s[0], 2.0 * s[1]);
+                let f = Frame::from_normal(c - z * (0.5 * h), z).unwrap();
+                primitives::add_cylinder(&mut m, f, r, h).unwrap();
+                PI * r * r * h
+            }
+            _ => {
+                let r = 0.6 * s[0];
+                // the seam turned about a random axis, so it is nowhere special
+                let f = Frame::from_normal(c, DVec3::new(s[1] - 0.7, s[2] - 0.7, 1.0)).unwrap();
+                primitives::add_sphere(&mut m, f, r).unwrap();
+                4.0 / 3.0 * PI * r * r * r
+            }
+        };
+        (m, volume)
+    }
+
+    /// The volume of a result, its shells checked closed; `None` for a typed refusal.
+    fn volume(op: Operation, a: &Model, b: &Model) -> Option<f64> {
+        let (sa, sb) = (a.solids(), b.solids());
+        match boolean(op, &[(a, &sa[..]), (b, &sb[..])]) {
+            Ok(m) => {
+                let mut v = 0.0;
+                for s in m.solids() {
+                    for &sh in &m.solid(s).unwrap().shells {
+                        assert_eq!(check::check_closed_shell(&m, sh).unwrap(), vec![]);
+                        v += mass::shell_volume(&m, sh).unwrap();
+                    }
+                }
+                Some(v)
+            }
+            Err(
+                knotwork::Error::Unsupported { .. }
+                | knotwork::Error::UnsupportedFace { .. }
+                | knotwork::Error::UnsupportedFacePair { .. }
+                | knotwork::Error::InvalidResult { .. },
+            ) => None,
+            Err(e) => panic!("an untyped failure: {e}"),
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// V(A u B) + V(A n B) = V(A) + V(B), V(A - B) = V(A) - V(A n B), the same
+        /// with the operands swapped, every result valid and closed; a case not handled
+        /// is a typed refusal, never a panic.
+        #[test]
+        fn volumes_add_up_and_do_not_depend_on_operand_order(a in solid(), b in solid()) {
+            let ((ma, va), (mb, vb)) = (build(&a), build(&b));
+            let _: Vec<SolidId> = ma.solids();
+            let u = volume(Operation::Union, &ma, &mb);
+            let i = volume(Operation::Intersection, &ma, &mb);
+            let d = volume(Operation::Difference, &ma, &mb);
+            let (u2, i2) = (
+                volume(Operation::Union, &mb, &ma),
+                volume(Operation::Intersection, &mb, &ma),
+            );
+            let tol = 1e-8 * (va + vb);
+            if let (Some(u), Some(i)) = (u, i) {
+                prop_assert!((u + i - va - vb).abs() <= tol, "{u} + {i} vs {va} + {vb}");
+            }
+            if let (Some(d), Some(i)) = (d, i) {
+                prop_assert!((d - (va - i)).abs() <= tol, "{d} vs {va} - {i}");
+            }
+            if let (Some(u), Some(u2)) = (u, u2) {
+                prop_assert!((u - u2).abs() <= tol, "{u} vs {u2}");
+            }
+            if let (Some(i), Some(i2)) = (i, i2) {
+                prop_assert!((i - i2).abs() <= tol, "{i} vs {i2}");
+            }
+        }
+    }
+}

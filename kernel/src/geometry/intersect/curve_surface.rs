@@ -48,7 +48,7 @@ pub fn intersect_curve_surface(
 
 /// Where the piece `range` of a line or conic meets a surface: the closed form where
 /// there is one, else the roots of the surface's exact distance along the piece
-/// ([`super::implicit`]). Hits are within the piece, in its parameter.
+/// along the piece. Hits are within the piece, in its parameter.
 pub fn intersect_curve_piece(
     curve: &CurveGeom,
     range: (f64, f64),
