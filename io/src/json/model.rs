@@ -294,7 +294,6 @@ impl Cx<'_> {
         feature: &SolidFeatureDoc,
         field: &str,
     ) -> Result<Vec<knotwork::topology::SolidId>, IoError> {
-        let cx = self;
         let built = match feature {
             SolidFeatureDoc::Box { min, max } => primitives::add_box(m, v3(*min), v3(*max)),
             SolidFeatureDoc::CylinderSolid {
@@ -302,7 +301,7 @@ impl Cx<'_> {
                 radius,
                 height,
             } => {
-                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                let fr = self.frame(&format!("{field}.frame"), frame)?;
                 primitives::add_cylinder(m, fr, *radius, *height)
             }
             SolidFeatureDoc::ConeSolid {
@@ -310,11 +309,11 @@ impl Cx<'_> {
                 radius,
                 height,
             } => {
-                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                let fr = self.frame(&format!("{field}.frame"), frame)?;
                 primitives::add_cone(m, fr, *radius, *height)
             }
             SolidFeatureDoc::SphereSolid { frame, radius } => {
-                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                let fr = self.frame(&format!("{field}.frame"), frame)?;
                 primitives::add_sphere(m, fr, *radius)
             }
             SolidFeatureDoc::TorusSolid {
@@ -322,7 +321,7 @@ impl Cx<'_> {
                 major,
                 minor,
             } => {
-                let fr = cx.frame(&format!("{field}.frame"), frame)?;
+                let fr = self.frame(&format!("{field}.frame"), frame)?;
                 primitives::add_torus(m, fr, *major, *minor)
             }
             SolidFeatureDoc::ExtrudedSolid { loops, vector } => {
@@ -330,7 +329,7 @@ impl Cx<'_> {
                 for (li, l) in loops.iter().enumerate() {
                     let mut cs = Vec::with_capacity(l.len());
                     for (ci, c) in l.iter().enumerate() {
-                        cs.push(cx.curve3(&format!("{field}.loops[{li}][{ci}]"), c)?);
+                        cs.push(self.curve3(&format!("{field}.loops[{li}][{ci}]"), c)?);
                     }
                     ls.push(cs);
                 }
@@ -343,16 +342,16 @@ impl Cx<'_> {
             } => {
                 let mut cs = Vec::with_capacity(profile.len());
                 for (ci, c) in profile.iter().enumerate() {
-                    cs.push(cx.curve3(&format!("{field}.profile[{ci}]"), c)?);
+                    cs.push(self.curve3(&format!("{field}.profile[{ci}]"), c)?);
                 }
                 let ax = knotwork::construct::Axis::new(v3(axis.origin), v3(axis.direction))
-                    .map_err(cx.field(format!("{field}.axis")))?;
+                    .map_err(self.field(format!("{field}.axis")))?;
                 sweeps::add_revolved_solid(m, &cs, &ax, *angle)
             }
             SolidFeatureDoc::LoftedSolid { sections, degree } => {
                 let mut cs = Vec::with_capacity(sections.len());
                 for (ci, c) in sections.iter().enumerate() {
-                    cs.push(cx.curve3(&format!("{field}.sections[{ci}]"), c)?);
+                    cs.push(self.curve3(&format!("{field}.sections[{ci}]"), c)?);
                 }
                 sweeps::add_lofted_solid(m, &cs, *degree)
             }
@@ -366,7 +365,7 @@ impl Cx<'_> {
                 return self.boolean_feature(m, Operation::Intersection, operands, field)
             }
         };
-        Ok(vec![built.map_err(cx.field(field))?])
+        Ok(vec![built.map_err(self.field(field))?])
     }
 
     /// A Boolean feature: its operands built apart, so only the result joins `m`.

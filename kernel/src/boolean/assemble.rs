@@ -236,7 +236,6 @@ pub fn assemble(work: &Model, paves: &Paves, kept: &[Kept]) -> Result<Model> {
                 }
             }
         }
-        drop(probe);
     }
     for shells in solids {
         out.add_solid(shells)?;

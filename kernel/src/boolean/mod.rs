@@ -36,7 +36,7 @@ pub mod section;
 pub mod split;
 
 use crate::geometry::Placement;
-use crate::math::Tolerance;
+use crate::math::{DVec3, Tolerance};
 use crate::tessellate::PointClass;
 use crate::topology::{bbox, check, placed, FaceId, Model, SolidId};
 use crate::{Error, Result};
@@ -67,36 +67,39 @@ pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model
     for (k, (m, s)) in operands.iter().enumerate() {
         check_operand(m, s, k)?;
     }
-    let mut acc = copy_solids(first, solids, first.tolerance())?;
+    let mut acc: Option<Model> = None;
     for m in batches(op, rest)? {
-        let acc_solids = acc.solids();
         let tools = m.solids();
-        acc = combine(op, (&acc, &acc_solids), (&m, &tools))?;
-        if acc.solids().is_empty() && op != Operation::Union {
+        let next = match &acc {
+            Some(a) => combine(op, (a, &a.solids()), (&m, &tools))?,
+            None => combine(op, (first, solids), (&m, &tools))?,
+        };
+        let empty = next.solids().is_empty();
+        acc = Some(next);
+        if empty && op != Operation::Union {
             // nothing is left to take from or to share
             break;
         }
     }
-    Ok(acc)
+    match acc {
+        Some(a) => Ok(a),
+        None => copy_solids(first, solids, first.tolerance()),
+    }
 }
 
 /// The operands after the first, in order, gathered into runs whose solids' boxes are
 /// apart (a union or difference with solids that cannot meet is one with all of them at
 /// once: the drills of a plate are one operand), each run copied into one model.
 fn batches(op: Operation, rest: &[(&Model, &[SolidId])]) -> Result<Vec<Model>> {
-    let mut out: Vec<(Model, Vec<(crate::math::DVec3, crate::math::DVec3)>)> = Vec::new();
+    let mut out: Vec<(Model, Vec<(DVec3, DVec3)>)> = Vec::new();
     for (m, solids) in rest {
         let tol = m.tolerance();
-        let mut boxes = Vec::with_capacity(solids.len());
-        for &s in *solids {
-            let b = bbox::bounding_box(m, &faces_of(m, &[s])?)?;
-            let margin = crate::math::DVec3::splat(2.0 * tol.get());
-            boxes.push((b.min - margin, b.max + margin));
-        }
-        let apart = |a: &(crate::math::DVec3, crate::math::DVec3),
-                     b: &(crate::math::DVec3, crate::math::DVec3)| {
-            a.1.cmplt(b.0).any() || b.1.cmplt(a.0).any()
-        };
+        let boxes = solids
+            .iter()
+            .map(|&s| solid_box(m, s))
+            .collect::<Result<Vec<_>>>()?;
+        let apart =
+            |a: &(DVec3, DVec3), b: &(DVec3, DVec3)| a.1.cmplt(b.0).any() || b.1.cmplt(a.0).any();
         let joins = op != Operation::Intersection
             && out.last().is_some_and(|(run, run_boxes)| {
                 run.tolerance() == tol
@@ -139,6 +142,14 @@ fn copy_solids(m: &Model, solids: &[SolidId], tol: Tolerance) -> Result<Model> {
         placed::add_placed_solid(&mut out, m, s, &Placement::IDENTITY)?;
     }
     Ok(out)
+}
+
+/// A box that holds the solid, widened by twice the model's tolerance: solids whose
+/// boxes are apart cannot meet.
+pub(crate) fn solid_box(m: &Model, solid: SolidId) -> Result<(DVec3, DVec3)> {
+    let b = bbox::bounding_box(m, &faces_of(m, &[solid])?)?;
+    let margin = DVec3::splat(2.0 * m.tolerance().get());
+    Ok((b.min - margin, b.max + margin))
 }
 
 fn faces_of(m: &Model, solids: &[SolidId]) -> Result<Vec<FaceId>> {

@@ -50,22 +50,22 @@ impl Arc {
         }
     }
 
-    /// The uv point at `s` of the way along it (0 where the loop enters it).
-    pub fn at(&self, s: f64) -> Result<DVec2> {
+    /// The pcurve's parameter at `s` of the way along, as the loop runs it.
+    fn parameter(&self, s: f64) -> f64 {
         let (a, b) = self.range;
         let s = if self.reversed { 1.0 - s } else { s };
         let (d0, d1) = self.pcurve.domain();
-        self.pcurve.point((a + (b - a) * s).clamp(d0, d1))
+        (a + (b - a) * s).clamp(d0, d1)
+    }
+
+    /// The uv point at `s` of the way along it (0 where the loop enters it).
+    pub fn at(&self, s: f64) -> Result<DVec2> {
+        self.pcurve.point(self.parameter(s))
     }
 
     /// The unit uv direction the loop runs it in at `s` of the way along.
     fn direction(&self, s: f64) -> Result<DVec2> {
-        let (a, b) = self.range;
-        let s = if self.reversed { 1.0 - s } else { s };
-        let (d0, d1) = self.pcurve.domain();
-        let d = self
-            .pcurve
-            .derivatives((a + (b - a) * s).clamp(d0, d1), 1)?[1];
+        let d = self.pcurve.derivatives(self.parameter(s), 1)?[1];
         let d = if self.reversed { -d } else { d };
         Ok(d.normalize_or_zero())
     }
@@ -121,10 +121,15 @@ fn unsupported(face: FaceId, why: &'static str) -> Error {
 const SECTION_PCURVE_SHARE: f64 = 1e-4;
 
 /// The pcurve of section `index` on `face`, moved by whole periods so that its middle
-/// lies in the face's parameter box.
-fn section_pcurve(model: &Model, paves: &Paves, face: FaceId, index: usize) -> Result<Pcurve> {
-    let f = model.face(face)?;
-    let s = model.surface(f.surface)?;
+/// lies in the face's parameter box, whose lower corner is `lo`.
+fn section_pcurve(
+    model: &Model,
+    paves: &Paves,
+    face: FaceId,
+    index: usize,
+    lo: DVec2,
+) -> Result<Pcurve> {
+    let s = model.surface(model.face(face)?.surface)?;
     let (sec, _) = &paves.sections[index];
     let pc = pcurve_on(
         s,
@@ -140,10 +145,6 @@ fn section_pcurve(model: &Model, paves: &Paves, face: FaceId, index: usize) -> R
         },
         other => other,
     })?;
-    let mut lo = DVec2::splat(f64::INFINITY);
-    for c in &model.loop_(f.outer)?.coedges {
-        lo = lo.min(pcurve_box(&c.pcurve, model.edge(c.edge)?.range)?.0);
-    }
     let mid = pc.point(0.5 * (sec.range.0 + sec.range.1))?;
     let (pu, pv) = s.periods();
     let shift = |x: f64, lo: f64, p: Option<f64>| match p {
@@ -178,16 +179,14 @@ pub fn split_face(
     let mut arcs: Vec<Arc> = Vec::new();
     for &l in std::iter::once(&f.outer).chain(&f.holes) {
         for c in &model.loop_(l)?.coedges {
-            let mut pieces = edge_pieces(model, paves, c.edge)?;
+            let mut pieces: Vec<(usize, EdgePiece)> = edge_pieces(model, paves, c.edge)?
+                .into_iter()
+                .enumerate()
+                .collect();
             if c.reversed {
                 pieces.reverse();
             }
-            for (k, (range, ends)) in pieces.into_iter().enumerate() {
-                let k = if c.reversed {
-                    edge_pieces(model, paves, c.edge)?.len() - 1 - k
-                } else {
-                    k
-                };
+            for (k, (range, ends)) in pieces {
                 arcs.push(Arc {
                     of: PieceOf::Edge(c.edge, k),
                     range,
@@ -200,8 +199,14 @@ pub fn split_face(
     }
     // the arcs of a section come in twins: index i and i ^ 1 from here on
     let first_section = arcs.len();
+    let mut lo = DVec2::splat(f64::INFINITY);
+    if !sections.is_empty() {
+        for c in &model.loop_(f.outer)?.coedges {
+            lo = lo.min(pcurve_box(&c.pcurve, model.edge(c.edge)?.range)?.0);
+        }
+    }
     for &s in sections {
-        let pcurve = section_pcurve(model, paves, face, s)?;
+        let pcurve = section_pcurve(model, paves, face, s, lo)?;
         let (sec, ends) = &paves.sections[s];
         for reversed in [false, true] {
             arcs.push(Arc {

@@ -102,7 +102,7 @@ fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
 }
 
 /// The distance from `p` to the segment `ab`.
-fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+pub(crate) fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
     let d = b - a;
     let len2 = d.length_squared();
     let s = if len2 > 0.0 {
@@ -355,15 +355,24 @@ pub enum Classification {
 /// Classifies `p` against loops (outer first, then holes) by winding numbers of their
 /// polylines: inside the outer loop and outside every hole is inside the face.
 pub fn classify_in_loops(loops: &[Vec<PcurveUse>], p: DVec2) -> Classification {
-    let mut polys = loops.iter().map(|l| loop_polyline(l).points);
+    classify_in_polylines(loops.iter().map(|l| loop_polyline(l).points), p)
+}
+
+/// [`classify_in_loops`] on closed polylines of the loops (outer first, then holes),
+/// made only as far as the answer needs them.
+pub(crate) fn classify_in_polylines<P: AsRef<[DVec2]>>(
+    polys: impl IntoIterator<Item = P>,
+    p: DVec2,
+) -> Classification {
+    let mut polys = polys.into_iter();
     let Some(outer) = polys.next() else {
         return Classification::Outside;
     };
-    if winding(&outer, p) == 0 {
+    if winding(outer.as_ref(), p) == 0 {
         return Classification::Outside;
     }
     for h in polys {
-        if winding(&h, p) != 0 {
+        if winding(h.as_ref(), p) != 0 {
             return Classification::Outside;
         }
     }

@@ -69,10 +69,12 @@ pub fn curve_surface_roots(
         why,
     };
     let speed = speed_bound(curve).ok_or(unsupported("only lines and conics are traced"))?;
-    signed_distance(surface, DVec3::ZERO).ok_or(unsupported("B-spline surfaces are not"))?;
+    if matches!(surface, SurfaceGeom::Nurbs(_)) {
+        return Err(unsupported("B-spline surfaces have no exact distance"));
+    }
     let f = |t: f64| -> Result<f64> {
         let p = curve.point(t)?;
-        signed_distance(surface, p).ok_or(unsupported("B-spline surfaces are not"))
+        signed_distance(surface, p).ok_or(unsupported("B-spline surfaces have no exact distance"))
     };
     let (t0, t1) = range;
     if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
