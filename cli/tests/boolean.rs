@@ -118,3 +118,41 @@ fn refusals_exit_with_their_code_and_write_nothing() {
     assert_eq!(code, 2, "{err}");
     assert!(!out.exists());
 }
+
+/// A part OCCT wrote (a plate with holes, read from STEP) loses the corner a JSON box
+/// takes: the result's volume is the part's (as read) less the block's.
+#[test]
+fn a_part_occt_wrote_is_cut_by_a_json_box() {
+    let d = dir("occt");
+    let part = format!(
+        "{}/../tests/reference/fixtures/step/plate_holes.step",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let bar = write(
+        &d,
+        "bar.json",
+        r#"{"type": "box", "min": [-3.3, -4.1, -7.7], "max": [2.9, 3.7, 11.3]}"#,
+    );
+    let (code, text, err) = knotwork(&["info", &part, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let before = serde_json::from_str::<serde_json::Value>(&text).unwrap()["volume"]
+        .as_f64()
+        .unwrap();
+    let out = d.join("cornered.step");
+    let (code, text, err) = knotwork(&[
+        "boolean",
+        "cut",
+        &part,
+        &bar,
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(r["valid"], true);
+    // the plate spans [0, 60] x [0, 40] x [0, 10]: the block takes 2.9 x 3.7 x 10
+    let want = before - 2.9 * 3.7 * 10.0;
+    let v = r["volume"].as_f64().unwrap();
+    assert!((v - want).abs() <= 1e-9 * want, "{v} vs {want}");
+}
