@@ -28,6 +28,9 @@ const BLOCK: &str = r#"{"type": "box", "min": [0, 0, 0], "max": [40, 40, 20]}"#;
 const DRILL: &str = r#"{"type": "cylinder_solid", "frame": {"origin": [20, 20, -5],
     "z": [0, 0, 1], "x": [1, 0, 0]}, "radius": 8, "height": 30}"#;
 
+const ACROSS: &str = r#"{"type": "cylinder_solid", "frame": {"origin": [5, 20, 10],
+    "z": [1, 0, 0], "x": [0, 1, 0]}, "radius": 4, "height": 30}"#;
+
 #[test]
 fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
     let d = dir("drill");
@@ -81,6 +84,21 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
     let r: serde_json::Value = serde_json::from_str(&text).unwrap();
     let v = r["volume"].as_f64().unwrap();
     assert!((v - PI * 64.0 * 20.0).abs() <= 1e-9 * v, "{v}");
+    // a block with itself: every face coincides, the union is the block, six faces
+    let (code, text, err) = knotwork(&[
+        "boolean",
+        "fuse",
+        &block,
+        &block,
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(r["faces"], 6);
+    let v = r["volume"].as_f64().unwrap();
+    assert!((v - 40.0 * 40.0 * 20.0).abs() <= 1e-9 * v, "{v}");
 }
 
 #[test]
@@ -89,8 +107,11 @@ fn refusals_exit_with_their_code_and_write_nothing() {
     let block = write(&d, "block.json", BLOCK);
     let out = d.join("out.json");
     let o = out.to_str().unwrap();
-    // a block with itself: coincident faces, not handled yet: exit 1, the faces named
-    let (code, _, err) = knotwork(&["boolean", "union", &block, &block, "-o", o]);
+    // two drills crossing at right angles: their section is a quartic, not handled
+    // yet: exit 1, the faces named
+    let drill = write(&d, "drill.json", DRILL);
+    let across = write(&d, "across.json", ACROSS);
+    let (code, _, err) = knotwork(&["boolean", "union", &drill, &across, "-o", o]);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("faces ") && err.contains("not supported"),

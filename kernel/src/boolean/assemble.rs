@@ -59,6 +59,13 @@ impl Builder<'_> {
                 gaps.push((v, (c.point(t)? - self.point(v)?).length()));
             }
         }
+        for (&b, &a) in &self.paves.merged {
+            let (vb, va) = (self.work.vertex(b)?, self.work.vertex(a)?);
+            gaps.push((
+                VertexRef::Operand(a),
+                (vb.point - va.point).length() + vb.tolerance,
+            ));
+        }
         let base = self.work.tolerance().get();
         for (v, gap) in gaps {
             let t = self.vertex_tolerance.entry(v).or_insert(base);

@@ -32,16 +32,19 @@ pub mod assemble;
 pub mod broad_phase;
 pub mod classify;
 pub mod paves;
+mod same_domain;
 pub mod section;
 pub mod split;
+mod unify;
 
 use crate::geometry::Placement;
-use crate::math::{DVec3, Tolerance};
+use crate::math::{DVec2, DVec3, Tolerance};
 use crate::tessellate::PointClass;
 use crate::topology::{bbox, check, placed, FaceId, Model, SolidId};
 use crate::{Error, Result};
 use assemble::Kept;
 use classify::OperandClassifier;
+use std::collections::BTreeMap;
 
 /// A Boolean operation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -205,17 +208,15 @@ fn combine(op: Operation, a: (&Model, &[SolidId]), b: (&Model, &[SolidId])) -> R
     }
     let (fa, fb) = (faces_of(&work, &sa)?, faces_of(&work, &sb)?);
     let paves = paves::fill(&work, &fa, &fb)?;
-    if let Some(&(x, y)) = paves.same_domain.first() {
-        return Err(Error::UnsupportedFacePair {
-            faces: (x.index(), y.index()),
-            what: "faces on one surface",
-            why: "coincident faces are not merged yet",
-        });
-    }
-    let mut on_face: std::collections::BTreeMap<FaceId, Vec<usize>> = Default::default();
+    let mut on_face: BTreeMap<FaceId, Vec<usize>> = BTreeMap::new();
     for (k, (sec, _)) in paves.sections.iter().enumerate() {
         on_face.entry(sec.faces.0).or_default().push(k);
         on_face.entry(sec.faces.1).or_default().push(k);
+    }
+    let mut partners: BTreeMap<FaceId, Vec<FaceId>> = BTreeMap::new();
+    for &(x, y) in &paves.same_domain {
+        partners.entry(x).or_default().push(y);
+        partners.entry(y).or_default().push(x);
     }
     let classifiers_a = OperandClassifier::new(&work, &sa)?;
     let classifiers_b = OperandClassifier::new(&work, &sb)?;
@@ -224,19 +225,70 @@ fn combine(op: Operation, a: (&Model, &[SolidId]), b: (&Model, &[SolidId])) -> R
         for &f in faces {
             let sections = on_face.get(&f).map(Vec::as_slice).unwrap_or(&[]);
             for piece in split::split_face(&work, &paves, f, sections)? {
-                let class = classify::classify_piece(&work, others, &piece)?;
-                if class == PointClass::OnBoundary {
-                    return Err(Error::UnsupportedFace {
-                        face: f.index(),
-                        what: "a piece of a face on the other operand's boundary",
-                        why: "coincident faces are not merged yet",
-                    });
-                }
-                if let Some(flip) = keep(op, first, class) {
+                let uv = classify::interior_point(&piece)?;
+                let p = work.surface(work.face(f)?.surface)?.point(uv.x, uv.y)?;
+                let on = partners.get(&f).map(Vec::as_slice).unwrap_or(&[]);
+                let verdict = match coinciding(&work, f, uv, p, on)? {
+                    Some(same_side) => keep_coinciding(op, first, same_side),
+                    None => match others.classify(p)? {
+                        PointClass::OnBoundary => {
+                            return Err(Error::UnsupportedFace {
+                                face: f.index(),
+                                what: "a piece of a face on the other operand's boundary",
+                                why: "only pieces of faces on one plane are merged",
+                            })
+                        }
+                        class => keep(op, first, class),
+                    },
+                };
+                if let Some(flip) = verdict {
                     kept.push(Kept { piece, flip });
                 }
             }
         }
     }
+    let kept = unify::merge_coplanar(&work, &paves, kept)?;
     assemble::assemble(&work, &paves, &kept)
+}
+
+/// Whether the piece of `face` at `uv` (the point `p`) lies on one of the faces of the
+/// other operand on its surface, and if so whether their normals agree (the solids lie
+/// on one side of it) or oppose.
+fn coinciding(
+    model: &Model,
+    face: FaceId,
+    uv: DVec2,
+    p: DVec3,
+    partners: &[FaceId],
+) -> Result<Option<bool>> {
+    for &q in partners {
+        if section::inside_face(model, q, p)? {
+            let sq = model.surface(model.face(q)?.surface)?;
+            let Some(uq) = sq.analytic_parameters(p) else {
+                continue;
+            };
+            let same = face_normal(model, face, uv)?.dot(face_normal(model, q, uq)?) > 0.0;
+            return Ok(Some(same));
+        }
+    }
+    Ok(None)
+}
+
+/// The outward normal of a face (its surface's, turned on a reversed face).
+fn face_normal(model: &Model, face: FaceId, uv: DVec2) -> Result<DVec3> {
+    let f = model.face(face)?;
+    let d = model.surface(f.surface)?.derivatives2(uv.x, uv.y)?;
+    let n = d[1][0].cross(d[0][1]);
+    Ok(if f.reversed { -n } else { n })
+}
+
+/// Which of two coinciding pieces the operation keeps: with both solids on one side, a
+/// union or intersection keeps one (the first operand's) and a difference neither;
+/// with the solids on either side, only a difference keeps one (the first's).
+fn keep_coinciding(op: Operation, first: bool, same_side: bool) -> Option<bool> {
+    let keeps = match op {
+        Operation::Union | Operation::Intersection => same_side,
+        Operation::Difference => !same_side,
+    };
+    (keeps && first).then_some(false)
 }

@@ -2,8 +2,11 @@
 //! placed once, as the operand vertex it lies on or as one new vertex, and every
 //! operand edge a section crosses records the parameters where it will be split (its
 //! paves), so the split edges and the section edges share their vertices by identity.
+//! The operands' vertices that coincide are merged first, and the edges of faces on
+//! one surface are cut where they cross and matched where they coincide.
 
 use super::broad_phase::candidate_pairs;
+use super::same_domain;
 use super::section::{section_edges, EdgeHit, FaceSection, SectionEdge};
 use crate::math::DVec3;
 use crate::topology::{EdgeId, FaceId, Model, VertexId};
@@ -30,75 +33,186 @@ pub struct Paves {
     /// The section edges, with the vertices they start and end at (a closed section no
     /// boundary crosses starts and ends at one new vertex, at the start of its range).
     pub sections: Vec<(SectionEdge, [VertexRef; 2])>,
-    /// Pairs of faces on one surface (their overlap is settled by the split stage).
+    /// Pairs of faces on one surface, the first operand's face first.
     pub same_domain: Vec<(FaceId, FaceId)>,
+    /// Each vertex of the second operand that lies on one of the first's: that one.
+    pub merged: BTreeMap<VertexId, VertexId>,
+    /// Each piece of a second operand edge that is a piece of a first operand edge:
+    /// that piece, and whether the two run the same way.
+    pub coincident: BTreeMap<EdgePieceId, (EdgePieceId, bool)>,
+    /// Per face with faces of the other operand on its surface: the other operand's
+    /// edges bounding those faces, whose pieces inside the face cut it.
+    pub foreign: BTreeMap<FaceId, Vec<EdgeId>>,
 }
 
-/// Intersects the faces of `first` with those of `second`: the candidate pairs' section
-/// edges, their ends placed as vertices once, and the paves of the edges they cross.
+/// A piece of an operand edge: the edge and the piece's place among its pieces.
+pub type EdgePieceId = (EdgeId, usize);
+
+/// A piece of an operand edge between two paves: its parameter range and vertices.
+pub type EdgePiece = ((f64, f64), [VertexRef; 2]);
+
+/// Intersects the faces of `first` with those of `second`: the vertices they share
+/// merged; the candidate pairs' section edges, their ends placed as vertices once, and
+/// the paves of the edges they cross; the edges of faces on one surface cut where they
+/// cross and matched where they coincide.
 pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves> {
-    let mut out = Paves::default();
+    let mut out = Paves {
+        merged: merge_vertices(model, first, second)?,
+        ..Paves::default()
+    };
+    let mut found = Vec::new();
     for (a, b) in candidate_pairs(model, first, second)? {
         match section_edges(model, a, b)? {
             FaceSection::SameDomain => out.same_domain.push((a, b)),
-            FaceSection::Edges(edges) => {
-                for e in edges {
-                    let ends = match (&e.ends[0][..], &e.ends[1][..]) {
-                        ([], _) | (_, []) => {
-                            out.points.push(e.curve.point(e.range.0)?);
-                            let v = VertexRef::New(out.points.len() - 1);
-                            [v, v]
-                        }
-                        (h0, h1) => [out.place(model, h0)?, out.place(model, h1)?],
-                    };
-                    out.sections.push((e, ends));
-                }
-            }
+            FaceSection::Edges(edges) => found.extend(edges),
         }
+    }
+    let overlaps = same_domain::cross_edges(model, &mut out)?;
+    for e in found {
+        let ends = match (&e.ends[0][..], &e.ends[1][..]) {
+            ([], _) | (_, []) => {
+                out.points.push(e.curve.point(e.range.0)?);
+                let v = VertexRef::New(out.points.len() - 1);
+                [v, v]
+            }
+            (h0, h1) => [out.place(model, h0)?, out.place(model, h1)?],
+        };
+        out.sections.push((e, ends));
     }
     for paves in out.splits.values_mut() {
         paves.sort_by(|x, y| x.0.total_cmp(&y.0));
         paves.dedup_by(|x, y| x.1 == y.1);
     }
+    same_domain::match_coincident(model, &mut out, &overlaps)?;
+    Ok(out)
+}
+
+/// The vertices of the faces' edges.
+fn vertices_of(model: &Model, faces: &[FaceId]) -> Result<Vec<VertexId>> {
+    let mut out = Vec::new();
+    for &f in faces {
+        let face = model.face(f)?;
+        for &l in std::iter::once(&face.outer).chain(&face.holes) {
+            for c in &model.loop_(l)?.coedges {
+                let e = model.edge(c.edge)?;
+                out.extend([e.start, e.end]);
+            }
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    Ok(out)
+}
+
+/// Each vertex of the second faces within the tolerance (the wider of the two
+/// vertices' and the model's) of a vertex of the first: the nearest such.
+fn merge_vertices(
+    model: &Model,
+    first: &[FaceId],
+    second: &[FaceId],
+) -> Result<BTreeMap<VertexId, VertexId>> {
+    let tol = model.tolerance().get();
+    let mut a = Vec::new();
+    for v in vertices_of(model, first)? {
+        let x = model.vertex(v)?;
+        a.push((x.point, x.tolerance.max(tol), v));
+    }
+    a.sort_by(|p, q| p.0.x.total_cmp(&q.0.x));
+    let widest = a.iter().map(|p| p.1).fold(tol, f64::max);
+    let mut out = BTreeMap::new();
+    for v in vertices_of(model, second)? {
+        let x = model.vertex(v)?;
+        let reach = x.tolerance.max(widest);
+        let start = a.partition_point(|p| p.0.x < x.point.x - reach);
+        let mut best: Option<(f64, VertexId)> = None;
+        for &(p, t, w) in a[start..].iter().take_while(|p| p.0.x <= x.point.x + reach) {
+            let d = (p - x.point).length();
+            if d <= t.max(x.tolerance) && best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, w));
+            }
+        }
+        if let Some((_, w)) = best {
+            out.insert(v, w);
+        }
+    }
     Ok(out)
 }
 
 impl Paves {
-    /// The vertex of one section end (the boundary edges crossing there): the operand
-    /// vertex an edge ends at, if the end is one, else the new vertex within the
-    /// tolerance of it, else a new one; a pave on every edge crossed inside its range
-    /// (an edge that passes through the other operand's vertex is split there too).
-    fn place(&mut self, model: &Model, hits: &[EdgeHit]) -> Result<VertexRef> {
+    /// The result's vertex of an operand vertex: the first operand's one it was merged
+    /// with, or itself.
+    pub fn vertex(&self, v: VertexId) -> VertexRef {
+        VertexRef::Operand(*self.merged.get(&v).unwrap_or(&v))
+    }
+
+    /// The pieces of an operand edge between its paves, in the edge's direction.
+    pub fn edge_pieces(&self, model: &Model, edge: EdgeId) -> Result<Vec<EdgePiece>> {
+        let e = model.edge(edge)?;
+        let mut cuts = vec![(e.range.0, self.vertex(e.start))];
+        if let Some(split) = self.splits.get(&edge) {
+            cuts.extend(split.iter().copied());
+        }
+        cuts.push((e.range.1, self.vertex(e.end)));
+        Ok(cuts
+            .windows(2)
+            .map(|w| ((w[0].0, w[1].0), [w[0].1, w[1].1]))
+            .collect())
+    }
+
+    /// The vertex at `p`: the (merged) vertex among `candidates` it lies on, else the
+    /// new vertex within the tolerance of it, else a new one.
+    pub(super) fn vertex_at(
+        &mut self,
+        model: &Model,
+        p: DVec3,
+        candidates: &[VertexId],
+    ) -> Result<VertexRef> {
         let tol = model.tolerance().get();
-        let mut at_vertex = None;
-        for h in hits {
-            let e = model.edge(h.edge)?;
-            for v in [e.start, e.end] {
-                let vx = model.vertex(v)?;
-                if at_vertex.is_none() && (vx.point - h.point).length() <= vx.tolerance.max(tol) {
-                    at_vertex = Some(VertexRef::Operand(v));
-                }
+        for &v in candidates {
+            let vx = model.vertex(v)?;
+            if (vx.point - p).length() <= vx.tolerance.max(tol) {
+                return Ok(self.vertex(v));
             }
         }
-        let p = hits[0].point;
-        let vertex = match at_vertex {
-            Some(v) => v,
-            None => match self.points.iter().position(|q| (*q - p).length() <= tol) {
+        Ok(
+            match self.points.iter().position(|q| (*q - p).length() <= tol) {
                 Some(i) => VertexRef::New(i),
                 None => {
                     self.points.push(p);
                     VertexRef::New(self.points.len() - 1)
                 }
             },
-        };
+        )
+    }
+
+    /// A pave of `edge` at `t` with `vertex`, unless that is one of the edge's ends.
+    pub(super) fn split_at(
+        &mut self,
+        model: &Model,
+        edge: EdgeId,
+        t: f64,
+        vertex: VertexRef,
+    ) -> Result<()> {
+        let e = model.edge(edge)?;
+        if vertex != self.vertex(e.start) && vertex != self.vertex(e.end) {
+            self.splits.entry(edge).or_default().push((t, vertex));
+        }
+        Ok(())
+    }
+
+    /// The vertex of one section end (the boundary edges crossing there): the operand
+    /// vertex an edge ends at, if the end is one, else the new vertex within the
+    /// tolerance of it, else a new one; a pave on every edge crossed inside its range
+    /// (an edge that passes through the other operand's vertex is split there too).
+    fn place(&mut self, model: &Model, hits: &[EdgeHit]) -> Result<VertexRef> {
+        let mut ends = Vec::with_capacity(2 * hits.len());
         for h in hits {
             let e = model.edge(h.edge)?;
-            if let VertexRef::Operand(v) = vertex {
-                if v == e.start || v == e.end {
-                    continue;
-                }
-            }
-            self.splits.entry(h.edge).or_default().push((h.t, vertex));
+            ends.extend([e.start, e.end]);
+        }
+        let vertex = self.vertex_at(model, hits[0].point, &ends)?;
+        for h in hits {
+            self.split_at(model, h.edge, h.t, vertex)?;
         }
         Ok(vertex)
     }

@@ -148,7 +148,7 @@ fn named(e: Error, a: FaceId, b: FaceId) -> Error {
 /// An edge's curve in closed form (a line or conic) and its parameter as an affine
 /// function `s = offset + scale t` of the edge's: the curve itself, or the iso-line a
 /// curve on a surface runs along.
-fn closed_form(curve: &CurveGeom) -> Result<(CurveGeom, f64, f64)> {
+pub(super) fn closed_form(curve: &CurveGeom) -> Result<(CurveGeom, f64, f64)> {
     match curve {
         CurveGeom::Line(_) | CurveGeom::Ellipse(_) => Ok((curve.clone(), 0.0, 1.0)),
         CurveGeom::OnSurface(c) => c
@@ -206,7 +206,7 @@ fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<V
 }
 
 /// The parameter of a point on a section curve.
-fn parameter(curve: &CurveGeom, p: DVec3) -> Result<f64> {
+pub(super) fn parameter(curve: &CurveGeom, p: DVec3) -> Result<f64> {
     Ok(match curve {
         CurveGeom::Line(l) => l.parameter(p),
         CurveGeom::Ellipse(e) => e.parameter(p),
@@ -219,9 +219,25 @@ fn parameter(curve: &CurveGeom, p: DVec3) -> Result<f64> {
     })
 }
 
-/// Whether the point (on the face's surface) lies inside the face: its closed-form
-/// parameters, moved by whole periods, inside the face's trim loops.
-fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
+/// Whether the point (on the face's surface) lies inside the face: off its boundary
+/// edges by more than their tolerance, and its closed-form parameters, moved by whole
+/// periods, inside the face's trim loops.
+pub(super) fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
+    let f = model.face(face)?;
+    let mut edges = Vec::new();
+    for &l in std::iter::once(&f.outer).chain(&f.holes) {
+        edges.extend(model.loop_(l)?.coedges.iter().map(|c| c.edge));
+    }
+    for &e in &edges {
+        // a seam (used twice) and a pole's point are no boundary in space
+        let seam = edges.iter().filter(|&&x| x == e).count() > 1;
+        if !seam
+            && !crate::topology::check::is_degenerate(model, e)?
+            && on_edge(model, e, p)?.is_some()
+        {
+            return Ok(false);
+        }
+    }
     let s = model.surface(model.face(face)?.surface)?;
     let Some(uv) = s.analytic_parameters(p) else {
         return Err(Error::Unsupported {
@@ -243,4 +259,18 @@ fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
         }
     }
     Ok(false)
+}
+
+/// The edge's parameter at `p`, if `p` lies on the edge within its tolerance.
+pub(super) fn on_edge(model: &Model, edge: EdgeId, p: DVec3) -> Result<Option<f64>> {
+    let e = model.edge(edge)?;
+    let (curve, offset, scale) = closed_form(model.curve(e.curve)?)?;
+    let (r0, r1) = e.range;
+    let mut t = (parameter(&curve, p)? - offset) / scale;
+    if matches!(curve, CurveGeom::Ellipse(_)) {
+        t = nearest_turn(t, 0.5 * (r0 + r1), Some(TAU / scale.abs()));
+    }
+    let t = t.clamp(r0, r1);
+    let reach = e.tolerance.max(model.tolerance().get());
+    Ok(((model.curve(e.curve)?.point(t)? - p).length() <= reach).then_some(t))
 }

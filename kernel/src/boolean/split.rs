@@ -7,14 +7,16 @@
 //! another part of the graph that holds it (nesting, not the stored winding, decides).
 //! A vertex on a seam or a pole is one node per place it has in the plane.
 
-use super::paves::{Paves, VertexRef};
+use super::paves::{EdgePiece, EdgePieceId, Paves, VertexRef};
+use super::section::inside_face;
 use crate::geometry::pcurve_fit::{pcurve_box, pcurve_on};
-use crate::geometry::Pcurve;
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::math::DVec2;
 use crate::topology::{
     classify_in_loops, loop_signed_area, Classification, EdgeId, FaceId, Model, PcurveUse,
 };
 use crate::{Error, Result};
+use std::collections::BTreeSet;
 use std::f64::consts::TAU;
 
 /// What a piece of a split face's boundary runs along.
@@ -90,23 +92,6 @@ impl SplitFace {
     }
 }
 
-/// A piece of an operand edge between two paves: its parameter range and vertices.
-pub type EdgePiece = ((f64, f64), [VertexRef; 2]);
-
-/// The pieces of an operand edge between its paves, in the edge's direction.
-pub fn edge_pieces(model: &Model, paves: &Paves, edge: EdgeId) -> Result<Vec<EdgePiece>> {
-    let e = model.edge(edge)?;
-    let mut cuts = vec![(e.range.0, VertexRef::Operand(e.start))];
-    if let Some(split) = paves.splits.get(&edge) {
-        cuts.extend(split.iter().copied());
-    }
-    cuts.push((e.range.1, VertexRef::Operand(e.end)));
-    Ok(cuts
-        .windows(2)
-        .map(|w| ((w[0].0, w[1].0), [w[0].1, w[1].1]))
-        .collect())
-}
-
 fn unsupported(face: FaceId, why: &'static str) -> Error {
     Error::UnsupportedFace {
         face: face.index(),
@@ -118,34 +103,21 @@ fn unsupported(face: FaceId, why: &'static str) -> Error {
 /// How close, in model tolerances, a section edge's fitted pcurve follows it: far
 /// inside the tolerance, so the exact area and volume of the pieces (integrated over
 /// their uv regions) are not limited by the fit.
-const SECTION_PCURVE_SHARE: f64 = 1e-4;
+pub(super) const SECTION_PCURVE_SHARE: f64 = 1e-4;
 
-/// The pcurve of section `index` on `face`, moved by whole periods so that its middle
-/// lies in the face's parameter box, whose lower corner is `lo`.
-fn section_pcurve(
+/// The pcurve on `face` of the piece `range` of `curve` (a section or another operand's
+/// edge), moved by whole periods so that its middle lies in the face's parameter box,
+/// whose lower corner is `lo`.
+fn pcurve_in_box(
     model: &Model,
-    paves: &Paves,
     face: FaceId,
-    index: usize,
+    curve: &CurveGeom,
+    range: (f64, f64),
     lo: DVec2,
 ) -> Result<Pcurve> {
     let s = model.surface(model.face(face)?.surface)?;
-    let (sec, _) = &paves.sections[index];
-    let pc = pcurve_on(
-        s,
-        &sec.curve,
-        sec.range,
-        SECTION_PCURVE_SHARE * model.tolerance().get(),
-    )
-    .map_err(|e| match e {
-        Error::NoPcurve { .. } => Error::UnsupportedFace {
-            face: face.index(),
-            what: "the pcurve of a section edge",
-            why: "no spline through the section's parameters reached the fit (a pole near it)",
-        },
-        other => other,
-    })?;
-    let mid = pc.point(0.5 * (sec.range.0 + sec.range.1))?;
+    let pc = fitted(model, face, s, curve, range)?;
+    let mid = pc.point(0.5 * (range.0 + range.1))?;
     let (pu, pv) = s.periods();
     let shift = |x: f64, lo: f64, p: Option<f64>| match p {
         // the slack keeps a middle on the box's lower side from going a period up
@@ -158,6 +130,61 @@ fn section_pcurve(
     } else {
         pc.translated(d)
     }
+}
+
+/// The pcurve of a piece of a curve on the face's surface, to a share of the tolerance.
+fn fitted(
+    model: &Model,
+    face: FaceId,
+    s: &SurfaceGeom,
+    curve: &CurveGeom,
+    range: (f64, f64),
+) -> Result<Pcurve> {
+    pcurve_on(
+        s,
+        curve,
+        range,
+        SECTION_PCURVE_SHARE * model.tolerance().get(),
+    )
+    .map_err(|e| match e {
+        Error::NoPcurve { .. } => Error::UnsupportedFace {
+            face: face.index(),
+            what: "the pcurve of a section edge",
+            why: "no spline through the section's parameters reached the fit (a pole near it)",
+        },
+        other => other,
+    })
+}
+
+/// The arc of a piece of a second operand edge that coincides with a first operand
+/// edge's piece: on that piece, its pcurve on the face moved by whole periods to where
+/// the arc's was.
+fn as_coincident(model: &Model, paves: &Paves, face: FaceId, arc: Arc) -> Result<Arc> {
+    let PieceOf::Edge(e, k) = arc.of else {
+        return Ok(arc);
+    };
+    let Some(&((e2, k2), same)) = paves.coincident.get(&(e, k)) else {
+        return Ok(arc);
+    };
+    let s = model.surface(model.face(face)?.surface)?;
+    let (range, ends) = paves.edge_pieces(model, e2)?[k2];
+    let reversed = if same { arc.reversed } else { !arc.reversed };
+    let curve = model.curve(model.edge(e2)?.curve)?;
+    let mut out = Arc {
+        of: PieceOf::Edge(e2, k2),
+        range,
+        reversed,
+        pcurve: fitted(model, face, s, curve, range)?,
+        ends: if reversed { [ends[1], ends[0]] } else { ends },
+    };
+    let d = arc.at(0.0)? - out.at(0.0)?;
+    let (pu, pv) = s.periods();
+    let whole = |x: f64, p: Option<f64>| p.map_or(0.0, |p| p * (x / p).round());
+    let shift = DVec2::new(whole(d.x, pu), whole(d.y, pv));
+    if shift != DVec2::ZERO {
+        out.pcurve = out.pcurve.translated(shift)?;
+    }
+    Ok(out)
 }
 
 /// A place of a vertex in the face's parameter plane.
@@ -175,11 +202,11 @@ pub fn split_face(
     sections: &[usize],
 ) -> Result<Vec<SplitFace>> {
     let f = model.face(face)?;
-    let surface = model.surface(f.surface)?;
     let mut arcs: Vec<Arc> = Vec::new();
     for &l in std::iter::once(&f.outer).chain(&f.holes) {
         for c in &model.loop_(l)?.coedges {
-            let mut pieces: Vec<(usize, EdgePiece)> = edge_pieces(model, paves, c.edge)?
+            let mut pieces: Vec<(usize, EdgePiece)> = paves
+                .edge_pieces(model, c.edge)?
                 .into_iter()
                 .enumerate()
                 .collect();
@@ -187,41 +214,78 @@ pub fn split_face(
                 pieces.reverse();
             }
             for (k, (range, ends)) in pieces {
-                arcs.push(Arc {
+                let arc = Arc {
                     of: PieceOf::Edge(c.edge, k),
                     range,
                     reversed: c.reversed,
                     pcurve: c.pcurve.clone(),
                     ends: if c.reversed { [ends[1], ends[0]] } else { ends },
-                });
+                };
+                arcs.push(as_coincident(model, paves, face, arc)?);
             }
         }
     }
     // the arcs of a section come in twins: index i and i ^ 1 from here on
     let first_section = arcs.len();
+    let foreign = paves.foreign.get(&face).map(Vec::as_slice).unwrap_or(&[]);
     let mut lo = DVec2::splat(f64::INFINITY);
-    if !sections.is_empty() {
+    if !sections.is_empty() || !foreign.is_empty() {
         for c in &model.loop_(f.outer)?.coedges {
             lo = lo.min(pcurve_box(&c.pcurve, model.edge(c.edge)?.range)?.0);
         }
     }
-    for &s in sections {
-        let pcurve = section_pcurve(model, paves, face, s, lo)?;
-        let (sec, ends) = &paves.sections[s];
+    let mut twins = |of: PieceOf, range: (f64, f64), pcurve: Pcurve, ends: [VertexRef; 2]| {
         for reversed in [false, true] {
             arcs.push(Arc {
-                of: PieceOf::Section(s),
-                range: sec.range,
+                of,
+                range,
                 reversed,
                 pcurve: pcurve.clone(),
-                ends: if reversed { [ends[1], ends[0]] } else { *ends },
+                ends: if reversed { [ends[1], ends[0]] } else { ends },
             });
         }
+    };
+    for &s in sections {
+        let (sec, ends) = &paves.sections[s];
+        let pcurve = pcurve_in_box(model, face, &sec.curve, sec.range, lo)?;
+        twins(PieceOf::Section(s), sec.range, pcurve, *ends);
     }
+    if !foreign.is_empty() {
+        // the other operand's pieces inside the face; those on its boundary are its own
+        let on_boundary: BTreeSet<EdgePieceId> = paves
+            .coincident
+            .iter()
+            .flat_map(|(&k, &(v, _))| [k, v])
+            .collect();
+        for &e in foreign {
+            let curve = model.curve(model.edge(e)?.curve)?;
+            for (k, (range, ends)) in paves.edge_pieces(model, e)?.into_iter().enumerate() {
+                if on_boundary.contains(&(e, k))
+                    || !inside_face(model, face, curve.point(0.5 * (range.0 + range.1))?)?
+                {
+                    continue;
+                }
+                let pcurve = pcurve_in_box(model, face, curve, range, lo)?;
+                twins(PieceOf::Edge(e, k), range, pcurve, ends);
+            }
+        }
+    }
+    trace(model, face, arcs, first_section)
+}
+
+/// The pieces of `face` whose boundaries the arcs make: the face's own (each one way),
+/// then from `first_section` on twins (each both ways, at indices `i` and `i ^ 1`
+/// counted from there).
+pub(super) fn trace(
+    model: &Model,
+    face: FaceId,
+    arcs: Vec<Arc>,
+    first_section: usize,
+) -> Result<Vec<SplitFace>> {
+    let surface = model.surface(model.face(face)?.surface)?;
     let twin = |i: usize| -> Option<usize> {
         (i >= first_section).then(|| first_section + ((i - first_section) ^ 1))
     };
-
     // the nodes: one per vertex and place in the plane
     let (pu, pv) = surface.periods();
     let radius = match (pu, pv) {

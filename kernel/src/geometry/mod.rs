@@ -26,8 +26,8 @@ pub use curve::{CurveGeom, CurveOnSurface};
 pub use differential::{CurveFrame, SurfaceCurvature};
 pub use frame::Frame;
 pub use intersect::{
-    intersect_curve_piece, intersect_curve_surface, intersect_surfaces, signed_distance, CurveHit,
-    CurveIntersection, SectionCurve, SurfaceIntersection,
+    intersect_coplanar_curves, intersect_curve_piece, intersect_curve_surface, intersect_surfaces,
+    signed_distance, CurveCurve, CurveHit, CurveIntersection, SectionCurve, SurfaceIntersection,
 };
 pub use iso_curve::IsoCurve;
 pub use pcurve::{Pcurve, UvCircle, UvLine};

@@ -272,21 +272,41 @@ mod paves {
     }
 
     #[test]
-    fn boxes_sharing_planes_report_them_and_sections_ending_at_corners_reuse_the_corners() {
+    fn boxes_sharing_planes_meet_along_their_edges_cut_at_each_others_corners() {
         let mut m = Model::new(Tolerance::new(1e-7).unwrap());
         let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE).unwrap();
         let b = primitives::add_box(&mut m, DVec3::new(0.5, 0.0, 0.0), DVec3::new(1.5, 1.0, 1.0))
             .unwrap();
         let p = fill(&m, &faces(&m, a), &faces(&m, b)).unwrap();
         assert_eq!(p.same_domain.len(), 4);
-        // the sections along the shared planes run between corners of A and of B: each
-        // end is the operand's own vertex, none is placed anew
-        assert!(!p.sections.is_empty());
+        // every line where the boxes meet is an edge of one of them lying in the other's
+        // face: no section edge, and no vertex placed anew
+        assert!(p.sections.is_empty(), "{:?}", p.sections);
         assert!(p.points.is_empty(), "{:?}", p.points);
-        for (_, ends) in &p.sections {
-            let [v0, v1] = *ends;
-            assert!(matches!(v0, VertexRef::Operand(_)) && matches!(v1, VertexRef::Operand(_)));
-            assert_ne!(v0, v1, "a straight section joins two vertices");
+        // the four edges of each box along x, cut where the other's corners lie on them
+        assert_eq!(p.splits.len(), 8);
+        for (e, split) in &p.splits {
+            assert_eq!(split.len(), 1, "{e:?}");
+            let VertexRef::Operand(v) = split[0].1 else {
+                panic!("{e:?} is cut at a new vertex")
+            };
+            let x = m.vertex(v).unwrap().point.x;
+            assert!(x == 0.5 || x == 1.0, "{x}");
+        }
+        // and their pieces over 0.5 <= x <= 1 are one edge each, running the same way
+        assert_eq!(p.coincident.len(), 4);
+        for (&(eb, kb), &((ea, ka), same)) in &p.coincident {
+            assert!(same);
+            let (rb, ra) = (
+                p.edge_pieces(&m, eb).unwrap()[kb].0,
+                p.edge_pieces(&m, ea).unwrap()[ka].0,
+            );
+            let mid = |e, r: (f64, f64)| {
+                let c = m.curve(m.edge(e).unwrap().curve).unwrap();
+                c.point(0.5 * (r.0 + r.1)).unwrap()
+            };
+            assert!((mid(eb, rb) - mid(ea, ra)).length() < 1e-12);
+            assert!((mid(ea, ra).x - 0.75).abs() < 1e-12);
         }
     }
 }
@@ -496,13 +516,17 @@ fn run_fixture_case(
 /// The fixture cases knotwork's Booleans compute: the rest must be refused with a
 /// typed error that names the case (never a panic, never a wrong solid).
 const COMPUTED: &[&str] = &[
+    "fuse_boxes_sharing_a_face",
     "fuse_boxes_overlapping",
+    "fuse_boxes_coplanar_tops",
     "common_boxes_overlapping",
+    "common_boxes_touching",
     "cut_box_box_corner",
     "cut_slot_in_two",
     "cut_box_inner_void",
     "cut_through_hole",
     "cut_blind_hole",
+    "fuse_boss",
     "fuse_boss_sunk",
     "common_box_sphere",
     "fuse_spheres",
@@ -514,7 +538,8 @@ const COMPUTED: &[&str] = &[
     "cut_sphere_cylinder_coaxial",
 ];
 
-/// Each computed fixture case gives OCCT's number of solids and faces, a volume within
+/// Each computed fixture case gives OCCT's number of solids and faces (its pieces of one
+/// plane merged, as ShapeUpgrade's UnifySameDomain merges them), a volume within
 /// 1e-9 of the closed form (relative), OCCT's area within 1e-6, every shell valid and
 /// closed; the others are typed refusals.
 #[test]
@@ -556,7 +581,9 @@ fn boolean_results_match_the_closed_forms_and_occt() {
                 faces += m.shell(sh).unwrap().faces.len();
             }
         }
-        assert_eq!(faces as u64, c["faces"].as_u64().unwrap(), "{name}");
+        // OCCT's count with the pieces of one plane merged, where that count is valid
+        let occt_faces = c["faces_unified"].as_u64().or(c["faces"].as_u64()).unwrap();
+        assert_eq!(faces as u64, occt_faces, "{name}");
         match closed.iter().find(|(n, _)| *n == name) {
             Some(&(_, want)) => assert!(
                 (volume - want).abs() <= 1e-9 * want,
@@ -642,6 +669,74 @@ mod properties {
                 | knotwork::Error::InvalidResult { .. },
             ) => None,
             Err(e) => panic!("an untyped failure: {e}"),
+        }
+    }
+
+    /// A unit box and its copy moved by every offset with coordinates in {-1, -1/2, 0,
+    /// 1/2, 1}: identical boxes, boxes sharing faces, half-overlapping ones, and boxes
+    /// touching along a face, an edge or at a corner. The common part is the box of
+    /// sides 1 - |o|, so every volume has a closed form. Where the boxes share volume or
+    /// a face, all three operations compute, with 6 faces on every box-shaped result
+    /// (the pieces of each plane merged); where they touch along an edge or at a corner
+    /// only the union (not a manifold solid there) may be a typed refusal.
+    #[test]
+    fn boxes_placed_on_a_half_unit_grid_give_the_closed_form_volumes() {
+        let unit = |o: DVec3| {
+            let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+            primitives::add_box(&mut m, o, o + DVec3::ONE).unwrap();
+            m
+        };
+        let a = unit(DVec3::ZERO);
+        let steps = [-1.0, -0.5, 0.0, 0.5, 1.0];
+        for x in steps {
+            for y in steps {
+                for z in steps {
+                    let o = DVec3::new(x, y, z);
+                    let b = unit(o);
+                    let common = (DVec3::ONE - o.abs()).element_product();
+                    let touching = o.to_array().iter().filter(|c| c.abs() == 1.0).count();
+                    for (op, want) in [
+                        (Operation::Union, 2.0 - common),
+                        (Operation::Intersection, common),
+                        (Operation::Difference, 1.0 - common),
+                    ] {
+                        let got = volume(op, &a, &b);
+                        match got {
+                            Some(v) => {
+                                assert!((v - want).abs() <= 1e-12, "{op:?} at {o}: {v} vs {want}")
+                            }
+                            None => assert!(
+                                op == Operation::Union && touching >= 2,
+                                "{op:?} at {o} is refused"
+                            ),
+                        }
+                    }
+                    // a result that is one box has its six faces
+                    let (sa, sb) = (a.solids(), b.solids());
+                    let box_shaped = [
+                        (Operation::Intersection, touching == 0),
+                        (Operation::Difference, touching >= 1),
+                        (
+                            Operation::Union,
+                            o.to_array().iter().filter(|c| **c != 0.0).count() <= 1
+                                && touching <= 1,
+                        ),
+                    ];
+                    for (op, one_box) in box_shaped {
+                        if !one_box {
+                            continue;
+                        }
+                        let m = boolean(op, &[(&a, &sa[..]), (&b, &sb[..])]).unwrap();
+                        let faces: usize = m
+                            .solids()
+                            .iter()
+                            .flat_map(|&s| m.solid(s).unwrap().shells.clone())
+                            .map(|sh| m.shell(sh).unwrap().faces.len())
+                            .sum();
+                        assert_eq!(faces, 6, "{op:?} at {o}");
+                    }
+                }
+            }
         }
     }
 

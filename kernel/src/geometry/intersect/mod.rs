@@ -10,11 +10,13 @@
 //! the sections are bounded by the faces' trims.
 
 mod coaxial;
+mod coplanar;
 mod curve_surface;
 mod implicit;
 mod plane;
 mod quadric;
 
+pub use coplanar::{intersect_coplanar_curves, CurveCurve};
 pub use curve_surface::{
     intersect_curve_piece, intersect_curve_surface, CurveHit, CurveIntersection,
 };
