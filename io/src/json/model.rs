@@ -176,6 +176,9 @@ pub enum SolidFeatureDoc {
         frame: FrameDoc,
         radius: f64,
         height: f64,
+        /// The radius at the top: absent or 0 for a cone with its apex there.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        top_radius: Option<f64>,
     },
     SphereSolid {
         frame: FrameDoc,
@@ -308,9 +311,10 @@ impl Cx<'_> {
                 frame,
                 radius,
                 height,
+                top_radius,
             } => {
                 let fr = self.frame(&format!("{field}.frame"), frame)?;
-                primitives::add_cone(m, fr, *radius, *height)
+                primitives::add_frustum(m, fr, *radius, top_radius.unwrap_or(0.0), *height)
             }
             SolidFeatureDoc::SphereSolid { frame, radius } => {
                 let fr = self.frame(&format!("{field}.frame"), frame)?;

@@ -101,7 +101,7 @@ impl Builder<'_> {
         };
         let (vs, ve) = (self.vertex(s)?, self.vertex(e)?);
         let (curve, tolerance) = match a.of {
-            PieceOf::Edge(edge, _) => {
+            PieceOf::Edge(edge, _) | PieceOf::PoleSpan(edge, ..) => {
                 let src = self.work.edge(edge)?;
                 let c = match self.curves.get(&src.curve) {
                     Some(&c) => c,

@@ -43,7 +43,13 @@ pub struct Paves {
     /// Per face with faces of the other operand on its surface: the other operand's
     /// edges bounding those faces, whose pieces inside the face cut it.
     pub foreign: BTreeMap<FaceId, Vec<EdgeId>>,
+    /// The operands' vertices by increasing x, with their reach (own or the model's
+    /// tolerance, the wider), so a point on one finds it.
+    known: Vec<KnownVertex>,
 }
+
+/// An operand vertex as a point finds it: its point, its reach and its id.
+type KnownVertex = (DVec3, f64, VertexId);
 
 /// A piece of an operand edge: the edge and the piece's place among its pieces.
 pub type EdgePieceId = (EdgeId, usize);
@@ -56,8 +62,10 @@ pub type EdgePiece = ((f64, f64), [VertexRef; 2]);
 /// the paves of the edges they cross; the edges of faces on one surface cut where they
 /// cross and matched where they coincide.
 pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves> {
+    let (merged, known) = merge_vertices(model, first, second)?;
     let mut out = Paves {
-        merged: merge_vertices(model, first, second)?,
+        merged,
+        known,
         ..Paves::default()
     };
     let mut found = Vec::new();
@@ -77,7 +85,30 @@ pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves>
             }
             (h0, h1) => [out.place(model, h0)?, out.place(model, h1)?],
         };
-        out.sections.push((e, ends));
+        match e.seam {
+            // the seam is the section: cut at its ends, it cuts the other face
+            Some(seam) => {
+                for (v, t) in [(ends[0], e.range.0), (ends[1], e.range.1)] {
+                    if let Some(s) = super::section::on_edge(model, seam, e.curve.point(t)?)? {
+                        out.split_at(model, seam, s, v)?;
+                    }
+                }
+                let f = model.face(e.faces.0)?;
+                let on_first = std::iter::once(&f.outer)
+                    .chain(&f.holes)
+                    .map(|&l| model.loop_(l))
+                    .collect::<Result<Vec<_>>>()?
+                    .iter()
+                    .any(|l| l.coedges.iter().any(|c| c.edge == seam));
+                let other = if on_first { e.faces.1 } else { e.faces.0 };
+                out.foreign.entry(other).or_default().push(seam);
+            }
+            None => out.sections.push((e, ends)),
+        }
+    }
+    for edges in out.foreign.values_mut() {
+        edges.sort_unstable();
+        edges.dedup();
     }
     for paves in out.splits.values_mut() {
         paves.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -104,38 +135,52 @@ fn vertices_of(model: &Model, faces: &[FaceId]) -> Result<Vec<VertexId>> {
     Ok(out)
 }
 
+/// The vertices of the faces, with their reach, by increasing x.
+fn known_vertices(model: &Model, faces: &[FaceId]) -> Result<Vec<KnownVertex>> {
+    let tol = model.tolerance().get();
+    let mut out = Vec::new();
+    for v in vertices_of(model, faces)? {
+        let x = model.vertex(v)?;
+        out.push((x.point, x.tolerance.max(tol), v));
+    }
+    out.sort_by(|p, q| p.0.x.total_cmp(&q.0.x));
+    Ok(out)
+}
+
+/// The vertex of `known` nearest `p` within both reaches (`reach` is the point's).
+fn nearest_known(known: &[KnownVertex], p: DVec3, reach: f64) -> Option<VertexId> {
+    let widest = known.iter().map(|k| k.1).fold(reach, f64::max);
+    let start = known.partition_point(|k| k.0.x < p.x - widest);
+    let mut best: Option<(f64, VertexId)> = None;
+    for &(q, t, w) in known[start..].iter().take_while(|k| k.0.x <= p.x + widest) {
+        let d = (q - p).length();
+        if d <= t.max(reach) && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, w));
+        }
+    }
+    best.map(|b| b.1)
+}
+
 /// Each vertex of the second faces within the tolerance (the wider of the two
-/// vertices' and the model's) of a vertex of the first: the nearest such.
+/// vertices' and the model's) of a vertex of the first: the nearest such; and the
+/// vertices of both, known.
 fn merge_vertices(
     model: &Model,
     first: &[FaceId],
     second: &[FaceId],
-) -> Result<BTreeMap<VertexId, VertexId>> {
-    let tol = model.tolerance().get();
-    let mut a = Vec::new();
-    for v in vertices_of(model, first)? {
-        let x = model.vertex(v)?;
-        a.push((x.point, x.tolerance.max(tol), v));
-    }
-    a.sort_by(|p, q| p.0.x.total_cmp(&q.0.x));
-    let widest = a.iter().map(|p| p.1).fold(tol, f64::max);
-    let mut out = BTreeMap::new();
-    for v in vertices_of(model, second)? {
-        let x = model.vertex(v)?;
-        let reach = x.tolerance.max(widest);
-        let start = a.partition_point(|p| p.0.x < x.point.x - reach);
-        let mut best: Option<(f64, VertexId)> = None;
-        for &(p, t, w) in a[start..].iter().take_while(|p| p.0.x <= x.point.x + reach) {
-            let d = (p - x.point).length();
-            if d <= t.max(x.tolerance) && best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, w));
-            }
-        }
-        if let Some((_, w)) = best {
-            out.insert(v, w);
+) -> Result<(BTreeMap<VertexId, VertexId>, Vec<KnownVertex>)> {
+    let a = known_vertices(model, first)?;
+    let b = known_vertices(model, second)?;
+    let mut merged = BTreeMap::new();
+    for &(p, reach, v) in &b {
+        if let Some(w) = nearest_known(&a, p, reach) {
+            merged.insert(v, w);
         }
     }
-    Ok(out)
+    let mut known = a;
+    known.extend(b.into_iter().filter(|k| !merged.contains_key(&k.2)));
+    known.sort_by(|p, q| p.0.x.total_cmp(&q.0.x));
+    Ok((merged, known))
 }
 
 impl Paves {
@@ -159,8 +204,9 @@ impl Paves {
             .collect())
     }
 
-    /// The vertex at `p`: the (merged) vertex among `candidates` it lies on, else the
-    /// new vertex within the tolerance of it, else a new one.
+    /// The vertex at `p`: the (merged) vertex among `candidates` it lies on, else any
+    /// operand vertex it lies on (a pole a section runs into), else the new vertex
+    /// within the tolerance of it, else a new one.
     pub(super) fn vertex_at(
         &mut self,
         model: &Model,
@@ -173,6 +219,9 @@ impl Paves {
             if (vx.point - p).length() <= vx.tolerance.max(tol) {
                 return Ok(self.vertex(v));
             }
+        }
+        if let Some(v) = nearest_known(&self.known, p, tol) {
+            return Ok(self.vertex(v));
         }
         Ok(
             match self.points.iter().position(|q| (*q - p).length() <= tol) {

@@ -23,6 +23,9 @@ pub struct SectionEdge {
     pub range: (f64, f64),
     /// Whether the faces touch along it without crossing.
     pub tangent: bool,
+    /// The seam of one of the faces it runs along, if it does: then the seam's piece
+    /// is the section, and the other face is cut by it.
+    pub seam: Option<EdgeId>,
     /// Where it starts and ends on the faces' boundaries: the boundary edges crossing
     /// the other surface there (one or more: at a corner several edges meet). Empty
     /// for a closed section no boundary crosses.
@@ -114,11 +117,16 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
             }
             let mid = c.curve.point(0.5 * (t0 + t1))?;
             if inside_face(model, a, mid)? && inside_face(model, b, mid)? {
+                let seam = match seam_under(model, a, mid)? {
+                    Some(e) => Some(e),
+                    None => seam_under(model, b, mid)?,
+                };
                 out.push(SectionEdge {
                     faces: (a, b),
                     curve: c.curve.clone(),
                     range: (t0, t1),
                     tangent: c.tangent,
+                    seam,
                     ends,
                 });
             }
@@ -219,15 +227,32 @@ pub(super) fn parameter(curve: &CurveGeom, p: DVec3) -> Result<f64> {
     })
 }
 
-/// Whether the point (on the face's surface) lies inside the face: off its boundary
-/// edges by more than their tolerance, and its closed-form parameters, moved by whole
-/// periods, inside the face's trim loops.
-pub(super) fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
+/// The edges of a face's loops, each as often as the loops use it.
+fn loop_edges(model: &Model, face: FaceId) -> Result<Vec<EdgeId>> {
     let f = model.face(face)?;
     let mut edges = Vec::new();
     for &l in std::iter::once(&f.outer).chain(&f.holes) {
         edges.extend(model.loop_(l)?.coedges.iter().map(|c| c.edge));
     }
+    Ok(edges)
+}
+
+/// The face's seam (an edge its loops use twice) that the point lies on, if any.
+pub(super) fn seam_under(model: &Model, face: FaceId, p: DVec3) -> Result<Option<EdgeId>> {
+    let edges = loop_edges(model, face)?;
+    for &e in &edges {
+        if edges.iter().filter(|&&x| x == e).count() > 1 && on_edge(model, e, p)?.is_some() {
+            return Ok(Some(e));
+        }
+    }
+    Ok(None)
+}
+
+/// Whether the point (on the face's surface) lies inside the face: off its boundary
+/// edges by more than their tolerance, and its closed-form parameters, moved by whole
+/// periods, inside the face's trim loops.
+pub(super) fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
+    let edges = loop_edges(model, face)?;
     for &e in &edges {
         // a seam (used twice) and a pole's point are no boundary in space
         let seam = edges.iter().filter(|&&x| x == e).count() > 1;

@@ -13,7 +13,7 @@ use crate::geometry::pcurve_fit::{pcurve_box, pcurve_on};
 use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::math::DVec2;
 use crate::topology::{
-    classify_in_loops, loop_signed_area, Classification, EdgeId, FaceId, Model, PcurveUse,
+    check, classify_in_loops, loop_signed_area, Classification, EdgeId, FaceId, Model, PcurveUse,
 };
 use crate::{Error, Result};
 use std::collections::BTreeSet;
@@ -26,6 +26,9 @@ pub enum PieceOf {
     Edge(EdgeId, usize),
     /// The section edge with this index in [`Paves::sections`].
     Section(usize),
+    /// A span of a pole's point edge (its `k`-th piece) between the places in the
+    /// plane where edges reach the pole: the `j`-th from the piece's start.
+    PoleSpan(EdgeId, usize, usize),
 }
 
 /// One use of a piece by a loop of a split face.
@@ -270,7 +273,65 @@ pub fn split_face(
             }
         }
     }
+    let (arcs, first_section) = split_poles(model, arcs, first_section)?;
     trace(model, face, arcs, first_section)
+}
+
+/// How close, in the parameter plane, two ends must be to be one place of a pole.
+const POLE_PLACE: f64 = 1e-9;
+
+/// The face's own arcs along a pole (a point edge, a line in the plane) cut where the
+/// other arcs reach the pole, so each piece's loop runs only its own span of it; and
+/// where the twins start now.
+fn split_poles(model: &Model, arcs: Vec<Arc>, first_section: usize) -> Result<(Vec<Arc>, usize)> {
+    let mut out = Vec::with_capacity(arcs.len());
+    let mut added = 0;
+    for (i, a) in arcs.iter().enumerate() {
+        let PieceOf::Edge(e, k) = a.of else {
+            out.push(a.clone());
+            continue;
+        };
+        let line = a.pcurve.as_line();
+        let (Some((o, d)), true) = (line, i < first_section && check::is_degenerate(model, e)?)
+        else {
+            out.push(a.clone());
+            continue;
+        };
+        let (r0, r1) = a.range;
+        let mut cuts = Vec::new();
+        for b in &arcs[first_section..] {
+            for (s, v) in [(0.0, b.ends[0]), (1.0, b.ends[1])] {
+                if v != a.ends[0] {
+                    continue;
+                }
+                let q = b.at(s)?;
+                let t = (q - o).dot(d) / d.length_squared();
+                let gap = (o + d * t - q).length();
+                let inside = t > r0.min(r1) + POLE_PLACE && t < r0.max(r1) - POLE_PLACE;
+                if gap <= POLE_PLACE && inside {
+                    cuts.push(t);
+                }
+            }
+        }
+        if cuts.is_empty() {
+            out.push(a.clone());
+            continue;
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup_by(|x, y| (*x - *y).abs() <= POLE_PLACE);
+        let mut bounds = vec![r0];
+        bounds.extend(cuts);
+        bounds.push(r1);
+        added += bounds.len() - 2;
+        for (j, w) in bounds.windows(2).enumerate() {
+            out.push(Arc {
+                of: PieceOf::PoleSpan(e, k, j),
+                range: (w[0], w[1]),
+                ..a.clone()
+            });
+        }
+    }
+    Ok((out, first_section + added))
 }
 
 /// The pieces of `face` whose boundaries the arcs make: the face's own (each one way),
@@ -292,12 +353,23 @@ pub(super) fn trace(
         (None, None) => f64::INFINITY,
         (a, b) => 0.25 * a.unwrap_or(f64::INFINITY).min(b.unwrap_or(f64::INFINITY)),
     };
+    // the places of a pole along its line in the plane are apart by the spans between
+    let poles: BTreeSet<VertexRef> = arcs
+        .iter()
+        .filter(|a| matches!(a.of, PieceOf::PoleSpan(..)))
+        .map(|a| a.ends[0])
+        .collect();
     let mut nodes: Vec<Node> = Vec::new();
     let mut node_of = |vertex: VertexRef, uv: DVec2| -> usize {
+        let reach = if poles.contains(&vertex) {
+            10.0 * POLE_PLACE
+        } else {
+            radius
+        };
         let near = nodes
             .iter()
             .enumerate()
-            .filter(|(_, n)| n.vertex == vertex && (n.uv - uv).length() <= radius)
+            .filter(|(_, n)| n.vertex == vertex && (n.uv - uv).length() <= reach)
             .min_by(|a, b| (a.1.uv - uv).length().total_cmp(&(b.1.uv - uv).length()));
         match near {
             Some((i, _)) => i,

@@ -108,7 +108,9 @@ fn merge(work: &Model, paves: &Paves, members: &[Kept], target_z: DVec3) -> Resu
             let mut a = a.clone();
             if sid != target_surface {
                 let curve: &CurveGeom = match a.of {
-                    PieceOf::Edge(e, _) => work.curve(work.edge(e)?.curve)?,
+                    PieceOf::Edge(e, _) | PieceOf::PoleSpan(e, ..) => {
+                        work.curve(work.edge(e)?.curve)?
+                    }
                     PieceOf::Section(k) => &paves.sections[k].0.curve,
                 };
                 a.pcurve = pcurve_on(

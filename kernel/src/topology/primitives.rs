@@ -196,6 +196,42 @@ pub fn add_cone(model: &mut Model, frame: Frame, radius: f64, height: f64) -> Re
     model.add_solid(vec![shell])
 }
 
+/// The closed frustum of a cone on the z axis of `frame`: `base` radius at its origin,
+/// `top` radius at `height` above (OCCT's MakeCone with two radii): a lateral face on
+/// the analytic cone with a seam, and two planar caps. A top radius of 0 is the cone
+/// of [`add_cone`], equal radii the cylinder of [`add_cylinder`].
+pub fn add_frustum(
+    model: &mut Model,
+    frame: Frame,
+    base: f64,
+    top: f64,
+    height: f64,
+) -> Result<SolidId> {
+    use crate::geometry::Cone;
+    let finite = [base, top, height].iter().all(|x| x.is_finite());
+    if !(finite && height > 0.0 && base > 0.0 && top >= 0.0) {
+        return Err(Error::Degenerate {
+            what: "frustum",
+            why: "the height and base radius must be positive and finite, the top radius not negative",
+        });
+    }
+    if top == 0.0 {
+        return add_cone(model, frame, base, height);
+    }
+    if top == base {
+        return add_cylinder(model, frame, base, height);
+    }
+    let semi = ((top - base) / height).atan();
+    let slant = (top - base).hypot(height);
+    let lateral = SurfaceGeom::Cone(Cone::new(frame, base, semi)?);
+    let (side, e) =
+        faces::add_closed_box_face(model, lateral, ((0.0, std::f64::consts::TAU), (0.0, slant)))?;
+    let b = add_circle_cap(model, frame, 0.0, base, e[0], true)?;
+    let t = add_circle_cap(model, frame, height, top, e[2], false)?;
+    let shell = model.add_shell(vec![side, b, t])?;
+    model.add_solid(vec![shell])
+}
+
 /// The sphere of `radius` about `frame`'s origin: one face on the analytic sphere,
 /// with a seam and two poles.
 pub fn add_sphere(model: &mut Model, frame: Frame, radius: f64) -> Result<SolidId> {

@@ -223,7 +223,9 @@ mod paves {
     #[test]
     fn a_cylinder_along_a_box_top_ends_each_section_line_at_its_own_crossings() {
         // the top plane z = 2 holds the axis: two section lines y = 1 and y = 3, whose
-        // crossings with the box's edges must not cut each other
+        // crossings with the box's edges must not cut each other; the line y = 3 is the
+        // cylinder's seam (its frame's x is +y), so the seam's piece is that section
+        // and cuts the top, split where the box's ends cross it
         let mut m = Model::new(Tolerance::new(1e-7).unwrap());
         let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(4.0, 4.0, 2.0)).unwrap();
         let frame = Frame::new(DVec3::new(-1.0, 2.0, 2.0), DVec3::X, DVec3::Y).unwrap();
@@ -245,11 +247,24 @@ mod paves {
                 _ => t1 - t0,
             };
         }
-        // two lines of 4 on the top, two half circles on the ends
+        // one line of 4 on the top, two half circles on the ends
         assert!(
-            (total - (8.0 + 2.0 * std::f64::consts::PI)).abs() < 1e-9,
+            (total - (4.0 + 2.0 * std::f64::consts::PI)).abs() < 1e-9,
             "{total}"
         );
+        let top = faces(&m, a)
+            .into_iter()
+            .find(|&f| p.foreign.contains_key(&f))
+            .unwrap();
+        assert_eq!(p.foreign.len(), 1);
+        let seam = p.foreign[&top][0];
+        let c = m.curve(m.edge(seam).unwrap().curve).unwrap();
+        let xs: Vec<f64> = p.splits[&seam]
+            .iter()
+            .map(|&(t, _)| c.point(t).unwrap().x)
+            .collect();
+        assert_eq!(xs.len(), 2);
+        assert!(xs[0].abs() < 1e-9 && (xs[1] - 4.0).abs() < 1e-9, "{xs:?}");
     }
 
     #[test]
@@ -269,6 +284,42 @@ mod paves {
         // the seam is the one edge split, at both piercings
         assert_eq!(p.splits.len(), 1);
         assert_eq!(p.splits.values().next().unwrap().len(), 2);
+    }
+
+    #[test]
+    fn a_sphere_centred_on_a_box_corner_has_its_seam_as_the_section_in_a_box_face() {
+        // the sphere's seam runs in the half plane y = 0, x > 0: along the box face
+        // y = 0 it is the section itself, so it is no section edge of its own but an
+        // edge that cuts the box face, split where the sections of z = 0 reach it
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let a = primitives::add_box(&mut m, DVec3::ZERO, DVec3::splat(10.0)).unwrap();
+        let b = primitives::add_sphere(&mut m, Frame::WORLD, 8.0).unwrap();
+        let p = fill(&m, &faces(&m, a), &faces(&m, b)).unwrap();
+        let sphere = faces(&m, b)[0];
+        let face = m.face(sphere).unwrap();
+        let loop_ = m.loop_(face.outer).unwrap();
+        let seam = loop_
+            .coedges
+            .iter()
+            .map(|c| c.edge)
+            .find(|&e| loop_.coedges.iter().filter(|c| c.edge == e).count() == 2)
+            .unwrap();
+        for (sec, _) in &p.sections {
+            let mid = sec.curve.point(0.5 * (sec.range.0 + sec.range.1)).unwrap();
+            assert!(mid.y.abs() > 1e-6, "a section along the seam: {sec:?}");
+        }
+        // the equator (z = 0) and the meridian in x = 0 are the sections
+        assert_eq!(p.sections.len(), 2);
+        let holders: Vec<_> = p
+            .foreign
+            .iter()
+            .filter(|(_, e)| e.contains(&seam))
+            .collect();
+        assert_eq!(holders.len(), 1);
+        let at_equator = &p.splits[&seam];
+        assert_eq!(at_equator.len(), 1);
+        let c = m.curve(m.edge(seam).unwrap().curve).unwrap();
+        assert!((c.point(at_equator[0].0).unwrap() - DVec3::new(8.0, 0.0, 0.0)).length() < 1e-9);
     }
 
     #[test]
@@ -389,12 +440,9 @@ fn the_boolean_fixture_agrees_with_the_closed_forms() {
     assert_eq!(by("fuse_boxes_sharing_a_face")["faces_unified"], 6);
 }
 
-/// Builds an operand of the Boolean fixture with knotwork's primitives (a frustum by
-/// revolving its trapezoid), and its volume in closed form.
+/// Builds an operand of the Boolean fixture with knotwork's primitives, and its volume
+/// in closed form.
 fn fixture_operand(m: &mut Model, d: &serde_json::Value) -> (knotwork::topology::SolidId, f64) {
-    use knotwork::construct::Axis;
-    use knotwork::geometry::line_segment;
-    use knotwork::topology::sweeps;
     use std::f64::consts::PI;
     let v = |k: &str| {
         let a = d[k].as_array().unwrap();
@@ -437,18 +485,9 @@ fn fixture_operand(m: &mut Model, d: &serde_json::Value) -> (knotwork::topology:
             let (o, z) = (v("origin"), v("axis").normalize());
             let (r1, r2, h) = (x("radius1"), x("radius2"), x("height"));
             let volume = PI * h * (r1 * r1 + r1 * r2 + r2 * r2) / 3.0;
-            let s = if r2 == 0.0 {
-                primitives::add_cone(m, Frame::from_normal(o, z).unwrap(), r1, h).unwrap()
-            } else {
-                // the trapezoid (axis, r1 at the base, r2 at the top) turned about the axis
-                let w = z.any_orthonormal_vector();
-                let c = [o, o + w * r1, o + z * h + w * r2, o + z * h];
-                let profile: Vec<_> = (0..4)
-                    .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
-                    .collect();
-                let axis = Axis::new(o, z).unwrap();
-                sweeps::add_revolved_solid(m, &profile, &axis, 2.0 * PI).unwrap()
-            };
+            // OCCT's MakeCone with two radii: a frustum on one conical surface
+            let f = Frame::from_normal(o, z).unwrap();
+            let s = primitives::add_frustum(m, f, r1, r2, h).unwrap();
             (s, volume)
         }
         other => panic!("unknown operand {other}"),
@@ -529,12 +568,16 @@ const COMPUTED: &[&str] = &[
     "fuse_boss",
     "fuse_boss_sunk",
     "common_box_sphere",
+    "cut_box_sphere_corner",
     "fuse_spheres",
     "common_spheres_lens",
     "cut_sphere_sphere",
     "common_spheres_touching",
     "cut_sphere_pole_on_box",
+    "cut_box_cone_countersink",
     "common_cone_cylinder",
+    "cut_box_torus",
+    "common_torus_box_half",
     "cut_sphere_cylinder_coaxial",
 ];
 

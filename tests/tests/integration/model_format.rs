@@ -162,6 +162,22 @@ fn boolean_features_build_their_result_only() {
     let want = (32.0 - 2.0 * PI) + 18.0 - (9.0 - PI);
     let got = mass::shell_volume(&m, shell).unwrap();
     assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
+    // a countersink: a frustum (cone_solid with a top radius) whose top is on the
+    // plate's top face, cut from it
+    let sink = r#"{"type": "cone_solid", "frame": {"origin": [2, 2, 1], "z": [0, 0, 1],
+                   "x": [1, 0, 0]}, "radius": 0.5, "top_radius": 1.5, "height": 1}"#;
+    let (m, _) = parse_model(
+        &model(&format!(
+            r#"{{"type": "difference", "operands": [{plate}, {sink}]}}"#
+        )),
+        "t.json",
+    )
+    .unwrap();
+    let shell = m.solid(m.solids()[0]).unwrap().shells[0];
+    assert_eq!(m.shell(shell).unwrap().faces.len(), 8);
+    let want = 32.0 - PI * (0.25 + 0.75 + 2.25) / 3.0;
+    let got = mass::shell_volume(&m, shell).unwrap();
+    assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
     // apart: nothing in common
     let text = model(
         r#"{"type": "intersection", "operands": [
