@@ -4,7 +4,7 @@
 //! do. Which of two coinciding pieces a Boolean keeps is settled by their normals.
 
 use super::paves::Paves;
-use super::section::{closed_form, on_edge};
+use super::section::{closed_form, named, on_edge};
 use crate::geometry::{intersect_coplanar_curves, CurveCurve, CurveGeom, SurfaceGeom};
 use crate::topology::{check, EdgeId, FaceId, Model};
 use crate::{Error, Result};
@@ -17,14 +17,7 @@ pub(super) fn cross_edges(model: &Model, paves: &mut Paves) -> Result<Vec<(EdgeI
     let mut done = BTreeSet::new();
     let mut overlaps = Vec::new();
     for (a, b) in paves.same_domain.clone() {
-        let named = |e: Error| match e {
-            Error::Unsupported { what, why } => Error::UnsupportedFacePair {
-                faces: (a.index(), b.index()),
-                what,
-                why,
-            },
-            other => other,
-        };
+        let named = |e: Error| named(e, a, b);
         for f in [a, b] {
             if !matches!(
                 model.surface(model.face(f)?.surface)?,

@@ -142,7 +142,8 @@ const ON_CURVE: f64 = 10.0;
 /// A piece of a section curve between two cuts: its range and the hits at its ends.
 type Piece = ((f64, f64), [Vec<EdgeHit>; 2]);
 
-fn named(e: Error, a: FaceId, b: FaceId) -> Error {
+/// An unsupported case named by the two faces it arose on.
+pub(super) fn named(e: Error, a: FaceId, b: FaceId) -> Error {
     match e {
         Error::Unsupported { what, why } => Error::UnsupportedFacePair {
             faces: (a.index(), b.index()),
