@@ -15,6 +15,7 @@ use std::collections::BTreeMap;
 
 /// A kept piece and whether its orientation is flipped (the tool's pieces inside the
 /// first operand bound a difference from the other side).
+#[derive(Debug, Clone)]
 pub struct Kept {
     /// The piece.
     pub piece: SplitFace,

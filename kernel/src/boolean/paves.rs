@@ -77,13 +77,20 @@ pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves>
     }
     let overlaps = same_domain::cross_edges(model, &mut out)?;
     for e in found {
-        let ends = match (&e.ends[0][..], &e.ends[1][..]) {
-            ([], _) | (_, []) => {
-                out.points.push(e.curve.point(e.range.0)?);
-                let v = VertexRef::New(out.points.len() - 1);
-                [v, v]
+        let ends = if e.closed {
+            out.points.push(e.curve.point(e.range.0)?);
+            let v = VertexRef::New(out.points.len() - 1);
+            [v, v]
+        } else {
+            let mut ends = [VertexRef::New(0); 2];
+            for (k, t) in [e.range.0, e.range.1].into_iter().enumerate() {
+                ends[k] = match &e.ends[k][..] {
+                    // where another section crosses it
+                    [] => out.vertex_at(model, e.curve.point(t)?, &[])?,
+                    hits => out.place(model, hits)?,
+                };
             }
-            (h0, h1) => [out.place(model, h0)?, out.place(model, h1)?],
+            ends
         };
         match e.seam {
             // the seam is the section: cut at its ends, it cuts the other face

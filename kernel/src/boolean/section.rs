@@ -4,10 +4,10 @@
 //! section edge ends exactly where the faces' boundaries say.
 
 use crate::geometry::{
-    intersect_curve_piece, intersect_surfaces, CurveGeom, CurveIntersection, SurfaceGeom,
-    SurfaceIntersection,
+    intersect_curve_piece, intersect_curve_surface, intersect_surfaces, CurveGeom,
+    CurveIntersection, SurfaceGeom, SurfaceIntersection,
 };
-use crate::math::{nearest_turn, DVec2, DVec3};
+use crate::math::{nearest_turn, DVec2, DVec3, Tolerance};
 use crate::topology::{Classification, EdgeId, FaceId, Model};
 use crate::{Error, Result};
 use std::f64::consts::TAU;
@@ -26,9 +26,11 @@ pub struct SectionEdge {
     /// The seam of one of the faces it runs along, if it does: then the seam's piece
     /// is the section, and the other face is cut by it.
     pub seam: Option<EdgeId>,
+    /// Whether it is a whole closed curve no boundary or other section crosses.
+    pub closed: bool,
     /// Where it starts and ends on the faces' boundaries: the boundary edges crossing
     /// the other surface there (one or more: at a corner several edges meet). Empty
-    /// for a closed section no boundary crosses.
+    /// for a closed section, and where it ends at another section crossing it.
     pub ends: [Vec<EdgeHit>; 2],
 }
 
@@ -68,12 +70,21 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
     let mut crossings = boundary_hits(model, a, sb).map_err(|e| named(e, a, b))?;
     crossings.extend(boundary_hits(model, b, sa).map_err(|e| named(e, a, b))?);
     let mut out = Vec::new();
-    for c in curves {
-        let mut hits: Vec<(f64, EdgeHit)> = Vec::new();
+    for (i, c) in curves.iter().enumerate() {
+        let mut hits: Vec<(f64, Option<EdgeHit>)> = Vec::new();
         for &h in &crossings {
             let t = parameter(&c.curve, h.point)?;
             if (c.curve.point(t)? - h.point).length() <= ON_CURVE * tol.get() {
-                hits.push((t, h));
+                hits.push((t, Some(h)));
+            }
+        }
+        // where the pair's other curves cross this one (the two ellipses of crossing
+        // cylinders of one radius, at the points where the cylinders touch)
+        for (j, d) in curves.iter().enumerate() {
+            if j != i {
+                for p in curve_crossings(&c.curve, &d.curve, tol)? {
+                    hits.push((parameter(&c.curve, p)?, None));
+                }
             }
         }
         hits.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -81,8 +92,8 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
         let mut cuts: Vec<(f64, Vec<EdgeHit>)> = Vec::new();
         for (t, h) in hits {
             match cuts.last_mut() {
-                Some((at, group)) if t - *at <= tol.get() => group.push(h),
-                _ => cuts.push((t, vec![h])),
+                Some((at, group)) if t - *at <= tol.get() => group.extend(h),
+                _ => cuts.push((t, h.into_iter().collect())),
             }
         }
         if matches!(c.curve, CurveGeom::Ellipse(_)) && cuts.len() > 1 {
@@ -92,6 +103,7 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
                 cuts[0].1.extend(tail);
             }
         }
+        let closed = cuts.is_empty() && matches!(c.curve, CurveGeom::Ellipse(_));
         let pieces: Vec<Piece> = match &c.curve {
             CurveGeom::Ellipse(_) => match cuts.len() {
                 0 => vec![((0.0, TAU), [Vec::new(), Vec::new()])],
@@ -127,12 +139,32 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
                     range: (t0, t1),
                     tangent: c.tangent,
                     seam,
+                    closed,
                     ends,
                 });
             }
         }
     }
     Ok(FaceSection::Edges(out))
+}
+
+/// The points where two section curves of one pair of surfaces cross: one curve with
+/// the other's plane (an ellipse's), kept where on the other.
+fn curve_crossings(c: &CurveGeom, d: &CurveGeom, tol: Tolerance) -> Result<Vec<DVec3>> {
+    let CurveGeom::Ellipse(e) = d else {
+        return Ok(Vec::new());
+    };
+    let plane = SurfaceGeom::Plane(crate::geometry::Plane { frame: *e.frame() });
+    let CurveIntersection::Points(hits) = intersect_curve_surface(c, &plane, tol)? else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for h in hits {
+        if (d.point(parameter(d, h.point)?)? - h.point).length() <= ON_CURVE * tol.get() {
+            out.push(h.point);
+        }
+    }
+    Ok(out)
 }
 
 /// How far, in model tolerances, a boundary crossing may lie from a section curve and

@@ -574,6 +574,9 @@ const COMPUTED: &[&str] = &[
     "cut_sphere_sphere",
     "common_spheres_touching",
     "cut_sphere_pole_on_box",
+    "common_steinmetz",
+    "common_tricylinder",
+    "fuse_crossing_cylinders",
     "cut_box_cone_countersink",
     "common_cone_cylinder",
     "cut_box_torus",
@@ -584,7 +587,7 @@ const COMPUTED: &[&str] = &[
 /// Each computed fixture case gives OCCT's number of solids and faces (its pieces of one
 /// plane merged, as ShapeUpgrade's UnifySameDomain merges them), a volume within
 /// 1e-9 of the closed form (relative), OCCT's area within 1e-6, every shell valid and
-/// closed; the others are typed refusals.
+/// closed, and a mesh at 1e-3 closed and within it; the others are typed refusals.
 #[test]
 fn boolean_results_match_the_closed_forms_and_occt() {
     use knotwork::topology::{check, mass};
@@ -624,9 +627,23 @@ fn boolean_results_match_the_closed_forms_and_occt() {
                 faces += m.shell(sh).unwrap().faces.len();
             }
         }
-        // OCCT's count with the pieces of one plane merged, where that count is valid
-        let occt_faces = c["faces_unified"].as_u64().or(c["faces"].as_u64()).unwrap();
+        // OCCT's count with the pieces of one surface merged, where that count is valid
+        // (UnifySameDomain breaks the lens of two spheres, whose result is two caps,
+        // one per sphere, where OCCT's seam cuts one of them in two)
+        let occt_faces = match name {
+            "common_spheres_lens" => 2,
+            _ => c["faces_unified"].as_u64().or(c["faces"].as_u64()).unwrap(),
+        };
         assert_eq!(faces as u64, occt_faces, "{name}");
+        // and it meshes closed, within the deflection
+        for &s in &solids {
+            let options = knotwork::tessellate::MeshOptions::new(1e-3, 0.5).unwrap();
+            let mesh = knotwork::tessellate::mesh_solid(&m, s, &options)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let rep = mesh.report(&m).unwrap();
+            assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0), "{name}");
+            assert!(rep.max_deviation <= 1e-3, "{name}: {rep:?}");
+        }
         match closed.iter().find(|(n, _)| *n == name) {
             Some(&(_, want)) => assert!(
                 (volume - want).abs() <= 1e-9 * want,

@@ -269,14 +269,46 @@ fn parallel_cylinders_meet_in_lines_and_a_sphere_on_the_axis_in_circles() {
     assert!(inscribed.len() == 1 && inscribed[0].tangent);
 }
 
+/// Cylinders of one radius whose axes cross at an angle `phi` meet in two ellipses, in
+/// the planes through the crossing across the sum and the difference of the axes: minor
+/// radius r, major r / sin(phi / 2) and r / cos(phi / 2).
+#[test]
+fn crossing_cylinders_of_one_radius_meet_in_two_ellipses() {
+    let r = 2.0;
+    let a = cylinder([1.0, 2.0, 3.0], [0.0, 0.0, 1.0], r);
+    for phi in [PI / 2.0, PI / 3.0, 0.2, 2.5] {
+        let d = [phi.sin(), 0.0, phi.cos()];
+        let o = DVec3::new(1.0, 2.0, 3.0) - DVec3::from(d) * 4.0;
+        let b = cylinder(o.to_array(), d, r);
+        let cs = sections(&a, &b);
+        assert_eq!(cs.len(), 2);
+        let mut majors: Vec<f64> = cs.iter().map(|c| radii(c).0.max(radii(c).1)).collect();
+        majors.sort_by(f64::total_cmp);
+        let mut want = [r / (phi / 2.0).sin(), r / (phi / 2.0).cos()];
+        want.sort_by(f64::total_cmp);
+        for (got, want) in majors.iter().zip(want) {
+            assert!((got - want).abs() < 1e-12, "{phi}: {majors:?} vs {want}");
+        }
+        for c in &cs {
+            let (p, q) = radii(c);
+            assert!((p.min(q) - r).abs() < 1e-12, "{phi}: {c:?}");
+        }
+    }
+}
+
 #[test]
 fn pairs_without_a_closed_form_are_typed_errors() {
     let a = cylinder([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 2.0);
-    let crossing = cylinder([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 2.0);
-    assert!(matches!(
-        intersect_surfaces(&a, &crossing, tol()),
-        Err(Error::Unsupported { .. })
-    ));
+    // crossing cylinders of unequal radii, or of one radius on skew axes: quartics
+    for crossing in [
+        cylinder([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 1.5),
+        cylinder([0.0, 0.5, 0.0], [1.0, 0.0, 0.0], 2.0),
+    ] {
+        assert!(matches!(
+            intersect_surfaces(&a, &crossing, tol()),
+            Err(Error::Unsupported { .. })
+        ));
+    }
     let off_axis = sphere([1.0, 0.0, 0.0], 3.0);
     assert!(matches!(
         intersect_surfaces(&a, &off_axis, tol()),

@@ -55,7 +55,7 @@ pub(super) fn sphere_sphere(s: &Sphere, t: &Sphere, tol: f64) -> Result<SurfaceI
 }
 
 /// Two cylinders with parallel axes: two lines, a tangent line, one cylinder, or
-/// nothing. Crossing axes are left to the marcher.
+/// nothing; with crossing axes, see [`crossing_cylinders`].
 pub(super) fn cylinder_cylinder(
     c: &Cylinder,
     e: &Cylinder,
@@ -63,9 +63,7 @@ pub(super) fn cylinder_cylinder(
 ) -> Result<SurfaceIntersection> {
     let z = c.frame().z();
     if z.cross(e.frame().z()).length() > PARALLEL_SINE {
-        return Err(unsupported(
-            "cylinders whose axes are not parallel (their section is a quartic)",
-        ));
+        return crossing_cylinders(c, e, tol);
     }
     let (o1, o2) = (c.frame().origin(), e.frame().origin());
     let (r1, r2) = (c.radius(), e.radius());
@@ -95,6 +93,41 @@ pub(super) fn cylinder_cylinder(
             line(o1 + u * a - v * h, false)?,
         ]),
     })
+}
+
+/// Two cylinders of one radius whose axes cross at a point: with the point as origin
+/// and unit axes `a`, `b`, a point on both has `(p.a)^2 = |p|^2 - r^2 = (p.b)^2`, so it
+/// lies in one of the two planes through the point across `a - b` and `a + b`: the
+/// section is two ellipses, one in each, crossing where the cylinders touch (the
+/// Steinmetz solid's edges). Other crossing cylinders (unequal radii, or skew axes)
+/// meet in a quartic, left to the marcher.
+fn crossing_cylinders(c: &Cylinder, e: &Cylinder, tol: f64) -> Result<SurfaceIntersection> {
+    let quartic = || {
+        Err(unsupported(
+            "cylinders whose axes are not parallel (their section is a quartic)",
+        ))
+    };
+    let (a, b) = (c.frame().z(), e.frame().z());
+    let (o1, o2) = (c.frame().origin(), e.frame().origin());
+    let across = a.cross(b).normalize();
+    if (c.radius() - e.radius()).abs() > tol || (o2 - o1).dot(across).abs() > tol {
+        return quartic();
+    }
+    // where the axes cross: o1 + s a = o2 + t b, solved across the plane of a and b
+    let w = o2 - o1;
+    let s = w.cross(b).dot(a.cross(b)) / a.cross(b).length_squared();
+    let centre = o1 + a * s;
+    let mut curves = Vec::with_capacity(2);
+    for n in [a - b, a + b] {
+        let plane = crate::geometry::Plane {
+            frame: Frame::from_normal(centre, n.normalize())?,
+        };
+        match super::plane::plane_cylinder(&plane, c, tol)? {
+            SurfaceIntersection::Curves(found) => curves.extend(found),
+            _ => return quartic(),
+        }
+    }
+    Ok(SurfaceIntersection::Curves(curves))
 }
 
 /// A sphere off a cylinder's axis (centred on it, the coaxial case answers).
