@@ -4,10 +4,11 @@
 //! is classified against the other operand's solids.
 
 use super::split::SplitFace;
+use crate::geometry::SurfaceGeom;
 use crate::math::{DVec2, DVec3};
 use crate::tessellate::{PointClass, SolidClassifier};
 use crate::topology::{
-    classify_in_polylines, point_segment_distance, Classification, Model, SolidId,
+    classify_in_polylines, point_segment_distance, Classification, FaceId, Model, SolidId,
 };
 use crate::{Error, Result};
 
@@ -68,11 +69,24 @@ pub fn interior_point(piece: &SplitFace) -> Result<DVec2> {
     })
 }
 
-/// The solids of one operand, prepared for classifying points: each meshed once, with
-/// its box, so a point outside a solid's box is outside it without a look at its mesh.
+/// The solids of one operand, prepared for classifying points: each with its box (a
+/// point outside a solid's box is outside it) and its faces. A point is classified by
+/// the parity of a ray's crossings with the exact faces (closed-form line-surface
+/// hits, each tested in its face), so nothing is meshed; where that cannot decide (a
+/// B-spline face, a ray through an edge or along a face, three directions over), by
+/// the winding number of a mesh of the solid, made the first time it is needed.
 pub struct OperandClassifier<'a> {
-    solids: Vec<(SolidClassifier<'a>, DVec3, DVec3)>,
+    model: &'a Model,
+    solids: Vec<(SolidId, Vec<FaceId>, DVec3, DVec3)>,
+    meshed: Vec<std::cell::OnceCell<SolidClassifier<'a>>>,
 }
+
+/// Ray directions for the crossing parity: off every axis and plane of symmetry.
+const RAYS: [[f64; 3]; 3] = [
+    [0.2718281828, 0.5772156649, 0.7692389013],
+    [-0.6180339887, 0.3141592653, 0.7208636212],
+    [0.4142135623, -0.7320508075, 0.5403023058],
+];
 
 impl<'a> OperandClassifier<'a> {
     /// Prepares the solids `solids` of `model`.
@@ -80,20 +94,38 @@ impl<'a> OperandClassifier<'a> {
         let mut out = Vec::with_capacity(solids.len());
         for &s in solids {
             let (lo, hi) = super::solid_box(model, s)?;
-            out.push((SolidClassifier::new(model, s)?, lo, hi));
+            out.push((s, super::faces_of(model, &[s])?, lo, hi));
         }
-        Ok(OperandClassifier { solids: out })
+        let meshed = (0..out.len()).map(|_| std::cell::OnceCell::new()).collect();
+        Ok(OperandClassifier {
+            model,
+            solids: out,
+            meshed,
+        })
     }
 
     /// Inside if inside any of the solids, on if on the boundary of one and inside
     /// none, else outside.
     pub fn classify(&self, p: DVec3) -> Result<PointClass> {
         let mut on = false;
-        for (c, lo, hi) in &self.solids {
+        for (k, (s, faces, lo, hi)) in self.solids.iter().enumerate() {
             if p.cmplt(*lo).any() || p.cmpgt(*hi).any() {
                 continue;
             }
-            match c.classify(p)? {
+            let class = match ray_parity(self.model, faces, p, (*lo, *hi))? {
+                Some(c) => c,
+                None => {
+                    let c = match self.meshed[k].get() {
+                        Some(c) => c,
+                        None => {
+                            let c = SolidClassifier::new(self.model, *s)?;
+                            self.meshed[k].get_or_init(|| c)
+                        }
+                    };
+                    c.classify(p)?
+                }
+            };
+            match class {
                 PointClass::Inside => return Ok(PointClass::Inside),
                 PointClass::OnBoundary => on = true,
                 PointClass::Outside => {}
@@ -105,6 +137,74 @@ impl<'a> OperandClassifier<'a> {
             PointClass::Outside
         })
     }
+}
+
+/// Inside or outside the closed shells of `faces` by the parity of a ray's crossings
+/// with them, or on (a face within the tolerance of `p`); `None` when no ray of
+/// [`RAYS`] decides cleanly.
+fn ray_parity(
+    model: &Model,
+    faces: &[FaceId],
+    p: DVec3,
+    bounds: (DVec3, DVec3),
+) -> Result<Option<PointClass>> {
+    match crossing_parity(model, faces, p, bounds) {
+        // a face or edge the closed forms do not cover: the mesh decides
+        Err(Error::Unsupported { .. }) => Ok(None),
+        other => other,
+    }
+}
+
+fn crossing_parity(
+    model: &Model,
+    faces: &[FaceId],
+    p: DVec3,
+    (lo, hi): (DVec3, DVec3),
+) -> Result<Option<PointClass>> {
+    use crate::geometry::{intersect_curve_piece, CurveGeom, CurveIntersection, Line};
+    let tol = model.tolerance();
+    let reach = (hi - lo).length() + (p - lo).length() + (p - hi).length();
+    'ray: for d in RAYS {
+        let ray = CurveGeom::Line(Line::new(p, DVec3::from(d))?);
+        let mut crossings = 0usize;
+        for &f in faces {
+            let s = model.surface(model.face(f)?.surface)?;
+            if matches!(s, SurfaceGeom::Nurbs(_)) {
+                return Ok(None);
+            }
+            let hits = match intersect_curve_piece(&ray, (0.0, reach), s, tol) {
+                Ok(CurveIntersection::Points(h)) => h,
+                Ok(CurveIntersection::Empty) => continue,
+                Ok(CurveIntersection::OnSurface) => continue 'ray,
+                Err(e) => return Err(e),
+            };
+            for h in hits {
+                if h.t < -tol.get() || h.t > reach {
+                    continue;
+                }
+                if !super::section::inside_face(model, f, h.point)? {
+                    // off the face, or on its boundary: a ray through an edge is unclear
+                    if super::section::near_boundary(model, f, h.point)? {
+                        continue 'ray;
+                    }
+                    continue;
+                }
+                if h.t.abs() <= tol.get() {
+                    return Ok(Some(PointClass::OnBoundary));
+                }
+                if h.tangent {
+                    continue 'ray;
+                }
+                crossings += 1;
+            }
+        }
+        return Ok(Some(if crossings % 2 == 1 {
+            PointClass::Inside
+        } else {
+            PointClass::Outside
+        }));
+    }
+    Ok(None)
 }
 
 /// Where the piece lies against the other operand.

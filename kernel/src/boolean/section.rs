@@ -281,20 +281,29 @@ pub(super) fn seam_under(model: &Model, face: FaceId, p: DVec3) -> Result<Option
     Ok(None)
 }
 
-/// Whether the point (on the face's surface) lies inside the face: off its boundary
-/// edges by more than their tolerance, and its closed-form parameters, moved by whole
-/// periods, inside the face's trim loops.
-pub(super) fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
+/// Whether the point lies on one of the face's boundary edges (not a seam or a pole),
+/// within their tolerance.
+pub(super) fn near_boundary(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
     let edges = loop_edges(model, face)?;
     for &e in &edges {
-        // a seam (used twice) and a pole's point are no boundary in space
         let seam = edges.iter().filter(|&&x| x == e).count() > 1;
         if !seam
             && !crate::topology::check::is_degenerate(model, e)?
             && on_edge(model, e, p)?.is_some()
         {
-            return Ok(false);
+            return Ok(true);
         }
+    }
+    Ok(false)
+}
+
+/// Whether the point (on the face's surface) lies inside the face: off its boundary
+/// edges by more than their tolerance, and its closed-form parameters, moved by whole
+/// periods, inside the face's trim loops.
+pub(super) fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
+    // a seam (used twice) and a pole's point are no boundary in space
+    if near_boundary(model, face, p)? {
+        return Ok(false);
     }
     let s = model.surface(model.face(face)?.surface)?;
     let Some(uv) = s.analytic_parameters(p) else {

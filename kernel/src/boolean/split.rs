@@ -13,7 +13,8 @@ use crate::geometry::pcurve_fit::{pcurve_box, pcurve_on};
 use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::math::DVec2;
 use crate::topology::{
-    check, classify_in_loops, loop_signed_area, Classification, EdgeId, FaceId, Model, PcurveUse,
+    check, classify_in_polylines, loop_points, loop_signed_area, Classification, EdgeId, FaceId,
+    Model, PcurveUse,
 };
 use crate::{Error, Result};
 use std::collections::BTreeSet;
@@ -492,16 +493,34 @@ pub(super) fn trace(
         .collect();
     let outers: Vec<usize> = (0..loops.len()).filter(|&k| areas[k] > 0.0).collect();
     let mut holes_of: Vec<Vec<usize>> = vec![Vec::new(); loops.len()];
+    // each outer loop's polyline and its box, made once for all the holes
+    let mut outer_polys: Vec<(Vec<DVec2>, DVec2, DVec2)> = Vec::new();
+    if areas.iter().any(|&a| a <= 0.0) {
+        for &o in &outers {
+            let uses: Vec<PcurveUse> = loops[o].iter().map(|&k| arcs[k].pcurve_use()).collect();
+            let poly = loop_points(&uses);
+            let lo = poly
+                .iter()
+                .fold(DVec2::splat(f64::INFINITY), |a, &b| a.min(b));
+            let hi = poly
+                .iter()
+                .fold(DVec2::splat(f64::NEG_INFINITY), |a, &b| a.max(b));
+            outer_polys.push((poly, lo, hi));
+        }
+    }
     for h in (0..loops.len()).filter(|&k| areas[k] <= 0.0) {
         let hp = root(&mut part, from[loops[h][0]]);
         let probe = arcs[loops[h][0]].at(0.5)?;
         let mut best: Option<usize> = None;
-        for &o in &outers {
+        for (n, &o) in outers.iter().enumerate() {
+            let (poly, lo, hi) = &outer_polys[n];
+            if probe.cmplt(*lo).any() || probe.cmpgt(*hi).any() {
+                continue;
+            }
             if root(&mut part, from[loops[o][0]]) == hp {
                 continue;
             }
-            let uses: Vec<PcurveUse> = loops[o].iter().map(|&k| arcs[k].pcurve_use()).collect();
-            if classify_in_loops(&[uses], probe) == Classification::Inside
+            if classify_in_polylines([poly], probe) == Classification::Inside
                 && best.is_none_or(|b| areas[o] < areas[b])
             {
                 best = Some(o);

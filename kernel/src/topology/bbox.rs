@@ -1,10 +1,14 @@
 //! Bounding boxes without meshing: a trimmed face's extremes along each axis lie on its
 //! boundary edges or at interior points where the surface's tangent plane is orthogonal
-//! to the axis; both are sampled, then polished by Newton's method.
+//! to the axis; both are sampled, then polished by Newton's method. Lines and conics
+//! (and the iso-lines that are lines and circles) have their extremes in closed form,
+//! and a face on a ruled surface (plane, cylinder, cone) has none inside: each
+//! coordinate is linear along the rulings, so its extremes lie on the boundary.
 
 use super::ids::{EdgeId, FaceId};
 use super::model::Model;
 use super::trim::Classification;
+use crate::geometry::{CurveGeom, SurfaceGeom};
 use crate::math::{DVec2, DVec3};
 use crate::Result;
 
@@ -63,10 +67,49 @@ pub fn bounding_box(model: &Model, faces: &[FaceId]) -> Result<BoundingBox> {
     Ok(b)
 }
 
+/// The points that span the box of a line's or conic's piece `t0..t1` (`t0 <= t1`): its
+/// ends and the angles in it where a coordinate is extreme. `None` for other curves.
+fn closed_form_extremes(c: &CurveGeom, t0: f64, t1: f64) -> Option<Vec<DVec3>> {
+    match c {
+        CurveGeom::Line(l) => Some(vec![l.point(t0), l.point(t1)]),
+        CurveGeom::Ellipse(e) => {
+            let mut out = vec![e.point(t0), e.point(t1)];
+            let (a, bb) = e.radii();
+            let (x, y) = (e.frame().x() * a, e.frame().y() * bb);
+            for k in 0..3 {
+                // x_k(t) = x_k cos t + y_k sin t is extreme at atan2(y_k, x_k) and a turn on
+                let top = y[k].atan2(x[k]);
+                for base in [top, top + std::f64::consts::PI] {
+                    let tau = std::f64::consts::TAU;
+                    let mut t = base + tau * ((t0 - base) / tau).ceil();
+                    while t <= t1 {
+                        out.push(e.point(t));
+                        t += tau;
+                    }
+                }
+            }
+            Some(out)
+        }
+        CurveGeom::OnSurface(s) => {
+            let (o, d) = s.pcurve.as_line()?;
+            let iso = s.surface.iso_curve(o, d)?;
+            let (s0, s1) = (iso.offset + iso.scale * t0, iso.offset + iso.scale * t1);
+            closed_form_extremes(&iso.curve, s0.min(s1), s0.max(s1))
+        }
+        CurveGeom::Nurbs(_) => None,
+    }
+}
+
 fn edge_extremes(model: &Model, id: EdgeId, b: &mut BoundingBox) -> Result<()> {
     let e = model.edge(id)?;
     let c = model.curve(e.curve)?;
     let (t0, t1) = e.range;
+    if let Some(points) = closed_form_extremes(c, t0.min(t1), t0.max(t1)) {
+        for p in points {
+            b.add(p);
+        }
+        return Ok(());
+    }
     let n = BOX_SAMPLES * 4;
     let ts: Vec<f64> = (0..=n)
         .map(|k| crate::math::sample_param(t0, t1, k, n))
@@ -105,6 +148,12 @@ fn edge_extremes(model: &Model, id: EdgeId, b: &mut BoundingBox) -> Result<()> {
 fn face_interior_extremes(model: &Model, id: FaceId, b: &mut BoundingBox) -> Result<()> {
     let f = model.face(id)?;
     let s = model.surface(f.surface)?;
+    if matches!(
+        s,
+        SurfaceGeom::Plane(_) | SurfaceGeom::Cylinder(_) | SurfaceGeom::Cone(_)
+    ) {
+        return Ok(());
+    }
     // the parameter box of the loops
     let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
     for &l in std::iter::once(&f.outer).chain(&f.holes) {

@@ -25,4 +25,4 @@ pub use ids::{CurveId, EdgeId, FaceId, LoopId, ShellId, SolidId, SurfaceId, Vert
 pub use model::{Coedge, Counts, Edge, Face, GeometryCounts, Loop, Model, Shell, Solid, Vertex};
 pub use sew::SewReport;
 pub use trim::{classify_in_loops, loop_signed_area, Classification, PcurveUse};
-pub(crate) use trim::{classify_in_polylines, point_segment_distance};
+pub(crate) use trim::{classify_in_polylines, loop_points, point_segment_distance};

@@ -323,12 +323,30 @@ pub(crate) fn validate_loops(loops: &[Vec<PcurveUse>], gap: f64) -> Result<(), T
             });
         }
     }
+    // holes whose boxes (widened by the gap) are apart neither cross nor nest
+    let boxes: Vec<(DVec2, DVec2)> = polys
+        .iter()
+        .map(|p| {
+            let lo = p.iter().fold(DVec2::splat(f64::INFINITY), |a, &b| a.min(b));
+            let hi = p
+                .iter()
+                .fold(DVec2::splat(f64::NEG_INFINITY), |a, &b| a.max(b));
+            (lo - DVec2::splat(gap), hi + DVec2::splat(gap))
+        })
+        .collect();
+    let apart = |i: usize, j: usize| {
+        let (a, b) = (boxes[i], boxes[j]);
+        a.1.cmplt(b.0).any() || b.1.cmplt(a.0).any()
+    };
     for hi in 1..polys.len() {
         let inside = winding(polys[0], polys[hi][0]) != 0;
         if !inside || first_crossing(at(0), at(hi), false, gap, &junctions).is_some() {
             return Err(TrimError::HoleOutside { loop_index: hi });
         }
         for hj in hi + 1..polys.len() {
+            if apart(hi, hj) {
+                continue;
+            }
             if first_crossing(at(hi), at(hj), false, gap, &junctions).is_some()
                 || winding(polys[hi], polys[hj][0]) != 0
                 || winding(polys[hj], polys[hi][0]) != 0
@@ -350,6 +368,11 @@ pub enum Classification {
     Inside,
     /// Outside the face's region.
     Outside,
+}
+
+/// The points of a loop's polyline, as [`classify_in_loops`] classifies against.
+pub(crate) fn loop_points(loop_: &[PcurveUse]) -> Vec<DVec2> {
+    loop_polyline(loop_).points
 }
 
 /// Classifies `p` against loops (outer first, then holes) by winding numbers of their

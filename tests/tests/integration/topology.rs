@@ -864,3 +864,49 @@ fn an_edge_with_a_tolerance_of_its_own_may_lie_off_its_face_by_that_much_and_no_
         Err(Error::Trim(TrimError::PcurveMismatch { .. }))
     ));
 }
+
+/// The box of a tilted cylinder, a cone and a sphere is the closed form's: a cylinder's
+/// rim circles reach `r sqrt(1 - a_k^2)` from their centres along each axis `k`, a
+/// cone's base likewise with its apex, a sphere `r` from its centre along each axis.
+#[test]
+fn bounding_boxes_of_primitives_are_their_closed_forms() {
+    let a = DVec3::new(1.0, 2.0, 2.0) / 3.0;
+    let (r, h) = (1.5, 4.0);
+    let o = DVec3::new(0.3, -0.2, 0.7);
+    let reach = DVec3::new(
+        r * (1.0 - a.x * a.x).sqrt(),
+        r * (1.0 - a.y * a.y).sqrt(),
+        r * (1.0 - a.z * a.z).sqrt(),
+    );
+    let faces_of = |m: &Model, s: SolidId| -> Vec<FaceId> {
+        m.solid(s)
+            .unwrap()
+            .shells
+            .iter()
+            .flat_map(|&sh| m.shell(sh).unwrap().faces.clone())
+            .collect()
+    };
+    let close = |got: DVec3, want: DVec3| (got - want).abs().max_element() < 1e-12;
+    let mut m = model();
+    let c = primitives::add_cylinder(&mut m, Frame::from_normal(o, a).unwrap(), r, h).unwrap();
+    let b = bbox::bounding_box(&m, &faces_of(&m, c)).unwrap();
+    let top = o + a * h;
+    assert!(close(b.min, (o - reach).min(top - reach)), "{b:?}");
+    assert!(close(b.max, (o + reach).max(top + reach)), "{b:?}");
+    let mut m = model();
+    let k = primitives::add_cone(&mut m, Frame::from_normal(o, a).unwrap(), r, h).unwrap();
+    let b = bbox::bounding_box(&m, &faces_of(&m, k)).unwrap();
+    assert!(close(b.min, (o - reach).min(top)), "{b:?}");
+    assert!(close(b.max, (o + reach).max(top)), "{b:?}");
+    let mut m = model();
+    let s = primitives::add_sphere(&mut m, Frame::from_normal(o, a).unwrap(), r).unwrap();
+    let b = bbox::bounding_box(&m, &faces_of(&m, s)).unwrap();
+    assert!(
+        (b.min - (o - DVec3::splat(r))).abs().max_element() < 1e-9,
+        "{b:?}"
+    );
+    assert!(
+        (b.max - (o + DVec3::splat(r))).abs().max_element() < 1e-9,
+        "{b:?}"
+    );
+}
