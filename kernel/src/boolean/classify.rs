@@ -12,6 +12,9 @@ use crate::topology::{
 };
 use crate::{Error, Result};
 
+/// The grids over a piece's box, coarse to fine, searched for a point inside it.
+const GRIDS: [usize; 3] = [16, 64, 256];
+
 /// Samples along each arc of a piece's loops for the distance to its boundary.
 const ARC_SAMPLES: usize = 16;
 
@@ -25,8 +28,14 @@ pub fn interior_point(piece: &SplitFace) -> Result<DVec2> {
     for l in &piece.loops {
         let mut poly = Vec::with_capacity(l.len() * ARC_SAMPLES);
         for a in l {
-            for k in 0..ARC_SAMPLES {
-                let q = a.at(k as f64 / ARC_SAMPLES as f64)?;
+            // a straight arc is its chord
+            let samples = if a.pcurve.as_line().is_some() {
+                1
+            } else {
+                ARC_SAMPLES
+            };
+            for k in 0..samples {
+                let q = a.at(k as f64 / samples as f64)?;
                 lo = lo.min(q);
                 hi = hi.max(q);
                 poly.push(q);
@@ -34,14 +43,24 @@ pub fn interior_point(piece: &SplitFace) -> Result<DVec2> {
         }
         polys.push(poly);
     }
-    let distance = |p: DVec2| {
-        polys
-            .iter()
-            .flat_map(|poly| (0..poly.len()).map(move |i| (poly[i], poly[(i + 1) % poly.len()])))
-            .map(|(a, b)| point_segment_distance(p, a, b))
-            .fold(f64::INFINITY, f64::min)
+    // the distance to the loops, or any value at most `floor` once it is below it
+    let distance = |p: DVec2, floor: f64| {
+        let mut d = f64::INFINITY;
+        for poly in &polys {
+            for i in 0..poly.len() {
+                d = d.min(point_segment_distance(
+                    p,
+                    poly[i],
+                    poly[(i + 1) % poly.len()],
+                ));
+                if d <= floor {
+                    return d;
+                }
+            }
+        }
+        d
     };
-    for n in [16usize, 64, 256] {
+    for n in GRIDS {
         let mut best: Option<(f64, DVec2)> = None;
         for i in 0..n {
             for j in 0..n {
@@ -49,10 +68,13 @@ pub fn interior_point(piece: &SplitFace) -> Result<DVec2> {
                 let s = (i as f64 + 0.5 + 0.0137) / n as f64;
                 let t = (j as f64 + 0.5 - 0.0211) / n as f64;
                 let p = DVec2::new(lo.x + (hi.x - lo.x) * s, lo.y + (hi.y - lo.y) * t);
-                if classify_in_polylines(&polys, p) != Classification::Inside {
+                // nearer than the best so far (found cheaply), or outside: passed over
+                let d = distance(p, best.map_or(f64::NEG_INFINITY, |b| b.0));
+                if best.is_some_and(|(bd, _)| d <= bd)
+                    || classify_in_polylines(&polys, p) != Classification::Inside
+                {
                     continue;
                 }
-                let d = distance(p);
                 if best.is_none_or(|(bd, _)| d > bd) {
                     best = Some((d, p));
                 }

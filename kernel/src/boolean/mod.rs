@@ -71,11 +71,14 @@ pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model
         check_operand(m, s, k)?;
     }
     let mut acc: Option<Model> = None;
-    for m in batches(op, rest)? {
-        let tools = m.solids();
+    for run in batches(op, rest)? {
+        let (m, tools): (&Model, Vec<SolidId>) = match &run {
+            Run::One(m, s) => (m, s.to_vec()),
+            Run::Merged(m) => (m, m.solids()),
+        };
         let next = match &acc {
-            Some(a) => combine(op, (a, &a.solids()), (&m, &tools))?,
-            None => combine(op, (first, solids), (&m, &tools))?,
+            Some(a) => combine(op, (a, &a.solids()), (m, &tools))?,
+            None => combine(op, (first, solids), (m, &tools))?,
         };
         let empty = next.solids().is_empty();
         acc = Some(next);
@@ -90,22 +93,32 @@ pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model
     }
 }
 
+/// A solid's box, its lowest and highest corners.
+type SolidBox = (DVec3, DVec3);
+
+/// A run of operands combined in one pass: one operand as it is, or several copied
+/// into one model.
+enum Run<'a> {
+    One(&'a Model, &'a [SolidId]),
+    Merged(Model),
+}
+
 /// The operands after the first, in order, gathered into runs whose solids' boxes are
 /// apart (a union or difference with solids that cannot meet is one with all of them at
-/// once: the drills of a plate are one operand), each run copied into one model.
-fn batches(op: Operation, rest: &[(&Model, &[SolidId])]) -> Result<Vec<Model>> {
-    let mut out: Vec<(Model, Vec<(DVec3, DVec3)>)> = Vec::new();
-    for (m, solids) in rest {
+/// once: the drills of a plate are one operand), a run of several copied into one model.
+fn batches<'a>(op: Operation, rest: &[(&'a Model, &'a [SolidId])]) -> Result<Vec<Run<'a>>> {
+    // each run's operands (indices into `rest`) and its solids' boxes
+    let mut runs: Vec<(Vec<usize>, Vec<SolidBox>)> = Vec::new();
+    for (k, (m, solids)) in rest.iter().enumerate() {
         let tol = m.tolerance();
         let boxes = solids
             .iter()
             .map(|&s| solid_box(m, s))
             .collect::<Result<Vec<_>>>()?;
-        let apart =
-            |a: &(DVec3, DVec3), b: &(DVec3, DVec3)| a.1.cmplt(b.0).any() || b.1.cmplt(a.0).any();
+        let apart = |a: &SolidBox, b: &SolidBox| a.1.cmplt(b.0).any() || b.1.cmplt(a.0).any();
         let joins = op != Operation::Intersection
-            && out.last().is_some_and(|(run, run_boxes)| {
-                run.tolerance() == tol
+            && runs.last().is_some_and(|(members, run_boxes)| {
+                rest[members[0]].0.tolerance() == tol
                     && run_boxes.iter().all(|r| boxes.iter().all(|b| apart(r, b)))
                     && boxes
                         .iter()
@@ -113,16 +126,28 @@ fn batches(op: Operation, rest: &[(&Model, &[SolidId])]) -> Result<Vec<Model>> {
                         .all(|(i, a)| boxes[i + 1..].iter().all(|b| apart(a, b)))
             });
         if !joins {
-            out.push((Model::new(tol), Vec::new()));
+            runs.push((Vec::new(), Vec::new()));
         }
-        let last = out.len() - 1;
-        let (run, run_boxes) = &mut out[last];
-        for &s in *solids {
-            placed::add_placed_solid(run, m, s, &Placement::IDENTITY)?;
-        }
-        run_boxes.extend(boxes);
+        let last = runs.len() - 1;
+        runs[last].0.push(k);
+        runs[last].1.extend(boxes);
     }
-    Ok(out.into_iter().map(|(m, _)| m).collect())
+    let mut out = Vec::with_capacity(runs.len());
+    for (members, _) in runs {
+        if let [k] = members[..] {
+            out.push(Run::One(rest[k].0, rest[k].1));
+            continue;
+        }
+        let mut run = Model::new(rest[members[0]].0.tolerance());
+        for k in members {
+            let (m, solids) = rest[k];
+            for &s in solids {
+                placed::add_placed_solid(&mut run, m, s, &Placement::IDENTITY)?;
+            }
+        }
+        out.push(Run::Merged(run));
+    }
+    Ok(out)
 }
 
 fn check_operand(m: &Model, solids: &[SolidId], k: usize) -> Result<()> {

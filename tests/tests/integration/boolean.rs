@@ -833,3 +833,87 @@ mod properties {
         }
     }
 }
+
+/// The operand classifier (a ray's crossings with the exact faces) agrees with each
+/// primitive's closed-form inside test at points on a grid through it, away from its
+/// boundary: a box, a tilted cylinder, a cone, a sphere and a torus.
+#[test]
+fn points_classify_as_the_closed_forms_of_the_primitives_say() {
+    use knotwork::boolean::classify::OperandClassifier;
+    use knotwork::tessellate::PointClass;
+    let o = DVec3::new(0.1, -0.2, 0.3);
+    let a = DVec3::new(1.0, 2.0, 2.0) / 3.0;
+    let frame = Frame::from_normal(o, a).unwrap();
+    let axial = move |p: DVec3| ((p - o).dot(a), ((p - o) - a * (p - o).dot(a)).length());
+    type Inside = Box<dyn Fn(DVec3) -> f64>;
+    // each solid and the signed distance-like margin of a point (positive inside)
+    let cases: Vec<(Model, Inside)> = vec![
+        {
+            let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+            primitives::add_box(&mut m, DVec3::splat(-1.0), DVec3::new(1.0, 0.5, 2.0)).unwrap();
+            let f: Inside = Box::new(|p: DVec3| {
+                let lo = p - DVec3::splat(-1.0);
+                let hi = DVec3::new(1.0, 0.5, 2.0) - p;
+                lo.min(hi).min_element()
+            });
+            (m, f)
+        },
+        {
+            let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+            primitives::add_cylinder(&mut m, frame, 1.0, 2.0).unwrap();
+            let f: Inside = Box::new(move |p: DVec3| {
+                let (h, r) = axial(p);
+                h.min(2.0 - h).min(1.0 - r)
+            });
+            (m, f)
+        },
+        {
+            let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+            primitives::add_cone(&mut m, frame, 1.0, 2.0).unwrap();
+            let f: Inside = Box::new(move |p: DVec3| {
+                let (h, r) = axial(p);
+                h.min(1.0 - h / 2.0 - r)
+            });
+            (m, f)
+        },
+        {
+            let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+            primitives::add_sphere(&mut m, frame, 1.5).unwrap();
+            let f: Inside = Box::new(move |p: DVec3| 1.5 - (p - o).length());
+            (m, f)
+        },
+        {
+            let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+            primitives::add_torus(&mut m, frame, 1.5, 0.5).unwrap();
+            let f: Inside = Box::new(move |p: DVec3| {
+                let (h, r) = axial(p);
+                0.5 - (h * h + (r - 1.5) * (r - 1.5)).sqrt()
+            });
+            (m, f)
+        },
+    ];
+    for (k, (m, inside)) in cases.iter().enumerate() {
+        let c = OperandClassifier::new(m, &m.solids()).unwrap();
+        let mut counted = [0usize; 2];
+        for i in 0..9 {
+            for j in 0..9 {
+                for l in 0..9 {
+                    let p = DVec3::new(i as f64, j as f64, l as f64) * 0.5 - DVec3::splat(2.0)
+                        + DVec3::new(0.013, 0.029, 0.007);
+                    let margin = inside(p);
+                    if margin.abs() < 1e-3 {
+                        continue;
+                    }
+                    let want = if margin > 0.0 {
+                        PointClass::Inside
+                    } else {
+                        PointClass::Outside
+                    };
+                    assert_eq!(c.classify(p).unwrap(), want, "solid {k} at {p}");
+                    counted[usize::from(margin > 0.0)] += 1;
+                }
+            }
+        }
+        assert!(counted[0] > 0 && counted[1] > 0, "solid {k}: {counted:?}");
+    }
+}
