@@ -12,7 +12,7 @@ mod tolerance;
 pub use binomial::binomial;
 pub use control_point::{ControlPoint, Homogeneous};
 pub use periodic::nearest_turn;
-pub use quadrature::gauss_legendre;
+pub use quadrature::{gauss_legendre, gauss_legendre_rule};
 pub use sample::sample_param;
 pub use solve::solve_dense;
 pub use sweep::{overlapping_boxes, BoxCorner};

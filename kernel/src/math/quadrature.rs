@@ -1,5 +1,14 @@
 //! Gauss-Legendre quadrature nodes and weights on [-1, 1].
 
+/// The `n`-point rule of [`gauss_legendre`] for `n` up to 32 (larger `n` is 32),
+/// computed once per `n` and shared.
+pub fn gauss_legendre_rule(n: usize) -> &'static (Vec<f64>, Vec<f64>) {
+    static RULES: [std::sync::OnceLock<(Vec<f64>, Vec<f64>)>; 33] =
+        [const { std::sync::OnceLock::new() }; 33];
+    let n = n.clamp(1, 32);
+    RULES[n].get_or_init(|| gauss_legendre(n))
+}
+
 /// The `n`-point Gauss-Legendre rule: nodes (ascending) and weights, exact for
 /// polynomials of degree `2n - 1`. Nodes are the roots of `P_n`, found by Newton's
 /// method from Chebyshev-like guesses (accurate to a few ulp for n up to 100s).

@@ -7,7 +7,7 @@
 
 use crate::error::TrimError;
 use crate::geometry::Pcurve;
-use crate::math::{gauss_legendre, DVec2};
+use crate::math::{gauss_legendre_rule, DVec2};
 
 /// Samples per knot span of a pcurve when it is turned into a polyline.
 pub(crate) const POLYLINE_SAMPLES: usize = 16;
@@ -71,13 +71,19 @@ impl PcurveUse<'_> {
             }
         }
     }
-    /// `∫ x dy` along the traversal (Gauss, per knot span).
+    /// `∫ x dy` along the traversal (Gauss, per knot span): exact for a line and a
+    /// polynomial spline (`x y'` has degree `2p - 1` on a span, `p` points integrate it).
     fn x_dy(&self) -> f64 {
-        let (x, w) = gauss_legendre(12);
+        let points = match self.curve {
+            Pcurve::Line(_) => 1,
+            Pcurve::Nurbs(c) if !c.is_rational() => c.degree().max(1),
+            _ => 12,
+        };
+        let (x, w) = gauss_legendre_rule(points);
         let mut s = 0.0;
         for (a, b) in self.pieces() {
             let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
-            for (xi, wi) in x.iter().zip(&w) {
+            for (xi, wi) in x.iter().zip(w) {
                 if let Ok(d) = self.curve.derivatives(m + h * xi, 1) {
                     s += wi * h * d[0].x * d[1].y;
                 }
