@@ -83,6 +83,13 @@ pub fn affine_pcurve(
 
 /// A circle edge on a plane as the plane's angle-parametrized uv circle.
 pub fn plane_circle(s: &SurfaceGeom, c: &CurveGeom, range: (f64, f64)) -> Option<Pcurve> {
+    let (centre, radius, phase, rate) = circle_in_plane(s, c)?;
+    Pcurve::circle(centre, radius, phase, rate, range).ok()
+}
+
+/// A circle on a plane in the plane's uv: centre, radius, the angle at the circle's
+/// parameter 0 and its rate (1, or -1 seen from below).
+fn circle_in_plane(s: &SurfaceGeom, c: &CurveGeom) -> Option<(DVec2, f64, f64, f64)> {
     let (SurfaceGeom::Plane(pl), CurveGeom::Ellipse(e)) = (s, c) else {
         return None;
     };
@@ -95,7 +102,27 @@ pub fn plane_circle(s: &SurfaceGeom, c: &CurveGeom, range: (f64, f64)) -> Option
     let centre = f.local(cf.origin()).truncate();
     let phase = cf.x().dot(f.y()).atan2(cf.x().dot(f.x()));
     let rate = if cf.z().dot(f.z()) > 0.0 { 1.0 } else { -1.0 };
-    Pcurve::circle(centre, a, phase, rate, range).ok()
+    Some((centre, a, phase, rate))
+}
+
+/// An edge that is a circular iso-line of its own face's surface (a sphere's seam, a
+/// cylinder's rim as a curve on it), on a plane: the plane circle of its closed form,
+/// in the edge's parameter (the circle's angle is `offset + scale t`).
+fn plane_iso_circle(s: &SurfaceGeom, c: &CurveGeom, range: (f64, f64)) -> Option<Pcurve> {
+    let CurveGeom::OnSurface(on) = c else {
+        return None;
+    };
+    let (o, d) = on.pcurve.as_line()?;
+    let iso = on.surface.iso_curve(o, d)?;
+    let (centre, radius, phase, rate) = circle_in_plane(s, &iso.curve)?;
+    Pcurve::circle(
+        centre,
+        radius,
+        phase + rate * iso.offset,
+        rate * iso.scale,
+        range,
+    )
+    .ok()
 }
 
 /// A B-spline edge on a plane: its control points mapped into the plane's uv (exact).
@@ -289,6 +316,7 @@ pub fn pcurve_on(
 ) -> crate::Result<Pcurve> {
     let exact = affine_pcurve(s, c, range, tol)
         .or_else(|| plane_circle(s, c, range))
+        .or_else(|| plane_iso_circle(s, c, range))
         .or_else(|| plane_nurbs(s, c))
         .filter(|p| deviation(s, c, p, range) <= tol);
     if let Some(p) = exact {
