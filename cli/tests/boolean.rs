@@ -24,6 +24,13 @@ fn write(d: &std::path::Path, name: &str, features: &str) -> String {
     p.to_str().unwrap().to_string()
 }
 
+/// The JSON report of a run that must succeed.
+fn report(args: &[&str]) -> serde_json::Value {
+    let (code, text, err) = knotwork(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&text).unwrap()
+}
+
 const BLOCK: &str = r#"{"type": "box", "min": [0, 0, 0], "max": [40, 40, 20]}"#;
 const DRILL: &str = r#"{"type": "cylinder_solid", "frame": {"origin": [20, 20, -5],
     "z": [0, 0, 1], "x": [1, 0, 0]}, "radius": 8, "height": 30}"#;
@@ -41,7 +48,7 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
     let want = 40.0 * 40.0 * 20.0 - PI * 64.0 * 20.0;
     for (op, out) in [("difference", "drilled.step"), ("cut", "drilled.json")] {
         let out = d.join(out);
-        let (code, text, err) = knotwork(&[
+        let r = report(&[
             "boolean",
             op,
             &block,
@@ -50,8 +57,6 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
             out.to_str().unwrap(),
             "--json",
         ]);
-        assert_eq!(code, 0, "{err}");
-        let r: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(r["solids"], 1);
         assert_eq!(r["faces"], 7);
         assert_eq!(r["valid"], true);
@@ -59,9 +64,7 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
         assert!((v - want).abs() <= 1e-9 * want, "{v} vs {want}");
         assert!(r["seconds"].as_f64().unwrap() >= 0.0);
         // the written model reads back: same volume, valid
-        let (code, text, err) = knotwork(&["info", out.to_str().unwrap(), "--json"]);
-        assert_eq!(code, 0, "{err}");
-        let i: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let i = report(&["info", out.to_str().unwrap(), "--json"]);
         assert_eq!(i["valid"], true);
         let v = i["volume"].as_f64().unwrap();
         assert!(
@@ -71,7 +74,7 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
     }
     // common: the part of the drill inside the block
     let out = d.join("core.json");
-    let (code, text, err) = knotwork(&[
+    let r = report(&[
         "boolean",
         "common",
         &block,
@@ -80,12 +83,10 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
         out.to_str().unwrap(),
         "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
     let v = r["volume"].as_f64().unwrap();
     assert!((v - PI * 64.0 * 20.0).abs() <= 1e-9 * v, "{v}");
     // a block with itself: every face coincides, the union is the block, six faces
-    let (code, text, err) = knotwork(&[
+    let r = report(&[
         "boolean",
         "fuse",
         &block,
@@ -94,8 +95,6 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
         out.to_str().unwrap(),
         "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(r["faces"], 6);
     let v = r["volume"].as_f64().unwrap();
     assert!((v - 40.0 * 40.0 * 20.0).abs() <= 1e-9 * v, "{v}");
@@ -154,13 +153,11 @@ fn a_part_occt_wrote_is_cut_by_a_json_box() {
         "bar.json",
         r#"{"type": "box", "min": [-3.3, -4.1, -7.7], "max": [2.9, 3.7, 11.3]}"#,
     );
-    let (code, text, err) = knotwork(&["info", &part, "--json"]);
-    assert_eq!(code, 0, "{err}");
-    let before = serde_json::from_str::<serde_json::Value>(&text).unwrap()["volume"]
+    let before = report(&["info", &part, "--json"])["volume"]
         .as_f64()
         .unwrap();
     let out = d.join("cornered.step");
-    let (code, text, err) = knotwork(&[
+    let r = report(&[
         "boolean",
         "cut",
         &part,
@@ -169,8 +166,6 @@ fn a_part_occt_wrote_is_cut_by_a_json_box() {
         out.to_str().unwrap(),
         "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert_eq!(r["valid"], true);
     // the plate spans [0, 60] x [0, 40] x [0, 10]: the block takes 2.9 x 3.7 x 10
     let want = before - 2.9 * 3.7 * 10.0;

@@ -204,11 +204,11 @@ fn crossing_parity(
                 if h.t < -tol.get() || h.t > reach {
                     continue;
                 }
-                if !super::section::inside_face(model, f, h.point)? {
-                    // off the face, or on its boundary: a ray through an edge is unclear
-                    if super::section::near_boundary(model, f, h.point)? {
-                        continue 'ray;
-                    }
+                // a ray through an edge is unclear
+                if super::section::near_boundary(model, f, h.point)? {
+                    continue 'ray;
+                }
+                if !super::section::inside_trim(model, f, h.point)? {
                     continue;
                 }
                 if h.t.abs() <= tol.get() {

@@ -213,24 +213,13 @@ fn combine(op: Operation, a: (&Model, &[SolidId]), b: (&Model, &[SolidId])) -> R
         b.0.tolerance()
     };
     let mut work = Model::new(tol);
-    let mut sa = Vec::new();
-    for &s in a.1 {
-        sa.push(placed::add_placed_solid(
-            &mut work,
-            a.0,
-            s,
-            &Placement::IDENTITY,
-        )?);
-    }
-    let mut sb = Vec::new();
-    for &s in b.1 {
-        sb.push(placed::add_placed_solid(
-            &mut work,
-            b.0,
-            s,
-            &Placement::IDENTITY,
-        )?);
-    }
+    let mut copy = |(m, solids): (&Model, &[SolidId])| -> Result<Vec<SolidId>> {
+        solids
+            .iter()
+            .map(|&s| placed::add_placed_solid(&mut work, m, s, &Placement::IDENTITY))
+            .collect()
+    };
+    let (sa, sb) = (copy(a)?, copy(b)?);
     let (fa, fb) = (faces_of(&work, &sa)?, faces_of(&work, &sb)?);
     let paves = paves::fill(&work, &fa, &fb)?;
     let mut on_face: BTreeMap<FaceId, Vec<usize>> = BTreeMap::new();
@@ -272,7 +261,7 @@ fn combine(op: Operation, a: (&Model, &[SolidId]), b: (&Model, &[SolidId])) -> R
             }
         }
     }
-    let kept = unify::merge_coplanar(&work, &paves, kept)?;
+    let kept = unify::merge_same_surface(&work, &paves, kept)?;
     assemble::assemble(&work, &paves, &kept)
 }
 

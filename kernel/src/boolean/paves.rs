@@ -7,7 +7,7 @@
 
 use super::broad_phase::candidate_pairs;
 use super::same_domain;
-use super::section::{section_edges, EdgeHit, FaceSection, SectionEdge};
+use super::section::{face_edges, on_edge, section_edges, EdgeHit, FaceSection, SectionEdge};
 use crate::math::DVec3;
 use crate::topology::{EdgeId, FaceId, Model, VertexId};
 use crate::Result;
@@ -96,17 +96,11 @@ pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves>
             // the seam is the section: cut at its ends, it cuts the other face
             Some(seam) => {
                 for (v, t) in [(ends[0], e.range.0), (ends[1], e.range.1)] {
-                    if let Some(s) = super::section::on_edge(model, seam, e.curve.point(t)?)? {
+                    if let Some(s) = on_edge(model, seam, e.curve.point(t)?)? {
                         out.split_at(model, seam, s, v)?;
                     }
                 }
-                let f = model.face(e.faces.0)?;
-                let on_first = std::iter::once(&f.outer)
-                    .chain(&f.holes)
-                    .map(|&l| model.loop_(l))
-                    .collect::<Result<Vec<_>>>()?
-                    .iter()
-                    .any(|l| l.coedges.iter().any(|c| c.edge == seam));
+                let on_first = face_edges(model, e.faces.0)?.seams.contains(&seam);
                 let other = if on_first { e.faces.1 } else { e.faces.0 };
                 out.foreign.entry(other).or_default().push(seam);
             }

@@ -4,9 +4,9 @@
 //! do. Which of two coinciding pieces a Boolean keeps is settled by their normals.
 
 use super::paves::Paves;
-use super::section::{closed_form, named, on_edge};
+use super::section::{closed_form, face_edges, named, on_edge, FaceEdges};
 use crate::geometry::{intersect_coplanar_curves, CurveCurve, CurveGeom, SurfaceGeom};
-use crate::topology::{check, EdgeId, FaceId, Model};
+use crate::topology::{EdgeId, FaceId, Model};
 use crate::{Error, Result};
 use std::collections::BTreeSet;
 
@@ -78,20 +78,14 @@ pub(super) fn match_coincident(
     Ok(())
 }
 
-/// The edges bounding a face, but for a pole's point edges.
+/// The edges bounding a face, seams included, but for a pole's point edges.
 fn boundary_edges(model: &Model, face: FaceId) -> Result<Vec<EdgeId>> {
-    let f = model.face(face)?;
-    let mut out = Vec::new();
-    for &l in std::iter::once(&f.outer).chain(&f.holes) {
-        for c in &model.loop_(l)?.coedges {
-            if !check::is_degenerate(model, c.edge)? {
-                out.push(c.edge);
-            }
-        }
-    }
-    out.sort_unstable();
-    out.dedup();
-    Ok(out)
+    let FaceEdges {
+        mut boundary,
+        seams,
+    } = face_edges(model, face)?;
+    boundary.extend(seams);
+    Ok(boundary)
 }
 
 /// Two edges of one plane: paves where they cross, or where one ends on the other if

@@ -260,21 +260,42 @@ pub(super) fn parameter(curve: &CurveGeom, p: DVec3) -> Result<f64> {
     })
 }
 
-/// The edges of a face's loops, each as often as the loops use it.
-fn loop_edges(model: &Model, face: FaceId) -> Result<Vec<EdgeId>> {
+/// A face's edges in space: its boundary edges, and its seams (edges its loops use
+/// twice, no boundary in space); a pole's point edge is neither.
+pub(super) struct FaceEdges {
+    pub(super) boundary: Vec<EdgeId>,
+    pub(super) seams: Vec<EdgeId>,
+}
+
+/// The boundary edges and seams of a face.
+pub(super) fn face_edges(model: &Model, face: FaceId) -> Result<FaceEdges> {
     let f = model.face(face)?;
     let mut edges = Vec::new();
     for &l in std::iter::once(&f.outer).chain(&f.holes) {
         edges.extend(model.loop_(l)?.coedges.iter().map(|c| c.edge));
     }
-    Ok(edges)
+    edges.sort_unstable();
+    let mut out = FaceEdges {
+        boundary: Vec::new(),
+        seams: Vec::new(),
+    };
+    for run in edges.chunk_by(|a, b| a == b) {
+        if crate::topology::check::is_degenerate(model, run[0])? {
+            continue;
+        }
+        if run.len() > 1 {
+            out.seams.push(run[0]);
+        } else {
+            out.boundary.push(run[0]);
+        }
+    }
+    Ok(out)
 }
 
-/// The face's seam (an edge its loops use twice) that the point lies on, if any.
+/// The face's seam that the point lies on, if any.
 pub(super) fn seam_under(model: &Model, face: FaceId, p: DVec3) -> Result<Option<EdgeId>> {
-    let edges = loop_edges(model, face)?;
-    for &e in &edges {
-        if edges.iter().filter(|&&x| x == e).count() > 1 && on_edge(model, e, p)?.is_some() {
+    for e in face_edges(model, face)?.seams {
+        if on_edge(model, e, p)?.is_some() {
             return Ok(Some(e));
         }
     }
@@ -284,13 +305,8 @@ pub(super) fn seam_under(model: &Model, face: FaceId, p: DVec3) -> Result<Option
 /// Whether the point lies on one of the face's boundary edges (not a seam or a pole),
 /// within their tolerance.
 pub(super) fn near_boundary(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
-    let edges = loop_edges(model, face)?;
-    for &e in &edges {
-        let seam = edges.iter().filter(|&&x| x == e).count() > 1;
-        if !seam
-            && !crate::topology::check::is_degenerate(model, e)?
-            && on_edge(model, e, p)?.is_some()
-        {
+    for e in face_edges(model, face)?.boundary {
+        if on_edge(model, e, p)?.is_some() {
             return Ok(true);
         }
     }
@@ -298,13 +314,14 @@ pub(super) fn near_boundary(model: &Model, face: FaceId, p: DVec3) -> Result<boo
 }
 
 /// Whether the point (on the face's surface) lies inside the face: off its boundary
-/// edges by more than their tolerance, and its closed-form parameters, moved by whole
-/// periods, inside the face's trim loops.
+/// edges by more than their tolerance, and inside its trim loops.
 pub(super) fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
-    // a seam (used twice) and a pole's point are no boundary in space
-    if near_boundary(model, face, p)? {
-        return Ok(false);
-    }
+    Ok(!near_boundary(model, face, p)? && inside_trim(model, face, p)?)
+}
+
+/// Whether the point's closed-form parameters, moved by whole periods, lie inside the
+/// face's trim loops.
+pub(super) fn inside_trim(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
     let s = model.surface(model.face(face)?.surface)?;
     let Some(uv) = s.analytic_parameters(p) else {
         return Err(Error::Unsupported {

@@ -11,7 +11,7 @@ use super::paves::{EdgePiece, EdgePieceId, Paves, VertexRef};
 use super::section::inside_face;
 use crate::geometry::pcurve_fit::{pcurve_box, pcurve_on};
 use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
-use crate::math::DVec2;
+use crate::math::{nearest_turn, DVec2};
 use crate::topology::{
     check, classify_in_polylines, loop_points, loop_signed_area, Classification, EdgeId, FaceId,
     Model, PcurveUse,
@@ -183,8 +183,7 @@ fn as_coincident(model: &Model, paves: &Paves, face: FaceId, arc: Arc) -> Result
     };
     let d = arc.at(0.0)? - out.at(0.0)?;
     let (pu, pv) = s.periods();
-    let whole = |x: f64, p: Option<f64>| p.map_or(0.0, |p| p * (x / p).round());
-    let shift = DVec2::new(whole(d.x, pu), whole(d.y, pv));
+    let shift = DVec2::new(nearest_turn(0.0, d.x, pu), nearest_turn(0.0, d.y, pv));
     if shift != DVec2::ZERO {
         out.pcurve = out.pcurve.translated(shift)?;
     }

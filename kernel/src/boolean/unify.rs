@@ -11,23 +11,14 @@ use super::paves::Paves;
 use super::split::{trace, Arc, PieceOf, SECTION_PCURVE_SHARE};
 use crate::geometry::pcurve_fit::pcurve_on;
 use crate::geometry::{intersect_surfaces, CurveGeom, SurfaceGeom, SurfaceIntersection};
-use crate::math::{DVec2, DVec3};
+use crate::math::{nearest_turn, DVec2, DVec3};
 use crate::topology::Model;
 use crate::Result;
 use std::collections::BTreeMap;
 
-/// How two kept pieces sharing an edge piece may be one face.
-#[derive(Clone, Copy)]
-enum Join {
-    /// On one plane with one outward normal.
-    Coplanar,
-    /// Pieces of one periodic face, across its seam.
-    Seam,
-}
-
 /// The kept pieces with those of one surface that meet along an operand edge merged,
 /// in the order of the first piece of each.
-pub fn merge_coplanar(work: &Model, paves: &Paves, kept: Vec<Kept>) -> Result<Vec<Kept>> {
+pub fn merge_same_surface(work: &Model, paves: &Paves, kept: Vec<Kept>) -> Result<Vec<Kept>> {
     let n = kept.len();
     // the planar pieces: their plane's normal and their outward one
     let mut planar: Vec<Option<(DVec3, DVec3)>> = vec![None; n];
@@ -60,24 +51,26 @@ pub fn merge_coplanar(work: &Model, paves: &Paves, kept: Vec<Kept>) -> Result<Ve
         if i == j || find(&mut root, i) == find(&mut root, j) {
             continue;
         }
-        let join = match (planar[i], planar[j]) {
+        // on one plane with one outward normal, or pieces of one periodic face (across
+        // its seam)
+        let joins = match (planar[i], planar[j]) {
             (Some((_, ni)), Some((_, nj))) => {
                 let surface = |k: usize| -> Result<&SurfaceGeom> {
                     work.surface(work.face(kept[k].piece.source)?.surface)
                 };
                 let coincident = intersect_surfaces(surface(i)?, surface(j)?, work.tolerance())?
                     == SurfaceIntersection::Coincident;
-                (ni.dot(nj) > 0.0 && coincident).then_some(Join::Coplanar)
+                ni.dot(nj) > 0.0 && coincident
             }
             (None, None) => {
                 let same =
                     kept[i].piece.source == kept[j].piece.source && kept[i].flip == kept[j].flip;
                 let s = work.surface(work.face(kept[i].piece.source)?.surface)?;
-                (same && s.periods() != (None, None)).then_some(Join::Seam)
+                same && s.periods() != (None, None)
             }
-            _ => None,
+            _ => false,
         };
-        if join.is_some() {
+        if joins {
             let (a, b) = (find(&mut root, i), find(&mut root, j));
             root[a.max(b)] = a.min(b);
             links.push((i, j, of));
@@ -140,8 +133,8 @@ fn seam_shifts(
                 let d = a.at(0.0)? - b.at(1.0)?;
                 let s = work.surface(work.face(kept[from].piece.source)?.surface)?;
                 let (pu, pv) = s.periods();
-                let whole = |x: f64, p: Option<f64>| p.map_or(0.0, |p| p * (x / p).round());
-                shift[to] = Some(base + DVec2::new(whole(d.x, pu), whole(d.y, pv)));
+                let turns = DVec2::new(nearest_turn(0.0, d.x, pu), nearest_turn(0.0, d.y, pv));
+                shift[to] = Some(base + turns);
                 stack.push(to);
             }
         }
