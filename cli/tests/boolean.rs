@@ -98,6 +98,25 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
     assert_eq!(r["faces"], 6);
     let v = r["volume"].as_f64().unwrap();
     assert!((v - 40.0 * 40.0 * 20.0).abs() <= 1e-9 * v, "{v}");
+    // two drills crossing at right angles meet in a quartic, traced: the union and the
+    // common part add up to the two drills
+    let across = write(&d, "across.json", ACROSS);
+    let mut sum = 0.0;
+    for op in ["union", "intersection"] {
+        let r = report(&[
+            "boolean",
+            op,
+            &drill,
+            &across,
+            "-o",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(r["valid"], true);
+        sum += r["volume"].as_f64().unwrap();
+    }
+    let both = PI * 64.0 * 30.0 + PI * 16.0 * 30.0;
+    assert!((sum - both).abs() <= 1e-9 * both, "{sum} vs {both}");
 }
 
 #[test]
@@ -106,11 +125,15 @@ fn refusals_exit_with_their_code_and_write_nothing() {
     let block = write(&d, "block.json", BLOCK);
     let out = d.join("out.json");
     let o = out.to_str().unwrap();
-    // two drills crossing at right angles: their section is a quartic, not handled
-    // yet: exit 1, the faces named
+    // two drills on one axis, overlapping: their side faces coincide on one cylinder,
+    // not handled yet: exit 1, the faces named
     let drill = write(&d, "drill.json", DRILL);
-    let across = write(&d, "across.json", ACROSS);
-    let (code, _, err) = knotwork(&["boolean", "union", &drill, &across, "-o", o]);
+    let above = write(
+        &d,
+        "above.json",
+        &DRILL.replace("[20, 20, -5]", "[20, 20, 10]"),
+    );
+    let (code, _, err) = knotwork(&["boolean", "union", &drill, &above, "-o", o]);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("faces ") && err.contains("not supported"),

@@ -3,9 +3,10 @@
 //! lies inside both faces. The cut points come from the edge-face intersections, so a
 //! section edge ends exactly where the faces' boundaries say.
 
+use crate::geometry::pcurve_fit::pcurve_box;
 use crate::geometry::{
-    intersect_curve_piece, intersect_curve_surface, intersect_surfaces, CurveGeom,
-    CurveIntersection, SurfaceGeom, SurfaceIntersection,
+    intersect_curve_piece, intersect_curve_surface, intersect_surfaces, march_surfaces, CurveGeom,
+    CurveIntersection, MarchRegion, Pcurve, SurfaceGeom, SurfaceIntersection,
 };
 use crate::math::{nearest_turn, DVec2, DVec3, Tolerance};
 use crate::topology::{Classification, EdgeId, FaceId, Model};
@@ -28,6 +29,9 @@ pub struct SectionEdge {
     pub seam: Option<EdgeId>,
     /// Whether it is a whole closed curve no boundary or other section crosses.
     pub closed: bool,
+    /// A traced section's pcurves on the two faces (in their order), on the curve's
+    /// parameter; `None` where the curve is in closed form.
+    pub pcurves: Option<[Pcurve; 2]>,
     /// Where it starts and ends on the faces' boundaries: the boundary edges crossing
     /// the other surface there (one or more: at a corner several edges meet). Empty
     /// for a closed section, and where it ends at another section crossing it.
@@ -59,16 +63,29 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
     let tol = model.tolerance();
     let sa = model.surface(model.face(a)?.surface)?;
     let sb = model.surface(model.face(b)?.surface)?;
-    let curves = match intersect_surfaces(sa, sb, tol).map_err(|e| named(e, a, b))? {
-        SurfaceIntersection::Empty | SurfaceIntersection::Points(_) => {
+    let closed_forms = match intersect_surfaces(sa, sb, tol) {
+        Ok(SurfaceIntersection::Empty | SurfaceIntersection::Points(_)) => {
             return Ok(FaceSection::Edges(Vec::new()))
         }
-        SurfaceIntersection::Coincident => return Ok(FaceSection::SameDomain),
-        SurfaceIntersection::Curves(c) => c,
+        Ok(SurfaceIntersection::Coincident) => return Ok(FaceSection::SameDomain),
+        Ok(SurfaceIntersection::Curves(c)) => Some(c),
+        Err(Error::Unsupported { .. }) => None,
+        Err(e) => return Err(named(e, a, b)),
     };
     // where either face's boundary crosses the other's surface: on one of the curves
     let mut crossings = boundary_hits(model, a, sb).map_err(|e| named(e, a, b))?;
     crossings.extend(boundary_hits(model, b, sa).map_err(|e| named(e, a, b))?);
+    let curves = match closed_forms {
+        Some(c) => c,
+        // no closed form: traced, from the boundary crossings first
+        None => {
+            let Some(region) = march_region(model, a, b)? else {
+                return Ok(FaceSection::Edges(Vec::new()));
+            };
+            let seeds: Vec<DVec3> = crossings.iter().map(|h| h.point).collect();
+            march_surfaces(sa, sb, &region, &seeds, tol).map_err(|e| named(e, a, b))?
+        }
+    };
     let mut out = Vec::new();
     for (i, c) in curves.iter().enumerate() {
         let mut hits: Vec<(f64, Option<EdgeHit>)> = Vec::new();
@@ -96,33 +113,49 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
                 _ => cuts.push((t, h.into_iter().collect())),
             }
         }
-        if matches!(c.curve, CurveGeom::Ellipse(_)) && cuts.len() > 1 {
+        let period = period(&c.curve)?;
+        if let (Some(period), true) = (period, cuts.len() > 1) {
             let (first, last) = (cuts[0].0, cuts[cuts.len() - 1].0);
-            if first + TAU - last <= tol.get() {
+            if first + period - last <= tol.get() {
                 let (_, tail) = cuts.pop().unwrap_or_default();
                 cuts[0].1.extend(tail);
             }
         }
-        let closed = cuts.is_empty() && matches!(c.curve, CurveGeom::Ellipse(_));
-        let pieces: Vec<Piece> = match &c.curve {
-            CurveGeom::Ellipse(_) => match cuts.len() {
-                0 => vec![((0.0, TAU), [Vec::new(), Vec::new()])],
+        let closed = cuts.is_empty() && period.is_some();
+        let pieces: Vec<Piece> = match period {
+            Some(period) => match cuts.len() {
+                0 => vec![((0.0, period), [Vec::new(), Vec::new()])],
                 n => (0..n)
                     .map(|k| {
                         let (t0, h0) = &cuts[k];
                         let (t1, h1) = match cuts.get(k + 1) {
                             Some((t, h)) => (*t, h),
-                            None => (cuts[0].0 + TAU, &cuts[0].1),
+                            None => (cuts[0].0 + period, &cuts[0].1),
                         };
                         ((*t0, t1), [h0.clone(), h1.clone()])
                     })
                     .collect(),
             },
-            _ => cuts
+            None => cuts
                 .windows(2)
                 .map(|w| ((w[0].0, w[1].0), [w[0].1.clone(), w[1].1.clone()]))
                 .collect(),
         };
+        // a traced closed curve is one turn of its parameter: a piece across its start
+        // has no parameter range on it
+        if let (CurveGeom::Nurbs(n), Some(_)) = (&c.curve, period) {
+            let end = n.domain().1;
+            if pieces.iter().any(|((_, t1), _)| *t1 > end + tol.get()) {
+                return Err(named(
+                    Error::Unsupported {
+                        what: "a traced closed section",
+                        why: "it is cut, but not at the point its trace started from",
+                    },
+                    a,
+                    b,
+                ));
+            }
+        }
         for ((t0, t1), ends) in pieces {
             if t1 - t0 <= tol.get() {
                 continue;
@@ -140,6 +173,7 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
                     tangent: c.tangent,
                     seam,
                     closed,
+                    pcurves: c.pcurves.clone(),
                     ends,
                 });
             }
@@ -149,9 +183,11 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
 }
 
 /// The points where two section curves of one pair of surfaces cross: one curve with
-/// the other's plane (an ellipse's), kept where on the other.
+/// the other's plane (an ellipse's), kept where on the other. Traced sections of one
+/// pair are separate branches: the tracer stops where branches meet (the surfaces
+/// touch there).
 fn curve_crossings(c: &CurveGeom, d: &CurveGeom, tol: Tolerance) -> Result<Vec<DVec3>> {
-    let CurveGeom::Ellipse(e) = d else {
+    let (CurveGeom::Ellipse(e), CurveGeom::Line(_) | CurveGeom::Ellipse(_)) = (d, c) else {
         return Ok(Vec::new());
     };
     let plane = SurfaceGeom::Plane(crate::geometry::Plane { frame: *e.frame() });
@@ -174,6 +210,35 @@ const ON_CURVE: f64 = 10.0;
 /// A piece of a section curve between two cuts: its range and the hits at its ends.
 type Piece = ((f64, f64), [Vec<EdgeHit>; 2]);
 
+/// Where the section of two faces is traced: the overlap of their boxes, and each
+/// face's uv box; `None` where the boxes are apart.
+fn march_region(model: &Model, a: FaceId, b: FaceId) -> Result<Option<MarchRegion>> {
+    let (la, ha) = super::broad_phase::face_box(model, a)?;
+    let (lb, hb) = super::broad_phase::face_box(model, b)?;
+    let (lo, hi) = (la.max(lb), ha.min(hb));
+    if !lo.cmple(hi).all() {
+        return Ok(None);
+    }
+    // a margin so that a trace runs past the faces' boundaries before it stops
+    let margin = 1e-3 * (hi - lo).length() + 10.0 * model.tolerance().get();
+    let uv_box = |face: FaceId| -> Result<(DVec2, DVec2)> {
+        let f = model.face(face)?;
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for &l in std::iter::once(&f.outer).chain(&f.holes) {
+            for c in &model.loop_(l)?.coedges {
+                let (l, h) = pcurve_box(&c.pcurve, model.edge(c.edge)?.range)?;
+                lo = lo.min(l);
+                hi = hi.max(h);
+            }
+        }
+        Ok((lo, hi))
+    };
+    Ok(Some(MarchRegion {
+        space: (lo - DVec3::splat(margin), hi + DVec3::splat(margin)),
+        windows: [uv_box(a)?, uv_box(b)?],
+    }))
+}
+
 /// An unsupported case named by the two faces it arose on.
 pub(super) fn named(e: Error, a: FaceId, b: FaceId) -> Error {
     match e {
@@ -186,12 +251,14 @@ pub(super) fn named(e: Error, a: FaceId, b: FaceId) -> Error {
     }
 }
 
-/// An edge's curve in closed form (a line or conic) and its parameter as an affine
-/// function `s = offset + scale t` of the edge's: the curve itself, or the iso-line a
-/// curve on a surface runs along.
+/// An edge's curve as the intersections take it (a line, conic or B-spline) and its
+/// parameter as an affine function `s = offset + scale t` of the edge's: the curve
+/// itself, or the iso-line a curve on a surface runs along.
 pub(super) fn closed_form(curve: &CurveGeom) -> Result<(CurveGeom, f64, f64)> {
     match curve {
-        CurveGeom::Line(_) | CurveGeom::Ellipse(_) => Ok((curve.clone(), 0.0, 1.0)),
+        CurveGeom::Line(_) | CurveGeom::Ellipse(_) | CurveGeom::Nurbs(_) => {
+            Ok((curve.clone(), 0.0, 1.0))
+        }
         CurveGeom::OnSurface(c) => c
             .pcurve
             .as_line()
@@ -201,10 +268,6 @@ pub(super) fn closed_form(curve: &CurveGeom) -> Result<(CurveGeom, f64, f64)> {
                 what: "an edge's curve",
                 why: "a curve on a surface off its iso-lines has no closed form",
             }),
-        CurveGeom::Nurbs(_) => Err(Error::Unsupported {
-            what: "an edge's curve",
-            why: "B-spline edges need the marching stage",
-        }),
     }
 }
 
@@ -246,11 +309,35 @@ fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<V
     Ok(out)
 }
 
-/// The parameter of a point on a section curve.
+/// The period of a closed section curve's parameter: a turn of an ellipse, the whole
+/// domain of a traced curve that closes.
+fn period(curve: &CurveGeom) -> Result<Option<f64>> {
+    Ok(match curve {
+        CurveGeom::Ellipse(_) => Some(TAU),
+        // a clamped spline starts and ends at its end control points
+        CurveGeom::Nurbs(n) => {
+            let (t0, t1) = n.domain();
+            let h = n.homogeneous_points();
+            (n.knots().is_clamped() && h.first() == h.last()).then_some(t1 - t0)
+        }
+        _ => None,
+    })
+}
+
+/// The parameter of a point on a section curve (on a closed traced curve, in
+/// `[start, end)`).
 pub(super) fn parameter(curve: &CurveGeom, p: DVec3) -> Result<f64> {
     Ok(match curve {
         CurveGeom::Line(l) => l.parameter(p),
         CurveGeom::Ellipse(e) => e.parameter(p),
+        CurveGeom::Nurbs(n) => {
+            let t = n.closest_point(p)?.parameter;
+            let (t0, t1) = n.domain();
+            match period(curve)? {
+                Some(_) if t1 - t <= (t1 - t0) * 1e-12 => t0,
+                _ => t,
+            }
+        }
         _ => {
             return Err(Error::Unsupported {
                 what: "a section curve",

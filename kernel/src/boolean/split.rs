@@ -111,16 +111,20 @@ pub(super) const SECTION_PCURVE_SHARE: f64 = 1e-4;
 
 /// The pcurve on `face` of the piece `range` of `curve` (a section or another operand's
 /// edge), moved by whole periods so that its middle lies in the face's parameter box,
-/// whose lower corner is `lo`.
+/// whose lower corner is `lo`: fitted, or a traced section's own (`given`).
 fn pcurve_in_box(
     model: &Model,
     face: FaceId,
     curve: &CurveGeom,
     range: (f64, f64),
+    given: Option<&Pcurve>,
     lo: DVec2,
 ) -> Result<Pcurve> {
     let s = model.surface(model.face(face)?.surface)?;
-    let pc = fitted(model, face, s, curve, range)?;
+    let pc = match given {
+        Some(p) => p.clone(),
+        None => fitted(model, face, s, curve, range)?,
+    };
     let mid = pc.point(0.5 * (range.0 + range.1))?;
     let (pu, pv) = s.periods();
     let shift = |x: f64, lo: f64, p: Option<f64>| match p {
@@ -250,7 +254,11 @@ pub fn split_face(
     };
     for &s in sections {
         let (sec, ends) = &paves.sections[s];
-        let pcurve = pcurve_in_box(model, face, &sec.curve, sec.range, lo)?;
+        let given = sec
+            .pcurves
+            .as_ref()
+            .map(|p| if face == sec.faces.0 { &p[0] } else { &p[1] });
+        let pcurve = pcurve_in_box(model, face, &sec.curve, sec.range, given, lo)?;
         twins(PieceOf::Section(s), sec.range, pcurve, *ends);
     }
     if !foreign.is_empty() {
@@ -268,7 +276,7 @@ pub fn split_face(
                 {
                     continue;
                 }
-                let pcurve = pcurve_in_box(model, face, curve, range, lo)?;
+                let pcurve = pcurve_in_box(model, face, curve, range, None, lo)?;
                 twins(PieceOf::Edge(e, k), range, pcurve, ends);
             }
         }

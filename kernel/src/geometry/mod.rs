@@ -27,7 +27,8 @@ pub use differential::{CurveFrame, SurfaceCurvature};
 pub use frame::Frame;
 pub use intersect::{
     intersect_coplanar_curves, intersect_curve_piece, intersect_curve_surface, intersect_surfaces,
-    signed_distance, CurveCurve, CurveHit, CurveIntersection, SectionCurve, SurfaceIntersection,
+    march_surfaces, signed_distance, CurveCurve, CurveHit, CurveIntersection, MarchRegion,
+    SectionCurve, SurfaceIntersection,
 };
 pub use iso_curve::IsoCurve;
 pub use pcurve::{Pcurve, UvCircle, UvLine};

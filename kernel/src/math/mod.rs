@@ -14,7 +14,7 @@ pub use control_point::{ControlPoint, Homogeneous};
 pub use periodic::nearest_turn;
 pub use quadrature::{gauss_legendre, gauss_legendre_rule};
 pub use sample::sample_param;
-pub use solve::solve_dense;
+pub use solve::{solve_banded, solve_dense};
 pub use sweep::{overlapping_boxes, BoxCorner};
 pub use tolerance::Tolerance;
 

@@ -4,8 +4,12 @@
 use super::convert::clamped;
 use super::curve::NurbsCurve;
 use super::knots::KnotVector;
-use crate::math::{solve_dense, ControlPoint, Homogeneous};
+use crate::math::{solve_banded, solve_dense, ControlPoint, Homogeneous};
 use crate::{Error, Result};
+
+/// Interpolation systems up to this size are solved dense with pivoting; larger ones
+/// by the banded elimination, whose cost is linear in the size rather than cubic.
+const DENSE_MAX: usize = 256;
 
 /// How data points are assigned parameters (The NURBS Book, sec. 9.2.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -130,14 +134,26 @@ pub fn interpolate_points<P: ControlPoint>(
         knots.check_parameter(t)?;
     }
     let p = knots.degree();
-    let mut a = Vec::with_capacity(n * n);
-    for &t in params {
-        a.extend(basis_row(knots.as_slice(), p, t, n));
-    }
     let rhs: Vec<Vec<f64>> = (0..P::DIM)
         .map(|d| data.iter().map(|q| q.coord(d)).collect())
         .collect();
-    let x = solve_dense("spline interpolation", n, &a, &rhs)?;
+    let x = if n <= DENSE_MAX {
+        let mut a = Vec::with_capacity(n * n);
+        for &t in params {
+            a.extend(basis_row(knots.as_slice(), p, t, n));
+        }
+        solve_dense("spline interpolation", n, &a, &rhs)?
+    } else {
+        let (mut first, mut rows) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for &t in params {
+            let span = super::knots::find_span(knots.as_slice(), p, t);
+            let mut b = [0.0; super::basis::MAX_DEGREE + 1];
+            super::basis::basis_functions(knots.as_slice(), span, t, p, &mut b);
+            first.push(span - p);
+            rows.push(b[..=p].to_vec());
+        }
+        solve_banded("spline interpolation", &first, &rows, &rhs)?
+    };
     Ok((0..n)
         .map(|i| {
             let c: Vec<f64> = (0..P::DIM).map(|d| x[d][i]).collect();

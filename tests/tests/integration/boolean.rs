@@ -373,6 +373,25 @@ fn fixture_cases() -> Vec<serde_json::Value> {
     doc["cases"].as_array().unwrap().clone()
 }
 
+/// The complete elliptic integrals K(k) and E(k) of modulus `k`, by the arithmetic-
+/// geometric mean: K = pi / (2 M(1, k')), E = K (1 - sum 2^(n-1) c_n^2).
+fn complete_elliptic(k: f64) -> (f64, f64) {
+    let (mut a, mut b) = (1.0f64, (1.0 - k * k).sqrt());
+    let (mut sum, mut weight) = (0.5 * k * k, 0.5);
+    // quadratic convergence: a few steps reach rounding, where a and b may trade ulps
+    for _ in 0..16 {
+        if (a - b).abs() <= 4.0 * f64::EPSILON * a {
+            break;
+        }
+        let c = 0.5 * (a - b);
+        (a, b) = (0.5 * (a + b), (a * b).sqrt());
+        weight *= 2.0;
+        sum += weight * c * c;
+    }
+    let big_k = std::f64::consts::PI / (2.0 * a);
+    (big_k, big_k * (1.0 - sum))
+}
+
 /// The volumes of the fixture's results in closed form, where there is one.
 fn closed_form_volumes() -> Vec<(&'static str, f64)> {
     use std::f64::consts::PI;
@@ -399,6 +418,13 @@ fn closed_form_volumes() -> Vec<(&'static str, f64)> {
         ("cut_sphere_sphere", ball(2.0) - lens),
         ("cut_sphere_pole_on_box", 48.0),
         ("common_steinmetz", 16.0 / 3.0),
+        // crossing cylinders of radii a < b at right angles: 8/3 b ((a²+b²) E − (b²−a²) K)
+        // of modulus a/b
+        ("common_cylinders_unequal", {
+            let (a, b) = (0.6, 1.0);
+            let (k, e) = complete_elliptic(a / b);
+            8.0 / 3.0 * b * ((a * a + b * b) * e - (b * b - a * a) * k)
+        }),
         ("common_tricylinder", 8.0 * (2.0 - 2f64.sqrt())),
         ("fuse_crossing_cylinders", 12.0 * PI - 16.0 / 3.0),
         ("cut_box_cone_countersink", 72.0 - PI * 3.25 / 3.0),
@@ -575,6 +601,7 @@ const COMPUTED: &[&str] = &[
     "common_spheres_touching",
     "cut_sphere_pole_on_box",
     "common_steinmetz",
+    "common_cylinders_unequal",
     "common_tricylinder",
     "fuse_crossing_cylinders",
     "cut_box_cone_countersink",
@@ -657,6 +684,143 @@ fn boolean_results_match_the_closed_forms_and_occt() {
                 "{name}: area {area} vs OCCT {occt}"
             );
         }
+    }
+}
+
+/// Sections with no closed form are traced: crossing cylinders of unequal radii.
+mod traced {
+    use super::*;
+    use knotwork::boolean::{boolean, Operation};
+    use knotwork::geometry::{march_surfaces, Cylinder, MarchRegion, SurfaceGeom};
+    use knotwork::math::DVec2;
+    use knotwork::topology::{check, mass, SolidId};
+
+    /// The volume of two cylinders of radii `a` < `b` crossing at right angles.
+    fn crossing_volume(a: f64, b: f64) -> f64 {
+        let (k, e) = complete_elliptic(a / b);
+        8.0 / 3.0 * b * ((a * a + b * b) * e - (b * b - a * a) * k)
+    }
+
+    #[test]
+    fn unequal_crossing_cylinders_meet_in_two_closed_curves_on_both_within_the_error() {
+        let tol = Tolerance::new(1e-7).unwrap();
+        let big = SurfaceGeom::Cylinder(
+            Cylinder::new(Frame::from_normal(DVec3::ZERO, DVec3::Z).unwrap(), 1.0).unwrap(),
+        );
+        let small = SurfaceGeom::Cylinder(
+            Cylinder::new(Frame::from_normal(DVec3::ZERO, DVec3::X).unwrap(), 0.6).unwrap(),
+        );
+        let tau = std::f64::consts::TAU;
+        let region = MarchRegion {
+            space: (DVec3::splat(-3.0), DVec3::splat(3.0)),
+            windows: [
+                (DVec2::new(0.0, -3.0), DVec2::new(tau, 3.0)),
+                (DVec2::new(0.0, -3.0), DVec2::new(tau, 3.0)),
+            ],
+        };
+        let curves = march_surfaces(&big, &small, &region, &[], tol).unwrap();
+        assert_eq!(curves.len(), 2, "{curves:?}");
+        let mut sides = Vec::new();
+        for c in &curves {
+            assert!(c.error <= 1e-3 * tol.get(), "{}", c.error);
+            let knotwork::geometry::CurveGeom::Nurbs(n) = &c.curve else {
+                panic!("{:?}", c.curve)
+            };
+            let (t0, t1) = n.domain();
+            let ends = n.control_points();
+            assert_eq!(ends.first(), ends.last(), "a closed loop");
+            let pcurves = c.pcurves.as_ref().unwrap();
+            for k in 0..=500 {
+                let t = t0 + (t1 - t0) * k as f64 / 500.0;
+                let p = n.point(t).unwrap();
+                // on x² + y² = 1 and y² + z² = 0.36, the closed forms of the cylinders
+                let on_big = (p.x.hypot(p.y) - 1.0).abs();
+                let on_small = (p.y.hypot(p.z) - 0.6).abs();
+                assert!(
+                    on_big.max(on_small) <= 1e-3 * tol.get(),
+                    "{p} {on_big} {on_small}"
+                );
+                for (s, pc) in [(&big, &pcurves[0]), (&small, &pcurves[1])] {
+                    let uv = pc.point(t).unwrap();
+                    let q = s.point(uv.x, uv.y).unwrap();
+                    assert!((q - p).length() <= 1e-3 * tol.get(), "{q} {p}");
+                }
+            }
+            sides.push(n.point(t0).unwrap().x.signum());
+        }
+        // one loop on each side of the big cylinder
+        sides.sort_by(f64::total_cmp);
+        assert_eq!(sides, [-1.0, 1.0]);
+    }
+
+    /// Two crossing cylinders of radii 1 (along `q z`) and 0.6 (along `q x`), `q` a
+    /// rotation: the fixture's pair, turned, so the seams lie elsewhere.
+    fn crossing_pair(q: glam::DQuat) -> [(Model, SolidId); 2] {
+        let mut out = Vec::new();
+        for (axis, r) in [(DVec3::Z, 1.0), (DVec3::X, 0.6)] {
+            let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+            let z = q * axis;
+            let f = Frame::from_normal(-3.0 * z, z).unwrap();
+            let s = primitives::add_cylinder(&mut m, f, r, 6.0).unwrap();
+            out.push((m, s));
+        }
+        let b = out.pop().unwrap();
+        [out.pop().unwrap(), b]
+    }
+
+    fn volume_of(m: &Model) -> f64 {
+        let mut v = 0.0;
+        for s in m.solids() {
+            for &sh in &m.solid(s).unwrap().shells {
+                assert!(check::check_closed_shell(m, sh).unwrap().is_empty());
+                v += mass::shell_volume(m, sh).unwrap();
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn unequal_crossing_cylinders_give_the_closed_form_volumes_turned_and_swapped() {
+        let common = crossing_volume(0.6, 1.0);
+        let (va, vb) = (
+            std::f64::consts::PI * 6.0,
+            std::f64::consts::PI * 0.36 * 6.0,
+        );
+        let turns = [
+            glam::DQuat::IDENTITY,
+            glam::DQuat::from_euler(glam::EulerRot::XYZ, 0.3, -0.7, 1.1),
+        ];
+        for q in turns {
+            let [(a, sa), (b, sb)] = crossing_pair(q);
+            for (op, want) in [
+                (Operation::Intersection, common),
+                (Operation::Union, va + vb - common),
+                (Operation::Difference, va - common),
+            ] {
+                let r = boolean(op, &[(&a, &[sa]), (&b, &[sb])])
+                    .unwrap_or_else(|e| panic!("{op:?} {q}: {e}"));
+                let v = volume_of(&r);
+                assert!((v - want).abs() <= 1e-9 * want, "{op:?} {q}: {v} vs {want}");
+            }
+            let r = boolean(Operation::Intersection, &[(&b, &[sb]), (&a, &[sa])]).unwrap();
+            let v = volume_of(&r);
+            assert!((v - common).abs() <= 1e-9 * common, "swapped {q}: {v}");
+        }
+    }
+
+    #[test]
+    fn a_traced_section_edge_is_cut_by_the_next_operation() {
+        // the common part, less everything at y >= 0: half of it, by symmetry; the plane
+        // y = 0 crosses the traced loops
+        let [(a, sa), (b, sb)] = crossing_pair(glam::DQuat::IDENTITY);
+        let r = boolean(Operation::Intersection, &[(&a, &[sa]), (&b, &[sb])]).unwrap();
+        let mut cutter = Model::new(Tolerance::new(1e-7).unwrap());
+        let c = primitives::add_box(&mut cutter, DVec3::new(-2.0, 0.0, -2.0), DVec3::splat(2.0))
+            .unwrap();
+        let half = boolean(Operation::Difference, &[(&r, &r.solids()), (&cutter, &[c])]).unwrap();
+        let want = 0.5 * crossing_volume(0.6, 1.0);
+        let v = volume_of(&half);
+        assert!((v - want).abs() <= 1e-9 * want, "{v} vs {want}");
     }
 }
 

@@ -239,6 +239,8 @@ pub(super) fn coaxial(
         curves.push(SectionCurve {
             curve: CurveGeom::Ellipse(Ellipse::circle(Frame::new(centre, axis.z, axis.x)?, q.x)?),
             tangent,
+            error: 0.0,
+            pcurves: None,
         });
     }
     Ok(Some(match (curves.is_empty(), points.is_empty()) {

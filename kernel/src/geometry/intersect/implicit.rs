@@ -1,5 +1,6 @@
-//! Where a piece of a line or conic meets an analytic surface that no closed form
-//! covers (a line and a torus or cone, a circle and a sphere, cylinder, cone or torus):
+//! Where a piece of a line, conic or polynomial B-spline meets an analytic surface that
+//! no closed form covers (a line and a torus or cone, a circle and a sphere, cylinder,
+//! cone or torus, a traced section and anything):
 //! the roots of the surface's signed distance along the curve. The distances are exact
 //! (planes, spheres, cylinders, tori, and one nappe of a cone), so they change no faster
 //! than the arc length: a stretch whose end values are farther from zero, together,
@@ -38,13 +39,26 @@ pub fn signed_distance(s: &SurfaceGeom, p: DVec3) -> Option<f64> {
     })
 }
 
-/// How fast a line or conic moves with its parameter, at most.
+/// How fast a line, conic or polynomial B-spline moves with its parameter, at most: a
+/// B-spline's derivative is the spline of the differences of its control points,
+/// `p (P[i+1] - P[i]) / (u[i+p+1] - u[i+1])`, and lies in their hull.
 fn speed_bound(c: &CurveGeom) -> Option<f64> {
     match c {
         CurveGeom::Line(l) => Some(l.direction().length()),
         CurveGeom::Ellipse(e) => {
             let (a, b) = e.radii();
             Some(a.max(b))
+        }
+        CurveGeom::Nurbs(n) if !n.is_rational() => {
+            let (p, u, pts) = (n.degree(), n.knots().as_slice(), n.control_points());
+            let mut bound: f64 = 0.0;
+            for i in 0..pts.len().saturating_sub(1) {
+                let span = u[i + p + 1] - u[i + 1];
+                if span > 0.0 {
+                    bound = bound.max(p as f64 * (pts[i + 1] - pts[i]).length() / span);
+                }
+            }
+            Some(bound)
         }
         _ => None,
     }
@@ -56,7 +70,7 @@ const START_STRETCHES: usize = 32;
 /// it, but not on it, is refused rather than halved without end.
 const MAX_STRETCHES: usize = 1 << 16;
 
-/// Where the piece `range` of a line or conic meets an analytic surface, by the roots
+/// Where the piece `range` of a curve meets an analytic surface, by the roots
 /// of the surface's distance along it, within `tol`.
 pub fn curve_surface_roots(
     curve: &CurveGeom,
@@ -68,7 +82,9 @@ pub fn curve_surface_roots(
         what: "a curve-surface intersection",
         why,
     };
-    let speed = speed_bound(curve).ok_or(unsupported("only lines and conics are traced"))?;
+    let speed = speed_bound(curve).ok_or(unsupported(
+        "only lines, conics and polynomial B-splines are traced",
+    ))?;
     if matches!(surface, SurfaceGeom::Nurbs(_)) {
         return Err(unsupported("B-spline surfaces have no exact distance"));
     }

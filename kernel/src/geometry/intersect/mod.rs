@@ -13,6 +13,7 @@ mod coaxial;
 mod coplanar;
 mod curve_surface;
 mod implicit;
+mod march;
 mod plane;
 mod quadric;
 
@@ -21,8 +22,9 @@ pub use curve_surface::{
     intersect_curve_piece, intersect_curve_surface, CurveHit, CurveIntersection,
 };
 pub use implicit::signed_distance;
+pub use march::{march_surfaces, MarchRegion};
 
-use crate::geometry::{CurveGeom, SurfaceGeom};
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::math::{DVec3, Tolerance};
 use crate::{Error, Result};
 
@@ -33,11 +35,17 @@ const PARALLEL_SINE: f64 = 1e-12;
 /// One curve along which two surfaces meet.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionCurve {
-    /// The curve: a line, or a circle or ellipse, exact.
+    /// The curve: a line, or a circle or ellipse, exact; a B-spline where traced.
     pub curve: CurveGeom,
     /// Whether the surfaces touch along it without crossing (a plane tangent to a
     /// cylinder, a sphere inscribed in a cylinder).
     pub tangent: bool,
+    /// How far the curve lies from the true section at most: zero for the closed forms
+    /// (exact to rounding), the achieved error measured for a traced one.
+    pub error: f64,
+    /// A traced curve's pcurves on the two surfaces (in the order asked), fitted with
+    /// it on its parameter; `None` for the closed forms, whose pcurves are exact.
+    pub pcurves: Option<[Pcurve; 2]>,
 }
 
 /// How two surfaces meet.

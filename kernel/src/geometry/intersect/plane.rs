@@ -9,6 +9,8 @@ fn line(origin: DVec3, direction: DVec3, tangent: bool) -> Result<SectionCurve> 
     Ok(SectionCurve {
         curve: CurveGeom::Line(Line::new(origin, direction)?),
         tangent,
+        error: 0.0,
+        pcurves: None,
     })
 }
 
@@ -22,6 +24,8 @@ fn circle(
     Ok(SectionCurve {
         curve: CurveGeom::Ellipse(Ellipse::circle(Frame::new(center, normal, x)?, radius)?),
         tangent,
+        error: 0.0,
+        pcurves: None,
     })
 }
 
@@ -115,6 +119,8 @@ pub(super) fn plane_cylinder(p: &Plane, c: &Cylinder, tol: f64) -> Result<Surfac
     Ok(SurfaceIntersection::Curves(vec![SectionCurve {
         curve: CurveGeom::Ellipse(Ellipse::new(frame, r / cos.abs(), r)?),
         tangent: false,
+        error: 0.0,
+        pcurves: None,
     }]))
 }
 
@@ -180,6 +186,8 @@ pub(super) fn plane_cone(p: &Plane, c: &Cone, tol: f64) -> Result<SurfaceInterse
     Ok(SurfaceIntersection::Curves(vec![SectionCurve {
         curve: CurveGeom::Ellipse(Ellipse::new(frame, major, minor)?),
         tangent: false,
+        error: 0.0,
+        pcurves: None,
     }]))
 }
 

@@ -50,6 +50,8 @@ pub(super) fn sphere_sphere(s: &Sphere, t: &Sphere, tol: f64) -> Result<SurfaceI
                 h,
             )?),
             tangent: false,
+            error: 0.0,
+            pcurves: None,
         }]),
     })
 }
@@ -83,6 +85,8 @@ pub(super) fn cylinder_cylinder(
         Ok(SectionCurve {
             curve: CurveGeom::Line(Line::new(p, z)?),
             tangent,
+            error: 0.0,
+            pcurves: None,
         })
     };
     Ok(match circle_circle(r1, r2, d, tol) {

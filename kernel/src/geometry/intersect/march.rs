@@ -1,0 +1,585 @@
+//! Sections no closed form covers (crossing cylinders of unequal radii, a quadric with
+//! a torus off its axis), traced numerically.
+//!
+//! Start points come from the caller's boundary crossings first, then from sign changes
+//! of one surface's exact distance over a grid of the other's parameter window. From a
+//! start point the trace steps along the cross product of the two normals; each step is
+//! corrected by Newton's method onto both surfaces at once (four parameters, in the
+//! plane across the step) and its length is bounded by how fast the tangent turns. A
+//! trace ends where it closes on its start or leaves the region. A degree-5 B-spline
+//! through the traced points is then measured against the true section at the middle of
+//! every span (the spline's point corrected onto both surfaces) and refined where it
+//! strays, until its achieved error is within the fit tolerance; that error is
+//! returned with the curve. A point where the surfaces touch (their normals parallel)
+//! needs a branch analysis the tracer does not do: it is [`Error::Unsupported`].
+
+use super::SectionCurve;
+use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
+use crate::math::{nearest_turn, DVec2, DVec3, Tolerance};
+use crate::nurbs::{averaged_knots, interpolate_points, NurbsCurve2, NurbsCurve3};
+use crate::{Error, Result};
+
+/// Where traced sections are wanted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarchRegion {
+    /// The box in space: a trace ends at its first point outside.
+    pub space: (DVec3, DVec3),
+    /// For each surface, the window of its parameters that start points are searched
+    /// in (the face's uv box).
+    pub windows: [(DVec2, DVec2); 2],
+}
+
+/// The tangent turns by about this many radians per traced step: about 60 points per
+/// turn of a circle, few enough to trace fast, the fit's refinement adds the rest.
+const STEP_TURN: f64 = 0.1;
+/// A trace longer than this many points is refused (a trace that does not close or
+/// leave: the region's box must be bad).
+const MAX_STATIONS: usize = 50_000;
+/// Grid lines per direction of a surface's window searched for start points: a closed
+/// section smaller than one cell can be missed.
+const SEED_GRID: usize = 32;
+/// Below this sine of the angle between the normals the surfaces touch: the tangent of
+/// the section is undefined there.
+const TOUCH_SINE: f64 = 1e-6;
+/// Degree of the fitted section: the interpolation error falls with the sixth power
+/// of the spacing.
+const FIT_DEGREE: usize = 5;
+/// Most points a fit interpolates (one banded solve).
+const MAX_FIT_POINTS: usize = 4096;
+/// The fitted section lies within this share of the model tolerance of the true one.
+const FIT_SHARE: f64 = 1e-3;
+
+/// A point of a trace: on both surfaces, with its parameters on each
+/// (`[ua, va, ub, vb]`, angles unwrapped along the trace).
+#[derive(Debug, Clone, Copy)]
+struct Station {
+    p: DVec3,
+    x: [f64; 4],
+}
+
+/// The two surfaces and the scale of the region (for convergence tests).
+struct Pair<'a> {
+    s: [&'a SurfaceGeom; 2],
+    scale: f64,
+}
+
+/// The point and first partial derivatives of a surface, `None` outside a NURBS
+/// surface's domain.
+fn first_derivatives(s: &SurfaceGeom, u: f64, v: f64) -> Option<[DVec3; 3]> {
+    if let SurfaceGeom::Nurbs(n) = s {
+        let ((u0, u1), (v0, v1)) = n.domain();
+        if u < u0 || u > u1 || v < v0 || v > v1 {
+            return None;
+        }
+    }
+    let d = s.derivatives1_clamped(u, v);
+    Some([d[0][0], d[1][0], d[0][1]])
+}
+
+impl Pair<'_> {
+    fn eval(&self, x: &[f64; 4]) -> Option<[[DVec3; 3]; 2]> {
+        Some([
+            first_derivatives(self.s[0], x[0], x[1])?,
+            first_derivatives(self.s[1], x[2], x[3])?,
+        ])
+    }
+
+    /// The unit tangent of the section at `x`: the cross product of the normals.
+    fn tangent(&self, x: &[f64; 4]) -> Result<DVec3> {
+        let d = self.eval(x).ok_or(outside())?;
+        let na = d[0][1].cross(d[0][2]);
+        let nb = d[1][1].cross(d[1][2]);
+        let t = na.cross(nb);
+        let len = t.length();
+        if len.is_nan() || len <= TOUCH_SINE * na.length() * nb.length() {
+            return Err(Error::Unsupported {
+                what: "a traced surface intersection",
+                why: "the surfaces touch on the section (parallel normals): the branches \
+                      there need an analysis the tracer does not do",
+            });
+        }
+        Ok(t / len)
+    }
+
+    /// The point on both surfaces in the plane through `o` across `n`, by Newton's
+    /// method from the parameters `x`; `None` where it does not converge.
+    fn correct(&self, mut x: [f64; 4], o: DVec3, n: DVec3) -> Option<Station> {
+        let converged = 1e-14 * self.scale;
+        for _ in 0..24 {
+            let [a, b] = self.eval(&x)?;
+            let r = a[0] - b[0];
+            let plane = (a[0] - o).dot(n);
+            if r.length() <= converged && plane.abs() <= converged {
+                return Some(Station {
+                    p: 0.5 * (a[0] + b[0]),
+                    x,
+                });
+            }
+            let j = nalgebra::Matrix4::new(
+                a[1].x,
+                a[2].x,
+                -b[1].x,
+                -b[2].x, //
+                a[1].y,
+                a[2].y,
+                -b[1].y,
+                -b[2].y, //
+                a[1].z,
+                a[2].z,
+                -b[1].z,
+                -b[2].z, //
+                n.dot(a[1]),
+                n.dot(a[2]),
+                0.0,
+                0.0,
+            );
+            let rhs = nalgebra::Vector4::new(-r.x, -r.y, -r.z, -plane);
+            let dx = j.lu().solve(&rhs)?;
+            if dx.iter().any(|v| !v.is_finite()) {
+                return None;
+            }
+            for k in 0..4 {
+                x[k] += dx[k];
+            }
+            let small = dx
+                .iter()
+                .all(|v| v.abs() <= 1e-15 * (1.0 + x[0].abs().max(x[2].abs())));
+            if small {
+                let [a, b] = self.eval(&x)?;
+                if (a[0] - b[0]).length() <= 1e3 * converged {
+                    return Some(Station {
+                        p: 0.5 * (a[0] + b[0]),
+                        x,
+                    });
+                }
+                return None;
+            }
+        }
+        None
+    }
+
+    /// The parameters that move each surface by `d` from `x`, to first order (least
+    /// squares on the tangent planes): the predictor of a step.
+    fn predict(&self, x: &[f64; 4], d: DVec3) -> Option<[f64; 4]> {
+        let [a, b] = self.eval(x)?;
+        let mut out = *x;
+        for (k, s) in [a, b].iter().enumerate() {
+            let (su, sv) = (s[1], s[2]);
+            let (g11, g12, g22) = (su.dot(su), su.dot(sv), sv.dot(sv));
+            let det = g11 * g22 - g12 * g12;
+            if det.abs() == 0.0 || det.is_nan() {
+                return None;
+            }
+            let (bu, bv) = (su.dot(d), sv.dot(d));
+            out[2 * k] += (g22 * bu - g12 * bv) / det;
+            out[2 * k + 1] += (g11 * bv - g12 * bu) / det;
+        }
+        Some(out)
+    }
+
+    /// The parameters of a point on both surfaces: closed form, or the projection on
+    /// a NURBS surface; periodic ones moved near `near`.
+    fn parameters(&self, p: DVec3, near: Option<[f64; 4]>) -> Option<[f64; 4]> {
+        let mut x = [0.0; 4];
+        for k in 0..2 {
+            let s = self.s[k];
+            let uv = match s.analytic_parameters(p) {
+                Some(uv) => uv,
+                None => {
+                    let SurfaceGeom::Nurbs(n) = s else {
+                        return None;
+                    };
+                    let r = match near {
+                        Some(q) => n.closest_point_near(p, (q[2 * k], q[2 * k + 1])),
+                        None => n.closest_point(p),
+                    }
+                    .ok()?;
+                    DVec2::new(r.u, r.v)
+                }
+            };
+            let (pu, pv) = s.periods();
+            let (u, v) = match near {
+                Some(q) => (
+                    nearest_turn(uv.x, q[2 * k], pu),
+                    nearest_turn(uv.y, q[2 * k + 1], pv),
+                ),
+                None => (uv.x, uv.y),
+            };
+            x[2 * k] = u;
+            x[2 * k + 1] = v;
+        }
+        Some(x)
+    }
+
+    /// A station at a point that lies on both surfaces to within a hair.
+    fn station_at(&self, p: DVec3) -> Result<Option<Station>> {
+        let Some(x) = self.parameters(p, None) else {
+            return Ok(None);
+        };
+        let t = self.tangent(&x)?;
+        Ok(self.correct(x, p, t))
+    }
+}
+
+fn outside() -> Error {
+    Error::Unsupported {
+        what: "a traced surface intersection",
+        why: "the section leaves a B-spline surface's domain",
+    }
+}
+
+fn inside(space: (DVec3, DVec3), p: DVec3) -> bool {
+    p.cmpge(space.0).all() && p.cmple(space.1).all()
+}
+
+/// How a trace in one direction ended.
+enum End {
+    /// Back at its start.
+    Closed,
+    /// Past the region, or at the edge of a B-spline surface's domain.
+    Left,
+}
+
+/// Traces from `start` along `sign` times the section's tangent, pushing the stations
+/// after it onto `out`.
+fn trace(
+    pair: &Pair,
+    start: Station,
+    sign: f64,
+    space: (DVec3, DVec3),
+    tol: f64,
+    out: &mut Vec<Station>,
+) -> Result<End> {
+    let diag = (space.1 - space.0).length();
+    let (h_max, h_min) = (diag / 8.0, 10.0 * tol);
+    let mut at = start;
+    let mut t = sign * pair.tangent(&start.x)?;
+    let mut h = h_max.min(diag / 64.0);
+    let mut travelled = 0.0;
+    loop {
+        if out.len() > MAX_STATIONS {
+            return Err(Error::Unsupported {
+                what: "a traced surface intersection",
+                why: "the trace neither closes nor leaves the region",
+            });
+        }
+        // back at the start: the step that lands on it closes the trace
+        let to_start = start.p - at.p;
+        let ahead = to_start.dot(t);
+        if travelled > 2.0 * h && ahead > 0.0 && to_start.length() <= 1.5 * h {
+            if let Some(x) = pair.predict(&at.x, to_start) {
+                if let Some(s) = pair.correct(x, at.p + ahead * t, t) {
+                    if (s.p - start.p).length() <= 10.0 * tol {
+                        let mut end = start;
+                        // the start's parameters, unwrapped to where the trace arrived
+                        for k in 0..2 {
+                            let (pu, pv) = pair.s[k].periods();
+                            end.x[2 * k] = nearest_turn(start.x[2 * k], s.x[2 * k], pu);
+                            end.x[2 * k + 1] = nearest_turn(start.x[2 * k + 1], s.x[2 * k + 1], pv);
+                        }
+                        out.push(end);
+                        return Ok(End::Closed);
+                    }
+                }
+            }
+        }
+        let next = loop {
+            if h < h_min {
+                return Err(Error::Unsupported {
+                    what: "a traced surface intersection",
+                    why: "the trace's step fell below the tolerance (a cusp or a touch)",
+                });
+            }
+            let step = pair
+                .predict(&at.x, h * t)
+                .and_then(|x| pair.correct(x, at.p + h * t, t));
+            match step {
+                Some(s) => {
+                    let tn = pair.tangent(&s.x)?;
+                    let tn = if tn.dot(t) < 0.0 { -tn } else { tn };
+                    let turn = tn.dot(t).clamp(-1.0, 1.0).acos();
+                    let chord = (s.p - at.p).length();
+                    if turn <= 2.0 * STEP_TURN && chord <= 2.0 * h {
+                        break (s, tn, turn, chord);
+                    }
+                    h *= 0.5;
+                }
+                None => {
+                    // off a B-spline domain: the trace ends at the last point inside
+                    if pair
+                        .predict(&at.x, h * t)
+                        .and_then(|x| pair.eval(&x))
+                        .is_none()
+                    {
+                        return Ok(End::Left);
+                    }
+                    h *= 0.5;
+                }
+            }
+        };
+        let (s, tn, turn, chord) = next;
+        out.push(s);
+        travelled += chord;
+        if !inside(space, s.p) {
+            return Ok(End::Left);
+        }
+        at = s;
+        t = tn;
+        // the next step turns the tangent by about STEP_TURN
+        let curvature = turn / chord.max(h_min);
+        let want = if curvature > 0.0 {
+            STEP_TURN / curvature
+        } else {
+            h_max
+        };
+        h = want.clamp(h_min, h_max).min(2.0 * h);
+    }
+}
+
+/// The distance from `p` to the polyline of `stations`.
+fn distance_to_trace(stations: &[Station], p: DVec3) -> (f64, f64) {
+    let mut best = (f64::INFINITY, 0.0);
+    for w in stations.windows(2) {
+        let (a, b) = (w[0].p, w[1].p);
+        let ab = b - a;
+        let s = ((p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+        let d = (a + s * ab - p).length();
+        if d < best.0 {
+            best = (d, ab.length());
+        }
+    }
+    best
+}
+
+/// Start points from a grid over surface `k`'s window: where the other surface's exact
+/// distance changes sign between neighbouring grid points, the root along the grid
+/// line, corrected onto both surfaces.
+fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Station>> {
+    let (s, other) = (pair.s[k], pair.s[1 - k]);
+    let dist = |uv: DVec2| -> Option<f64> {
+        let p = first_derivatives(s, uv.x, uv.y)?[0];
+        super::signed_distance(other, p)
+    };
+    let (lo, hi) = window;
+    let at = |i: usize, j: usize| {
+        DVec2::new(
+            crate::math::sample_param(lo.x, hi.x, i, SEED_GRID),
+            crate::math::sample_param(lo.y, hi.y, j, SEED_GRID),
+        )
+    };
+    let mut values = vec![None; (SEED_GRID + 1) * (SEED_GRID + 1)];
+    for i in 0..=SEED_GRID {
+        for j in 0..=SEED_GRID {
+            values[i * (SEED_GRID + 1) + j] = dist(at(i, j));
+        }
+    }
+    let value = |i: usize, j: usize| values[i * (SEED_GRID + 1) + j];
+    let mut out = Vec::new();
+    let mut root = |a: DVec2, fa: f64, b: DVec2, fb: f64| -> Result<()> {
+        let (mut a, mut fa, mut b) = (a, fa, b);
+        let _ = fb;
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            let Some(fm) = dist(m) else { return Ok(()) };
+            if (fm < 0.0) == (fa < 0.0) {
+                a = m;
+                fa = fm;
+            } else {
+                b = m;
+            }
+        }
+        let Some(p) = first_derivatives(s, a.x, a.y).map(|d| d[0]) else {
+            return Ok(());
+        };
+        if let Some(st) = pair.station_at(p)? {
+            out.push(st);
+        }
+        Ok(())
+    };
+    for i in 0..=SEED_GRID {
+        for j in 0..=SEED_GRID {
+            let Some(f) = value(i, j) else { continue };
+            for (di, dj) in [(1, 0), (0, 1)] {
+                let (ni, nj) = (i + di, j + dj);
+                if ni > SEED_GRID || nj > SEED_GRID {
+                    continue;
+                }
+                let Some(g) = value(ni, nj) else { continue };
+                if (f < 0.0) != (g < 0.0) {
+                    root(at(i, j), f, at(ni, nj), g)?;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Traces the sections of `a` and `b` in `region` to within `tolerance`: every branch
+/// through one of `seeds` (points on both surfaces, tried first and in order, so a
+/// closed section starts at the first of them it holds) or found by the grid search.
+pub fn march_surfaces(
+    a: &SurfaceGeom,
+    b: &SurfaceGeom,
+    region: &MarchRegion,
+    seeds: &[DVec3],
+    tolerance: Tolerance,
+) -> Result<Vec<SectionCurve>> {
+    let tol = tolerance.get();
+    let (lo, hi) = region.space;
+    let scale = 1.0 + lo.abs().max(hi.abs()).max_element();
+    let pair = Pair { s: [a, b], scale };
+    let mut starts = Vec::new();
+    for &p in seeds {
+        if let Some(s) = pair.station_at(p)? {
+            starts.push(s);
+        }
+    }
+    // the grid on a surface whose partner has an exact distance
+    let mut searched = false;
+    for k in 0..2 {
+        if super::signed_distance(pair.s[1 - k], DVec3::ZERO).is_some() {
+            starts.extend(grid_seeds(&pair, k, region.windows[k])?);
+            searched = true;
+            break;
+        }
+    }
+    if !searched {
+        return Err(Error::Unsupported {
+            what: "a traced surface intersection",
+            why: "start points on two B-spline surfaces need a subdivision search",
+        });
+    }
+    let mut traces: Vec<(Vec<Station>, bool)> = Vec::new();
+    for s in starts {
+        if !inside(region.space, s.p) {
+            continue;
+        }
+        let known = traces.iter().any(|(t, _)| {
+            let (d, seg) = distance_to_trace(t, s.p);
+            d <= 0.5 * STEP_TURN * seg + 10.0 * tol
+        });
+        if known {
+            continue;
+        }
+        let mut forward = vec![s];
+        let closed = match trace(&pair, s, 1.0, region.space, tol, &mut forward)? {
+            End::Closed => true,
+            End::Left => {
+                let mut backward = Vec::new();
+                trace(&pair, s, -1.0, region.space, tol, &mut backward)?;
+                backward.reverse();
+                backward.extend(forward);
+                forward = backward;
+                false
+            }
+        };
+        if forward.len() >= 2 {
+            traces.push((forward, closed));
+        }
+    }
+    let mut out = Vec::new();
+    for (stations, _) in traces {
+        let f = fit(&pair, stations, tol)?;
+        let [pa, pb] = f.pcurves;
+        out.push(SectionCurve {
+            curve: CurveGeom::Nurbs(f.curve),
+            tangent: false,
+            error: f.error,
+            pcurves: Some([Pcurve::Nurbs(pa), Pcurve::Nurbs(pb)]),
+        });
+    }
+    Ok(out)
+}
+
+/// A fitted section: the curve in space, its pcurves on the two surfaces, and the
+/// largest distance measured from any of them to the true section.
+struct Fitted {
+    curve: NurbsCurve3,
+    pcurves: [NurbsCurve2; 2],
+    error: f64,
+}
+
+/// The degree-5 splines through the stations (in space, and in each surface's
+/// parameters) on one parametrization by chord length, with more stations put in
+/// where they stray from the true section, until within [`FIT_SHARE`] of the
+/// tolerance at the middle of every span.
+fn fit(pair: &Pair, mut stations: Vec<Station>, tol: f64) -> Result<Fitted> {
+    let target = FIT_SHARE * tol;
+    let unsupported = |why| Error::Unsupported {
+        what: "a traced surface intersection",
+        why,
+    };
+    loop {
+        let mut params = Vec::with_capacity(stations.len());
+        let mut s = 0.0;
+        for (k, st) in stations.iter().enumerate() {
+            if k > 0 {
+                s += (st.p - stations[k - 1].p).length();
+            }
+            params.push(s);
+        }
+        let degree = FIT_DEGREE.min(stations.len() - 1);
+        let knots = averaged_knots(&params, degree)?;
+        let spline = |data: Vec<DVec3>| -> Result<NurbsCurve3> {
+            let mut cps = interpolate_points(&data, &params, &knots)?;
+            // a closed trace closes exactly (the solve may leave its end an ulp off)
+            if data.first() == data.last() {
+                let n = cps.len();
+                cps[n - 1] = cps[0];
+            }
+            NurbsCurve3::new(degree, knots.as_slice().to_vec(), cps, None)
+        };
+        let uv_spline = |k: usize| -> Result<NurbsCurve2> {
+            let data: Vec<DVec2> = stations
+                .iter()
+                .map(|s| DVec2::new(s.x[2 * k], s.x[2 * k + 1]))
+                .collect();
+            let cps = interpolate_points(&data, &params, &knots)?;
+            NurbsCurve2::new(degree, knots.as_slice().to_vec(), cps, None)
+        };
+        let curve = spline(stations.iter().map(|s| s.p).collect())?;
+        let pcurves = [uv_spline(0)?, uv_spline(1)?];
+        // the true section at the middle of each span, and the splines' distances to it
+        let mut worst: f64 = 0.0;
+        let mut refined = Vec::with_capacity(2 * stations.len());
+        for k in 0..stations.len() {
+            refined.push(stations[k]);
+            let Some(next) = stations.get(k + 1) else {
+                break;
+            };
+            let m = 0.5 * (params[k] + params[k + 1]);
+            let d = curve.derivatives(m, 1)?;
+            let (q, dq) = (d[0], d[1]);
+            let guess: [f64; 4] = std::array::from_fn(|i| 0.5 * (stations[k].x[i] + next.x[i]));
+            let truth = pair
+                .correct(guess, q, dq.normalize_or_zero())
+                .ok_or(unsupported(
+                    "a point of the fitted section does not correct onto both surfaces",
+                ))?;
+            let mut e = (truth.p - q).length();
+            for (j, pc) in pcurves.iter().enumerate() {
+                let uv = pc.point(m)?;
+                let on = first_derivatives(pair.s[j], uv.x, uv.y)
+                    .ok_or(unsupported("a fitted pcurve leaves its B-spline surface"))?[0];
+                e = e.max((on - truth.p).length());
+            }
+            worst = worst.max(e);
+            if e > target {
+                refined.push(truth);
+            }
+        }
+        if worst <= target {
+            return Ok(Fitted {
+                curve,
+                pcurves,
+                error: worst,
+            });
+        }
+        if refined.len() > MAX_FIT_POINTS {
+            return Err(unsupported(
+                "no B-spline of a few thousand points fits the section within the tolerance",
+            ));
+        }
+        stations = refined;
+    }
+}
