@@ -131,6 +131,21 @@ def props(shape):
     return rec
 
 
+def fixed_order_props(shape):
+    """Area and volume by BRepGProp's fixed-order Gauss on the trimmed faces (no error
+    bound asked): a second opinion where its adaptive integration (props, eps 1e-12)
+    goes wrong, on a sphere face with holes round both poles and one on its seam
+    (boolean_common_box_sphere: 17.33362 adaptive, 17.3415914478386 fixed, against
+    the closed form 4 pi 1.2^2 - 6 caps + 6 discs = 17.3415914478157)."""
+    from OCP import BRepGProp, GProp
+
+    p = GProp.GProp_GProps()
+    BRepGProp.BRepGProp.SurfaceProperties_s(shape, p)
+    q = GProp.GProp_GProps()
+    BRepGProp.BRepGProp.VolumeProperties_s(shape, q)
+    return {"area": p.Mass(), "volume": q.Mass()}
+
+
 def swept(shape):
     """True when a face lies on a surface of extrusion or revolution."""
     from OCP.BRepAdaptor import BRepAdaptor_Surface
@@ -312,14 +327,22 @@ def import_check(d):
             if n["faces"] != case["faces"] or n["solids"] != case["solids"]:
                 problems.append(f"counts {n} vs knotwork's {case}")
             off = lambda got, want: abs(got - want) > 1e-6 * max(abs(want), 1e-300)  # noqa: E731
-            if off(p["area"], case["area"]):
+            area_off = off(p["area"], case["area"])
+            volume_off = case["volume"] is not None and off(p["volume"], case["volume"])
+            fixed = fixed_order_props(shape) if area_off or volume_off else None
+            if area_off:
                 dense = natural_faces_area(shape)
-                if dense is None or off(dense, case["area"]):
-                    problems.append(f"area {p['area']!r} (second opinion {dense!r}) vs knotwork's {case['area']!r}")
+                if not off(fixed["area"], case["area"]):
+                    print(f"       {name}: BRepGProp's adaptive area {p['area']!r}, its fixed-order Gauss {fixed['area']!r}")
+                elif dense is None or off(dense, case["area"]):
+                    problems.append(f"area {p['area']!r} (second opinions {fixed['area']!r}, {dense!r}) vs knotwork's {case['area']!r}")
                 else:
                     print(f"       {name}: BRepGProp's area {p['area']!r}, Gauss on the faces {dense!r}")
-            if case["volume"] is not None and off(p["volume"], case["volume"]):
-                problems.append(f"volume {p['volume']!r} vs knotwork's {case['volume']!r}")
+            if volume_off:
+                if not off(fixed["volume"], case["volume"]):
+                    print(f"       {name}: BRepGProp's adaptive volume {p['volume']!r}, its fixed-order Gauss {fixed['volume']!r}")
+                else:
+                    problems.append(f"volume {p['volume']!r} (second opinion {fixed['volume']!r}) vs knotwork's {case['volume']!r}")
         else:
             problems.append("no shape")
         benign = len(msgs) - len([m for m in msgs if m.split(": ", 1)[-1] not in BENIGN])

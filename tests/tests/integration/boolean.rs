@@ -363,7 +363,7 @@ mod paves {
 }
 
 /// The Boolean reference fixture (OCCT's BRepAlgoAPI through cadquery).
-fn fixture_cases() -> Vec<serde_json::Value> {
+pub(crate) fn fixture_cases() -> Vec<serde_json::Value> {
     let path = format!(
         "{}/reference/fixtures/boolean.json",
         env!("CARGO_MANIFEST_DIR")
@@ -555,7 +555,7 @@ fn the_boolean_fixture_operands_build_as_valid_solids_of_their_volume() {
 }
 
 /// Runs a fixture case through knotwork: each operand built in its own model.
-fn run_fixture_case(
+pub(crate) fn run_fixture_case(
     c: &serde_json::Value,
 ) -> knotwork::Result<(Model, Vec<knotwork::topology::SolidId>)> {
     use knotwork::boolean::{boolean, Operation};
@@ -580,7 +580,7 @@ fn run_fixture_case(
 
 /// The fixture cases knotwork's Booleans compute: the rest must be refused with a
 /// typed error that names the case (never a panic, never a wrong solid).
-const COMPUTED: &[&str] = &[
+pub(crate) const COMPUTED: &[&str] = &[
     "fuse_boxes_sharing_a_face",
     "fuse_boxes_overlapping",
     "fuse_boxes_coplanar_tops",

@@ -291,7 +291,7 @@ fn writing_nothing_is_an_error() {
 }
 
 /// The knotwork side of the live OCCT round trip: every model above, every OCCT fixture
-/// part, every file in `tests/data/step` and every file of the corpus of other
+/// part, every Boolean fixture result, every file in `tests/data/step` and every file of the corpus of other
 /// exporters that reads (where the corpus is on this machine), written by knotwork into `$KNOTWORK_STEP_OUT` (a temp dir without it)
 /// with `manifest.json` holding knotwork's counts, area and volume of each;
 /// `tests/reference/step_parts.py --import DIR` then imports them in OCCT.
@@ -336,6 +336,17 @@ fn export_for_occt() {
         if let Some(r) = read_step(&name, &bytes).ok().filter(|r| figured(&r.model)) {
             let stem = name.trim_end_matches(".step");
             models.push((format!("corpus_{stem}"), r.model, r.units));
+        }
+    }
+    // every result of the Boolean fixture that knotwork computes (the live check that
+    // OCCT reads each back valid, with its area and volume)
+    for c in crate::boolean::fixture_cases() {
+        let name = c["name"].as_str().unwrap();
+        if crate::boolean::COMPUTED.contains(&name) || name == "drill_plate_100" {
+            let (m, solids) = crate::boolean::run_fixture_case(&c).unwrap();
+            if !solids.is_empty() {
+                models.push((format!("boolean_{name}"), m, Units::Mm));
+            }
         }
     }
     let mut manifest = Vec::new();
