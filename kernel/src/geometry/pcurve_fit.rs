@@ -356,50 +356,143 @@ fn on_analytic_surface(
     if matches!(s, SurfaceGeom::Nurbs(_)) {
         return Ok(None);
     }
-    let (pu, pv) = s.periods();
+    // evenly spaced samples first; then samples evenly spaced along the pcurve's own
+    // length, dense where its parameters run fast (a curve passing near a sphere's
+    // pole, where the angle turns by nearly half a turn over a short stretch)
     let mut n = 16;
     while n < ON_SURFACE_MAX_SAMPLES {
-        let mut params = Vec::with_capacity(n + 1);
-        let mut uvs: Vec<DVec2> = Vec::with_capacity(n + 1);
-        for k in 0..=n {
-            let t = crate::math::sample_param(t0, t1, k, n);
-            let Some(mut uv) = s.analytic_parameters(c.point(t)?) else {
-                return Ok(None);
-            };
-            if s.is_pole(uv, fit) {
-                return Ok(None);
-            }
-            if let Some(prev) = uvs.last() {
-                uv = DVec2::new(
-                    nearest_turn(uv.x, prev.x, pu),
-                    nearest_turn(uv.y, prev.y, pv),
-                );
-            }
-            params.push(t);
-            uvs.push(uv);
+        let params: Vec<f64> = (0..=n)
+            .map(|k| crate::math::sample_param(t0, t1, k, n))
+            .collect();
+        match through_parameters(s, c, &params, fit)? {
+            Fit::Reached(p) => return Ok(Some(p)),
+            Fit::Pole => return Ok(None),
+            Fit::Missed => n *= 2,
         }
-        let knots = crate::nurbs::averaged_knots(&params, ON_SURFACE_DEGREE)?;
-        let pts = crate::nurbs::interpolate_points(&uvs, &params, &knots)?;
-        let spline = crate::nurbs::NurbsCurve2::new(
-            ON_SURFACE_DEGREE,
-            knots.as_slice().to_vec(),
-            pts,
-            None,
-        )?;
-        let mut err: f64 = 0.0;
-        for w in params.windows(2) {
-            for f in [0.25, 0.5, 0.75] {
-                let t = w[0] + (w[1] - w[0]) * f;
-                let uv = spline.point(t)?;
-                err = err.max((s.point(uv.x, uv.y)? - c.point(t)?).length());
-            }
+    }
+    let Some(warp) = pcurve_length_warp(s, c, (t0, t1), fit)? else {
+        return Ok(None);
+    };
+    let mut n = 16;
+    while n <= ON_SURFACE_MAX_WARPED {
+        let params: Vec<f64> = (0..=n).map(|k| warp(k as f64 / n as f64)).collect();
+        match through_parameters(s, c, &params, fit)? {
+            Fit::Reached(p) => return Ok(Some(p)),
+            Fit::Pole => return Ok(None),
+            Fit::Missed => n *= 2,
         }
-        if err <= fit {
-            return Ok(Some(Pcurve::Nurbs(spline)));
-        }
-        n *= 2;
     }
     Ok(None)
+}
+
+/// Most samples the second, warped sampling of [`on_analytic_surface`] interpolates
+/// (a banded solve).
+const ON_SURFACE_MAX_WARPED: usize = 1024;
+/// Dense samples [`pcurve_length_warp`] measures the pcurve's length with.
+const WARP_SAMPLES: usize = 2048;
+
+/// How a spline through samples came out.
+enum Fit {
+    Reached(Pcurve),
+    Missed,
+    Pole,
+}
+
+/// The degree-5 spline through the curve's closed-form parameters at `params`
+/// (periodic ones kept continuous), if the surface along it is within `fit` of the
+/// curve between them.
+fn through_parameters(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    params: &[f64],
+    fit: f64,
+) -> crate::Result<Fit> {
+    let (pu, pv) = s.periods();
+    let mut uvs: Vec<DVec2> = Vec::with_capacity(params.len());
+    for &t in params {
+        let Some(mut uv) = s.analytic_parameters(c.point(t)?) else {
+            return Ok(Fit::Pole);
+        };
+        if s.is_pole(uv, fit) {
+            return Ok(Fit::Pole);
+        }
+        if let Some(prev) = uvs.last() {
+            uv = DVec2::new(
+                nearest_turn(uv.x, prev.x, pu),
+                nearest_turn(uv.y, prev.y, pv),
+            );
+        }
+        uvs.push(uv);
+    }
+    let knots = crate::nurbs::averaged_knots(params, ON_SURFACE_DEGREE)?;
+    let pts = crate::nurbs::interpolate_points(&uvs, params, &knots)?;
+    let spline =
+        crate::nurbs::NurbsCurve2::new(ON_SURFACE_DEGREE, knots.as_slice().to_vec(), pts, None)?;
+    for w in params.windows(2) {
+        for f in [0.25, 0.5, 0.75] {
+            let t = w[0] + (w[1] - w[0]) * f;
+            let uv = spline.point(t)?;
+            if (s.point(uv.x, uv.y)? - c.point(t)?).length() > fit {
+                return Ok(Fit::Missed);
+            }
+        }
+    }
+    Ok(Fit::Reached(Pcurve::Nurbs(spline)))
+}
+
+/// The curve's parameter as a function of the share `x` in [0, 1] of the pcurve's
+/// length in uv (plus a twentieth of it spread evenly over the parameter, so a
+/// stretch where the pcurve stands still still gets samples), measured on a dense
+/// polyline; `None` where a sample is at a pole.
+fn pcurve_length_warp(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    (t0, t1): (f64, f64),
+    fit: f64,
+) -> crate::Result<Option<impl Fn(f64) -> f64>> {
+    let (pu, pv) = s.periods();
+    let mut ts = Vec::with_capacity(WARP_SAMPLES + 1);
+    let mut lengths = Vec::with_capacity(WARP_SAMPLES + 1);
+    let mut prev: Option<DVec2> = None;
+    let mut total = 0.0;
+    for k in 0..=WARP_SAMPLES {
+        let t = crate::math::sample_param(t0, t1, k, WARP_SAMPLES);
+        let Some(mut uv) = s.analytic_parameters(c.point(t)?) else {
+            return Ok(None);
+        };
+        if s.is_pole(uv, fit) {
+            return Ok(None);
+        }
+        if let Some(p) = prev {
+            uv = DVec2::new(nearest_turn(uv.x, p.x, pu), nearest_turn(uv.y, p.y, pv));
+            total += (uv - p).length();
+        }
+        prev = Some(uv);
+        ts.push(t);
+        lengths.push(total);
+    }
+    let even = 0.05 * total.max(f64::MIN_POSITIVE);
+    let cumulative: Vec<f64> = lengths
+        .iter()
+        .enumerate()
+        .map(|(k, l)| l + even * k as f64 / WARP_SAMPLES as f64)
+        .collect();
+    let whole = cumulative[WARP_SAMPLES];
+    Ok(Some(move |x: f64| {
+        let target = x.clamp(0.0, 1.0) * whole;
+        let i = cumulative
+            .partition_point(|&w| w < target)
+            .clamp(1, WARP_SAMPLES);
+        let (a, b) = (cumulative[i - 1], cumulative[i]);
+        let f = if b > a { (target - a) / (b - a) } else { 0.0 };
+        if x <= 0.0 {
+            t0
+        } else if x >= 1.0 {
+            t1
+        } else {
+            ts[i - 1] + f * (ts[i] - ts[i - 1])
+        }
+    }))
 }
 
 fn projected(

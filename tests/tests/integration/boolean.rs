@@ -827,16 +827,15 @@ mod traced {
 mod properties {
     use super::*;
     use knotwork::boolean::{boolean, Operation};
-    use knotwork::topology::{check, mass, SolidId};
+    use knotwork::topology::{check, mass};
     use proptest::prelude::*;
 
-    /// A random solid: a box or a cylinder (axis along x, y or z), in the cube [-1, 1]^3,
-    /// at coordinates that make coincident faces improbable. Spheres are left out for
-    /// now: a random sphere cut near its pole gave a result whose exact volume integral
-    /// exceeds its budget (the section pcurve's spans), a known open case.
+    /// A random solid: a box, a cylinder (axis along x, y or z) or a sphere (its seam
+    /// turned about a random axis), in the cube [-1, 1]^3, at coordinates that make
+    /// coincident faces improbable.
     fn solid() -> impl Strategy<Value = (u8, [f64; 3], [f64; 3], u8)> {
         (
-            0u8..2,
+            0u8..3,
             prop::array::uniform3(-1.0f64..1.0),
             prop::array::uniform3(0.3f64..1.2),
             0u8..3,
@@ -965,15 +964,23 @@ mod properties {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(24))]
+        #![proptest_config(ProptestConfig::with_cases(std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(24)))]
 
         /// V(A u B) + V(A n B) = V(A) + V(B), V(A - B) = V(A) - V(A n B), the same
-        /// with the operands swapped, every result valid and closed; a case not handled
-        /// is a typed refusal, never a panic.
+        /// with the operands swapped and with both moved by a rigid motion (which turns
+        /// the seams and poles elsewhere), every result valid and closed; a case not
+        /// handled is a typed refusal, never a panic.
         #[test]
-        fn volumes_add_up_and_do_not_depend_on_operand_order(a in solid(), b in solid()) {
+        fn volumes_add_up_and_do_not_depend_on_operand_order_or_placement(
+            a in solid(),
+            b in solid(),
+            motion in (
+                prop::array::uniform3(-1.0f64..1.0),
+                prop::array::uniform3(-1.0f64..1.0),
+                -1.0f64..1.0,
+            ),
+        ) {
             let ((ma, va), (mb, vb)) = (build(&a), build(&b));
-            let _: Vec<SolidId> = ma.solids();
             let u = volume(Operation::Union, &ma, &mb);
             let i = volume(Operation::Intersection, &ma, &mb);
             let d = volume(Operation::Difference, &ma, &mb);
@@ -993,6 +1000,28 @@ mod properties {
             }
             if let (Some(i), Some(i2)) = (i, i2) {
                 prop_assert!((i - i2).abs() <= tol, "{i} vs {i2}");
+            }
+            // both moved: a turn about a random axis, and a shift
+            let (origin, axis, hint) = motion;
+            let to = Frame::new(
+                DVec3::from_array(origin),
+                DVec3::from_array(axis) + DVec3::new(0.0, 0.0, 1.5),
+                DVec3::new(1.0, hint, 0.3),
+            )
+            .unwrap();
+            let place = knotwork::geometry::Placement::new(Frame::WORLD, to);
+            let moved = |m: &Model| {
+                let mut out = Model::new(m.tolerance());
+                for s in m.solids() {
+                    knotwork::topology::placed::add_placed_solid(&mut out, m, s, &place).unwrap();
+                }
+                out
+            };
+            let (pa, pb) = (moved(&ma), moved(&mb));
+            for (op, here) in [(Operation::Union, u), (Operation::Intersection, i)] {
+                if let (Some(v), Some(w)) = (here, volume(op, &pa, &pb)) {
+                    prop_assert!((v - w).abs() <= tol, "{op:?}: {v} here, {w} moved");
+                }
             }
         }
     }
