@@ -189,6 +189,8 @@ pub fn assemble(work: &Model, paves: &Paves, kept: &[Kept]) -> Result<Model> {
         faces.push(b.face(k)?);
     }
     let mut out = b.out;
+    // a hole tangent to a wall: the faces meeting along the line, pair by pair
+    super::touching::separate_touching_pairs(&mut out, &faces)?;
     let mut outer: Vec<(ShellId, f64)> = Vec::new();
     let mut voids: Vec<ShellId> = Vec::new();
     let parts = components::connected_faces(&out, &faces, |_| true)?;

@@ -35,6 +35,7 @@ pub mod paves;
 mod same_domain;
 pub mod section;
 pub mod split;
+mod touching;
 mod unify;
 
 use crate::geometry::Placement;

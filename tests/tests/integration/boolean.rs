@@ -593,6 +593,7 @@ pub(crate) const COMPUTED: &[&str] = &[
     "cut_blind_hole",
     "fuse_boss",
     "fuse_boss_sunk",
+    "cut_tangent_cylinder",
     "common_box_sphere",
     "cut_box_sphere_corner",
     "fuse_spheres",
@@ -662,13 +663,20 @@ fn boolean_results_match_the_closed_forms_and_occt() {
             _ => c["faces_unified"].as_u64().or(c["faces"].as_u64()).unwrap(),
         };
         assert_eq!(faces as u64, occt_faces, "{name}");
-        // and it meshes closed, within the deflection
+        // and it meshes closed, within the deflection; where the hole touches the wall
+        // the solid pinches along a line, one straight mesh segment the wall's and the
+        // hole's triangles on both sides share (four of them)
+        let pinched = usize::from(name == "cut_tangent_cylinder");
         for &s in &solids {
             let options = knotwork::tessellate::MeshOptions::new(1e-3, 0.5).unwrap();
             let mesh = knotwork::tessellate::mesh_solid(&m, s, &options)
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             let rep = mesh.report(&m).unwrap();
-            assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0), "{name}");
+            assert_eq!(
+                (rep.edges_used_once, rep.edges_used_more),
+                (0, pinched),
+                "{name}"
+            );
             assert!(rep.max_deviation <= 1e-3, "{name}: {rep:?}");
         }
         match closed.iter().find(|(n, _)| *n == name) {

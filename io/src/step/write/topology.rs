@@ -2,6 +2,7 @@
 //! faces, shells and solids.
 
 use super::*;
+use knotwork::topology::Coedge;
 
 /// One use of an edge by a written face.
 pub(super) struct EdgeUse {
@@ -159,22 +160,25 @@ impl<'m> Writer<'m> {
         Ok(id)
     }
 
-    /// A loop's bound: `EDGE_LOOP` of its edges (poles left out), or, on a whole
+    /// A loop's bounds: `EDGE_LOOP` of its edges (poles left out), or, on a whole
     /// sphere (`sphere`: one loop, and only a seam in it), a `VERTEX_LOOP` as OCCT
-    /// writes it.
+    /// writes it. A loop that touches itself (it passes a vertex twice at one place of
+    /// the face: a hole tangent to the boundary) is written as one bound per closed
+    /// piece, as OCCT holds such a face: the piece running counter-clockwise is the
+    /// outer bound of an outer loop, the others are holes.
     pub(super) fn bound(
         &mut self,
         lid: knotwork::topology::LoopId,
         outer: bool,
         sense: bool,
         sphere: bool,
-    ) -> Result<u64, IoError> {
+    ) -> Result<Vec<u64>, IoError> {
         let what = format!("loop {}", lid.index());
         let l = self.model.loop_(lid).map_err(kernel(what.clone()))?;
         let mut kept = Vec::with_capacity(l.coedges.len());
         for c in &l.coedges {
             if !self.degenerate(c.edge)? {
-                kept.push((c.edge, c.reversed));
+                kept.push(c);
             }
         }
         if kept.is_empty() && !sphere {
@@ -183,10 +187,10 @@ impl<'m> Writer<'m> {
                 "every edge of it is degenerate (within its vertex's tolerance of it)",
             ));
         }
-        let seam_only = kept.len() == 2 && kept[0].0 == kept[1].0;
-        let loop_id = if sphere && (seam_only || kept.is_empty()) {
+        let seam_only = kept.len() == 2 && kept[0].edge == kept[1].edge;
+        if sphere && (seam_only || kept.is_empty()) {
             let v = match kept.first() {
-                Some(&(e, _)) => self.model.edge(e).map_err(kernel(what.clone()))?.start,
+                Some(c) => self.model.edge(c.edge).map_err(kernel(what.clone()))?.start,
                 None => {
                     let c = l
                         .coedges
@@ -196,12 +200,24 @@ impl<'m> Writer<'m> {
                 }
             };
             let v = self.vertex(v)?;
-            self.entity(&format!("VERTEX_LOOP('',#{v})"))
-        } else {
-            let mut oriented = Vec::with_capacity(kept.len());
-            for (e, reversed) in kept {
-                let ec = self.edge(e)?;
-                let o = if reversed { ".F." } else { ".T." };
+            let loop_id = self.entity(&format!("VERTEX_LOOP('',#{v})"));
+            let kind = if outer {
+                "FACE_OUTER_BOUND"
+            } else {
+                "FACE_BOUND"
+            };
+            let o = if sense { ".T." } else { ".F." };
+            return Ok(vec![self.entity(&format!("{kind}('',#{loop_id},{o})"))]);
+        }
+        let pieces = self.closed_pieces(&kept, &what)?;
+        let whole = pieces.len() == 1;
+        let mut out = Vec::with_capacity(pieces.len());
+        for piece in pieces {
+            let outer_piece = outer && (whole || uv_area(&piece, self.model, &what)? > 0.0);
+            let mut oriented = Vec::with_capacity(piece.len());
+            for c in piece {
+                let ec = self.edge(c.edge)?;
+                let o = if c.reversed { ".F." } else { ".T." };
                 oriented.push(self.entity(&format!("ORIENTED_EDGE('',*,*,#{ec},{o})")));
             }
             let id = self.begin();
@@ -209,15 +225,45 @@ impl<'m> Writer<'m> {
             self.refs(&oriented);
             self.out.push(')');
             self.end();
-            id
-        };
-        let kind = if outer {
-            "FACE_OUTER_BOUND"
-        } else {
-            "FACE_BOUND"
-        };
-        let o = if sense { ".T." } else { ".F." };
-        Ok(self.entity(&format!("{kind}('',#{loop_id},{o})")))
+            let kind = if outer_piece {
+                "FACE_OUTER_BOUND"
+            } else {
+                "FACE_BOUND"
+            };
+            let o = if sense { ".T." } else { ".F." };
+            out.push(self.entity(&format!("{kind}('',#{id},{o})")));
+        }
+        Ok(out)
+    }
+
+    /// The closed pieces of a loop: cut wherever it comes back to a vertex it left at
+    /// the same place in the face's parameter plane (a seam's vertex, met again a
+    /// period away, does not cut).
+    fn closed_pieces<'c>(
+        &self,
+        coedges: &[&'c Coedge],
+        what: &str,
+    ) -> Result<Vec<Vec<&'c Coedge>>, IoError> {
+        let mut chain: Vec<(VertexId, DVec2, &'c Coedge)> = Vec::with_capacity(coedges.len());
+        let mut pieces = Vec::new();
+        for &c in coedges {
+            let e = self.model.edge(c.edge).map_err(kernel(what.to_string()))?;
+            let (v, t) = if c.reversed {
+                (e.end, e.range.1)
+            } else {
+                (e.start, e.range.0)
+            };
+            let uv = c.pcurve.point(t).map_err(kernel(what.to_string()))?;
+            let back = chain
+                .iter()
+                .position(|&(w, at, _)| w == v && (at - uv).length() <= SAME_PLACE);
+            if let Some(p) = back {
+                pieces.push(chain.drain(p..).map(|(_, _, c)| c).collect());
+            }
+            chain.push((v, uv, c));
+        }
+        pieces.push(chain.into_iter().map(|(_, _, c)| c).collect());
+        Ok(pieces)
     }
 
     /// `flip` writes the face with its normal reversed (a void's shell, seen from the
@@ -232,9 +278,9 @@ impl<'m> Writer<'m> {
         let sphere = matches!(self.model.surface(f.surface), Ok(SurfaceGeom::Sphere(_)))
             && f.holes.is_empty();
         let same = f.reversed == flip;
-        let mut bounds = vec![self.bound(f.outer, true, same, sphere)?];
+        let mut bounds = self.bound(f.outer, true, same, sphere)?;
         for &h in &f.holes {
-            bounds.push(self.bound(h, false, same, false)?);
+            bounds.extend(self.bound(h, false, same, false)?);
         }
         let id = self.begin();
         self.out.push_str("ADVANCED_FACE('',");
@@ -364,4 +410,31 @@ impl<'m> Writer<'m> {
         self.end();
         Ok(id)
     }
+}
+
+/// How close, in the parameter plane, a loop's return to a vertex must come to be the
+/// place it left (a seam's two copies of a vertex lie a period apart).
+const SAME_PLACE: f64 = 1e-9;
+
+/// The signed area a closed piece of a loop encloses in the parameter plane (positive:
+/// counter-clockwise), by the shoelace formula on its pcurves, 16 chords per coedge.
+fn uv_area(piece: &[&Coedge], model: &Model, what: &str) -> Result<f64, IoError> {
+    let mut pts = Vec::with_capacity(16 * piece.len());
+    for c in piece {
+        let (t0, t1) = model.edge(c.edge).map_err(kernel(what.to_string()))?.range;
+        for k in 0..16 {
+            let f = k as f64 / 16.0;
+            let t = if c.reversed {
+                t1 + (t0 - t1) * f
+            } else {
+                t0 + (t1 - t0) * f
+            };
+            pts.push(c.pcurve.point(t).map_err(kernel(what.to_string()))?);
+        }
+    }
+    let n = pts.len();
+    Ok((0..n)
+        .map(|i| pts[i].perp_dot(pts[(i + 1) % n]))
+        .sum::<f64>()
+        * 0.5)
 }
