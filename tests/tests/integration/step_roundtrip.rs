@@ -375,3 +375,32 @@ fn export_for_occt() {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+/// A Boolean's hole tangent to the box wall: the top and bottom faces' loop passes the
+/// tangent vertex twice, and is written as two bounds each (the square, the circle),
+/// as OCCT holds such a face; it reads back valid with the same faces and volume.
+#[test]
+fn a_loop_touching_itself_is_written_as_one_bound_per_closed_piece() {
+    let case = crate::boolean::fixture_cases()
+        .into_iter()
+        .find(|c| c["name"] == "cut_tangent_cylinder")
+        .unwrap();
+    let (m, solids) = crate::boolean::run_fixture_case(&case).unwrap();
+    assert_eq!(solids.len(), 1);
+    let (text, back) = roundtrip("tangent", &m, Units::Mm);
+    // 9 faces, the top and bottom with two bounds each
+    let bounds = text.matches("FACE_OUTER_BOUND(").count() + text.matches("FACE_BOUND(").count();
+    assert_eq!(bounds, 11, "{text}");
+    assert_eq!(text.matches("FACE_OUTER_BOUND(").count(), 9);
+    let r = &back.model;
+    assert_eq!(r.counts().faces, 9);
+    let want = 32.0 - 2.0 * std::f64::consts::PI;
+    let mut v = 0.0;
+    for s in r.solids() {
+        for &sh in &r.solid(s).unwrap().shells {
+            assert!(check::check_closed_shell(r, sh).unwrap().is_empty());
+            v += mass::shell_volume(r, sh).unwrap();
+        }
+    }
+    assert!(rel(v, want) <= 1e-9, "{v} vs {want}");
+}
