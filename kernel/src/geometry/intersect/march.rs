@@ -375,9 +375,9 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Stati
     }
     let value = |i: usize, j: usize| values[i * (SEED_GRID + 1) + j];
     let mut out = Vec::new();
-    let mut root = |a: DVec2, fa: f64, b: DVec2, fb: f64| -> Result<()> {
+    // bisection along the grid line, from the end whose sign is known
+    let mut root = |a: DVec2, fa: f64, b: DVec2| -> Result<()> {
         let (mut a, mut fa, mut b) = (a, fa, b);
-        let _ = fb;
         for _ in 0..60 {
             let m = 0.5 * (a + b);
             let Some(fm) = dist(m) else { return Ok(()) };
@@ -406,7 +406,7 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Stati
                 }
                 let Some(g) = value(ni, nj) else { continue };
                 if (f < 0.0) != (g < 0.0) {
-                    root(at(i, j), f, at(ni, nj), g)?;
+                    root(at(i, j), f, at(ni, nj))?;
                 }
             }
         }
@@ -449,12 +449,12 @@ pub fn march_surfaces(
             why: "start points on two B-spline surfaces need a subdivision search",
         });
     }
-    let mut traces: Vec<(Vec<Station>, bool)> = Vec::new();
+    let mut traces: Vec<Vec<Station>> = Vec::new();
     for s in starts {
         if !inside(region.space, s.p) {
             continue;
         }
-        let known = traces.iter().any(|(t, _)| {
+        let known = traces.iter().any(|t| {
             let (d, seg) = distance_to_trace(t, s.p);
             d <= 0.5 * STEP_TURN * seg + 10.0 * tol
         });
@@ -462,23 +462,20 @@ pub fn march_surfaces(
             continue;
         }
         let mut forward = vec![s];
-        let closed = match trace(&pair, s, 1.0, region.space, tol, &mut forward)? {
-            End::Closed => true,
-            End::Left => {
-                let mut backward = Vec::new();
-                trace(&pair, s, -1.0, region.space, tol, &mut backward)?;
-                backward.reverse();
-                backward.extend(forward);
-                forward = backward;
-                false
-            }
-        };
+        // an open trace runs both ways from its start
+        if let End::Left = trace(&pair, s, 1.0, region.space, tol, &mut forward)? {
+            let mut backward = Vec::new();
+            trace(&pair, s, -1.0, region.space, tol, &mut backward)?;
+            backward.reverse();
+            backward.extend(forward);
+            forward = backward;
+        }
         if forward.len() >= 2 {
-            traces.push((forward, closed));
+            traces.push(forward);
         }
     }
     let mut out = Vec::new();
-    for (stations, _) in traces {
+    for stations in traces {
         let f = fit(&pair, stations, tol)?;
         let [pa, pb] = f.pcurves;
         out.push(SectionCurve {
