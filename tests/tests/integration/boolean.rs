@@ -1118,3 +1118,36 @@ fn points_classify_as_the_closed_forms_of_the_primitives_say() {
         assert!(counted[0] > 0 && counted[1] > 0, "solid {k}: {counted:?}");
     }
 }
+
+/// A box face through a sphere's pole, across its meridians (the sphere's axis tilted
+/// 45 degrees from the face's normal): the section circle runs through the pole, and
+/// the cap and the rest have their closed-form volumes.
+#[test]
+fn a_plane_through_a_spheres_pole_off_its_meridians_cuts_a_closed_form_cap() {
+    use knotwork::boolean::{boolean, Operation};
+    use knotwork::topology::{check, mass};
+    use std::f64::consts::PI;
+    let axis = DVec3::new(1.0, 0.0, 1.0).normalize();
+    let mut a = Model::new(Tolerance::new(1e-7).unwrap());
+    let s = primitives::add_sphere(&mut a, Frame::from_normal(DVec3::ZERO, axis).unwrap(), 1.0)
+        .unwrap();
+    let mut b = Model::new(Tolerance::new(1e-7).unwrap());
+    let x = axis.x;
+    let bx = primitives::add_box(&mut b, DVec3::new(x, -2.0, -2.0), DVec3::splat(2.0)).unwrap();
+    let h = 1.0 - x;
+    let cap = PI * h * h * (3.0 - h) / 3.0;
+    for (op, want) in [
+        (Operation::Intersection, cap),
+        (Operation::Difference, 4.0 / 3.0 * PI - cap),
+    ] {
+        let r = boolean(op, &[(&a, &[s]), (&b, &[bx])]).unwrap();
+        let mut v = 0.0;
+        for s in r.solids() {
+            for &sh in &r.solid(s).unwrap().shells {
+                assert!(check::check_closed_shell(&r, sh).unwrap().is_empty());
+                v += mass::shell_volume(&r, sh).unwrap();
+            }
+        }
+        assert!((v - want).abs() <= 1e-9 * want, "{op:?}: {v} vs {want}");
+    }
+}
