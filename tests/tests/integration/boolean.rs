@@ -879,16 +879,50 @@ mod properties {
         (m, volume)
     }
 
-    /// The volume of a result, its shells checked closed; `None` for a typed refusal.
-    fn volume(op: Operation, a: &Model, b: &Model) -> Option<f64> {
+    /// A cylinder along y whose side reaches 3e-4 through the end cap of one along x:
+    /// the union has a sliver face thinner than the deflection, two points round its
+    /// loop, whose mesh is the chord its neighbours share; the mesh is closed.
+    #[test]
+    fn a_sliver_face_thinner_than_the_deflection_meshes_closed() {
+        let a = build(&(
+            1,
+            [0.6595474274889416, 0.0, 0.0],
+            [0.797528693651817, 0.6417165090434535, 0.3],
+            0,
+        ));
+        let b = build(&(
+            1,
+            [-0.4593833192612851, 0.0, 0.0],
+            [0.9547729630426002, 0.3, 0.3],
+            1,
+        ));
+        for op in [
+            Operation::Union,
+            Operation::Intersection,
+            Operation::Difference,
+        ] {
+            assert!(volume_meshed(op, &a.0, &b.0, true).is_some(), "{op:?}");
+        }
+    }
+
+    /// The volume of a result, its shells checked closed (and, with `mesh`, its solids
+    /// meshed closed within a deflection of 1e-2); `None` for a typed refusal.
+    fn volume_meshed(op: Operation, a: &Model, b: &Model, mesh: bool) -> Option<f64> {
         let (sa, sb) = (a.solids(), b.solids());
         match boolean(op, &[(a, &sa[..]), (b, &sb[..])]) {
             Ok(m) => {
                 let mut v = 0.0;
+                let options = knotwork::tessellate::MeshOptions::new(1e-2, 0.5).unwrap();
                 for s in m.solids() {
                     for &sh in &m.solid(s).unwrap().shells {
                         assert_eq!(check::check_closed_shell(&m, sh).unwrap(), vec![]);
                         v += mass::shell_volume(&m, sh).unwrap();
+                    }
+                    if mesh {
+                        let mesh = knotwork::tessellate::mesh_solid(&m, s, &options).unwrap();
+                        let rep = mesh.report(&m).unwrap();
+                        assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
+                        assert!(rep.max_deviation <= 1e-2, "{rep:?}");
                     }
                 }
                 Some(v)
@@ -901,6 +935,13 @@ mod properties {
             ) => None,
             Err(e) => panic!("an untyped failure: {e}"),
         }
+    }
+
+    /// [`volume_meshed`] without the meshes: a mesh of a random result is not yet
+    /// always closed (near-tangent cylinders leave slivers whose mesh can share an edge
+    /// three ways), so the property test checks the B-rep only.
+    fn volume(op: Operation, a: &Model, b: &Model) -> Option<f64> {
+        volume_meshed(op, a, b, false)
     }
 
     /// A unit box and its copy moved by every offset with coordinates in {-1, -1/2, 0,

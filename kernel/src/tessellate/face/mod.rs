@@ -171,6 +171,20 @@ pub(super) fn mesh_face(
         row_points.push((r.v, pts));
     }
     expand_poles(&mut loops, &row_points);
+    // a sliver thinner than the tolerance: one loop of two points, each edge one chord
+    // between them, which the neighbouring faces' triangles share; the chord is the
+    // face's mesh, within the tolerance of it (its edges are), and no triangle has area
+    if loops.len() == 1 && loops[0].len() == 2 {
+        return Ok(LocalMesh {
+            global: Vec::new(),
+            uv: Vec::new(),
+            points: Vec::new(),
+            normals: Vec::new(),
+            triangles: Vec::new(),
+            work: RefineWork::default(),
+            tolerance: o.tolerance.get(),
+        });
+    }
     if loops.iter().any(|l| l.len() < 3) {
         return Err(err(face, "a trim loop has fewer than three points"));
     }
