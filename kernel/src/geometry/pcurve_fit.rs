@@ -177,7 +177,7 @@ pub fn deviation(s: &SurfaceGeom, c: &CurveGeom, p: &Pcurve, (t0, t1): (f64, f64
 }
 
 /// The uv of `p` on the surface near `seed` (closed form, or Newton on a NURBS).
-fn project(s: &SurfaceGeom, p: DVec3, seed: Option<DVec2>) -> Option<DVec2> {
+pub(crate) fn project(s: &SurfaceGeom, p: DVec3, seed: Option<DVec2>) -> Option<DVec2> {
     if let Some(uv) = s.analytic_parameters(p) {
         return Some(uv);
     }
@@ -407,23 +407,9 @@ fn through_parameters(
     params: &[f64],
     fit: f64,
 ) -> crate::Result<Fit> {
-    let (pu, pv) = s.periods();
-    let mut uvs: Vec<DVec2> = Vec::with_capacity(params.len());
-    for &t in params {
-        let Some(mut uv) = s.analytic_parameters(c.point(t)?) else {
-            return Ok(Fit::Pole);
-        };
-        if s.is_pole(uv, fit) {
-            return Ok(Fit::Pole);
-        }
-        if let Some(prev) = uvs.last() {
-            uv = DVec2::new(
-                nearest_turn(uv.x, prev.x, pu),
-                nearest_turn(uv.y, prev.y, pv),
-            );
-        }
-        uvs.push(uv);
-    }
+    let Some(uvs) = closed_form_uvs(s, c, params, fit)? else {
+        return Ok(Fit::Pole);
+    };
     let knots = crate::nurbs::averaged_knots(params, ON_SURFACE_DEGREE)?;
     let pts = crate::nurbs::interpolate_points(&uvs, params, &knots)?;
     let spline =
@@ -440,6 +426,34 @@ fn through_parameters(
     Ok(Fit::Reached(Pcurve::Nurbs(spline)))
 }
 
+/// The curve's closed-form surface parameters at `params`, periodic ones kept
+/// continuous; `None` where one is at a pole (within `fit`) or has none.
+fn closed_form_uvs(
+    s: &SurfaceGeom,
+    c: &CurveGeom,
+    params: &[f64],
+    fit: f64,
+) -> crate::Result<Option<Vec<DVec2>>> {
+    let (pu, pv) = s.periods();
+    let mut uvs: Vec<DVec2> = Vec::with_capacity(params.len());
+    for &t in params {
+        let Some(mut uv) = s.analytic_parameters(c.point(t)?) else {
+            return Ok(None);
+        };
+        if s.is_pole(uv, fit) {
+            return Ok(None);
+        }
+        if let Some(prev) = uvs.last() {
+            uv = DVec2::new(
+                nearest_turn(uv.x, prev.x, pu),
+                nearest_turn(uv.y, prev.y, pv),
+            );
+        }
+        uvs.push(uv);
+    }
+    Ok(Some(uvs))
+}
+
 /// The curve's parameter as a function of the share `x` in [0, 1] of the pcurve's
 /// length in uv (plus a twentieth of it spread evenly over the parameter, so a
 /// stretch where the pcurve stands still still gets samples), measured on a dense
@@ -450,25 +464,18 @@ fn pcurve_length_warp(
     (t0, t1): (f64, f64),
     fit: f64,
 ) -> crate::Result<Option<impl Fn(f64) -> f64>> {
-    let (pu, pv) = s.periods();
-    let mut ts = Vec::with_capacity(WARP_SAMPLES + 1);
+    let ts: Vec<f64> = (0..=WARP_SAMPLES)
+        .map(|k| crate::math::sample_param(t0, t1, k, WARP_SAMPLES))
+        .collect();
+    let Some(uvs) = closed_form_uvs(s, c, &ts, fit)? else {
+        return Ok(None);
+    };
     let mut lengths = Vec::with_capacity(WARP_SAMPLES + 1);
-    let mut prev: Option<DVec2> = None;
     let mut total = 0.0;
-    for k in 0..=WARP_SAMPLES {
-        let t = crate::math::sample_param(t0, t1, k, WARP_SAMPLES);
-        let Some(mut uv) = s.analytic_parameters(c.point(t)?) else {
-            return Ok(None);
-        };
-        if s.is_pole(uv, fit) {
-            return Ok(None);
+    for (k, uv) in uvs.iter().enumerate() {
+        if k > 0 {
+            total += (*uv - uvs[k - 1]).length();
         }
-        if let Some(p) = prev {
-            uv = DVec2::new(nearest_turn(uv.x, p.x, pu), nearest_turn(uv.y, p.y, pv));
-            total += (uv - p).length();
-        }
-        prev = Some(uv);
-        ts.push(t);
         lengths.push(total);
     }
     let even = 0.05 * total.max(f64::MIN_POSITIVE);

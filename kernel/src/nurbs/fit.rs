@@ -88,14 +88,18 @@ pub fn parameters<P: ControlPoint>(points: &[P], method: Parametrization) -> Res
     Ok(u)
 }
 
-fn basis_row(knots: &[f64], p: usize, u: f64, count: usize) -> Vec<f64> {
+/// The `p + 1` basis functions that do not vanish at `u` and the index of the first.
+fn basis_run(knots: &[f64], p: usize, u: f64) -> (usize, [f64; super::basis::MAX_DEGREE + 1]) {
     let span = super::knots::find_span(knots, p, u);
     let mut n = [0.0; super::basis::MAX_DEGREE + 1];
     super::basis::basis_functions(knots, span, u, p, &mut n);
+    (span - p, n)
+}
+
+fn basis_row(knots: &[f64], p: usize, u: f64, count: usize) -> Vec<f64> {
+    let (first, n) = basis_run(knots, p, u);
     let mut row = vec![0.0; count];
-    for j in 0..=p {
-        row[span - p + j] = n[j];
-    }
+    row[first..=first + p].copy_from_slice(&n[..=p]);
     row
 }
 
@@ -146,10 +150,8 @@ pub fn interpolate_points<P: ControlPoint>(
     } else {
         let (mut first, mut rows) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for &t in params {
-            let span = super::knots::find_span(knots.as_slice(), p, t);
-            let mut b = [0.0; super::basis::MAX_DEGREE + 1];
-            super::basis::basis_functions(knots.as_slice(), span, t, p, &mut b);
-            first.push(span - p);
+            let (f, b) = basis_run(knots.as_slice(), p, t);
+            first.push(f);
             rows.push(b[..=p].to_vec());
         }
         solve_banded("spline interpolation", &first, &rows, &rhs)?

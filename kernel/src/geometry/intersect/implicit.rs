@@ -182,7 +182,7 @@ pub fn curve_surface_roots(
 
 /// The root of `f` in `[a, b]`, where it changes sign, to rounding: false position
 /// with the Illinois correction, halving when it stalls.
-fn bracketed_root(
+pub(super) fn bracketed_root(
     f: &impl Fn(f64) -> Result<f64>,
     mut a: f64,
     mut fa: f64,

@@ -13,7 +13,9 @@
 //! returned with the curve. A point where the surfaces touch (their normals parallel)
 //! needs a branch analysis the tracer does not do: it is [`Error::Unsupported`].
 
+use super::implicit::bracketed_root;
 use super::SectionCurve;
+use crate::geometry::pcurve_fit::project;
 use crate::geometry::{CurveGeom, Pcurve, SurfaceGeom};
 use crate::math::{nearest_turn, DVec2, DVec3, Tolerance};
 use crate::nurbs::{averaged_knots, interpolate_points, NurbsCurve2, NurbsCurve3};
@@ -178,42 +180,16 @@ impl Pair<'_> {
     }
 
     /// The parameters of a point on both surfaces: closed form, or the projection on
-    /// a NURBS surface; periodic ones moved near `near`.
-    fn parameters(&self, p: DVec3, near: Option<[f64; 4]>) -> Option<[f64; 4]> {
-        let mut x = [0.0; 4];
-        for k in 0..2 {
-            let s = self.s[k];
-            let uv = match s.analytic_parameters(p) {
-                Some(uv) => uv,
-                None => {
-                    let SurfaceGeom::Nurbs(n) = s else {
-                        return None;
-                    };
-                    let r = match near {
-                        Some(q) => n.closest_point_near(p, (q[2 * k], q[2 * k + 1])),
-                        None => n.closest_point(p),
-                    }
-                    .ok()?;
-                    DVec2::new(r.u, r.v)
-                }
-            };
-            let (pu, pv) = s.periods();
-            let (u, v) = match near {
-                Some(q) => (
-                    nearest_turn(uv.x, q[2 * k], pu),
-                    nearest_turn(uv.y, q[2 * k + 1], pv),
-                ),
-                None => (uv.x, uv.y),
-            };
-            x[2 * k] = u;
-            x[2 * k + 1] = v;
-        }
-        Some(x)
+    /// a NURBS surface.
+    fn parameters(&self, p: DVec3) -> Option<[f64; 4]> {
+        let a = project(self.s[0], p, None)?;
+        let b = project(self.s[1], p, None)?;
+        Some([a.x, a.y, b.x, b.y])
     }
 
     /// A station at a point that lies on both surfaces to within a hair.
     fn station_at(&self, p: DVec3) -> Result<Option<Station>> {
-        let Some(x) = self.parameters(p, None) else {
+        let Some(x) = self.parameters(p) else {
             return Ok(None);
         };
         let t = self.tangent(&x)?;
@@ -355,9 +331,9 @@ fn distance_to_trace(stations: &[Station], p: DVec3) -> (f64, f64) {
 /// distance changes sign between neighbouring grid points, the root along the grid
 /// line, corrected onto both surfaces.
 fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Station>> {
-    let (s, other) = (pair.s[k], pair.s[1 - k]);
+    let (surface, other) = (pair.s[k], pair.s[1 - k]);
     let dist = |uv: DVec2| -> Option<f64> {
-        let p = first_derivatives(s, uv.x, uv.y)?[0];
+        let p = first_derivatives(surface, uv.x, uv.y)?[0];
         super::signed_distance(other, p)
     };
     let (lo, hi) = window;
@@ -375,20 +351,17 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Stati
     }
     let value = |i: usize, j: usize| values[i * (SEED_GRID + 1) + j];
     let mut out = Vec::new();
-    // bisection along the grid line, from the end whose sign is known
-    let mut root = |a: DVec2, fa: f64, b: DVec2| -> Result<()> {
-        let (mut a, mut fa, mut b) = (a, fa, b);
-        for _ in 0..60 {
-            let m = 0.5 * (a + b);
-            let Some(fm) = dist(m) else { return Ok(()) };
-            if (fm < 0.0) == (fa < 0.0) {
-                a = m;
-                fa = fm;
-            } else {
-                b = m;
-            }
-        }
-        let Some(p) = first_derivatives(s, a.x, a.y).map(|d| d[0]) else {
+    // the root along the grid line, where the distance changes sign
+    let mut root = |a: DVec2, fa: f64, b: DVec2, fb: f64| -> Result<()> {
+        let along = |s: f64| dist(a.lerp(b, s)).ok_or(outside());
+        let s = match bracketed_root(&along, 0.0, fa, 1.0, fb) {
+            Ok(s) => s,
+            // off a B-spline surface's domain: no start point there
+            Err(Error::Unsupported { .. }) => return Ok(()),
+            Err(e) => return Err(e),
+        };
+        let uv = a.lerp(b, s);
+        let Some(p) = first_derivatives(surface, uv.x, uv.y).map(|d| d[0]) else {
             return Ok(());
         };
         if let Some(st) = pair.station_at(p)? {
@@ -396,6 +369,7 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Stati
         }
         Ok(())
     };
+
     for i in 0..=SEED_GRID {
         for j in 0..=SEED_GRID {
             let Some(f) = value(i, j) else { continue };
@@ -406,7 +380,7 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Stati
                 }
                 let Some(g) = value(ni, nj) else { continue };
                 if (f < 0.0) != (g < 0.0) {
-                    root(at(i, j), f, at(ni, nj))?;
+                    root(at(i, j), f, at(ni, nj), g)?;
                 }
             }
         }
