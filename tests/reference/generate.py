@@ -622,6 +622,23 @@ def props_record(shape, volume=True):
     return rec
 
 
+def spline_props(shape):
+    """Area and volume where faces lie on extruded B-splines, on which BRepGProp's
+    default integration misses by 4e-5 (a prism of a wavy profile: area 6840.8461
+    against its caps and perimeter's 6840.5826, volume 24650.4147 against the profile's
+    area times its height, 24650.9734). With every surface converted to a B-spline
+    (BRepBuilderAPI_NurbsConvert) the area is right, and the Gauss-Kronrod volume rule
+    gives the volume to 1e-15; the default rule's centroid is kept."""
+    from OCP import BRepBuilderAPI, BRepGProp, GProp
+    nurbs = BRepBuilderAPI.BRepBuilderAPI_NurbsConvert(shape, True).Shape()
+    p = GProp.GProp_GProps()
+    area_error = BRepGProp.BRepGProp.SurfaceProperties_s(nurbs, p, 1e-12)
+    q = GProp.GProp_GProps()
+    volume_error = BRepGProp.BRepGProp.VolumePropertiesGK_s(nurbs, q, 1e-12, False, True)
+    return {"area": p.Mass(), "area_error": area_error, "volume": q.Mass(),
+            "volume_error": volume_error}
+
+
 def brep():
     """Faces and solids built the same way in knotwork: BRepGProp area, volume and
     centroid, and the optimal bounding box."""
@@ -702,8 +719,43 @@ def booleans():
     def tor(c, z, big, small):
         return {"type": "torus", "center": c, "axis": z, "major": big, "minor": small}
 
+    def bspline(d):
+        # a fixture curve (flat knots) as OCCT's curve
+        from OCP import Geom, TColgp, TColStd
+        vals, mults = [], []
+        for k in d["knots"]:
+            if vals and k == vals[-1]:
+                mults[-1] += 1
+            else:
+                vals.append(k)
+                mults.append(1)
+        weights = d.get("weights") or [1.0] * len(d["control_points"])
+        return make_curve(Geom, TColgp, TColStd, gp, d["degree"], d["control_points"], weights, vals, mults)
+
+    def wire(curves):
+        from OCP import BRepBuilderAPI
+        w = BRepBuilderAPI.BRepBuilderAPI_MakeWire()
+        for c in curves:
+            w.Add(BRepBuilderAPI.BRepBuilderAPI_MakeEdge(bspline(c)).Edge())
+        return w.Wire()
+
     def shape(d):
         t = d["type"]
+        if t == "extruded":
+            from OCP import BRepBuilderAPI
+            face = BRepBuilderAPI.BRepBuilderAPI_MakeFace(wire(d["loops"][0]), True)
+            for hole in d["loops"][1:]:
+                face.Add(wire(hole))
+            return BRepPrimAPI.BRepPrimAPI_MakePrism(face.Face(), gp.gp_Vec(*d["vector"])).Shape()
+        if t == "lofted":
+            from OCP import BRepOffsetAPI
+            # ruled between the sections (degree 1 across them): one exact surface, the
+            # same in both kernels
+            loft = BRepOffsetAPI.BRepOffsetAPI_ThruSections(True, True)
+            for c in d["sections"]:
+                loft.AddWire(wire([c]))
+            loft.Build()
+            return loft.Shape()
         if t == "box":
             return BRepPrimAPI.BRepPrimAPI_MakeBox(gp.gp_Pnt(*d["min"]), gp.gp_Pnt(*d["max"])).Shape()
         if t == "sphere":
@@ -760,8 +812,15 @@ def booleans():
         unified = unify.Shape()
         ok = BRepCheck.BRepCheck_Analyzer(unified).IsValid()
         rec["faces_unified"] = count(unified, TopAbs.TopAbs_FACE) if ok else None
+        spline = any(d["type"] in ("extruded", "lofted") for d in operands)
         if rec["solids"] > 0:
             rec.update(props_record(result))
+            if spline:
+                rec.update(spline_props(result))
+        # B-spline operands have no closed-form volume: OCCT's, to check knotwork builds
+        # the same solid
+        if spline:
+            rec["operand_volumes"] = [spline_props(s)["volume"] for s in shapes]
         return rec
 
     z = [0.0, 0.0, 1.0]
@@ -769,6 +828,33 @@ def booleans():
     y = [0.0, 1.0, 0.0]
     plate = box([0.0, 0.0, 0.0], [100.0, 100.0, 5.0])
     grid = [cyl([5.0 + 10.0 * i, 5.0 + 10.0 * j, -1.0], z, 2.0, 7.0) for i in range(10) for j in range(10)]
+    def curve(degree, knots, pts, weights=None):
+        c = {"degree": degree, "knots": knots, "control_points": pts}
+        if weights:
+            c["weights"] = weights
+        return c
+
+    def line(a, b):
+        return curve(1, [0, 0, 1, 1], [a, b])
+
+    def quarter(a, corner, b):
+        return curve(2, [0, 0, 0, 1, 1, 1], [a, corner, b], [1, math.sqrt(0.5), 1])
+
+    # a plate outlined by lines, quarter circles and a wavy cubic B-spline edge
+    wavy = {"type": "extruded", "vector": [0.0, 0.0, 10.0], "loops": [[
+        line([6, 0, 0], [54, 0, 0]), quarter([54, 0, 0], [60, 0, 0], [60, 6, 0]),
+        line([60, 6, 0], [60, 34, 0]), quarter([60, 34, 0], [60, 40, 0], [54, 40, 0]),
+        curve(3, [0, 0, 0, 0, 0.5, 1, 1, 1, 1], [[54, 40, 0], [42, 46, 0], [30, 36, 0], [18, 46, 0], [6, 40, 0]]),
+        quarter([6, 40, 0], [0, 40, 0], [0, 34, 0]), line([0, 34, 0], [0, 6, 0]),
+        quarter([0, 6, 0], [0, 0, 0], [6, 0, 0])]]}
+    # a ruled loft from a circle to a closed cubic B-spline, a rounded square
+    square = [[2, 0, 3], [2, 2, 3], [0, 2, 3], [-2, 2, 3], [-2, 0, 3], [-2, -2, 3], [0, -2, 3], [2, -2, 3], [2, 0, 3]]
+    r = 1.5
+    ring = [[r, 0, -1], [r, r, -1], [0, r, -1], [-r, r, -1], [-r, 0, -1], [-r, -r, -1], [0, -r, -1], [r, -r, -1], [r, 0, -1]]
+    w = math.sqrt(0.5)
+    loft = {"type": "lofted", "sections": [
+        curve(2, [0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1], ring, [1, w, 1, w, 1, w, 1, w, 1]),
+        curve(3, [0, 0, 0, 0, 0.2, 0.3, 0.5, 0.7, 0.8, 1, 1, 1, 1], square)]}
     specs = [
         ("fuse_boxes_sharing_a_face", "union", [box([0, 0, 0], [1, 1, 1]), box([1, 0, 0], [2, 1, 1])]),
         ("fuse_boxes_overlapping", "union", [box([0, 0, 0], [2, 2, 2]), box([1, 0.5, -1], [3, 1.5, 1])]),
@@ -800,6 +886,9 @@ def booleans():
         ("cut_box_torus", "difference", [box([-5, -5, -1], [5, 5, 1]), tor([0, 0, 1], z, 3.0, 1.0)]),
         ("common_torus_box_half", "intersection", [tor([0, 0, 0], z, 3.0, 1.0), box([-5, -5, 0], [5, 5, 5])]),
         ("cut_sphere_cylinder_coaxial", "difference", [sph([0, 0, 0], 2.0), cyl([0, 0, -3], z, 1.0, 6.0)]),
+        ("common_wavy_prism_box", "intersection", [wavy, box([-5, -5, 2], [65, 42, 8])]),
+        ("cut_wavy_prism_cross_hole", "difference", [wavy, cyl([30, 30, 5], y, 2.0, 30.0)]),
+        ("cut_box_loft", "difference", [box([-3, -3, 0], [3, 3, 2]), loft]),
         ("drill_plate_100", "difference", [plate] + grid),
     ]
     cases = []

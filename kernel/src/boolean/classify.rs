@@ -4,7 +4,6 @@
 //! is classified against the other operand's solids.
 
 use super::split::SplitFace;
-use crate::geometry::SurfaceGeom;
 use crate::math::{DVec2, DVec3};
 use crate::tessellate::{PointClass, SolidClassifier};
 use crate::topology::{
@@ -94,8 +93,9 @@ pub fn interior_point(piece: &SplitFace) -> Result<DVec2> {
 /// The solids of one operand, prepared for classifying points: each with its box (a
 /// point outside a solid's box is outside it) and its faces. A point is classified by
 /// the parity of a ray's crossings with the exact faces (closed-form line-surface
-/// hits, each tested in its face), so nothing is meshed; where that cannot decide (a
-/// B-spline face, a ray through an edge or along a face, three directions over), by
+/// hits, or the roots of a surface's distance along it, each tested in its face), so
+/// nothing is meshed; where that cannot decide (a ray through an edge or along a
+/// face, three directions over), by
 /// the winding number of a mesh of the solid, made the first time it is needed.
 pub struct OperandClassifier<'a> {
     model: &'a Model,
@@ -191,9 +191,6 @@ fn crossing_parity(
         let mut crossings = 0usize;
         for &f in faces {
             let s = model.surface(model.face(f)?.surface)?;
-            if matches!(s, SurfaceGeom::Nurbs(_)) {
-                return Ok(None);
-            }
             let hits = match intersect_curve_piece(&ray, (0.0, reach), s, tol) {
                 Ok(CurveIntersection::Points(h)) => h,
                 Ok(CurveIntersection::Empty) => continue,

@@ -406,15 +406,19 @@ pub(super) fn inside_face(model: &Model, face: FaceId, p: DVec3) -> Result<bool>
     Ok(!near_boundary(model, face, p)? && inside_trim(model, face, p)?)
 }
 
-/// Whether the point's closed-form parameters, moved by whole periods, lie inside the
-/// face's trim loops.
+/// Whether the point's parameters (closed form, moved by whole periods; on a NURBS
+/// surface those of its nearest point) lie inside the face's trim loops.
 pub(super) fn inside_trim(model: &Model, face: FaceId, p: DVec3) -> Result<bool> {
     let s = model.surface(model.face(face)?.surface)?;
-    let Some(uv) = s.analytic_parameters(p) else {
-        return Err(Error::Unsupported {
+    let uv = match s {
+        SurfaceGeom::Nurbs(n) => {
+            let foot = n.closest_point(p)?;
+            DVec2::new(foot.u, foot.v)
+        }
+        _ => s.analytic_parameters(p).ok_or(Error::Unsupported {
             what: "a point-in-face test",
-            why: "faces on NURBS surfaces need a projection, not yet part of the Booleans",
-        });
+            why: "this surface has no parameters of a point",
+        })?,
     };
     let (pu, pv) = s.periods();
     let shifts = |period: Option<f64>| match period {

@@ -466,9 +466,40 @@ fn the_boolean_fixture_agrees_with_the_closed_forms() {
     assert_eq!(by("fuse_boxes_sharing_a_face")["faces_unified"], 6);
 }
 
-/// Builds an operand of the Boolean fixture with knotwork's primitives, and its volume
-/// in closed form.
-fn fixture_operand(m: &mut Model, d: &serde_json::Value) -> (knotwork::topology::SolidId, f64) {
+/// A B-spline curve of the Boolean fixture (flat knots, optional weights).
+fn fixture_curve(d: &serde_json::Value) -> knotwork::nurbs::NurbsCurve3 {
+    let floats = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let points = d["control_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let p = floats(p);
+            DVec3::new(p[0], p[1], p[2])
+        })
+        .collect();
+    let weights = d.get("weights").map(floats);
+    knotwork::nurbs::NurbsCurve3::new(
+        d["degree"].as_u64().unwrap() as usize,
+        floats(&d["knots"]),
+        points,
+        weights,
+    )
+    .unwrap()
+}
+
+/// Builds an operand of the Boolean fixture with knotwork's constructors, and its volume
+/// in closed form (`None` for the B-spline operands: OCCT's is in the case).
+fn fixture_operand(
+    m: &mut Model,
+    d: &serde_json::Value,
+) -> (knotwork::topology::SolidId, Option<f64>) {
     use std::f64::consts::PI;
     let v = |k: &str| {
         let a = d[k].as_array().unwrap();
@@ -483,14 +514,14 @@ fn fixture_operand(m: &mut Model, d: &serde_json::Value) -> (knotwork::topology:
         "box" => {
             let (lo, hi) = (v("min"), v("max"));
             let s = primitives::add_box(m, lo, hi).unwrap();
-            (s, (hi - lo).x * (hi - lo).y * (hi - lo).z)
+            (s, Some((hi - lo).x * (hi - lo).y * (hi - lo).z))
         }
         "cylinder" => {
             let f = Frame::from_normal(v("origin"), v("axis")).unwrap();
             let (r, h) = (x("radius"), x("height"));
             (
                 primitives::add_cylinder(m, f, r, h).unwrap(),
-                PI * r * r * h,
+                Some(PI * r * r * h),
             )
         }
         "sphere" => {
@@ -498,14 +529,14 @@ fn fixture_operand(m: &mut Model, d: &serde_json::Value) -> (knotwork::topology:
             let r = x("radius");
             (
                 primitives::add_sphere(m, f, r).unwrap(),
-                4.0 / 3.0 * PI * r * r * r,
+                Some(4.0 / 3.0 * PI * r * r * r),
             )
         }
         "torus" => {
             let f = Frame::from_normal(v("center"), v("axis")).unwrap();
             let (big, small) = (x("major"), x("minor"));
             let s = primitives::add_torus(m, f, big, small).unwrap();
-            (s, 2.0 * PI * PI * big * small * small)
+            (s, Some(2.0 * PI * PI * big * small * small))
         }
         "cone" => {
             let (o, z) = (v("origin"), v("axis").normalize());
@@ -514,7 +545,28 @@ fn fixture_operand(m: &mut Model, d: &serde_json::Value) -> (knotwork::topology:
             // OCCT's MakeCone with two radii: a frustum on one conical surface
             let f = Frame::from_normal(o, z).unwrap();
             let s = primitives::add_frustum(m, f, r1, r2, h).unwrap();
-            (s, volume)
+            (s, Some(volume))
+        }
+        "extruded" => {
+            let loops: Vec<Vec<_>> = d["loops"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|l| l.as_array().unwrap().iter().map(fixture_curve).collect())
+                .collect();
+            let s = knotwork::topology::sweeps::add_extruded_solid(m, &loops, v("vector")).unwrap();
+            (s, None)
+        }
+        "lofted" => {
+            let sections: Vec<_> = d["sections"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(fixture_curve)
+                .collect();
+            // degree 1 across the sections: OCCT's ruled loft
+            let s = knotwork::topology::sweeps::add_lofted_solid(m, &sections, 1).unwrap();
+            (s, None)
         }
         other => panic!("unknown operand {other}"),
     }
@@ -534,8 +586,9 @@ fn the_boolean_fixture_operands_build_as_valid_solids_of_their_volume() {
     let mut built = 0;
     for c in doc["cases"].as_array().unwrap() {
         let mut m = Model::new(Tolerance::new(1e-7).unwrap());
-        for d in c["operands"].as_array().unwrap() {
-            let (s, want) = fixture_operand(&mut m, d);
+        for (k, d) in c["operands"].as_array().unwrap().iter().enumerate() {
+            let (s, closed) = fixture_operand(&mut m, d);
+            let want = closed.unwrap_or_else(|| c["operand_volumes"][k].as_f64().unwrap());
             let shell = m.solid(s).unwrap().shells[0];
             assert!(
                 check::check_closed_shell(&m, shell).unwrap().is_empty(),
@@ -610,6 +663,8 @@ pub(crate) const COMPUTED: &[&str] = &[
     "cut_box_torus",
     "common_torus_box_half",
     "cut_sphere_cylinder_coaxial",
+    "common_wavy_prism_box",
+    "cut_wavy_prism_cross_hole",
 ];
 
 /// Each computed fixture case gives OCCT's number of solids and faces (its pieces of one
@@ -684,6 +739,14 @@ fn boolean_results_match_the_closed_forms_and_occt() {
                 (volume - want).abs() <= 1e-9 * want,
                 "{name}: volume {volume} vs {want}"
             ),
+            // B-spline operands: OCCT's volume (its Gauss-Kronrod rule)
+            None if c.get("operand_volumes").is_some() => {
+                let occt = c["volume"].as_f64().unwrap();
+                assert!(
+                    (volume - occt).abs() <= 1e-6 * occt,
+                    "{name}: volume {volume} vs OCCT {occt}"
+                );
+            }
             None => assert_eq!(c["solids"], 0, "{name}: no closed form"),
         }
         if let Some(occt) = c["area"].as_f64() {

@@ -656,3 +656,129 @@ fn a_plane_cuts_a_cone_in_an_ellipse_or_through_its_apex_in_generators() {
         SurfaceIntersection::Points(vec![apex])
     );
 }
+
+/// Curves against B-spline surfaces, where no closed form applies: the roots of the
+/// distance to the surface's nearest point along the curve.
+mod against_bsplines {
+    use super::*;
+    use knotwork::geometry::{circle, intersect_curve_piece, CurveIntersection, Line};
+    use knotwork::nurbs::NurbsCurve3;
+
+    /// A cubic in the plane z = 0 waving about y = 0 (its control points at `1` and
+    /// `-1` in turn, `n` of them one apart in x; the curve within a third of that
+    /// but at its ends).
+    fn wave(n: usize) -> NurbsCurve3 {
+        let pts: Vec<DVec3> = (0..n)
+            .map(|i| DVec3::new(i as f64, if i % 2 == 0 { 1.0 } else { -1.0 }, 0.0))
+            .collect();
+        let inner = n - 4;
+        let mut knots = vec![0.0; 4];
+        knots.extend((1..=inner).map(|k| k as f64 / (inner + 1) as f64));
+        knots.extend([1.0; 4]);
+        NurbsCurve3::new(3, knots, pts, None).unwrap()
+    }
+
+    /// Where the wave crosses y = `c`, found on the curve alone: sign changes of its y
+    /// over a fine sampling, each refined by bisection.
+    fn crossings_in_plane(w: &NurbsCurve3, c: f64) -> Vec<f64> {
+        let y = |t: f64| w.point(t).unwrap().y - c;
+        let n = 200_000;
+        let mut out = Vec::new();
+        for k in 0..n {
+            let (mut a, mut b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+            if (y(a) < 0.0) == (y(b) < 0.0) {
+                continue;
+            }
+            for _ in 0..60 {
+                let m = 0.5 * (a + b);
+                if (y(m) < 0.0) == (y(a) < 0.0) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            out.push(w.point(0.5 * (a + b)).unwrap().x);
+        }
+        out
+    }
+
+    #[test]
+    fn a_line_meets_a_wavy_extrusion_at_every_crossing_of_its_profile() {
+        // about three crossings in each of the search's starting stretches
+        let w = wave(100);
+        let s = SurfaceGeom::Nurbs(
+            knotwork::construct::extrude(&w, DVec3::new(0.0, 0.0, 4.0)).unwrap(),
+        );
+        for c in [0.0, 0.21, -0.13] {
+            let want = crossings_in_plane(&w, c);
+            assert!(want.len() >= 90, "{}", want.len());
+            let line = CurveGeom::Line(Line::new(DVec3::new(-1.0, c, 1.5), DVec3::X).unwrap());
+            let CurveIntersection::Points(hits) =
+                intersect_curve_piece(&line, (0.0, 101.0), &s, tol()).unwrap()
+            else {
+                panic!("no hits")
+            };
+            let got: Vec<f64> = hits.iter().map(|h| h.point.x).collect();
+            assert_eq!(got.len(), want.len(), "y = {c}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() <= 1e-9, "y = {c}: {g} vs {w}");
+            }
+            assert!(hits.iter().all(|h| !h.tangent));
+        }
+    }
+
+    #[test]
+    fn a_rational_circle_meets_a_plane_and_a_bspline_where_the_closed_form_says() {
+        let r = 2.0;
+        let c = CurveGeom::Nurbs(circle(&frame([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), r).unwrap());
+        // the plane x = r / 2 crosses it at 60 degrees either side of the x axis
+        let p = plane([r / 2.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+        let CurveIntersection::Points(hits) =
+            intersect_curve_piece(&c, (0.0, 1.0), &p, tol()).unwrap()
+        else {
+            panic!("no hits")
+        };
+        assert_eq!(hits.len(), 2);
+        let h = r * (PI / 3.0).sin();
+        for (hit, y) in hits.iter().zip([h, -h]) {
+            assert!(
+                (hit.point - DVec3::new(r / 2.0, y, 0.0)).length() <= TOL,
+                "{hit:?}"
+            );
+        }
+        // and the same plane as a B-spline surface, a bilinear patch
+        let patch = knotwork::construct::bilinear(
+            DVec3::new(r / 2.0, -5.0, -5.0),
+            DVec3::new(r / 2.0, 5.0, -5.0),
+            DVec3::new(r / 2.0, -5.0, 5.0),
+            DVec3::new(r / 2.0, 5.0, 5.0),
+        )
+        .unwrap();
+        let CurveIntersection::Points(again) =
+            intersect_curve_piece(&c, (0.0, 1.0), &SurfaceGeom::Nurbs(patch), tol()).unwrap()
+        else {
+            panic!("no hits")
+        };
+        assert_eq!(again.len(), 2);
+        for (a, b) in again.iter().zip(&hits) {
+            assert!((a.point - b.point).length() <= TOL, "{a:?} vs {b:?}");
+        }
+    }
+
+    #[test]
+    fn a_line_past_a_bspline_patch_s_edge_does_not_meet_it() {
+        // the patch's plane extends past its edge: the line crosses the plane there,
+        // where the nearest point of the patch is on its edge and the sign flips
+        let patch = knotwork::construct::bilinear(
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+        )
+        .unwrap();
+        let line = CurveGeom::Line(Line::new(DVec3::new(2.0, 0.5, -1.0), DVec3::Z).unwrap());
+        let r =
+            intersect_curve_piece(&line, (0.0, 2.0), &SurfaceGeom::Nurbs(patch), tol()).unwrap();
+        assert_eq!(r, CurveIntersection::Empty);
+    }
+}

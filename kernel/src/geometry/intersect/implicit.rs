@@ -1,12 +1,13 @@
-//! Where a piece of a line, conic or polynomial B-spline meets an analytic surface that
-//! no closed form covers (a line and a torus or cone, a circle and a sphere, cylinder,
-//! cone or torus, a traced section and anything):
-//! the roots of the surface's signed distance along the curve. The distances are exact
-//! (planes, spheres, cylinders, tori, and one nappe of a cone), so they change no faster
-//! than the arc length: a stretch whose end values are farther from zero, together,
-//! than its length bound holds no root, and every other stretch is halved until a sign
-//! change brackets a root (refined to rounding) or it is shorter than the tolerance (a
-//! touch where the distance is within it).
+//! Where a piece of a line, conic or B-spline meets a surface that no closed form
+//! covers (a line and a torus or cone, a circle and a sphere, cylinder, cone or torus,
+//! a traced section and anything, anything and a B-spline surface): the roots of the
+//! surface's signed distance along the curve. The distances are exact (planes, spheres,
+//! cylinders, tori, one nappe of a cone, and the distance to the nearest point of a
+//! B-spline surface), so they change no faster than the arc length: a stretch whose end
+//! values are farther from zero, together, than its length bound holds no root, and
+//! every other stretch is halved until a sign change brackets a root (refined to
+//! rounding) or it is shorter than the tolerance (a touch where the distance is within
+//! it).
 
 use super::curve_surface::{CurveHit, CurveIntersection};
 use crate::geometry::{CurveGeom, SurfaceGeom};
@@ -39,9 +40,37 @@ pub fn signed_distance(s: &SurfaceGeom, p: DVec3) -> Option<f64> {
     })
 }
 
-/// How fast a line, conic or polynomial B-spline moves with its parameter, at most: a
-/// B-spline's derivative is the spline of the differences of its control points,
-/// `p (P[i+1] - P[i]) / (u[i+p+1] - u[i+1])`, and lies in their hull.
+/// How far `p` lies from the surface, as a value whose sign tells the side and whose
+/// size is at most the distance, and the distance itself: both [`signed_distance`] on
+/// the analytic surfaces. On a NURBS surface the value is the offset from its nearest
+/// point along the normal there (rounding in the nearest point's parameters moves it
+/// only to second order) and the distance is to that point. Off a NURBS surface's
+/// boundary the nearest point is on the boundary, and the value can change sign where
+/// the distance does not vanish: a root bracketed there is no root, and callers check
+/// the distance at what they find.
+pub(crate) fn distance(s: &SurfaceGeom, p: DVec3) -> Result<(f64, f64)> {
+    let SurfaceGeom::Nurbs(n) = s else {
+        let d = signed_distance(s, p).ok_or(Error::Unsupported {
+            what: "a surface distance",
+            why: "this surface has no distance",
+        })?;
+        return Ok((d, d.abs()));
+    };
+    let foot = n.closest_point(p)?;
+    let d = n.derivatives1_clamped(foot.u, foot.v);
+    let off = match d[1][0].cross(d[0][1]).try_normalize() {
+        Some(normal) => normal.dot(p - foot.point),
+        None => foot.distance,
+    };
+    Ok((off, foot.distance))
+}
+
+/// How fast a line, conic or B-spline moves with its parameter, at most. A B-spline's
+/// derivative is the spline of the differences of its control points,
+/// `p (Q[i+1] - Q[i]) / (u[i+p+1] - u[i+1])`, and lies in their hull. A rational one,
+/// `C = Q / w` about an origin `o` (`Q` the weighted control points less `o w`), has
+/// `C' = (Q' - (C - o) w') / w`: with `C` in the hull of the control points and `w` at
+/// least the least weight, the bound is `(|Q'| + R |w'|) / w_min`.
 fn speed_bound(c: &CurveGeom) -> Option<f64> {
     match c {
         CurveGeom::Line(l) => Some(l.direction().length()),
@@ -49,16 +78,25 @@ fn speed_bound(c: &CurveGeom) -> Option<f64> {
             let (a, b) = e.radii();
             Some(a.max(b))
         }
-        CurveGeom::Nurbs(n) if !n.is_rational() => {
+        CurveGeom::Nurbs(n) => {
             let (p, u, pts) = (n.degree(), n.knots().as_slice(), n.control_points());
-            let mut bound: f64 = 0.0;
+            let w = n.weights();
+            let w_min = w.iter().copied().fold(f64::INFINITY, f64::min);
+            if w_min.is_nan() || w_min <= 0.0 {
+                return None;
+            }
+            let o = pts[0];
+            let reach = pts.iter().map(|q| (*q - o).length()).fold(0.0, f64::max);
+            let (mut dq, mut dw): (f64, f64) = (0.0, 0.0);
             for i in 0..pts.len().saturating_sub(1) {
                 let span = u[i + p + 1] - u[i + 1];
                 if span > 0.0 {
-                    bound = bound.max(p as f64 * (pts[i + 1] - pts[i]).length() / span);
+                    let q = (pts[i + 1] - o) * w[i + 1] - (pts[i] - o) * w[i];
+                    dq = dq.max(p as f64 * q.length() / span);
+                    dw = dw.max(p as f64 * (w[i + 1] - w[i]).abs() / span);
                 }
             }
-            Some(bound)
+            Some((dq + reach * dw) / w_min)
         }
         _ => None,
     }
@@ -83,14 +121,12 @@ pub fn curve_surface_roots(
         why,
     };
     let speed = speed_bound(curve).ok_or(unsupported(
-        "only lines, conics and polynomial B-splines are traced",
+        "only lines, conics and B-splines of positive weights are traced",
     ))?;
-    if matches!(surface, SurfaceGeom::Nurbs(_)) {
-        return Err(unsupported("B-spline surfaces have no exact distance"));
-    }
-    let f = |t: f64| -> Result<f64> {
-        let p = curve.point(t)?;
-        signed_distance(surface, p).ok_or(unsupported("B-spline surfaces have no exact distance"))
+    let f = |t: f64| -> Result<f64> { Ok(distance(surface, curve.point(t)?)?.0) };
+    // off a B-spline surface's boundary the distance's sign can flip without a root
+    let root_at = |t: f64| -> Result<Option<f64>> {
+        Ok((distance(surface, curve.point(t)?)?.1 <= tol).then_some(t))
     };
     let (t0, t1) = range;
     if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
@@ -125,12 +161,41 @@ pub fn curve_surface_roots(
             ));
         }
         if fa == 0.0 {
-            roots.push((a, false));
-            continue;
+            if let Some(t) = root_at(a)? {
+                roots.push((t, false));
+                continue;
+            }
         }
         if (fa < 0.0) != (fb < 0.0) && fb != 0.0 {
-            roots.push((bracketed_root(&f, a, fa, b, fb)?, false));
-            continue;
+            if let Some(t) = root_at(bracketed_root(&f, a, fa, b, fb)?)? {
+                roots.push((t, false));
+                // the stretch may hold more roots (an odd number changes the sign):
+                // the rest of it, from where the curve is off the surface by more
+                // than the tolerance on either side (within it, this root's place)
+                let step = 0.5 * tol / speed.max(f64::MIN_POSITIVE);
+                for (end, f_end, side) in [(a, fa, -1.0), (b, fb, 1.0)] {
+                    let mut gap = step;
+                    let (near, f_near) = loop {
+                        let x = t + side * gap;
+                        if (x - end) * side >= 0.0 {
+                            break (end, f_end);
+                        }
+                        let fx = f(x)?;
+                        if fx.abs() > tol {
+                            break (x, fx);
+                        }
+                        gap *= 2.0;
+                    };
+                    if near != end {
+                        stack.push(if side < 0.0 {
+                            (end, f_end, near, f_near)
+                        } else {
+                            (near, f_near, end, f_end)
+                        });
+                    }
+                }
+                continue;
+            }
         }
         let length = speed * (b - a);
         if fa.abs() + fb.abs() > length {
@@ -143,7 +208,7 @@ pub fn curve_surface_roots(
                 (b, fb)
             };
             if ft.abs() <= tol {
-                roots.push((t, true));
+                roots.extend(root_at(t)?.map(|t| (t, true)));
             }
             continue;
         }
@@ -153,7 +218,7 @@ pub fn curve_surface_roots(
         stack.push((m, fm, b, fb));
     }
     if f(t1)? == 0.0 {
-        roots.push((t1, false));
+        roots.extend(root_at(t1)?.map(|t| (t, false)));
     }
     roots.sort_by(|x, y| x.0.total_cmp(&y.0));
     // one hit per place: roots within the tolerance of each other (a touch seen from

@@ -1,12 +1,14 @@
 //! Sections no closed form covers (crossing cylinders of unequal radii, a quadric with
-//! a torus off its axis), traced numerically.
+//! a torus off its axis, anything with a B-spline surface), traced numerically.
 //!
 //! Start points come from the caller's boundary crossings first, then from sign changes
-//! of one surface's exact distance over a grid of the other's parameter window. From a
+//! of one surface's distance (exact, or to a B-spline surface's nearest point) over a
+//! grid of the other's parameter window. From a
 //! start point the trace steps along the cross product of the two normals; each step is
 //! corrected by Newton's method onto both surfaces at once (four parameters, in the
 //! plane across the step) and its length is bounded by how fast the tangent turns. A
-//! trace ends where it closes on its start or leaves the region. A degree-5 B-spline
+//! trace ends where it closes on its start, leaves the region, or crosses the edge of a
+//! B-spline surface's domain (found by halving the last step). A degree-5 B-spline
 //! through the traced points is then measured against the true section at the middle of
 //! every span (the spline's point corrected onto both surfaces) and refined where it
 //! strays, until its achieved error is within the fit tolerance; that error is
@@ -281,12 +283,15 @@ fn trace(
                     h *= 0.5;
                 }
                 None => {
-                    // off a B-spline domain: the trace ends at the last point inside
+                    // off a B-spline domain: the trace ends on the domain's edge
                     if pair
                         .predict(&at.x, h * t)
                         .and_then(|x| pair.eval(&x))
                         .is_none()
                     {
+                        if let Some(s) = last_inside(pair, &at, t, h) {
+                            out.push(s);
+                        }
                         return Ok(End::Left);
                     }
                     h *= 0.5;
@@ -312,6 +317,31 @@ fn trace(
     }
 }
 
+/// Halvings of the last step that seek the edge of a B-spline surface's domain: the
+/// trace ends within `2^-40` of a step of it.
+const EDGE_HALVINGS: usize = 40;
+
+/// The station farthest along `t` from `at`, short of `h`, that is still on both
+/// surfaces' domains: where the section leaves a B-spline surface across its edge.
+fn last_inside(pair: &Pair, at: &Station, t: DVec3, h: f64) -> Option<Station> {
+    let (mut good, mut bad) = (0.0, h);
+    let mut best = None;
+    for _ in 0..EDGE_HALVINGS {
+        let mid = 0.5 * (good + bad);
+        let step = pair
+            .predict(&at.x, mid * t)
+            .and_then(|x| pair.correct(x, at.p + mid * t, t));
+        match step {
+            Some(s) => {
+                good = mid;
+                best = Some(s);
+            }
+            None => bad = mid,
+        }
+    }
+    best
+}
+
 /// The distance from `p` to the polyline of `stations`.
 fn distance_to_trace(stations: &[Station], p: DVec3) -> (f64, f64) {
     let mut best = (f64::INFINITY, 0.0);
@@ -327,14 +357,18 @@ fn distance_to_trace(stations: &[Station], p: DVec3) -> (f64, f64) {
     best
 }
 
-/// Start points from a grid over surface `k`'s window: where the other surface's exact
+/// Start points from a grid over surface `k`'s window: where the other surface's
 /// distance changes sign between neighbouring grid points, the root along the grid
-/// line, corrected onto both surfaces.
-fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Station>> {
+/// line (if the other surface is within `tol` there: off a B-spline surface's edge the
+/// sign flips without a root), corrected onto both surfaces.
+fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2), tol: f64) -> Result<Vec<Station>> {
     let (surface, other) = (pair.s[k], pair.s[1 - k]);
-    let dist = |uv: DVec2| -> Option<f64> {
-        let p = first_derivatives(surface, uv.x, uv.y)?[0];
-        super::signed_distance(other, p)
+    // `None` off a B-spline surface's domain
+    let dist = |uv: DVec2| -> Result<Option<f64>> {
+        match first_derivatives(surface, uv.x, uv.y) {
+            Some(d) => super::implicit::distance(other, d[0]).map(|d| Some(d.0)),
+            None => Ok(None),
+        }
     };
     let (lo, hi) = window;
     let at = |i: usize, j: usize| {
@@ -346,14 +380,14 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Stati
     let mut values = vec![None; (SEED_GRID + 1) * (SEED_GRID + 1)];
     for i in 0..=SEED_GRID {
         for j in 0..=SEED_GRID {
-            values[i * (SEED_GRID + 1) + j] = dist(at(i, j));
+            values[i * (SEED_GRID + 1) + j] = dist(at(i, j))?;
         }
     }
     let value = |i: usize, j: usize| values[i * (SEED_GRID + 1) + j];
     let mut out = Vec::new();
     // the root along the grid line, where the distance changes sign
     let mut root = |a: DVec2, fa: f64, b: DVec2, fb: f64| -> Result<()> {
-        let along = |s: f64| dist(a.lerp(b, s)).ok_or(outside());
+        let along = |s: f64| dist(a.lerp(b, s))?.ok_or(outside());
         let s = match bracketed_root(&along, 0.0, fa, 1.0, fb) {
             Ok(s) => s,
             // off a B-spline surface's domain: no start point there
@@ -361,9 +395,13 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2)) -> Result<Vec<Stati
             Err(e) => return Err(e),
         };
         let uv = a.lerp(b, s);
+        // a sign that flips off a B-spline surface's boundary is no root
         let Some(p) = first_derivatives(surface, uv.x, uv.y).map(|d| d[0]) else {
             return Ok(());
         };
+        if super::implicit::distance(other, p)?.1 > tol {
+            return Ok(());
+        }
         if let Some(st) = pair.station_at(p)? {
             out.push(st);
         }
@@ -408,21 +446,13 @@ pub fn march_surfaces(
             starts.push(s);
         }
     }
-    // the grid on a surface whose partner has an exact distance
-    let mut searched = false;
-    for k in 0..2 {
-        if super::signed_distance(pair.s[1 - k], DVec3::ZERO).is_some() {
-            starts.extend(grid_seeds(&pair, k, region.windows[k])?);
-            searched = true;
-            break;
-        }
-    }
-    if !searched {
-        return Err(Error::Unsupported {
-            what: "a traced surface intersection",
-            why: "start points on two B-spline surfaces need a subdivision search",
-        });
-    }
+    // the grid on a surface whose partner has a closed-form distance (cheaper to
+    // evaluate than a B-spline surface's nearest point), else on the first
+    let k = usize::from(
+        super::signed_distance(pair.s[1], DVec3::ZERO).is_none()
+            && super::signed_distance(pair.s[0], DVec3::ZERO).is_some(),
+    );
+    starts.extend(grid_seeds(&pair, k, region.windows[k], tol)?);
     let mut traces: Vec<Vec<Station>> = Vec::new();
     for s in starts {
         if !inside(region.space, s.p) {
