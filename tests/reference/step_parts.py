@@ -201,6 +201,84 @@ def natural_faces_area(shape):
     return float(total)
 
 
+def gauss_kronrod_volume(shape):
+    """The volume by BRepGProp's Gauss-Kronrod rule, asked for 1e-12: a second opinion
+    where its adaptive rule misses on faces of B-spline and extruded surfaces (see
+    generate.py's spline_props)."""
+    from OCP import BRepGProp, GProp
+
+    q = GProp.GProp_GProps()
+    BRepGProp.BRepGProp.VolumePropertiesGK_s(shape, q, 1e-12, False, True)
+    return q.Mass()
+
+
+def trimmed_faces_area(shape):
+    """The area of a shape by Green's theorem in each face's parameter plane: the
+    integral of |S_u x S_v| over the trimmed domain is the loop integral of G dv, with
+    G(u, v) the integral of |S_u x S_v| from the face's least u to u, both by 8-point
+    Gauss on every knot span of the pcurves and of the surface (and at least 16 and 4
+    pieces). A second opinion where
+    BRepGProp's area misses on faces bounded by long B-spline sections (a box less a
+    loft: 5e-5 on its planar faces, against their edges' exact Green integral)."""
+    import numpy as np
+    from OCP.BRep import BRep_Tool
+    from OCP.BRepTools import BRepTools
+    from OCP.Geom import Geom_BSplineSurface
+    from OCP.Geom2d import Geom2d_BSplineCurve
+    from OCP.gp import gp_Pnt, gp_Pnt2d, gp_Vec, gp_Vec2d
+    from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE, TopAbs_REVERSED
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    x, w = np.polynomial.legendre.leggauss(8)
+    p, du, dv = gp_Pnt(), gp_Vec(), gp_Vec()
+    q, dq = gp_Pnt2d(), gp_Vec2d()
+
+    def breaks(lo, hi, knots, pieces):
+        inner = [k for k in knots if lo < k < hi] if knots is not None else []
+        return sorted(set([lo, hi] + inner + list(np.linspace(lo, hi, pieces + 1))))
+
+    total = 0.0
+    faces = TopExp_Explorer(shape, TopAbs_FACE)
+    while faces.More():
+        f = TopoDS.Face_s(faces.Current())
+        srf = BRep_Tool.Surface_s(f)
+        u_ref = BRepTools.UVBounds_s(f)[0]
+        u_knots = None
+        if isinstance(srf, Geom_BSplineSurface):
+            u_knots = [srf.UKnot(i) for i in range(1, srf.NbUKnots() + 1)]
+
+        def inner(u, v):
+            g = 0.0
+            b = breaks(min(u_ref, u), max(u_ref, u), u_knots, 4)
+            for lo, hi in zip(b[:-1], b[1:]):
+                for xi, wi in zip(x, w):
+                    srf.D1(0.5 * (lo + hi) + 0.5 * (hi - lo) * xi, v, p, du, dv)
+                    g += wi * 0.5 * (hi - lo) * du.Crossed(dv).Magnitude()
+            return g if u >= u_ref else -g
+
+        area = 0.0
+        edges = TopExp_Explorer(f, TopAbs_EDGE)
+        while edges.More():
+            e = TopoDS.Edge_s(edges.Current())
+            c = BRep_Tool.CurveOnSurface_s(e, f, 0.0, 0.0)
+            a, b = BRep_Tool.Range_s(e, f)
+            sign = -1.0 if e.Orientation() == TopAbs_REVERSED else 1.0
+            knots = None
+            if isinstance(c, Geom2d_BSplineCurve):
+                knots = [c.Knot(i) for i in range(1, c.NbKnots() + 1)]
+            t = breaks(a, b, knots, 16)
+            for lo, hi in zip(t[:-1], t[1:]):
+                for xi, wi in zip(x, w):
+                    c.D1(0.5 * (lo + hi) + 0.5 * (hi - lo) * xi, q, dq)
+                    if dq.Y() != 0.0:
+                        area += sign * wi * 0.5 * (hi - lo) * inner(q.X(), q.Y()) * dq.Y()
+            edges.Next()
+        total += abs(area)
+        faces.Next()
+    return float(total)
+
+
 def messages(it):
     out = []
     it.Start()
@@ -334,15 +412,22 @@ def import_check(d):
                 dense = natural_faces_area(shape)
                 if not off(fixed["area"], case["area"]):
                     print(f"       {name}: BRepGProp's adaptive area {p['area']!r}, its fixed-order Gauss {fixed['area']!r}")
-                elif dense is None or off(dense, case["area"]):
-                    problems.append(f"area {p['area']!r} (second opinions {fixed['area']!r}, {dense!r}) vs knotwork's {case['area']!r}")
-                else:
+                elif dense is not None and not off(dense, case["area"]):
                     print(f"       {name}: BRepGProp's area {p['area']!r}, Gauss on the faces {dense!r}")
+                else:
+                    trimmed = trimmed_faces_area(shape)
+                    if off(trimmed, case["area"]):
+                        problems.append(f"area {p['area']!r} (second opinions {fixed['area']!r}, {dense!r}, {trimmed!r}) vs knotwork's {case['area']!r}")
+                    else:
+                        print(f"       {name}: BRepGProp's area {p['area']!r}, Green's theorem in the faces' parameters {trimmed!r}")
             if volume_off:
+                kronrod = gauss_kronrod_volume(shape)
                 if not off(fixed["volume"], case["volume"]):
                     print(f"       {name}: BRepGProp's adaptive volume {p['volume']!r}, its fixed-order Gauss {fixed['volume']!r}")
+                elif not off(kronrod, case["volume"]):
+                    print(f"       {name}: BRepGProp's adaptive volume {p['volume']!r}, its Gauss-Kronrod rule {kronrod!r}")
                 else:
-                    problems.append(f"volume {p['volume']!r} (second opinion {fixed['volume']!r}) vs knotwork's {case['volume']!r}")
+                    problems.append(f"volume {p['volume']!r} (second opinions {fixed['volume']!r}, {kronrod!r}) vs knotwork's {case['volume']!r}")
         else:
             problems.append("no shape")
         benign = len(msgs) - len([m for m in msgs if m.split(": ", 1)[-1] not in BENIGN])

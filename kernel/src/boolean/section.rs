@@ -310,19 +310,26 @@ fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<V
 }
 
 /// The period of a closed section curve's parameter: a turn of an ellipse, the whole
-/// domain of a traced curve that closes.
+/// domain of a traced curve that closes (on its start, or round a closed B-spline
+/// face from its seam to the seam again: its ends within rounding of each other).
 fn period(curve: &CurveGeom) -> Result<Option<f64>> {
     Ok(match curve {
         CurveGeom::Ellipse(_) => Some(TAU),
         // a clamped spline starts and ends at its end control points
         CurveGeom::Nurbs(n) => {
             let (t0, t1) = n.domain();
-            let h = n.homogeneous_points();
-            (n.knots().is_clamped() && h.first() == h.last()).then_some(t1 - t0)
+            let pts = n.control_points();
+            let (first, last) = (pts[0], pts[pts.len() - 1]);
+            let meet = (first - last).length() <= CLOSED_GAP * (1.0 + first.abs().max_element());
+            (n.knots().is_clamped() && meet).then_some(t1 - t0)
         }
         _ => None,
     })
 }
+
+/// Relative gap within which a traced curve's ends are one point: a trace round a
+/// closed B-spline face ends on the seam where it started, solved there again.
+const CLOSED_GAP: f64 = 1e-12;
 
 /// The parameter of a point on a section curve (on a closed traced curve, in
 /// `[start, end)`).

@@ -355,8 +355,9 @@ pub(super) fn trace(
     let twin = |i: usize| -> Option<usize> {
         (i >= first_section).then(|| first_section + ((i - first_section) ^ 1))
     };
-    // the nodes: one per vertex and place in the plane
-    let (pu, pv) = surface.periods();
+    // the nodes: one per vertex and place in the plane (a closed B-spline surface's
+    // seam has two places, a domain apart)
+    let (pu, pv) = surface.seam_periods(model.tolerance().get());
     let radius = match (pu, pv) {
         (None, None) => f64::INFINITY,
         (a, b) => 0.25 * a.unwrap_or(f64::INFINITY).min(b.unwrap_or(f64::INFINITY)),

@@ -392,6 +392,45 @@ fn complete_elliptic(k: f64) -> (f64, f64) {
     (big_k, big_k * (1.0 - sum))
 }
 
+/// The volume of the slab `z0 <= z <= z1` of a solid ruled between two closed
+/// sections in the planes `z = za` and `z = zb` (on one parameter, as the loft pairs
+/// them): the section at `s = (z - za) / (zb - za)` is `(1 - s) c0 + s c1`, its area a
+/// quadratic in `s` (the area's bilinear form), so Simpson's rule is exact; each area is
+/// Green's integral by Gauss-Legendre on every span of either curve.
+fn ruled_slab_volume(
+    c0: &knotwork::nurbs::NurbsCurve3,
+    c1: &knotwork::nurbs::NurbsCurve3,
+    (za, zb): (f64, f64),
+    (z0, z1): (f64, f64),
+) -> f64 {
+    let mut breaks: Vec<f64> = c0
+        .knots()
+        .as_slice()
+        .iter()
+        .chain(c1.knots().as_slice())
+        .copied()
+        .collect();
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    let (x, w) = knotwork::math::gauss_legendre(24);
+    let area = |s: f64| -> f64 {
+        let mut sum = 0.0;
+        for span in breaks.windows(2) {
+            let (a, b) = (span[0], span[1]);
+            for (xi, wi) in x.iter().zip(&w) {
+                let t = 0.5 * (a + b) + 0.5 * (b - a) * xi;
+                let (d0, d1) = (c0.derivatives(t, 1).unwrap(), c1.derivatives(t, 1).unwrap());
+                let p = d0[0] * (1.0 - s) + d1[0] * s;
+                let dp = d0[1] * (1.0 - s) + d1[1] * s;
+                sum += wi * 0.5 * (b - a) * 0.5 * (p.x * dp.y - p.y * dp.x);
+            }
+        }
+        sum.abs()
+    };
+    let s = |z: f64| (z - za) / (zb - za);
+    (z1 - z0) / 6.0 * (area(s(z0)) + 4.0 * area(s(0.5 * (z0 + z1))) + area(s(z1)))
+}
+
 /// The volumes of the fixture's results in closed form, where there is one.
 fn closed_form_volumes() -> Vec<(&'static str, f64)> {
     use std::f64::consts::PI;
@@ -433,6 +472,16 @@ fn closed_form_volumes() -> Vec<(&'static str, f64)> {
         ("common_torus_box_half", 3.0 * PI * PI),
         ("cut_sphere_cylinder_coaxial", ball(3f64.sqrt())),
         ("drill_plate_100", 50_000.0 - 100.0 * PI * 4.0 * 5.0),
+        // a 6 x 6 x 2 box less the slab 0 <= z <= 2 of the loft from z = -1 to z = 3
+        ("cut_box_loft", {
+            let c = fixture_cases()
+                .into_iter()
+                .find(|c| c["name"] == "cut_box_loft")
+                .unwrap();
+            let sections = c["operands"][1]["sections"].as_array().unwrap();
+            let (c0, c1) = (fixture_curve(&sections[0]), fixture_curve(&sections[1]));
+            72.0 - ruled_slab_volume(&c0, &c1, (-1.0, 3.0), (0.0, 2.0))
+        }),
     ]
 }
 
@@ -665,6 +714,7 @@ pub(crate) const COMPUTED: &[&str] = &[
     "cut_sphere_cylinder_coaxial",
     "common_wavy_prism_box",
     "cut_wavy_prism_cross_hole",
+    "cut_box_loft",
 ];
 
 /// Each computed fixture case gives OCCT's number of solids and faces (its pieces of one

@@ -162,6 +162,58 @@ impl Pair<'_> {
         None
     }
 
+    /// The first parameter of `x` outside a B-spline surface's domain, and the
+    /// domain's bound it passed.
+    fn crossed_edge(&self, x: &[f64; 4]) -> Option<(usize, f64)> {
+        for (k, s) in self.s.iter().enumerate() {
+            if let SurfaceGeom::Nurbs(n) = s {
+                let ((u0, u1), (v0, v1)) = n.domain();
+                for (i, (lo, hi)) in [(2 * k, (u0, u1)), (2 * k + 1, (v0, v1))] {
+                    if x[i] < lo {
+                        return Some((i, lo));
+                    }
+                    if x[i] > hi {
+                        return Some((i, hi));
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// The point on both surfaces with parameter `fixed` of `x` held at `value` (on a
+    /// domain's edge), by Newton's method on the other three; `None` where it does not
+    /// converge.
+    fn onto_edge(&self, mut x: [f64; 4], fixed: usize, value: f64) -> Option<Station> {
+        let converged = 1e-14 * self.scale;
+        x[fixed] = value;
+        let free: Vec<usize> = (0..4).filter(|&i| i != fixed).collect();
+        for _ in 0..24 {
+            let [a, b] = self.eval(&x)?;
+            let r = a[0] - b[0];
+            if r.length() <= converged {
+                return Some(Station {
+                    p: 0.5 * (a[0] + b[0]),
+                    x,
+                });
+            }
+            let column = [a[1], a[2], -b[1], -b[2]];
+            let j = nalgebra::Matrix3::from_columns(&[
+                nalgebra::Vector3::new(column[free[0]].x, column[free[0]].y, column[free[0]].z),
+                nalgebra::Vector3::new(column[free[1]].x, column[free[1]].y, column[free[1]].z),
+                nalgebra::Vector3::new(column[free[2]].x, column[free[2]].y, column[free[2]].z),
+            ]);
+            let dx = j.lu().solve(&nalgebra::Vector3::new(-r.x, -r.y, -r.z))?;
+            if dx.iter().any(|v| !v.is_finite()) {
+                return None;
+            }
+            for (k, &i) in free.iter().enumerate() {
+                x[i] += dx[k];
+            }
+        }
+        None
+    }
+
     /// The parameters that move each surface by `d` from `x`, to first order (least
     /// squares on the tangent planes): the predictor of a step.
     fn predict(&self, x: &[f64; 4], d: DVec3) -> Option<[f64; 4]> {
@@ -289,8 +341,11 @@ fn trace(
                         .and_then(|x| pair.eval(&x))
                         .is_none()
                     {
+                        // (not a second station where the trace already is on it)
                         if let Some(s) = last_inside(pair, &at, t, h) {
-                            out.push(s);
+                            if (s.p - at.p).length() > FIT_SHARE * tol {
+                                out.push(s);
+                            }
                         }
                         return Ok(End::Left);
                     }
@@ -317,12 +372,14 @@ fn trace(
     }
 }
 
-/// Halvings of the last step that seek the edge of a B-spline surface's domain: the
-/// trace ends within `2^-40` of a step of it.
+/// Halvings of the last step that close in on the edge of a B-spline surface's domain
+/// before the end is solved onto it.
 const EDGE_HALVINGS: usize = 40;
 
-/// The station farthest along `t` from `at`, short of `h`, that is still on both
-/// surfaces' domains: where the section leaves a B-spline surface across its edge.
+/// Where the section leaves a B-spline surface across its domain's edge, short of the
+/// step `h` along `t` from `at`: the last step halved until it stays inside, then the
+/// station solved onto the edge the full step crosses (the linear predictor overshoots
+/// it by the section's curvature, so the halving alone stops short).
 fn last_inside(pair: &Pair, at: &Station, t: DVec3, h: f64) -> Option<Station> {
     let (mut good, mut bad) = (0.0, h);
     let mut best = None;
@@ -339,7 +396,14 @@ fn last_inside(pair: &Pair, at: &Station, t: DVec3, h: f64) -> Option<Station> {
             None => bad = mid,
         }
     }
-    best
+    let crossed = pair
+        .predict(&at.x, h * t)
+        .and_then(|x| pair.crossed_edge(&x));
+    let from = best.unwrap_or(*at);
+    match crossed {
+        Some((k, value)) => pair.onto_edge(from.x, k, value).or(best),
+        None => best,
+    }
 }
 
 /// The distance from `p` to the polyline of `stations`.
