@@ -741,6 +741,13 @@ def booleans():
 
     def shape(d):
         t = d["type"]
+        if t == "step":
+            # one of OCCT's own STEP parts, as its reader reads it
+            from OCP.STEPControl import STEPControl_Reader
+            r = STEPControl_Reader()
+            r.ReadFile(str(Path(__file__).parent / "fixtures" / "step" / d["file"]))
+            r.TransferRoots()
+            return r.OneShape()
         if t == "extruded":
             from OCP import BRepBuilderAPI
             face = BRepBuilderAPI.BRepBuilderAPI_MakeFace(wire(d["loops"][0]), True)
@@ -812,7 +819,7 @@ def booleans():
         unified = unify.Shape()
         ok = BRepCheck.BRepCheck_Analyzer(unified).IsValid()
         rec["faces_unified"] = count(unified, TopAbs.TopAbs_FACE) if ok else None
-        spline = any(d["type"] in ("extruded", "lofted") for d in operands)
+        spline = any(d["type"] in ("extruded", "lofted", "step") for d in operands)
         if rec["solids"] > 0:
             rec.update(props_record(result))
             if spline:
@@ -855,6 +862,14 @@ def booleans():
     loft = {"type": "lofted", "sections": [
         curve(2, [0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1], ring, [1, w, 1, w, 1, w, 1, w, 1]),
         curve(3, [0, 0, 0, 0, 0.2, 0.3, 0.5, 0.7, 0.8, 1, 1, 1, 1], square)]}
+    # a ruled tube from a circle to a rounded square, upright through the plate's wavy
+    # edge: B-spline against B-spline
+    def moved(pts, dx, dy, z):
+        return [[p[0] + dx, p[1] + dy, z] for p in pts]
+
+    tube = {"type": "lofted", "sections": [
+        curve(2, loft["sections"][0]["knots"], moved(ring, 30, 41, -2), [1, w, 1, w, 1, w, 1, w, 1]),
+        curve(3, loft["sections"][1]["knots"], moved(square, 30, 41, 12))]}
     specs = [
         ("fuse_boxes_sharing_a_face", "union", [box([0, 0, 0], [1, 1, 1]), box([1, 0, 0], [2, 1, 1])]),
         ("fuse_boxes_overlapping", "union", [box([0, 0, 0], [2, 2, 2]), box([1, 0.5, -1], [3, 1.5, 1])]),
@@ -889,6 +904,15 @@ def booleans():
         ("common_wavy_prism_box", "intersection", [wavy, box([-5, -5, 2], [65, 42, 8])]),
         ("cut_wavy_prism_cross_hole", "difference", [wavy, cyl([30, 30, 5], y, 2.0, 30.0)]),
         ("cut_box_loft", "difference", [box([-3, -3, 0], [3, 3, 2]), loft]),
+        ("fuse_wavy_prism_tube", "union", [wavy, tube]),
+        # OCCT's STEP of a 20 x 16 x 10 box with its edges filleted at radius 2 (cylinders,
+        # and spheres at the corners), drilled through a corner's fillets
+        ("cut_step_filleted_box_drill", "difference",
+         [{"type": "step", "file": "filleted_box.step"}, cyl([8.5, 6.5, -6], z, 1.0, 12.0)]),
+        # OCCT's STEP of a loft from a 10 x 6 rectangle to a circle of radius 4 (B-spline
+        # faces), with a ball
+        ("common_step_loft_ball", "intersection",
+         [{"type": "step", "file": "loft.step"}, sph([0, 0, 4], 4.5)]),
         ("drill_plate_100", "difference", [plate] + grid),
     ]
     cases = []

@@ -363,11 +363,18 @@ pub(super) fn trace(
         (a, b) => 0.25 * a.unwrap_or(f64::INFINITY).min(b.unwrap_or(f64::INFINITY)),
     };
     // the places of a pole along its line in the plane are apart by the spans between
-    let poles: BTreeSet<VertexRef> = arcs
-        .iter()
-        .filter(|a| matches!(a.of, PieceOf::PoleSpan(..)))
-        .map(|a| a.ends[0])
-        .collect();
+    // (an octant of a sphere reaches its pole along a quarter of the line)
+    let mut poles: BTreeSet<VertexRef> = BTreeSet::new();
+    for a in &arcs {
+        let on_pole = match a.of {
+            PieceOf::PoleSpan(..) => true,
+            PieceOf::Edge(e, _) => check::is_degenerate(model, e)?,
+            PieceOf::Section(_) => false,
+        };
+        if on_pole {
+            poles.insert(a.ends[0]);
+        }
+    }
     let mut nodes: Vec<Node> = Vec::new();
     let mut node_of = |vertex: VertexRef, uv: DVec2| -> usize {
         let reach = if poles.contains(&vertex) {

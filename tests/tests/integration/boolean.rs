@@ -543,9 +543,27 @@ fn fixture_curve(d: &serde_json::Value) -> knotwork::nurbs::NurbsCurve3 {
     .unwrap()
 }
 
-/// Builds an operand of the Boolean fixture with knotwork's constructors, and its volume
-/// in closed form (`None` for the B-spline operands: OCCT's is in the case).
-fn fixture_operand(
+/// Builds an operand of the Boolean fixture in a model of its own, with knotwork's
+/// constructors (or its STEP reader, for OCCT's STEP parts), and its volume in closed
+/// form (`None` for the B-spline and STEP operands: OCCT's is in the case).
+fn fixture_operand(d: &serde_json::Value) -> (Model, knotwork::topology::SolidId, Option<f64>) {
+    if d["type"] == "step" {
+        let name = d["file"].as_str().unwrap();
+        let path = format!(
+            "{}/reference/fixtures/step/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let r = knotwork_io::step::read_step(name, std::fs::read(path).unwrap()).unwrap();
+        assert_eq!(r.solids.len(), 1, "{name}");
+        return (r.model, r.solids[0], None);
+    }
+    let mut model = Model::new(Tolerance::new(1e-7).unwrap());
+    let (s, v) = built_operand(&mut model, d);
+    (model, s, v)
+}
+
+/// An operand of the Boolean fixture built by knotwork's constructors in `m`.
+fn built_operand(
     m: &mut Model,
     d: &serde_json::Value,
 ) -> (knotwork::topology::SolidId, Option<f64>) {
@@ -634,9 +652,8 @@ fn the_boolean_fixture_operands_build_as_valid_solids_of_their_volume() {
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let mut built = 0;
     for c in doc["cases"].as_array().unwrap() {
-        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
         for (k, d) in c["operands"].as_array().unwrap().iter().enumerate() {
-            let (s, closed) = fixture_operand(&mut m, d);
+            let (m, s, closed) = fixture_operand(d);
             let want = closed.unwrap_or_else(|| c["operand_volumes"][k].as_f64().unwrap());
             let shell = m.solid(s).unwrap().shells[0];
             assert!(
@@ -669,8 +686,7 @@ pub(crate) fn run_fixture_case(
     };
     let mut models = Vec::new();
     for d in c["operands"].as_array().unwrap() {
-        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
-        let (s, _) = fixture_operand(&mut m, d);
+        let (m, s, _) = fixture_operand(d);
         models.push((m, [s]));
     }
     let operands: Vec<(&Model, &[knotwork::topology::SolidId])> =
@@ -715,6 +731,9 @@ pub(crate) const COMPUTED: &[&str] = &[
     "common_wavy_prism_box",
     "cut_wavy_prism_cross_hole",
     "cut_box_loft",
+    "fuse_wavy_prism_tube",
+    "cut_step_filleted_box_drill",
+    "common_step_loft_ball",
 ];
 
 /// Each computed fixture case gives OCCT's number of solids and faces (its pieces of one

@@ -766,6 +766,32 @@ mod against_bsplines {
     }
 
     #[test]
+    fn a_root_on_a_starting_sample_is_one_exact_crossing() {
+        // a degree-1 B-spline (the roots, not the line's closed form) meeting a sphere at
+        // t = 1/2, where one of the search's samples lands, and again: |C(t) - c|^2 =
+        // 4.5^2 is 65 t^2 - 74 t + 20.75 = 0, t = (74 -+ 9) / 130
+        let line = CurveGeom::Nurbs(
+            NurbsCurve3::new(
+                1,
+                vec![0.0, 0.0, 1.0, 1.0],
+                vec![DVec3::new(5.0, 0.0, 0.0), DVec3::new(4.0, 0.0, 8.0)],
+                None,
+            )
+            .unwrap(),
+        );
+        let ball = sphere([0.0, 0.0, 4.0], 4.5);
+        let CurveIntersection::Points(hits) =
+            intersect_curve_piece(&line, (0.0, 1.0), &ball, Tolerance::new(1e-7).unwrap()).unwrap()
+        else {
+            panic!("no hits")
+        };
+        assert_eq!(hits.len(), 2, "{hits:?}");
+        for (h, t) in hits.iter().zip([65.0 / 130.0, 83.0 / 130.0]) {
+            assert!((h.t - t).abs() <= 1e-12 && !h.tangent, "{h:?} vs {t}");
+        }
+    }
+
+    #[test]
     fn a_line_past_a_bspline_patch_s_edge_does_not_meet_it() {
         // the patch's plane extends past its edge: the line crosses the plane there,
         // where the nearest point of the patch is on its edge and the sign flips

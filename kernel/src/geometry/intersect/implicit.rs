@@ -151,7 +151,31 @@ pub fn curve_surface_roots(
         stack.push((prev.0, prev.1, t, ft));
         prev = (t, ft);
     }
-    let mut roots: Vec<(f64, bool)> = Vec::new();
+    // the rest of a stretch beside a root at `t`, towards `end`: from where the curve is
+    // off the surface by more than the tolerance (within it, the root's own place), so a
+    // stretch with several roots (an odd number changes the sign once) gives them all
+    let step = 0.5 * tol / speed.max(f64::MIN_POSITIVE);
+    let beside = |t: f64, end: f64, f_end: f64| -> Result<Option<(f64, f64, f64, f64)>> {
+        let side = if end > t { 1.0 } else { -1.0 };
+        let mut gap = step;
+        loop {
+            let x = t + side * gap;
+            if (x - end) * side >= 0.0 {
+                return Ok(None);
+            }
+            let fx = f(x)?;
+            if fx.abs() > tol {
+                return Ok(Some(if side > 0.0 {
+                    (x, fx, end, f_end)
+                } else {
+                    (end, f_end, x, fx)
+                }));
+            }
+            gap *= 2.0;
+        }
+    };
+    // (parameter, a touch, how far off the surface)
+    let mut roots: Vec<(f64, bool, f64)> = Vec::new();
     let mut examined = 0;
     while let Some((a, fa, b, fb)) = stack.pop() {
         examined += 1;
@@ -160,38 +184,22 @@ pub fn curve_surface_roots(
                 "the curve runs along the surface within a hair of it",
             ));
         }
-        if fa == 0.0 {
-            if let Some(t) = root_at(a)? {
-                roots.push((t, false));
-                continue;
-            }
-        }
-        if (fa < 0.0) != (fb < 0.0) && fb != 0.0 {
-            if let Some(t) = root_at(bracketed_root(&f, a, fa, b, fb)?)? {
-                roots.push((t, false));
-                // the stretch may hold more roots (an odd number changes the sign):
-                // the rest of it, from where the curve is off the surface by more
-                // than the tolerance on either side (within it, this root's place)
-                let step = 0.5 * tol / speed.max(f64::MIN_POSITIVE);
-                for (end, f_end, side) in [(a, fa, -1.0), (b, fb, 1.0)] {
-                    let mut gap = step;
-                    let (near, f_near) = loop {
-                        let x = t + side * gap;
-                        if (x - end) * side >= 0.0 {
-                            break (end, f_end);
-                        }
-                        let fx = f(x)?;
-                        if fx.abs() > tol {
-                            break (x, fx);
-                        }
-                        gap *= 2.0;
-                    };
-                    if near != end {
-                        stack.push(if side < 0.0 {
-                            (end, f_end, near, f_near)
-                        } else {
-                            (near, f_near, end, f_end)
-                        });
+        // a root where a sample lands on it, or bracketed by a change of sign
+        let root = if fa == 0.0 {
+            Some(a)
+        } else if fb == 0.0 {
+            Some(b)
+        } else if (fa < 0.0) != (fb < 0.0) {
+            Some(bracketed_root(&f, a, fa, b, fb)?)
+        } else {
+            None
+        };
+        if let Some(t) = root {
+            if let Some(t) = root_at(t)? {
+                roots.push((t, false, f(t)?.abs()));
+                for (end, f_end) in [(a, fa), (b, fb)] {
+                    if end != t {
+                        stack.extend(beside(t, end, f_end)?);
                     }
                 }
                 continue;
@@ -208,7 +216,7 @@ pub fn curve_surface_roots(
                 (b, fb)
             };
             if ft.abs() <= tol {
-                roots.extend(root_at(t)?.map(|t| (t, true)));
+                roots.extend(root_at(t)?.map(|t| (t, true, ft.abs())));
             }
             continue;
         }
@@ -217,18 +225,33 @@ pub fn curve_surface_roots(
         stack.push((a, fa, m, fm));
         stack.push((m, fm, b, fb));
     }
-    if f(t1)? == 0.0 {
-        roots.extend(root_at(t1)?.map(|t| (t, false)));
-    }
     roots.sort_by(|x, y| x.0.total_cmp(&y.0));
     // one hit per place: roots within the tolerance of each other (a touch seen from
-    // several stretches, a root at a stretch's end) are one, a crossing over a touch
+    // several stretches, a root at a stretch's end) are one, at the crossing if one
+    // crosses, else at the nearest touch
     let mut hits: Vec<CurveHit> = Vec::new();
-    for (t, tangent) in roots {
+    let mut off: Vec<f64> = Vec::new();
+    let mut last: Option<DVec3> = None;
+    for (t, tangent, d) in roots {
         let point = curve.point(t)?;
-        match hits.last_mut() {
-            Some(h) if (h.point - point).length() <= tol => h.tangent &= tangent,
-            _ => hits.push(CurveHit { t, point, tangent }),
+        let same = last.is_some_and(|q| (q - point).length() <= tol);
+        last = Some(point);
+        match (same, hits.last_mut(), off.last_mut()) {
+            (true, Some(h), Some(o)) => {
+                let better = if h.tangent != tangent {
+                    !tangent
+                } else {
+                    d < *o
+                };
+                if better {
+                    (h.t, h.point, *o) = (t, point, d);
+                }
+                h.tangent &= tangent;
+            }
+            _ => {
+                hits.push(CurveHit { t, point, tangent });
+                off.push(d);
+            }
         }
     }
     // a closed piece's two ends are one point
