@@ -218,7 +218,7 @@ pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Res
         g.push(vertex_index[e.end.index()].unwrap_or(0));
         ids[i] = g;
     }
-    let mesh_face = |&f: &FaceId| face::mesh_face(model, f, &edges, &ids, options);
+    let mesh_face = |&f: &FaceId| face::mesh_face(model, f, &edges, &ids, options, &[]);
     let locals: Vec<Result<face::LocalMesh>> = if serial {
         faces.iter().map(mesh_face).collect()
     } else {
@@ -226,42 +226,21 @@ pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Res
     };
     let mut out = Vec::with_capacity(faces.len());
     for (&f, local) in faces.iter().zip(locals) {
-        let local = local?;
-        let mut vertices = Vec::with_capacity(local.global.len());
-        for (k, g) in local.global.iter().enumerate() {
-            vertices.push(match g {
-                Some(g) => *g,
-                None => {
-                    positions.push(local.points[k]);
-                    (positions.len() - 1) as u32
-                }
-            });
+        out.push(face_mesh(f, local?, &mut positions)?);
+    }
+    // faces thinner than the tolerance (a sliver between near-tangent surfaces) mesh
+    // as their boundaries alone, and two of them over one boundary can pick the same
+    // diagonal: a mesh edge of four triangles; a point in the middle of that diagonal
+    // parts them
+    for _ in 0..CROWDED_PASSES {
+        let crowded = crowded_diagonals(&out);
+        if crowded.is_empty() {
+            break;
         }
-        if positions.len() > u32::MAX as usize {
-            return Err(Error::TooLarge {
-                what: "mesh vertices",
-                count: positions.len(),
-                max: u32::MAX as usize,
-            });
+        for (k, extra) in crowded {
+            let local = face::mesh_face(model, faces[k], &edges, &ids, options, &extra)?;
+            out[k] = face_mesh(faces[k], local, &mut positions)?;
         }
-        // triangles with two corners on one position (at a pole) have no area
-        let triangles = local
-            .triangles
-            .into_iter()
-            .filter(|t| {
-                let g = t.map(|i| vertices[i as usize]);
-                g[0] != g[1] && g[1] != g[2] && g[0] != g[2]
-            })
-            .collect();
-        out.push(FaceMesh {
-            face: f,
-            vertices,
-            uv: local.uv,
-            normals: local.normals,
-            triangles,
-            work: local.work,
-            tolerance: local.tolerance,
-        });
     }
     // positions not used by any triangle (replaced refinement points) stay: indices
     // must not move, and they cost nothing but space
@@ -269,6 +248,95 @@ pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Res
         positions,
         faces: out,
     })
+}
+
+/// Rounds of parting crowded diagonals: each parts every one it finds.
+const CROWDED_PASSES: usize = 4;
+
+/// A face's local mesh placed among the shared positions.
+fn face_mesh(f: FaceId, local: face::LocalMesh, positions: &mut Vec<DVec3>) -> Result<FaceMesh> {
+    let mut vertices = Vec::with_capacity(local.global.len());
+    for (k, g) in local.global.iter().enumerate() {
+        vertices.push(match g {
+            Some(g) => *g,
+            None => {
+                positions.push(local.points[k]);
+                (positions.len() - 1) as u32
+            }
+        });
+    }
+    if positions.len() > u32::MAX as usize {
+        return Err(Error::TooLarge {
+            what: "mesh vertices",
+            count: positions.len(),
+            max: u32::MAX as usize,
+        });
+    }
+    // triangles with two corners on one position (at a pole) have no area
+    let triangles = local
+        .triangles
+        .into_iter()
+        .filter(|t| {
+            let g = t.map(|i| vertices[i as usize]);
+            g[0] != g[1] && g[1] != g[2] && g[0] != g[2]
+        })
+        .collect();
+    Ok(FaceMesh {
+        face: f,
+        vertices,
+        uv: local.uv,
+        normals: local.normals,
+        triangles,
+        work: local.work,
+        tolerance: local.tolerance,
+    })
+}
+
+/// The mesh edges more than two triangles share where one face uses one twice (its
+/// diagonal, between two of its boundary points): per such face (its index), the
+/// middles in uv of those diagonals, each parted in one face only.
+fn crowded_diagonals(out: &[FaceMesh]) -> Vec<(usize, Vec<DVec2>)> {
+    use std::collections::BTreeMap;
+    /// One face's uses of a mesh edge: how many triangles, and the edge's local ends.
+    struct FaceUse {
+        face: usize,
+        count: usize,
+        ends: [u32; 2],
+    }
+    // per mesh edge, by its positions: per face using it
+    let mut uses: BTreeMap<(u32, u32), Vec<FaceUse>> = BTreeMap::new();
+    for (k, fm) in out.iter().enumerate() {
+        for t in &fm.triangles {
+            for i in 0..3 {
+                let (a, b) = (t[i], t[(i + 1) % 3]);
+                let (ga, gb) = (fm.vertices[a as usize], fm.vertices[b as usize]);
+                let by_face = uses.entry((ga.min(gb), ga.max(gb))).or_default();
+                match by_face.iter_mut().find(|u| u.face == k) {
+                    Some(u) => u.count += 1,
+                    None => by_face.push(FaceUse {
+                        face: k,
+                        count: 1,
+                        ends: [a, b],
+                    }),
+                }
+            }
+        }
+    }
+    let mut crowded: BTreeMap<usize, Vec<DVec2>> = BTreeMap::new();
+    for by_face in uses.values() {
+        if by_face.iter().map(|u| u.count).sum::<usize>() <= 2 {
+            continue;
+        }
+        if let Some(u) = by_face.iter().find(|u| u.count == 2) {
+            let uv = &out[u.face].uv;
+            let [a, b] = u.ends;
+            crowded
+                .entry(u.face)
+                .or_default()
+                .push(0.5 * (uv[a as usize] + uv[b as usize]));
+        }
+    }
+    crowded.into_iter().collect()
 }
 
 /// Meshes every face of a shell.

@@ -1037,6 +1037,33 @@ mod properties {
         }
     }
 
+    /// A cylinder along y whose side grazes the end cap and side of one along x: their
+    /// common part is a lens whose two large faces lie closer than the deflection, each
+    /// meshed as its boundary alone; where both pick one diagonal (a mesh edge of four
+    /// triangles), a point in its middle parts them, and the mesh is closed.
+    #[test]
+    fn two_faces_closer_than_the_deflection_do_not_share_a_diagonal() {
+        let a = build(&(
+            1,
+            [0.6595474274889416, 0.0, -0.2654098667646871],
+            [0.797528693651817, 0.6417165090434535, 0.3],
+            0,
+        ));
+        let b = build(&(
+            1,
+            [-0.4593833192612851, 0.1549911524593662, 0.0],
+            [0.9547729630426002, 0.3, 0.3],
+            1,
+        ));
+        for op in [
+            Operation::Union,
+            Operation::Intersection,
+            Operation::Difference,
+        ] {
+            assert!(volume_meshed(op, &a.0, &b.0, true).is_some(), "{op:?}");
+        }
+    }
+
     /// The volume of a result, its shells checked closed (and, with `mesh`, its solids
     /// meshed closed within a deflection of 1e-2); `None` for a typed refusal.
     fn volume_meshed(op: Operation, a: &Model, b: &Model, mesh: bool) -> Option<f64> {
@@ -1051,7 +1078,8 @@ mod properties {
                         v += mass::shell_volume(&m, sh).unwrap();
                     }
                     if mesh {
-                        let mesh = knotwork::tessellate::mesh_solid(&m, s, &options).unwrap();
+                        let mesh = knotwork::tessellate::mesh_solid(&m, s, &options)
+                            .unwrap_or_else(|e| panic!("{op:?}: {e}"));
                         let rep = mesh.report(&m).unwrap();
                         assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
                         assert!(rep.max_deviation <= 1e-2, "{rep:?}");
@@ -1069,9 +1097,10 @@ mod properties {
         }
     }
 
-    /// [`volume_meshed`] without the meshes: a mesh of a random result is not yet
-    /// always closed (near-tangent cylinders leave slivers whose mesh can share an edge
-    /// three ways), so the property test checks the B-rep only.
+    /// [`volume_meshed`] without the meshes: a random result does not yet always mesh
+    /// (a small sphere's piece inside a cylinder leaves triangles along the section
+    /// whose normals turn by more than the angle, which refinement cannot split), so
+    /// the property test checks the B-rep only.
     fn volume(op: Operation, a: &Model, b: &Model) -> Option<f64> {
         volume_meshed(op, a, b, false)
     }

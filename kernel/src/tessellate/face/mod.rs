@@ -128,13 +128,14 @@ impl Vertices {
     }
 }
 
-/// Meshes one face.
+/// Meshes one face, with `extra` points of its interior (in uv) among the nodes.
 pub(super) fn mesh_face(
     model: &Model,
     face: FaceId,
     edges: &[Option<EdgeSamples>],
     ids: &[Vec<u32>],
     o: &MeshOptions,
+    extra: &[DVec2],
 ) -> Result<LocalMesh> {
     let f = model.face(face)?;
     let surface = model.surface(f.surface)?;
@@ -236,15 +237,13 @@ pub(super) fn mesh_face(
             constraints.push([ring[k], ring[(k + 1) % ring.len()]]);
         }
     }
-    for (_, pts) in &row_points {
-        for &uv in pts {
-            let s = sampler.sample(uv);
-            let id = vx.push(None, uv, s.point, s.normal);
-            nodes.push(Node {
-                uv: plane.map(uv),
-                id,
-            });
-        }
+    for &uv in row_points.iter().flat_map(|(_, pts)| pts).chain(extra) {
+        let s = sampler.sample(uv);
+        let id = vx.push(None, uv, s.point, s.normal);
+        nodes.push(Node {
+            uv: plane.map(uv),
+            id,
+        });
     }
     let count = nodes.len();
     let triangulate = |plane: &PlaneMap| -> Result<(Cdt, usize)> {
