@@ -1016,18 +1016,18 @@ mod properties {
     /// loop, whose mesh is the chord its neighbours share; the mesh is closed.
     #[test]
     fn a_sliver_face_thinner_than_the_deflection_meshes_closed() {
-        let a = build(&(
-            1,
+        all_mesh_closed(
             [0.6595474274889416, 0.0, 0.0],
-            [0.797528693651817, 0.6417165090434535, 0.3],
-            0,
-        ));
-        let b = build(&(
-            1,
             [-0.4593833192612851, 0.0, 0.0],
-            [0.9547729630426002, 0.3, 0.3],
-            1,
-        ));
+        );
+    }
+
+    /// Union, intersection and difference of a cylinder along x centred at `ca` and one
+    /// along y centred at `cb` (the sizes of a property-test case) compute and mesh
+    /// closed.
+    fn all_mesh_closed(ca: [f64; 3], cb: [f64; 3]) {
+        let a = build(&(1, ca, [0.797528693651817, 0.6417165090434535, 0.3], 0));
+        let b = build(&(1, cb, [0.9547729630426002, 0.3, 0.3], 1));
         for op in [
             Operation::Union,
             Operation::Intersection,
@@ -1043,25 +1043,10 @@ mod properties {
     /// triangles), a point in its middle parts them, and the mesh is closed.
     #[test]
     fn two_faces_closer_than_the_deflection_do_not_share_a_diagonal() {
-        let a = build(&(
-            1,
+        all_mesh_closed(
             [0.6595474274889416, 0.0, -0.2654098667646871],
-            [0.797528693651817, 0.6417165090434535, 0.3],
-            0,
-        ));
-        let b = build(&(
-            1,
             [-0.4593833192612851, 0.1549911524593662, 0.0],
-            [0.9547729630426002, 0.3, 0.3],
-            1,
-        ));
-        for op in [
-            Operation::Union,
-            Operation::Intersection,
-            Operation::Difference,
-        ] {
-            assert!(volume_meshed(op, &a.0, &b.0, true).is_some(), "{op:?}");
-        }
+        );
     }
 
     /// The volume of a result, its shells checked closed (and, with `mesh`, its solids
