@@ -3,7 +3,9 @@
 //! to the axis; both are sampled, then polished by Newton's method. Lines and conics
 //! (and the iso-lines that are lines and circles) have their extremes in closed form,
 //! and a face on a ruled surface (plane, cylinder, cone) has none inside: each
-//! coordinate is linear along the rulings, so its extremes lie on the boundary.
+//! coordinate is linear along the rulings, so its extremes lie on the boundary. On a
+//! periodic surface the sampling wraps across the seam, where an extreme a hair off it
+//! would otherwise be no sample's interior maximum.
 
 use super::ids::{EdgeId, FaceId};
 use super::model::Model;
@@ -182,15 +184,35 @@ fn face_interior_extremes(model: &Model, id: FaceId, b: &mut BoundingBox) -> Res
                 .collect()
         })
         .collect();
+    // an extreme a hair off a seam is no grid point's interior maximum: on a periodic
+    // surface whose loops span a whole period the grid's first and last columns are
+    // neighbours, and an extreme found past the box is moved back by the period
+    let (pu, pv) = s.periods();
+    let wraps = |period: Option<f64>, span: f64| period.filter(|t| span >= t - 1e-12 * t);
+    let (wu, wv) = (wraps(pu, hi.x - lo.x), wraps(pv, hi.y - lo.y));
+    let neighbour = |k: isize, wrap: bool| -> Option<usize> {
+        match k {
+            k if k < 0 => wrap.then_some(n - 1),
+            k if k > n as isize => wrap.then_some(1),
+            k => Some(k as usize),
+        }
+    };
+    let inner = |wrap: bool| if wrap { 0..=n } else { 1..=n - 1 };
     for axis in 0..3 {
         for sign in [1.0, -1.0] {
             let f = |p: DVec3| sign * p[axis];
-            for i in 1..n {
-                for j in 1..n {
+            for i in inner(wu.is_some()) {
+                for j in inner(wv.is_some()) {
                     let here = f(grid[i][j]);
-                    let local = [(0, 1), (2, 1), (1, 0), (1, 2)]
-                        .iter()
-                        .all(|&(a, c)| here >= f(grid[i + a - 1][j + c - 1]));
+                    let local = [(-1, 0), (1, 0), (0, -1), (0, 1)].iter().all(|&(a, c)| {
+                        match (
+                            neighbour(i as isize + a, wu.is_some()),
+                            neighbour(j as isize + c, wv.is_some()),
+                        ) {
+                            (Some(p), Some(q)) => here >= f(grid[p][q]),
+                            _ => false,
+                        }
+                    });
                     if !local {
                         continue;
                     }
@@ -210,6 +232,16 @@ fn face_interior_extremes(model: &Model, id: FaceId, b: &mut BoundingBox) -> Res
                         if step.length() <= 1e-15 * (hi - lo).length().max(1.0) {
                             converged = true;
                             break;
+                        }
+                    }
+                    for (k, period) in [(0, wu), (1, wv)] {
+                        if let Some(t) = period {
+                            let (a, z) = (lo[k], hi[k]);
+                            if x[k] < a {
+                                x[k] += t * ((a - x[k]) / t).ceil();
+                            } else if x[k] > z {
+                                x[k] -= t * ((x[k] - z) / t).ceil();
+                            }
                         }
                     }
                     if converged

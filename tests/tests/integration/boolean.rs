@@ -1049,6 +1049,38 @@ mod properties {
         );
     }
 
+    /// A sphere whose x extreme lies a hair off its seam (its frame turned about a
+    /// random axis): its face's box is its centre plus and minus its radius, so the
+    /// section with a cylinder whose wall it straddles is traced whole, and the
+    /// difference computes and adds up.
+    #[test]
+    fn a_sphere_extreme_beside_its_seam_is_in_its_box() {
+        let ball = (
+            2,
+            [0.012252046923666883, -0.6340518233839765, 0.0],
+            [0.3, 0.3, 0.9491906216068237],
+            0,
+        );
+        let (m, _) = build(&ball);
+        let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
+        let b = knotwork::topology::bbox::bounding_box(&m, &faces).unwrap();
+        let (c, r) = (DVec3::from_array(ball.1), 0.6 * ball.2[0]);
+        assert!((b.min - (c - r)).abs().max_element() <= 1e-12, "{b:?}");
+        assert!((b.max - (c + r)).abs().max_element() <= 1e-12, "{b:?}");
+        let (a, va) = build(&(
+            1,
+            [-0.004898436510538073, -0.0875884254029443, 0.0],
+            [1.1573484551246458, 0.8804137673766727, 0.3],
+            2,
+        ));
+        let d = volume(Operation::Difference, &a, &m).expect("the difference computes");
+        let i = volume(Operation::Intersection, &a, &m).expect("the intersection computes");
+        assert!(
+            i > 0.0 && (d - (va - i)).abs() <= 1e-9 * va,
+            "{d} vs {va} - {i}"
+        );
+    }
+
     /// The volume of a result, its shells checked closed (and, with `mesh`, its solids
     /// meshed closed within a deflection of 1e-2); `None` for a typed refusal.
     fn volume_meshed(op: Operation, a: &Model, b: &Model, mesh: bool) -> Option<f64> {
