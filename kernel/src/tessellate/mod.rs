@@ -224,6 +224,8 @@ pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Res
     } else {
         faces.par_iter().map(mesh_face).collect()
     };
+    // positions below this are boundary points, which faces share
+    let shared = positions.len() as u32;
     let mut out = Vec::with_capacity(faces.len());
     for (&f, local) in faces.iter().zip(locals) {
         out.push(face_mesh(f, local?, &mut positions)?);
@@ -233,7 +235,7 @@ pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Res
     // diagonal: a mesh edge of four triangles; a point in the middle of that diagonal
     // parts them
     for _ in 0..CROWDED_PASSES {
-        let crowded = crowded_diagonals(&out);
+        let crowded = crowded_diagonals(&out, shared);
         if crowded.is_empty() {
             break;
         }
@@ -294,47 +296,52 @@ fn face_mesh(f: FaceId, local: face::LocalMesh, positions: &mut Vec<DVec3>) -> R
 
 /// The mesh edges more than two triangles share where one face uses one twice (its
 /// diagonal, between two of its boundary points): per such face (its index), the
-/// middles in uv of those diagonals, each parted in one face only.
-fn crowded_diagonals(out: &[FaceMesh]) -> Vec<(usize, Vec<DVec2>)> {
-    use std::collections::BTreeMap;
-    /// One face's uses of a mesh edge: how many triangles, and the edge's local ends.
-    struct FaceUse {
-        face: usize,
-        count: usize,
-        ends: [u32; 2],
-    }
-    // per mesh edge, by its positions: per face using it
-    let mut uses: BTreeMap<(u32, u32), Vec<FaceUse>> = BTreeMap::new();
-    for (k, fm) in out.iter().enumerate() {
+/// middles in uv of those diagonals, each parted in one face only. Only edges between
+/// two shared positions (below `shared`) can be used by several faces.
+fn crowded_diagonals(out: &[FaceMesh], shared: u32) -> Vec<(usize, Vec<DVec2>)> {
+    use std::collections::{BTreeMap, HashMap};
+    let between_shared = |fm: &FaceMesh, t: &[u32; 3], i: usize| {
+        let (a, b) = (t[i], t[(i + 1) % 3]);
+        let (ga, gb) = (fm.vertices[a as usize], fm.vertices[b as usize]);
+        (ga < shared && gb < shared).then_some(((ga.min(gb), ga.max(gb)), [a, b]))
+    };
+    let mut total: HashMap<(u32, u32), usize> = HashMap::new();
+    for fm in out {
         for t in &fm.triangles {
             for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                let (ga, gb) = (fm.vertices[a as usize], fm.vertices[b as usize]);
-                let by_face = uses.entry((ga.min(gb), ga.max(gb))).or_default();
-                match by_face.iter_mut().find(|u| u.face == k) {
-                    Some(u) => u.count += 1,
-                    None => by_face.push(FaceUse {
-                        face: k,
-                        count: 1,
-                        ends: [a, b],
-                    }),
+                if let Some((key, _)) = between_shared(fm, t, i) {
+                    *total.entry(key).or_default() += 1;
                 }
             }
         }
     }
+    if total.values().all(|&n| n <= 2) {
+        return Vec::new();
+    }
     let mut crowded: BTreeMap<usize, Vec<DVec2>> = BTreeMap::new();
-    for by_face in uses.values() {
-        if by_face.iter().map(|u| u.count).sum::<usize>() <= 2 {
-            continue;
+    let mut parted: std::collections::HashSet<(u32, u32)> = Default::default();
+    let mut own: HashMap<(u32, u32), (usize, [u32; 2])> = HashMap::new();
+    for (k, fm) in out.iter().enumerate() {
+        own.clear();
+        for t in &fm.triangles {
+            for i in 0..3 {
+                if let Some((key, ends)) = between_shared(fm, t, i) {
+                    own.entry(key).or_insert((0, ends)).0 += 1;
+                }
+            }
         }
-        if let Some(u) = by_face.iter().find(|u| u.count == 2) {
-            let uv = &out[u.face].uv;
-            let [a, b] = u.ends;
-            crowded
-                .entry(u.face)
-                .or_default()
-                .push(0.5 * (uv[a as usize] + uv[b as usize]));
+        for (key, &(n, [a, b])) in &own {
+            if n == 2 && total[key] > 2 && parted.insert(*key) {
+                crowded
+                    .entry(k)
+                    .or_default()
+                    .push(0.5 * (fm.uv[a as usize] + fm.uv[b as usize]));
+            }
         }
+    }
+    // in a fixed order, whatever the hashes' (the mesh does not depend on them)
+    for pts in crowded.values_mut() {
+        pts.sort_by(|p, q| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
     }
     crowded.into_iter().collect()
 }

@@ -479,7 +479,10 @@ fn closed_form_volumes() -> Vec<(&'static str, f64)> {
                 .find(|c| c["name"] == "cut_box_loft")
                 .unwrap();
             let sections = c["operands"][1]["sections"].as_array().unwrap();
-            let (c0, c1) = (fixture_curve(&sections[0]), fixture_curve(&sections[1]));
+            let (c0, c1) = (
+                crate::occt_reference::curve(&sections[0]),
+                crate::occt_reference::curve(&sections[1]),
+            );
             72.0 - ruled_slab_volume(&c0, &c1, (-1.0, 3.0), (0.0, 2.0))
         }),
     ]
@@ -513,34 +516,6 @@ fn the_boolean_fixture_agrees_with_the_closed_forms() {
     let by = |name: &str| cases.iter().find(|c| c["name"] == name).unwrap();
     assert_eq!(by("cut_slot_in_two")["solids"], 2);
     assert_eq!(by("fuse_boxes_sharing_a_face")["faces_unified"], 6);
-}
-
-/// A B-spline curve of the Boolean fixture (flat knots, optional weights).
-fn fixture_curve(d: &serde_json::Value) -> knotwork::nurbs::NurbsCurve3 {
-    let floats = |v: &serde_json::Value| -> Vec<f64> {
-        v.as_array()
-            .unwrap()
-            .iter()
-            .map(|x| x.as_f64().unwrap())
-            .collect()
-    };
-    let points = d["control_points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| {
-            let p = floats(p);
-            DVec3::new(p[0], p[1], p[2])
-        })
-        .collect();
-    let weights = d.get("weights").map(floats);
-    knotwork::nurbs::NurbsCurve3::new(
-        d["degree"].as_u64().unwrap() as usize,
-        floats(&d["knots"]),
-        points,
-        weights,
-    )
-    .unwrap()
 }
 
 /// Builds an operand of the Boolean fixture in a model of its own, with knotwork's
@@ -619,7 +594,13 @@ fn built_operand(
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|l| l.as_array().unwrap().iter().map(fixture_curve).collect())
+                .map(|l| {
+                    l.as_array()
+                        .unwrap()
+                        .iter()
+                        .map(crate::occt_reference::curve)
+                        .collect()
+                })
                 .collect();
             let s = knotwork::topology::sweeps::add_extruded_solid(m, &loops, v("vector")).unwrap();
             (s, None)
@@ -629,7 +610,7 @@ fn built_operand(
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(fixture_curve)
+                .map(crate::occt_reference::curve)
                 .collect();
             // degree 1 across the sections: OCCT's ruled loft
             let s = knotwork::topology::sweeps::add_lofted_solid(m, &sections, 1).unwrap();

@@ -27,7 +27,8 @@ fn p3(v: &Value) -> DVec3 {
     DVec3::new(a[0], a[1], a[2])
 }
 
-fn curve(v: &Value) -> NurbsCurve3 {
+/// A fixture curve: flat knots, Cartesian control points, weights where it has them.
+pub(crate) fn curve(v: &Value) -> NurbsCurve3 {
     let pts = v["control_points"]
         .as_array()
         .unwrap()
@@ -38,9 +39,9 @@ fn curve(v: &Value) -> NurbsCurve3 {
         v["degree"].as_u64().unwrap() as usize,
         fs(&v["knots"]),
         pts,
-        Some(fs(&v["weights"])),
+        v.get("weights").map(fs),
     )
-    .expect("OCCT's curves are valid")
+    .expect("the fixtures' curves are valid")
 }
 
 fn surface(v: &Value) -> NurbsSurface3 {

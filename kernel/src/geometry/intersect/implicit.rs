@@ -124,9 +124,11 @@ pub fn curve_surface_roots(
         "only lines, conics and B-splines of positive weights are traced",
     ))?;
     let f = |t: f64| -> Result<f64> { Ok(distance(surface, curve.point(t)?)?.0) };
-    // off a B-spline surface's boundary the distance's sign can flip without a root
-    let root_at = |t: f64| -> Result<Option<f64>> {
-        Ok((distance(surface, curve.point(t)?)?.1 <= tol).then_some(t))
+    // off a B-spline surface's boundary the distance's sign can flip without a root:
+    // `t` and how far off the surface it is, where that is within the tolerance
+    let root_at = |t: f64| -> Result<Option<(f64, f64)>> {
+        let d = distance(surface, curve.point(t)?)?.1;
+        Ok((d <= tol).then_some((t, d)))
     };
     let (t0, t1) = range;
     if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
@@ -195,8 +197,8 @@ pub fn curve_surface_roots(
             None
         };
         if let Some(t) = root {
-            if let Some(t) = root_at(t)? {
-                roots.push((t, false, f(t)?.abs()));
+            if let Some((t, d)) = root_at(t)? {
+                roots.push((t, false, d));
                 for (end, f_end) in [(a, fa), (b, fb)] {
                     if end != t {
                         stack.extend(beside(t, end, f_end)?);
@@ -216,7 +218,7 @@ pub fn curve_surface_roots(
                 (b, fb)
             };
             if ft.abs() <= tol {
-                roots.extend(root_at(t)?.map(|t| (t, true, ft.abs())));
+                roots.extend(root_at(t)?.map(|(t, d)| (t, true, d)));
             }
             continue;
         }
