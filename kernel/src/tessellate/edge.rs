@@ -12,21 +12,46 @@ use crate::Result;
 /// A face's view of an edge: its surface and the edge's pcurve on it.
 pub(super) type EdgeUse<'a> = (&'a SurfaceGeom, &'a crate::geometry::Pcurve);
 
-/// The unit surface normal along the pcurve at `t` (unoriented; `None` at a pole).
-fn use_normal((s, c): EdgeUse, t: f64) -> Option<DVec3> {
+/// The pcurve's point at `t` (clamped to its domain).
+fn use_uv((_, c): EdgeUse, t: f64) -> Option<DVec2> {
     let (a, b) = c.domain();
-    let uv: DVec2 = c.point(t.clamp(a, b)).ok()?;
-    let d = s.derivatives1_clamped(uv.x, uv.y);
+    c.point(t.clamp(a, b)).ok()
+}
+
+/// The unit surface normal along the pcurve at `t` (unoriented; `None` at a pole).
+fn use_normal(u: EdgeUse, t: f64) -> Option<DVec3> {
+    let uv = use_uv(u, t)?;
+    let d = u.0.derivatives1_clamped(uv.x, uv.y);
     d[1][0].cross(d[0][1]).try_normalize()
 }
 
-/// What a chord end knows: parameter, point, tangent and the normal of each face.
+/// What a chord end knows: parameter, point, tangent, and per face the normal and the
+/// pcurve's point.
 #[derive(Debug, Clone)]
 struct End {
     t: f64,
     p: DVec3,
     tangent: DVec3,
     normals: Vec<Option<DVec3>>,
+    uvs: Vec<Option<DVec2>>,
+}
+
+/// Whether a face's straight chord in uv between the ends maps, at its middle, farther
+/// than `tol` from the chord in space. Each face triangulates its boundary's uv chords,
+/// and where they bend away from the space chords (a pcurve far from a pole, running
+/// across the meridians near it), a point the face places just inside its uv chord can
+/// lie outside the space chord, folding the triangle on it.
+fn uv_chord_bends(uses: &[EdgeUse], a: &End, b: &End, tol: f64) -> bool {
+    uses.iter()
+        .zip(a.uvs.iter().zip(&b.uvs))
+        .any(|(&(s, _), (x, y))| match (x, y) {
+            (Some(x), Some(y)) => {
+                let mid = 0.5 * (*x + *y);
+                let p = s.derivatives1_clamped(mid.x, mid.y)[0][0];
+                chord_distance(p, a.p, b.p) > tol
+            }
+            _ => false,
+        })
 }
 
 /// The largest angle the surface normals of the edge's faces turn through between two
@@ -50,6 +75,7 @@ fn end_at(curve: &CurveGeom, uses: &[EdgeUse], t: f64, p: Option<DVec3>) -> Resu
         p: p.unwrap_or(d[0]),
         tangent: d[1],
         normals: uses.iter().map(|&u| use_normal(u, t)).collect(),
+        uvs: uses.iter().map(|&u| use_uv(u, t)).collect(),
     })
 }
 
@@ -276,7 +302,9 @@ fn refine_chord(
             break;
         }
     }
-    let turns = angle_between(a.tangent, b.tangent) > o.angle || normal_turn(a, b) > o.angle;
+    let turns = angle_between(a.tangent, b.tangent) > o.angle
+        || normal_turn(a, b) > o.angle
+        || uv_chord_bends(uses, a, b, tol);
     if (far || turns) && depth < MAX_SPLIT_DEPTH && out.budget > 0 {
         out.budget -= 1;
         let mid = end_at(curve, uses, 0.5 * (a.t + b.t), None)?;
@@ -284,9 +312,9 @@ fn refine_chord(
         refine_chord(id, curve, uses, &mid, b, o, depth + 1, out)?;
         return Ok(());
     }
-    // the angle may stay unmet at the last halving (the normals of a face turn
-    // without bound toward its pole, where a chord this short is within the
-    // tolerance); the distance may not
+    // the angle and the uv chords' bend may stay unmet at the last halving (the normals
+    // of a face turn without bound toward its pole, where a chord this short is within
+    // the tolerance); the distance may not
     if far && !o.best_effort {
         let why = if out.budget == 0 {
             "the edge's budget of points ran out".to_string()

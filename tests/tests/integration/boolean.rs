@@ -1014,7 +1014,7 @@ mod properties {
             Operation::Intersection,
             Operation::Difference,
         ] {
-            assert!(volume_meshed(op, &a.0, &b.0, true).is_some(), "{op:?}");
+            assert!(volume(op, &a.0, &b.0).is_some(), "{op:?}");
         }
     }
 
@@ -1062,9 +1062,45 @@ mod properties {
         );
     }
 
-    /// The volume of a result, its shells checked closed (and, with `mesh`, its solids
-    /// meshed closed within a deflection of 1e-2); `None` for a typed refusal.
-    fn volume_meshed(op: Operation, a: &Model, b: &Model, mesh: bool) -> Option<f64> {
+    /// A small sphere reaching out of a cylinder's wall: the section runs high on the
+    /// sphere, where a straight chord in uv between two of its mesh points bends far
+    /// from the chord in space; the edge is cut finer there, so no point inside the uv
+    /// chord lies outside the space chord (a folded triangle refinement cannot mend),
+    /// and all three results mesh closed.
+    #[test]
+    fn a_section_high_on_a_small_sphere_meshes_closed() {
+        let (a, _) = build(&(
+            1,
+            [
+                -0.004898436510538073,
+                -0.0875884254029443,
+                -0.6140144594983915,
+            ],
+            [1.1573484551246458, 0.8804137673766727, 0.7312366886869185],
+            2,
+        ));
+        let (b, _) = build(&(
+            2,
+            [
+                0.012252046923666883,
+                -0.6340518233839765,
+                -0.18535811569863503,
+            ],
+            [0.43683719548968936, 1.1404336930590904, 0.9491906216068237],
+            0,
+        ));
+        for op in [
+            Operation::Union,
+            Operation::Intersection,
+            Operation::Difference,
+        ] {
+            assert!(volume(op, &a, &b).is_some(), "{op:?}");
+        }
+    }
+
+    /// The volume of a result, its shells checked closed and its solids meshed closed
+    /// within a deflection of 1e-2; `None` for a typed refusal.
+    fn volume(op: Operation, a: &Model, b: &Model) -> Option<f64> {
         let (sa, sb) = (a.solids(), b.solids());
         match boolean(op, &[(a, &sa[..]), (b, &sb[..])]) {
             Ok(m) => {
@@ -1075,13 +1111,11 @@ mod properties {
                         assert_eq!(check::check_closed_shell(&m, sh).unwrap(), vec![]);
                         v += mass::shell_volume(&m, sh).unwrap();
                     }
-                    if mesh {
-                        let mesh = knotwork::tessellate::mesh_solid(&m, s, &options)
-                            .unwrap_or_else(|e| panic!("{op:?}: {e}"));
-                        let rep = mesh.report(&m).unwrap();
-                        assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
-                        assert!(rep.max_deviation <= 1e-2, "{rep:?}");
-                    }
+                    let mesh = knotwork::tessellate::mesh_solid(&m, s, &options)
+                        .unwrap_or_else(|e| panic!("{op:?}: {e}"));
+                    let rep = mesh.report(&m).unwrap();
+                    assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
+                    assert!(rep.max_deviation <= 1e-2, "{rep:?}");
                 }
                 Some(v)
             }
@@ -1093,14 +1127,6 @@ mod properties {
             ) => None,
             Err(e) => panic!("an untyped failure: {e}"),
         }
-    }
-
-    /// [`volume_meshed`] without the meshes: a random result does not yet always mesh
-    /// (a small sphere's piece inside a cylinder leaves triangles along the section
-    /// whose normals turn by more than the angle, which refinement cannot split), so
-    /// the property test checks the B-rep only.
-    fn volume(op: Operation, a: &Model, b: &Model) -> Option<f64> {
-        volume_meshed(op, a, b, false)
     }
 
     /// A unit box and its copy moved by every offset with coordinates in {-1, -1/2, 0,
