@@ -1,6 +1,6 @@
 //! `knotwork boolean` end to end: a drilled block to STEP and JSON (read back with the
 //! same figures), the aliases, and every refusal with its exit code and nothing
-//! written: a case not handled yet (1), a file without solids, one operand, a missing
+//! written: a case not handled yet (blocks touching along an edge, 1), a file without solids, one operand, a missing
 //! file (2).
 
 mod common;
@@ -117,6 +117,33 @@ fn a_block_drilled_through_is_written_and_reads_back_with_its_exact_volume() {
     }
     let both = PI * 64.0 * 30.0 + PI * 16.0 * 30.0;
     assert!((sum - both).abs() <= 1e-9 * both, "{sum} vs {both}");
+    // two drills on one axis, overlapping by 15: their side faces lie on one cylinder,
+    // and the union is one drill of length 45 with one side face, written and read back
+    let above = write(
+        &d,
+        "above.json",
+        &DRILL.replace("[20, 20, -5]", "[20, 20, 10]"),
+    );
+    let joined = d.join("joined.json");
+    let r = report(&[
+        "boolean",
+        "union",
+        &drill,
+        &above,
+        "-o",
+        joined.to_str().unwrap(),
+        "--json",
+    ]);
+    let want = PI * 64.0 * 45.0;
+    assert_eq!(
+        (r["valid"].clone(), r["faces"].clone()),
+        (true.into(), 3.into())
+    );
+    let v = r["volume"].as_f64().unwrap();
+    assert!((v - want).abs() <= 1e-9 * want, "{v} vs {want}");
+    let back = report(&["info", joined.to_str().unwrap(), "--json"]);
+    let v = back["volume"].as_f64().unwrap();
+    assert!((v - want).abs() <= 1e-9 * want, "read back: {v}");
 }
 
 #[test]
@@ -125,20 +152,16 @@ fn refusals_exit_with_their_code_and_write_nothing() {
     let block = write(&d, "block.json", BLOCK);
     let out = d.join("out.json");
     let o = out.to_str().unwrap();
-    // two drills on one axis, overlapping: their side faces coincide on one cylinder,
-    // not handled yet: exit 1, the faces named
-    let drill = write(&d, "drill.json", DRILL);
-    let above = write(
+    // two blocks touching along an edge: their union is not a manifold solid there,
+    // not handled yet: exit 1, refused by the result's check
+    let beside = write(
         &d,
-        "above.json",
-        &DRILL.replace("[20, 20, -5]", "[20, 20, 10]"),
+        "beside.json",
+        r#"{"type": "box", "min": [40, 40, 0], "max": [80, 80, 20]}"#,
     );
-    let (code, _, err) = knotwork(&["boolean", "union", &drill, &above, "-o", o]);
+    let (code, _, err) = knotwork(&["boolean", "union", &block, &beside, "-o", o]);
     assert_eq!(code, 1, "{err}");
-    assert!(
-        err.contains("faces ") && err.contains("not supported"),
-        "{err}"
-    );
+    assert!(err.contains("not a valid closed solid"), "{err}");
     // a file with no solid
     let empty = write(&d, "empty.json", "");
     let (code, _, err) = knotwork(&["boolean", "union", &block, &empty, "-o", o]);

@@ -707,11 +707,19 @@ def booleans():
     def box(lo, hi):
         return {"type": "box", "min": lo, "max": hi}
 
-    def cyl(o, z, r, h):
-        return {"type": "cylinder", "origin": o, "axis": z, "radius": r, "height": h}
+    def cyl(o, z, r, h, xdir=None):
+        d = {"type": "cylinder", "origin": o, "axis": z, "radius": r, "height": h}
+        if xdir is not None:
+            # the frame's x axis: where the seam lies
+            d["xdir"] = xdir
+        return d
 
-    def sph(c, r):
-        return {"type": "sphere", "center": c, "radius": r}
+    def sph(c, r, axis=None, xdir=None):
+        d = {"type": "sphere", "center": c, "radius": r}
+        if axis is not None:
+            # the poles' axis and the seam's side
+            d["axis"], d["xdir"] = axis, xdir
+        return d
 
     def cone(o, z, r1, r2, h):
         return {"type": "cone", "origin": o, "axis": z, "radius1": r1, "radius2": r2, "height": h}
@@ -741,6 +749,10 @@ def booleans():
 
     def shape(d):
         t = d["type"]
+        if t in ("union", "difference", "intersection"):
+            # a Boolean operand: the result of an earlier operation
+            inner = [shape(o) for o in d["operands"]]
+            return boolean(t, inner[0], inner[1:])
         if t == "step":
             # one of OCCT's own STEP parts, as its reader reads it
             from OCP.STEPControl import STEPControl_Reader
@@ -766,11 +778,16 @@ def booleans():
         if t == "box":
             return BRepPrimAPI.BRepPrimAPI_MakeBox(gp.gp_Pnt(*d["min"]), gp.gp_Pnt(*d["max"])).Shape()
         if t == "sphere":
+            if "axis" in d:
+                ax = gp.gp_Ax2(gp.gp_Pnt(*d["center"]), gp.gp_Dir(*d["axis"]), gp.gp_Dir(*d["xdir"]))
+                return BRepPrimAPI.BRepPrimAPI_MakeSphere(ax, d["radius"]).Shape()
             return BRepPrimAPI.BRepPrimAPI_MakeSphere(gp.gp_Pnt(*d["center"]), d["radius"]).Shape()
         if t == "torus":
             ax = gp.gp_Ax2(gp.gp_Pnt(*d["center"]), gp.gp_Dir(*d["axis"]))
             return BRepPrimAPI.BRepPrimAPI_MakeTorus(ax, d["major"], d["minor"]).Shape()
         ax = gp.gp_Ax2(gp.gp_Pnt(*d["origin"]), gp.gp_Dir(*d["axis"]))
+        if "xdir" in d:
+            ax = gp.gp_Ax2(gp.gp_Pnt(*d["origin"]), gp.gp_Dir(*d["axis"]), gp.gp_Dir(*d["xdir"]))
         if t == "cylinder":
             return BRepPrimAPI.BRepPrimAPI_MakeCylinder(ax, d["radius"], d["height"]).Shape()
         return BRepPrimAPI.BRepPrimAPI_MakeCone(ax, d["radius1"], d["radius2"], d["height"]).Shape()
@@ -828,6 +845,10 @@ def booleans():
         # the same solid
         if spline:
             rec["operand_volumes"] = [spline_props(s)["volume"] for s in shapes]
+        elif any(d["type"] in ("union", "difference", "intersection") for d in operands):
+            # an operand that is an earlier result: its volume by OCCT, to check knotwork
+            # builds the same operand
+            rec["operand_volumes"] = [props_record(s)["volume"] for s in shapes]
         return rec
 
     z = [0.0, 0.0, 1.0]
@@ -901,6 +922,17 @@ def booleans():
         ("cut_box_torus", "difference", [box([-5, -5, -1], [5, 5, 1]), tor([0, 0, 1], z, 3.0, 1.0)]),
         ("common_torus_box_half", "intersection", [tor([0, 0, 0], z, 3.0, 1.0), box([-5, -5, 0], [5, 5, 5])]),
         ("cut_sphere_cylinder_coaxial", "difference", [sph([0, 0, 0], 2.0), cyl([0, 0, -3], z, 1.0, 6.0)]),
+        # faces of two operands on one cylinder or sphere, their seams apart
+        ("fuse_cylinders_coaxial", "union", [cyl([0, 0, 0], z, 1.0, 2.0), cyl([0, 0, 1], z, 1.0, 2.0, [0, 1, 0])]),
+        ("common_cylinders_coaxial", "intersection",
+         [cyl([0, 0, 0], z, 1.0, 2.0), cyl([0, 0, 1], z, 1.0, 2.0, [-1, 1, 0])]),
+        ("fuse_plate_hole_rod", "union",
+         [{"type": "difference", "operands": [box([-2, -2, 0], [2, 2, 1]), cyl([0, 0, -1], z, 1.0, 3.0)]},
+          cyl([0, 0, -2], z, 1.0, 4.0, [0, -1, 0])]),
+        ("common_spheres_equal", "intersection", [sph([0, 0, 0], 1.5), sph([0, 0, 0], 1.5, [1, 1, 1], [1, -1, 0])]),
+        ("cut_sphere_hemisphere", "difference",
+         [sph([0, 0, 0], 1.5),
+          {"type": "intersection", "operands": [sph([0, 0, 0], 1.5, [0, 1, 0], [1, 0, 0]), box([-2, -2, 0], [2, 2, 2])]}]),
         ("common_wavy_prism_box", "intersection", [wavy, box([-5, -5, 2], [65, 42, 8])]),
         ("cut_wavy_prism_cross_hole", "difference", [wavy, cyl([30, 30, 5], y, 2.0, 30.0)]),
         ("cut_box_loft", "difference", [box([-3, -3, 0], [3, 3, 2]), loft]),

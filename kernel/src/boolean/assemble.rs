@@ -6,6 +6,7 @@
 
 use super::paves::{Paves, VertexRef};
 use super::split::{PieceOf, SplitFace};
+use crate::geometry::{uv_map, CurveGeom, CurveOnSurface, SurfaceGeom};
 use crate::tessellate::{PointClass, SolidClassifier};
 use crate::topology::{
     check, components, mass, Coedge, CurveId, EdgeId, Model, ShellId, SurfaceId, VertexId,
@@ -33,6 +34,8 @@ struct Builder<'a> {
     section_curves: BTreeMap<usize, CurveId>,
     surfaces: BTreeMap<SurfaceId, SurfaceId>,
     edges: BTreeMap<PieceOf, EdgeId>,
+    /// The surfaces of the kept faces.
+    held: Vec<SurfaceGeom>,
 }
 
 impl Builder<'_> {
@@ -107,7 +110,8 @@ impl Builder<'_> {
                 let c = match self.curves.get(&src.curve) {
                     Some(&c) => c,
                     None => {
-                        let c = self.out.add_curve(self.work.curve(src.curve)?.clone());
+                        let curve = self.held_curve(self.work.curve(src.curve)?)?;
+                        let c = self.out.add_curve(curve);
                         self.curves.insert(src.curve, c);
                         c
                     }
@@ -132,6 +136,31 @@ impl Builder<'_> {
         }
         self.edges.insert(a.of, id);
         Ok(id)
+    }
+
+    /// A curve on a surface no kept face holds (the seam of a cylinder's side that
+    /// coincides with the other operand's, now inside that one's face) moved onto a kept
+    /// face's surface by the change of parameters between them; else its surface is
+    /// added, so the result holds every surface its curves lie on.
+    fn held_curve(&mut self, c: &CurveGeom) -> Result<CurveGeom> {
+        let CurveGeom::OnSurface(on) = c else {
+            return Ok(c.clone());
+        };
+        if self.held.contains(&on.surface) {
+            return Ok(c.clone());
+        }
+        let tol = self.work.tolerance().get();
+        for s in &self.held {
+            if let Some(m) = uv_map(&on.surface, s, tol) {
+                return Ok(CurveGeom::OnSurface(Box::new(CurveOnSurface {
+                    surface: s.clone(),
+                    pcurve: m.pcurve(&on.pcurve)?,
+                })));
+            }
+        }
+        self.out.add_surface(on.surface.clone());
+        self.held.push(on.surface.clone());
+        Ok(c.clone())
     }
 
     fn face(&mut self, k: &Kept) -> Result<crate::topology::FaceId> {
@@ -182,7 +211,14 @@ pub fn assemble(work: &Model, paves: &Paves, kept: &[Kept]) -> Result<Model> {
         section_curves: BTreeMap::new(),
         surfaces: BTreeMap::new(),
         edges: BTreeMap::new(),
+        held: Vec::new(),
     };
+    for k in kept {
+        let s = work.surface(work.face(k.piece.source)?.surface)?;
+        if !b.held.contains(s) {
+            b.held.push(s.clone());
+        }
+    }
     b.measure_vertex_tolerances()?;
     let mut faces = Vec::with_capacity(kept.len());
     for k in kept {

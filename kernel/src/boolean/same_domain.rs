@@ -1,12 +1,17 @@
-//! Faces of the two operands on one plane: their boundary edges cut where they cross
-//! in it, the pieces that coincide matched (the result has one edge for both), and
-//! each face given the other's edges, whose pieces inside it cut it as section edges
-//! do. Which of two coinciding pieces a Boolean keeps is settled by their normals.
+//! Faces of the two operands on one surface (a plane, or one cylinder, cone, sphere or
+//! torus): their boundary edges cut where they cross on it, the pieces that coincide
+//! matched (the result has one edge for both), and each face given the other's edges,
+//! whose pieces inside it cut it as section edges do. Which of two coinciding pieces a
+//! Boolean keeps is settled by their normals.
 
 use super::paves::Paves;
 use super::section::{closed_form, face_edges, named, on_edge, FaceEdges};
-use crate::geometry::{intersect_coplanar_curves, CurveCurve, CurveGeom, SurfaceGeom};
-use crate::topology::{EdgeId, FaceId, Model};
+use crate::geometry::{
+    intersect_coplanar_curves, intersect_curve_piece, CurveCurve, CurveGeom, CurveIntersection,
+    Frame, Plane, SurfaceGeom,
+};
+use crate::math::DVec3;
+use crate::topology::{EdgeId, Model};
 use crate::{Error, Result};
 use std::collections::BTreeSet;
 
@@ -19,22 +24,27 @@ pub(super) fn cross_edges(model: &Model, paves: &mut Paves) -> Result<Vec<(EdgeI
     for (a, b) in paves.same_domain.clone() {
         let named = |e: Error| named(e, a, b);
         for f in [a, b] {
-            if !matches!(
+            if matches!(
                 model.surface(model.face(f)?.surface)?,
-                SurfaceGeom::Plane(_)
+                SurfaceGeom::Nurbs(_)
             ) {
                 return Err(named(Error::Unsupported {
-                    what: "faces on one curved surface",
-                    why: "coincident faces are merged on planes only",
+                    what: "faces on one B-spline surface",
+                    why: "coincident faces are merged on planes and analytic surfaces only",
                 }));
             }
         }
-        let (ea, eb) = (boundary_edges(model, a)?, boundary_edges(model, b)?);
-        paves.foreign.entry(a).or_default().extend(&eb);
-        paves.foreign.entry(b).or_default().extend(&ea);
+        let surface = model.surface(model.face(a)?.surface)?;
+        let (fa, fb) = (face_edges(model, a)?, face_edges(model, b)?);
+        // a seam bounds nothing in space: it is cut where the other's edges cross it,
+        // but does not cut the other face
+        paves.foreign.entry(a).or_default().extend(&fb.boundary);
+        paves.foreign.entry(b).or_default().extend(&fa.boundary);
+        let all = |f: FaceEdges| -> Vec<EdgeId> { f.boundary.into_iter().chain(f.seams).collect() };
+        let (ea, eb) = (all(fa), all(fb));
         for &x in &ea {
             for &y in &eb {
-                if done.insert((x, y)) && cross(model, paves, x, y).map_err(named)? {
+                if done.insert((x, y)) && cross(model, paves, surface, x, y).map_err(named)? {
                     overlaps.push((x, y));
                 }
             }
@@ -78,23 +88,105 @@ pub(super) fn match_coincident(
     Ok(())
 }
 
-/// The edges bounding a face, seams included, but for a pole's point edges.
-fn boundary_edges(model: &Model, face: FaceId) -> Result<Vec<EdgeId>> {
-    let FaceEdges {
-        mut boundary,
-        seams,
-    } = face_edges(model, face)?;
-    boundary.extend(seams);
-    Ok(boundary)
+/// The plane a line or conic lies in, if it has one: a conic's own; for a line, the one
+/// through it and the given normal of the surface it lies on (across the surface).
+fn plane_of(curve: &CurveGeom, normal: DVec3) -> Option<Plane> {
+    match curve {
+        CurveGeom::Ellipse(e) => Some(Plane { frame: *e.frame() }),
+        CurveGeom::Line(l) => {
+            let n = l.direction().cross(normal).try_normalize()?;
+            Frame::from_normal(l.origin(), n)
+                .ok()
+                .map(|frame| Plane { frame })
+        }
+        _ => None,
+    }
 }
 
-/// Two edges of one plane: paves where they cross, or where one ends on the other if
-/// they lie on one curve (then true).
-fn cross(model: &Model, paves: &mut Paves, x: EdgeId, y: EdgeId) -> Result<bool> {
+/// The plane of an edge's line or conic, across `surface` at the edge's middle.
+fn across(
+    model: &Model,
+    surface: &SurfaceGeom,
+    curve: &CurveGeom,
+    edge: &crate::topology::Edge,
+) -> Result<Option<Plane>> {
+    let mid = model
+        .curve(edge.curve)?
+        .point(0.5 * (edge.range.0 + edge.range.1))?;
+    let Some(uv) = surface.analytic_parameters(mid) else {
+        return Ok(None);
+    };
+    let d = surface.derivatives1_clamped(uv.x, uv.y);
+    Ok(d[1][0]
+        .cross(d[0][1])
+        .try_normalize()
+        .and_then(|n| plane_of(curve, n)))
+}
+
+/// Whether `curve` (a line or conic) lies in `plane`, within `tol`.
+fn in_plane(curve: &CurveGeom, plane: &Plane, tol: f64) -> bool {
+    let off = |p: DVec3| (p - plane.frame.origin()).dot(plane.frame.z()).abs() <= tol;
+    match curve {
+        CurveGeom::Line(l) => off(l.origin()) && off(l.point(1.0)),
+        CurveGeom::Ellipse(e) => {
+            (0..4).all(|k| off(e.point(k as f64 * 0.5 * std::f64::consts::PI)))
+        }
+        _ => false,
+    }
+}
+
+/// Two edges of one surface: paves where they cross, or where one ends on the other if
+/// they lie on one curve (then true). Curves in one plane meet in closed form; else one
+/// crosses the plane of the other (a conic's, or a line's across the surface), and the
+/// points where it does on both edges are where they meet.
+fn cross(
+    model: &Model,
+    paves: &mut Paves,
+    surface: &SurfaceGeom,
+    x: EdgeId,
+    y: EdgeId,
+) -> Result<bool> {
     let (ex, ey) = (model.edge(x)?.clone(), model.edge(y)?.clone());
-    let (cx, _, _) = closed_form(model.curve(ex.curve)?)?;
-    let (cy, _, _) = closed_form(model.curve(ey.curve)?)?;
-    match intersect_coplanar_curves(&cx, &cy, model.tolerance())? {
+    let (cx, cy) = (
+        closed_form(model.curve(ex.curve)?)?,
+        closed_form(model.curve(ey.curve)?)?,
+    );
+    let tol = model.tolerance();
+    let answer = if matches!(surface, SurfaceGeom::Plane(_)) {
+        intersect_coplanar_curves(&cx.0, &cy.0, tol)?
+    } else {
+        let (px, py) = (
+            across(model, surface, &cx.0, &ex)?,
+            across(model, surface, &cy.0, &ey)?,
+        );
+        let cutting = match (px, py) {
+            (Some(p), _) if in_plane(&cy.0, &p, tol.get()) => None,
+            (_, Some(p)) => Some((&cx, &ex, p)),
+            (Some(p), None) => Some((&cy, &ey, p)),
+            (None, None) => {
+                return Err(Error::Unsupported {
+                    what: "two edges on one curved surface",
+                    why: "neither lies in a plane (two traced sections)",
+                })
+            }
+        };
+        match cutting {
+            None => intersect_coplanar_curves(&cx.0, &cy.0, tol)?,
+            Some(((curve, offset, scale), e, plane)) => {
+                let (a, b) = (offset + scale * e.range.0, offset + scale * e.range.1);
+                let plane = SurfaceGeom::Plane(plane);
+                match intersect_curve_piece(curve, (a.min(b), a.max(b)), &plane, tol)? {
+                    CurveIntersection::Points(h) => {
+                        CurveCurve::Points(h.into_iter().map(|h| h.point).collect())
+                    }
+                    CurveIntersection::Empty => CurveCurve::Points(Vec::new()),
+                    // the curve lies in the other's plane after all
+                    CurveIntersection::OnSurface => intersect_coplanar_curves(&cx.0, &cy.0, tol)?,
+                }
+            }
+        }
+    };
+    match answer {
         CurveCurve::Coincident => {
             for (e, other) in [(x, &ey), (y, &ex)] {
                 for v in [other.start, other.end] {

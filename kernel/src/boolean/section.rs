@@ -286,10 +286,24 @@ fn boundary_hits(model: &Model, face: FaceId, surface: &SurfaceGeom) -> Result<V
             let (curve, offset, scale) = closed_form(model.curve(e.curve)?)?;
             let (r0, r1) = e.range;
             let (s0, s1) = (offset + scale * r0, offset + scale * r1);
-            let CurveIntersection::Points(hits) =
-                intersect_curve_piece(&curve, (s0.min(s1), s0.max(s1)), surface, tol)?
-            else {
-                continue;
+            let hits = match intersect_curve_piece(&curve, (s0.min(s1), s0.max(s1)), surface, tol)?
+            {
+                CurveIntersection::Points(hits) => hits,
+                CurveIntersection::Empty => continue,
+                // along the surface (a sphere's seam in the plane of its meridian): its
+                // ends are on it, and a section there runs along the edge between them
+                CurveIntersection::OnSurface => {
+                    if is_seam(model, face, c.edge)? {
+                        for (t, v) in [(r0, e.start), (r1, e.end)] {
+                            out.push(EdgeHit {
+                                edge: c.edge,
+                                t,
+                                point: model.vertex(v)?.point,
+                            });
+                        }
+                    }
+                    continue;
+                }
             };
             for h in hits {
                 let mut t = (h.t - offset) / scale;
@@ -384,6 +398,11 @@ pub(super) fn face_edges(model: &Model, face: FaceId) -> Result<FaceEdges> {
         }
     }
     Ok(out)
+}
+
+/// Whether the edge is one of the face's seams.
+fn is_seam(model: &Model, face: FaceId, edge: EdgeId) -> Result<bool> {
+    Ok(face_edges(model, face)?.seams.contains(&edge))
 }
 
 /// The face's seam that the point lies on, if any.

@@ -10,7 +10,9 @@ use super::assemble::Kept;
 use super::paves::Paves;
 use super::split::{trace, Arc, PieceOf, SECTION_PCURVE_SHARE};
 use crate::geometry::pcurve_fit::pcurve_on;
-use crate::geometry::{intersect_surfaces, CurveGeom, SurfaceGeom, SurfaceIntersection};
+use crate::geometry::{
+    intersect_surfaces, uv_map, CurveGeom, SurfaceGeom, SurfaceIntersection, UvMap,
+};
 use crate::math::{nearest_turn, DVec2, DVec3};
 use crate::topology::Model;
 use crate::Result;
@@ -62,11 +64,22 @@ pub fn merge_same_surface(work: &Model, paves: &Paves, kept: Vec<Kept>) -> Resul
                     == SurfaceIntersection::Coincident;
                 ni.dot(nj) > 0.0 && coincident
             }
-            (None, None) => {
-                let same =
-                    kept[i].piece.source == kept[j].piece.source && kept[i].flip == kept[j].flip;
+            (None, None) if kept[i].piece.source == kept[j].piece.source => {
                 let s = work.surface(work.face(kept[i].piece.source)?.surface)?;
-                same && s.periods() != (None, None)
+                kept[i].flip == kept[j].flip && s.periods() != (None, None)
+            }
+            // pieces of two faces on one curved surface (coaxial cylinders' sides) whose
+            // parameters map affinely, with one outward normal
+            (None, None) => {
+                let side = |k: usize| -> Result<(&SurfaceGeom, bool)> {
+                    let f = work.face(kept[k].piece.source)?;
+                    Ok((work.surface(f.surface)?, f.reversed != kept[k].flip))
+                };
+                let ((si, ri), (sj, rj)) = (side(i)?, side(j)?);
+                match uv_map(sj, si, work.tolerance().get()) {
+                    Some(m) => (ri == rj) != m.turns_over(),
+                    None => false,
+                }
             }
             _ => false,
         };
@@ -89,7 +102,7 @@ pub fn merge_same_surface(work: &Model, paves: &Paves, kept: Vec<Kept>) -> Resul
             out.extend(kept[group[0]].take());
             continue;
         }
-        let offsets: Vec<DVec2> = group.iter().map(|&i| shifts[i]).collect();
+        let offsets: Vec<(UvMap, DVec2)> = group.iter().map(|&i| shifts[i]).collect();
         let members: Vec<Kept> = group.iter().filter_map(|&i| kept[i].take()).collect();
         let target_z = planar[group[0]].map_or(DVec3::Z, |p| p.0);
         out.extend(merge(work, paves, &members, &offsets, target_z)?);
@@ -97,13 +110,14 @@ pub fn merge_same_surface(work: &Model, paves: &Paves, kept: Vec<Kept>) -> Resul
     Ok(out)
 }
 
-/// Per kept piece, the whole periods its arcs move by to join the pieces it meets
-/// across a seam: zero for the first piece of each group, then along the links.
+/// Per kept piece, the map of its parameters onto those of the first piece of its group
+/// (the identity on one surface), and the whole periods its arcs then move by to join
+/// the pieces it meets across a seam: zero for the first piece, then along the links.
 fn seam_shifts(
     work: &Model,
     kept: &[Kept],
     links: &[(usize, usize, PieceOf)],
-) -> Result<Vec<DVec2>> {
+) -> Result<Vec<(UvMap, DVec2)>> {
     let n = kept.len();
     let mut next: Vec<Vec<(usize, PieceOf)>> = vec![Vec::new(); n];
     for &(i, j, of) in links {
@@ -113,44 +127,62 @@ fn seam_shifts(
     let use_of = |k: usize, of: PieceOf| -> Option<&Arc> {
         kept[k].piece.loops.iter().flatten().find(|a| a.of == of)
     };
-    let mut shift: Vec<Option<DVec2>> = vec![None; n];
+    let surface = |k: usize| -> Result<(crate::topology::SurfaceId, &SurfaceGeom)> {
+        let id = work.face(kept[k].piece.source)?.surface;
+        Ok((id, work.surface(id)?))
+    };
+    let mut place: Vec<Option<(UvMap, DVec2)>> = vec![None; n];
     for start in 0..n {
-        if shift[start].is_some() {
+        if place[start].is_some() {
             continue;
         }
-        shift[start] = Some(DVec2::ZERO);
+        place[start] = Some((UvMap::IDENTITY, DVec2::ZERO));
+        let (target_id, target) = surface(start)?;
+        let (pu, pv) = target.periods();
         let mut stack = vec![start];
         while let Some(from) = stack.pop() {
-            let base = shift[from].unwrap_or(DVec2::ZERO);
+            let (map_from, base) = place[from].unwrap_or((UvMap::IDENTITY, DVec2::ZERO));
             for &(to, of) in &next[from] {
-                if shift[to].is_some() {
+                if place[to].is_some() {
                     continue;
                 }
                 let (Some(a), Some(b)) = (use_of(from, of), use_of(to, of)) else {
                     continue;
                 };
+                let (id, s) = surface(to)?;
+                let map_to = if id == target_id {
+                    UvMap::IDENTITY
+                } else {
+                    match uv_map(s, target, work.tolerance().get()) {
+                        Some(m) => m,
+                        // planes: their pcurves are fitted again on the first's
+                        None => UvMap::IDENTITY,
+                    }
+                };
                 // the two uses run the piece opposite ways: one's start is the other's end
-                let d = a.at(0.0)? - b.at(1.0)?;
-                let s = work.surface(work.face(kept[from].piece.source)?.surface)?;
-                let (pu, pv) = s.periods();
+                let d = map_from.apply(a.at(0.0)?) + base - map_to.apply(b.at(1.0)?);
                 let turns = DVec2::new(nearest_turn(0.0, d.x, pu), nearest_turn(0.0, d.y, pv));
-                shift[to] = Some(base + turns);
+                place[to] = Some((map_to, turns));
                 stack.push(to);
             }
         }
     }
-    Ok(shift
+    Ok(place
         .into_iter()
-        .map(|s| s.unwrap_or(DVec2::ZERO))
+        .map(|s| s.unwrap_or((UvMap::IDENTITY, DVec2::ZERO)))
         .collect())
 }
+
+/// How close, in the parameter plane, the ends of two uses of one edge piece must be
+/// for them to run one place of it.
+const MERGE_PLACE: f64 = 1e-7;
 
 /// The pieces of a group traced as one on the first member's surface.
 fn merge(
     work: &Model,
     paves: &Paves,
     members: &[Kept],
-    offsets: &[DVec2],
+    offsets: &[(UvMap, DVec2)],
     target_z: DVec3,
 ) -> Result<Vec<Kept>> {
     let target = members[0].piece.source;
@@ -167,19 +199,19 @@ fn merge(
         return Ok(members.to_vec());
     }
     let mut arcs = Vec::new();
-    for (m, &offset) in members.iter().zip(offsets) {
+    for (m, &(map, offset)) in members.iter().zip(offsets) {
         let sid = work.face(m.piece.source)?.surface;
-        // a plane facing the other way runs the loops the other way round
-        let turned = match work.surface(sid)? {
-            SurfaceGeom::Plane(p) => p.frame.z().dot(target_z) < 0.0,
-            _ => false,
+        // a plane facing the other way runs the loops the other way round, and so does
+        // a curved surface whose parameters map turned over
+        let (turned, planar) = match work.surface(sid)? {
+            SurfaceGeom::Plane(p) => (p.frame.z().dot(target_z) < 0.0, true),
+            _ => (map.turns_over(), false),
         };
         for a in m.piece.loops.iter().flatten() {
-            if count[&a.of] > 1 {
-                continue;
-            }
             let mut a = a.clone();
-            if sid != target_surface {
+            if sid != target_surface && !planar {
+                a.pcurve = map.pcurve(&a.pcurve)?.translated(offset)?;
+            } else if sid != target_surface {
                 let curve: &CurveGeom = match a.of {
                     PieceOf::Edge(e, _) | PieceOf::PoleSpan(e, ..) => {
                         work.curve(work.edge(e)?.curve)?
@@ -202,6 +234,29 @@ fn merge(
             arcs.push(a);
         }
     }
+    // an edge piece two members share is inside the merged face where its two uses
+    // run one place of the plane both ways; where they lie a period apart (a seam the
+    // merged pieces wrap round) it stays, both uses, as the face's seam
+    let mut uses: BTreeMap<PieceOf, Vec<usize>> = BTreeMap::new();
+    for (i, a) in arcs.iter().enumerate() {
+        uses.entry(a.of).or_default().push(i);
+    }
+    let reach = MERGE_PLACE * (1.0 + work.tolerance().get());
+    let mut inner = vec![false; arcs.len()];
+    for u in uses.values() {
+        if let &[i, j] = u.as_slice() {
+            let (a, b) = (&arcs[i], &arcs[j]);
+            let meets = (a.at(0.0)? - b.at(1.0)?).length() <= reach
+                && (a.at(1.0)? - b.at(0.0)?).length() <= reach;
+            inner[i] = meets;
+            inner[j] = meets;
+        }
+    }
+    let arcs: Vec<Arc> = arcs
+        .into_iter()
+        .zip(inner)
+        .filter_map(|(a, inner)| (!inner).then_some(a))
+        .collect();
     let n = arcs.len();
     let flip = members[0].flip;
     Ok(trace(work, target, arcs, n)?

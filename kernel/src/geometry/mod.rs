@@ -17,6 +17,7 @@ mod pcurve;
 pub mod pcurve_fit;
 mod placement;
 mod surface;
+mod uv_map;
 
 pub use analytic::{AnalyticSurface, Circle, Cone, Cylinder, Ellipse, Line, Plane, Sphere, Torus};
 pub use closest::{CurveProjection, SurfaceProjection};
@@ -34,3 +35,4 @@ pub use iso_curve::IsoCurve;
 pub use pcurve::{Pcurve, UvCircle, UvLine};
 pub use placement::Placement;
 pub use surface::{ParametricSurface, SurfaceGeom};
+pub use uv_map::{uv_map, UvMap};

@@ -310,6 +310,52 @@ impl Pcurve {
         })
     }
 
+    /// The curve's image under `uv -> scale * uv + offset` with each scale +1 or -1 (the
+    /// change of parameters between two frames of one surface).
+    pub fn mapped(&self, scale: DVec2, offset: DVec2) -> Result<Self> {
+        if !(scale.x.abs() == 1.0 && scale.y.abs() == 1.0 && offset.is_finite()) {
+            return Err(Error::Degenerate {
+                what: "pcurve map",
+                why: "each scale must be +1 or -1, the offset finite",
+            });
+        }
+        Ok(match self {
+            Pcurve::Nurbs(n) => Pcurve::Nurbs(n.map_points(|q| scale * q + offset)?),
+            Pcurve::Line(UvLine {
+                origin,
+                direction,
+                domain,
+            }) => Pcurve::Line(UvLine {
+                origin: scale * *origin + offset,
+                direction: scale * *direction,
+                domain: *domain,
+            }),
+            // a mirror in u turns the angle to pi - angle, one in v to -angle
+            Pcurve::Circle(UvCircle {
+                center,
+                radius,
+                phase,
+                rate,
+                domain,
+            }) => {
+                let (mut phase, mut rate) = (*phase, *rate);
+                if scale.x < 0.0 {
+                    (phase, rate) = (std::f64::consts::PI - phase, -rate);
+                }
+                if scale.y < 0.0 {
+                    (phase, rate) = (-phase, -rate);
+                }
+                Pcurve::Circle(UvCircle {
+                    center: scale * *center + offset,
+                    radius: *radius,
+                    phase,
+                    rate,
+                    domain: *domain,
+                })
+            }
+        })
+    }
+
     /// The same curve moved by `d` in the parameter plane (a seam's other side is the
     /// curve moved by a period).
     pub fn translated(&self, d: DVec2) -> Result<Self> {
@@ -338,5 +384,41 @@ impl Pcurve {
                 domain: *domain,
             }),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every form of pcurve maps point by point: a mirror in either direction, or both.
+    #[test]
+    fn a_mapped_pcurve_is_the_image_of_the_curve() {
+        let curves = [
+            Pcurve::circle(DVec2::new(1.0, 2.0), 0.5, 0.3, 2.0, (0.0, 1.5)).unwrap(),
+            Pcurve::line(DVec2::new(1.0, -1.0), DVec2::new(0.5, 2.0), (-1.0, 2.0)).unwrap(),
+            Pcurve::segment(DVec2::new(3.0, 1.0), DVec2::new(-1.0, 0.5), (0.0, 4.0)).unwrap(),
+        ];
+        let offset = DVec2::new(0.7, -2.0);
+        for c in &curves {
+            for scale in [
+                DVec2::ONE,
+                DVec2::new(-1.0, 1.0),
+                DVec2::new(1.0, -1.0),
+                DVec2::new(-1.0, -1.0),
+            ] {
+                let m = c.mapped(scale, offset).unwrap();
+                let (a, b) = c.domain();
+                for k in 0..=8 {
+                    let t = a + (b - a) * k as f64 / 8.0;
+                    let want = scale * c.point(t).unwrap() + offset;
+                    assert!(
+                        (m.point(t).unwrap() - want).length() <= 1e-14,
+                        "{c:?} {scale}"
+                    );
+                }
+            }
+        }
+        assert!(curves[0].mapped(DVec2::new(2.0, 1.0), offset).is_err());
     }
 }

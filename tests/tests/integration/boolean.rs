@@ -471,6 +471,11 @@ fn closed_form_volumes() -> Vec<(&'static str, f64)> {
         ("cut_box_torus", 200.0 - 3.0 * PI * PI),
         ("common_torus_box_half", 3.0 * PI * PI),
         ("cut_sphere_cylinder_coaxial", ball(3f64.sqrt())),
+        ("fuse_cylinders_coaxial", 3.0 * PI),
+        ("common_cylinders_coaxial", PI),
+        ("fuse_plate_hole_rod", 16.0 + 3.0 * PI),
+        ("common_spheres_equal", ball(1.5)),
+        ("cut_sphere_hemisphere", ball(1.5) / 2.0),
         ("drill_plate_100", 50_000.0 - 100.0 * PI * 4.0 * 5.0),
         // a 6 x 6 x 2 box less the slab 0 <= z <= 2 of the loft from z = -1 to z = 3
         ("cut_box_loft", {
@@ -552,14 +557,28 @@ fn built_operand(
         )
     };
     let x = |k: &str| d[k].as_f64().unwrap();
+    // OCCT's gp_Ax2: its x axis given, or picked from the normal
+    let frame = |o: DVec3, z: DVec3| match d.get("xdir") {
+        Some(_) => Frame::new(o, z, v("xdir")).unwrap(),
+        None => Frame::from_normal(o, z).unwrap(),
+    };
     match d["type"].as_str().unwrap() {
+        "union" | "difference" | "intersection" => {
+            // an earlier result as the operand
+            let c = serde_json::json!({"operation": d["type"], "operands": d["operands"]});
+            let (r, solids) = run_fixture_case(&c).unwrap();
+            assert_eq!(solids.len(), 1);
+            let place = knotwork::geometry::Placement::IDENTITY;
+            let s = knotwork::topology::placed::add_placed_solid(m, &r, solids[0], &place).unwrap();
+            (s, None)
+        }
         "box" => {
             let (lo, hi) = (v("min"), v("max"));
             let s = primitives::add_box(m, lo, hi).unwrap();
             (s, Some((hi - lo).x * (hi - lo).y * (hi - lo).z))
         }
         "cylinder" => {
-            let f = Frame::from_normal(v("origin"), v("axis")).unwrap();
+            let f = frame(v("origin"), v("axis"));
             let (r, h) = (x("radius"), x("height"));
             (
                 primitives::add_cylinder(m, f, r, h).unwrap(),
@@ -567,7 +586,12 @@ fn built_operand(
             )
         }
         "sphere" => {
-            let f = Frame::from_normal(v("center"), DVec3::Z).unwrap();
+            let axis = if d.get("axis").is_some() {
+                v("axis")
+            } else {
+                DVec3::Z
+            };
+            let f = frame(v("center"), axis);
             let r = x("radius");
             (
                 primitives::add_sphere(m, f, r).unwrap(),
@@ -709,6 +733,11 @@ pub(crate) const COMPUTED: &[&str] = &[
     "cut_box_torus",
     "common_torus_box_half",
     "cut_sphere_cylinder_coaxial",
+    "fuse_cylinders_coaxial",
+    "common_cylinders_coaxial",
+    "fuse_plate_hole_rod",
+    "common_spheres_equal",
+    "cut_sphere_hemisphere",
     "common_wavy_prism_box",
     "cut_wavy_prism_cross_hole",
     "cut_box_loft",
@@ -1375,5 +1404,184 @@ fn a_plane_through_a_spheres_pole_off_its_meridians_cuts_a_closed_form_cap() {
             }
         }
         assert!((v - want).abs() <= 1e-9 * want, "{op:?}: {v} vs {want}");
+    }
+}
+
+/// Faces of the two operands on one curved surface: coaxial cylinders and cones whose
+/// seams lie apart or whose axes run opposite ways, equal spheres and tori about other
+/// frames, and a sphere whose seam lies in the other solid's face.
+mod coincident {
+    use super::*;
+    use knotwork::boolean::{boolean, Operation};
+    use knotwork::topology::{check, mass};
+    use std::f64::consts::PI;
+
+    /// Volume, face count and solid count of a valid result (every shell closed, the
+    /// solids meshed closed within 1e-2).
+    fn measure(
+        op: Operation,
+        a: &(Model, knotwork::topology::SolidId),
+        b: &(Model, knotwork::topology::SolidId),
+    ) -> (f64, usize, usize) {
+        let m = boolean(op, &[(&a.0, &[a.1]), (&b.0, &[b.1])])
+            .unwrap_or_else(|e| panic!("{op:?}: {e}"));
+        let (mut v, mut faces) = (0.0, 0);
+        let options = knotwork::tessellate::MeshOptions::new(1e-2, 0.5).unwrap();
+        for s in m.solids() {
+            for &sh in &m.solid(s).unwrap().shells {
+                assert_eq!(check::check_closed_shell(&m, sh).unwrap(), vec![], "{op:?}");
+                v += mass::shell_volume(&m, sh).unwrap();
+                faces += m.shell(sh).unwrap().faces.len();
+            }
+            let rep = knotwork::tessellate::mesh_solid(&m, s, &options)
+                .unwrap()
+                .report(&m)
+                .unwrap();
+            assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0), "{op:?}");
+        }
+        (v, faces, m.solids().len())
+    }
+
+    fn solid(
+        build: impl FnOnce(&mut Model) -> knotwork::topology::SolidId,
+    ) -> (Model, knotwork::topology::SolidId) {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let s = build(&mut m);
+        (m, s)
+    }
+
+    /// Checks the three operations (and the difference the other way) against the
+    /// closed forms: `va`, `vb` the operands' volumes, `vi` their common part's, and
+    /// the face count of the union and intersection.
+    fn check_all(
+        a: &(Model, knotwork::topology::SolidId),
+        b: &(Model, knotwork::topology::SolidId),
+        (va, vb, vi): (f64, f64, f64),
+        faces: usize,
+        what: &str,
+    ) {
+        let tol = 1e-9 * (va + vb);
+        for (op, x, y, want) in [
+            (Operation::Union, a, b, va + vb - vi),
+            (Operation::Intersection, a, b, vi),
+            (Operation::Difference, a, b, va - vi),
+            (Operation::Difference, b, a, vb - vi),
+            (Operation::Union, b, a, va + vb - vi),
+        ] {
+            let (v, f, solids) = measure(op, x, y);
+            assert!((v - want).abs() <= tol, "{what} {op:?}: {v} vs {want}");
+            if op != Operation::Difference && want > 0.0 {
+                assert_eq!((f, solids), (faces, 1), "{what} {op:?}");
+            }
+        }
+    }
+
+    /// A cylinder of radius 1 over 0 <= z <= 2 with one over 1 <= z <= 3, its seam
+    /// turned or its axis running down: one side face and two caps on every result.
+    #[test]
+    fn coaxial_cylinders_of_one_radius_give_the_closed_forms_and_three_faces() {
+        let a = solid(|m| primitives::add_cylinder(m, Frame::WORLD, 1.0, 2.0).unwrap());
+        for (origin, axis, x) in [
+            (
+                DVec3::new(0.0, 0.0, 1.0),
+                DVec3::Z,
+                DVec3::new(0.3, 1.0, 0.0),
+            ),
+            (
+                DVec3::new(0.0, 0.0, 1.0),
+                DVec3::Z,
+                DVec3::new(-1.0, 0.0, 0.0),
+            ),
+            (
+                DVec3::new(0.0, 0.0, 3.0),
+                -DVec3::Z,
+                DVec3::new(0.6, -0.8, 0.0),
+            ),
+            (DVec3::new(0.0, 0.0, 3.0), -DVec3::Z, DVec3::X),
+        ] {
+            let b = solid(|m| {
+                primitives::add_cylinder(m, Frame::new(origin, axis, x).unwrap(), 1.0, 2.0).unwrap()
+            });
+            check_all(&a, &b, (2.0 * PI, 2.0 * PI, PI), 3, &format!("{axis} {x}"));
+        }
+    }
+
+    /// Two frustums of one cone (radius 2 at z = 0 to 0.5 at z = 3), over 0 <= z <= 2
+    /// and 1 <= z <= 3, the second's seam turned.
+    #[test]
+    fn frustums_of_one_cone_give_the_closed_forms() {
+        let frustum = |z0: f64, z1: f64| {
+            PI / 3.0 * (z1 - z0) * {
+                let (r0, r1) = (2.0 - 0.5 * z0, 2.0 - 0.5 * z1);
+                r0 * r0 + r0 * r1 + r1 * r1
+            }
+        };
+        let a = solid(|m| primitives::add_frustum(m, Frame::WORLD, 2.0, 1.0, 2.0).unwrap());
+        let f = Frame::new(
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::Z,
+            DVec3::new(-0.2, 1.0, 0.0),
+        )
+        .unwrap();
+        let b = solid(|m| primitives::add_frustum(m, f, 1.5, 0.5, 2.0).unwrap());
+        check_all(
+            &a,
+            &b,
+            (frustum(0.0, 2.0), frustum(1.0, 3.0), frustum(1.0, 2.0)),
+            3,
+            "frustums",
+        );
+    }
+
+    /// Equal spheres and equal tori about other frames: the union and the intersection
+    /// are the solid, one face (the sphere) or one (the torus); the difference is empty.
+    #[test]
+    fn equal_spheres_and_tori_about_other_frames_are_the_solid_or_nothing() {
+        let turned = Frame::new(
+            DVec3::ZERO,
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(1.0, -1.0, 0.0),
+        )
+        .unwrap();
+        let a = solid(|m| primitives::add_sphere(m, Frame::WORLD, 1.5).unwrap());
+        let b = solid(|m| primitives::add_sphere(m, turned, 1.5).unwrap());
+        let ball = 4.0 / 3.0 * PI * 1.5f64.powi(3);
+        check_all(&a, &b, (ball, ball, ball), 1, "spheres");
+        // the torus turned about its axis
+        let about = Frame::new(DVec3::ZERO, DVec3::Z, DVec3::new(0.4, 1.0, 0.0)).unwrap();
+        let a = solid(|m| primitives::add_torus(m, Frame::WORLD, 3.0, 1.0).unwrap());
+        let b = solid(|m| primitives::add_torus(m, about, 3.0, 1.0).unwrap());
+        let ring = 2.0 * PI * PI * 3.0;
+        check_all(&a, &b, (ring, ring, ring), 1, "tori");
+    }
+
+    /// A sphere of radius 1.5 cut by the box z >= 0 through its centre, its poles and
+    /// seam placed every way: along the plane, across it, and the seam in it (the plane
+    /// holds the seam's meridian: the section runs along the seam from pole to pole).
+    #[test]
+    fn a_sphere_whose_seam_lies_in_the_cutting_face_gives_the_hemisphere() {
+        let half = 2.0 / 3.0 * PI * 1.5f64.powi(3);
+        let slab = solid(|m| {
+            primitives::add_box(m, DVec3::new(-2.0, -2.0, 0.0), DVec3::splat(2.0)).unwrap()
+        });
+        for (axis, x) in [
+            (DVec3::Y, DVec3::X),
+            (DVec3::X, DVec3::Y),
+            (DVec3::Y, DVec3::new(1.0, 0.0, 1.0)),
+            (DVec3::Y, DVec3::Z),
+            (DVec3::Z, DVec3::X),
+            (DVec3::new(1.0, 2.0, 3.0), DVec3::X),
+        ] {
+            let ball = solid(|m| {
+                primitives::add_sphere(m, Frame::new(DVec3::ZERO, axis, x).unwrap(), 1.5).unwrap()
+            });
+            for op in [Operation::Intersection, Operation::Difference] {
+                let (v, faces, _) = measure(op, &ball, &slab);
+                assert!((v - half).abs() <= 1e-9 * half, "{axis} {x} {op:?}: {v}");
+                assert_eq!(faces, 2, "{axis} {x} {op:?}");
+            }
+            let (v, _, _) = measure(Operation::Union, &ball, &slab);
+            assert!((v - 32.0 - half).abs() <= 1e-9 * 32.0, "{axis} {x}: {v}");
+        }
     }
 }
