@@ -1,6 +1,6 @@
 //! `knotwork boolean` end to end: a drilled block to STEP and JSON (read back with the
 //! same figures), the aliases, and every refusal with its exit code and nothing
-//! written: a case not handled yet (blocks touching along an edge, 1), a file without solids, one operand, a missing
+//! written: a case not handled yet (faces on one B-spline surface, 1), a file without solids, one operand, a missing
 //! file (2).
 
 mod common;
@@ -152,16 +152,26 @@ fn refusals_exit_with_their_code_and_write_nothing() {
     let block = write(&d, "block.json", BLOCK);
     let out = d.join("out.json");
     let o = out.to_str().unwrap();
-    // two blocks touching along an edge: their union is not a manifold solid there,
-    // not handled yet: exit 1, refused by the result's check
-    let beside = write(
-        &d,
-        "beside.json",
-        r#"{"type": "box", "min": [40, 40, 0], "max": [80, 80, 20]}"#,
+    // two extrusions of one profile with an arc, overlapping: their side faces lie on
+    // the same B-spline surfaces, not handled yet: exit 1, the faces named
+    let extruded = |z: f64| {
+        format!(
+            r#"{{"type": "extruded_solid", "vector": [0, 0, 10], "loops": [[
+  {{"type": "nurbs_curve", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 0, {z}], [10, 0, {z}]]}},
+  {{"type": "nurbs_curve", "degree": 2, "knots": [0, 0, 0, 1, 1, 1], "control_points": [[10, 0, {z}], [10, 10, {z}], [0, 10, {z}]], "weights": [1, 0.7071067811865476, 1]}},
+  {{"type": "nurbs_curve", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 10, {z}], [0, 0, {z}]]}}]]}}"#
+        )
+    };
+    let (low, high) = (
+        write(&d, "low.json", &extruded(0.0)),
+        write(&d, "high.json", &extruded(5.0)),
     );
-    let (code, _, err) = knotwork(&["boolean", "union", &block, &beside, "-o", o]);
+    let (code, _, err) = knotwork(&["boolean", "union", &low, &high, "-o", o]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("not a valid closed solid"), "{err}");
+    assert!(
+        err.contains("faces ") && err.contains("not supported"),
+        "{err}"
+    );
     // a file with no solid
     let empty = write(&d, "empty.json", "");
     let (code, _, err) = knotwork(&["boolean", "union", &block, &empty, "-o", o]);

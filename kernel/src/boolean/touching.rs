@@ -1,9 +1,10 @@
 //! Edges where the result touches itself: a hole tangent to an outer wall leaves a line
 //! along which four faces meet (the wall on either side, the hole on either side) and
-//! the material on each side thins to nothing. The faces pair up by the side of the
-//! line they lie on, each pair bounding one thin wedge of material, and the second
-//! pair gets an edge of its own on the same curve and vertices: the shell is then a
-//! manifold one, every edge used twice, with the geometry unchanged.
+//! the material on each side thins to nothing; two blocks fused along an edge leave
+//! four faces there too, each block's two bounding a wedge of its material. The faces
+//! pair up, each pair bounding one wedge of material, and the second pair gets an edge
+//! of its own on the same curve and vertices: the shell is then a manifold one, every
+//! edge used twice, with the geometry unchanged.
 
 use crate::math::DVec3;
 use crate::topology::{EdgeId, FaceId, LoopId, Model};
@@ -50,14 +51,9 @@ pub(super) fn separate_touching_pairs(out: &mut Model, faces: &[FaceId]) -> Resu
         if d.is_nan() || d == 0.0 {
             continue;
         }
-        let partner: Vec<usize> = (1..4)
-            .filter(|&k| away[0].dot(away[k]) > SAME_SIDE)
-            .collect();
-        let [k] = partner[..] else { continue };
-        let rest: Vec<usize> = (1..4).filter(|&j| j != k).collect();
-        if away[rest[0]].dot(away[rest[1]]) <= SAME_SIDE {
+        let Some(rest) = tangent_pairs(&away).or(wedge_pairs(out, edge, &us, &away)?) else {
             continue;
-        }
+        };
         let e = out.edge(edge)?.clone();
         let copy = out.add_edge(e.curve, e.range, e.start, e.end)?;
         if e.tolerance > out.tolerance().get() {
@@ -69,6 +65,75 @@ pub(super) fn separate_touching_pairs(out: &mut Model, faces: &[FaceId]) -> Resu
         }
     }
     Ok(())
+}
+
+/// The pairs of a tangent contact: the faces leaving the edge on one side share its
+/// tangent plane; the two uses that are not the first's pair.
+fn tangent_pairs(away: &[DVec3]) -> Option<Vec<usize>> {
+    let partner: Vec<usize> = (1..4)
+        .filter(|&k| away[0].dot(away[k]) > SAME_SIDE)
+        .collect();
+    let [k] = partner[..] else { return None };
+    let rest: Vec<usize> = (1..4).filter(|&j| j != k).collect();
+    (away[rest[0]].dot(away[rest[1]]) > SAME_SIDE).then_some(rest)
+}
+
+/// The pairs of faces meeting at an angle: in their order round the edge, wedges of
+/// material and of empty space alternate, and each face's outward normal points out of
+/// its wedge of material; the two uses that do not bound the first's wedge.
+fn wedge_pairs(
+    out: &Model,
+    edge: EdgeId,
+    us: &[Use],
+    away: &[DVec3],
+) -> Result<Option<Vec<usize>>> {
+    let e = out.edge(edge)?;
+    let t = 0.5 * (e.range.0 + e.range.1);
+    let along = out.curve(e.curve)?.derivatives2(t)?[1].normalize_or_zero();
+    let x = away[0];
+    let y = along.cross(x);
+    let angle = |d: DVec3| d.dot(y).atan2(d.dot(x)).rem_euclid(std::f64::consts::TAU);
+    let mut order: Vec<usize> = (0..4).collect();
+    order.sort_by(|&i, &j| angle(away[i]).total_cmp(&angle(away[j])));
+    // distinct directions, else the order is not defined
+    for w in 0..4 {
+        let (i, j) = (order[w], order[(w + 1) % 4]);
+        if away[i].cross(away[j]).length() <= SAME_SIDE * 1e-3 && away[i].dot(away[j]) > 0.0 {
+            return Ok(None);
+        }
+    }
+    // per face: whether its material lies toward the next face round the edge
+    let mut ahead = [false; 4];
+    for (w, &i) in order.iter().enumerate() {
+        let face = out.face(us[i].face)?;
+        let (l, k) = us[i].at;
+        let c = &out.loop_(l)?.coedges[k];
+        let uv = c.pcurve.point(t)?;
+        let mut n = out.surface(face.surface)?.parametric().normal(uv.x, uv.y)?;
+        if face.reversed {
+            n = -n;
+        }
+        // the direction of increasing angle at this face
+        ahead[w] = n.dot(along.cross(away[i])) < 0.0;
+    }
+    // faces 0 and 1 of the order bound one wedge, 2 and 3 the other, or 1 and 2 and
+    // 3 and 0: the material side of each must agree
+    let first = if ahead[0] && !ahead[1] && ahead[2] && !ahead[3] {
+        [order[0], order[1]]
+    } else if !ahead[0] && ahead[1] && !ahead[2] && ahead[3] {
+        [order[1], order[2]]
+    } else {
+        return Ok(None);
+    };
+    let pair_of_first = if first.contains(&0) {
+        first
+    } else {
+        // the first use is in the other wedge: the first wedge's faces are the rest
+        return Ok(Some(first.to_vec()));
+    };
+    Ok(Some(
+        (0..4).filter(|j| !pair_of_first.contains(j)).collect(),
+    ))
 }
 
 /// The unit direction, at the middle of the edge, in which the face leaves it: across

@@ -1164,7 +1164,8 @@ mod properties {
     /// sides 1 - |o|, so every volume has a closed form. Where the boxes share volume or
     /// a face, all three operations compute, with 6 faces on every box-shaped result
     /// (the pieces of each plane merged); where they touch along an edge or at a corner
-    /// only the union (not a manifold solid there) may be a typed refusal.
+    /// the union is the two boxes, two solids of 6 faces each (the edge they touch along
+    /// one edge per box, on the same line and vertices, so each shell is manifold).
     #[test]
     fn boxes_placed_on_a_half_unit_grid_give_the_closed_form_volumes() {
         let unit = |o: DVec3| {
@@ -1191,10 +1192,7 @@ mod properties {
                             Some(v) => {
                                 assert!((v - want).abs() <= 1e-12, "{op:?} at {o}: {v} vs {want}")
                             }
-                            None => assert!(
-                                op == Operation::Union && touching >= 2,
-                                "{op:?} at {o} is refused"
-                            ),
+                            None => panic!("{op:?} at {o} is refused"),
                         }
                     }
                     // a result that is one box has its six faces
@@ -1208,6 +1206,16 @@ mod properties {
                                 && touching <= 1,
                         ),
                     ];
+                    if touching >= 2 {
+                        let m = boolean(Operation::Union, &[(&a, &sa[..]), (&b, &sb[..])]).unwrap();
+                        let faces: Vec<usize> = m
+                            .solids()
+                            .iter()
+                            .flat_map(|&s| m.solid(s).unwrap().shells.clone())
+                            .map(|sh| m.shell(sh).unwrap().faces.len())
+                            .collect();
+                        assert_eq!(faces, vec![6, 6], "union at {o}");
+                    }
                     for (op, one_box) in box_shaped {
                         if !one_box {
                             continue;
