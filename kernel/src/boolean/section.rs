@@ -256,9 +256,11 @@ pub(super) fn named(e: Error, a: FaceId, b: FaceId) -> Error {
 /// itself, or the iso-line a curve on a surface runs along.
 pub(super) fn closed_form(curve: &CurveGeom) -> Result<(CurveGeom, f64, f64)> {
     match curve {
-        CurveGeom::Line(_) | CurveGeom::Ellipse(_) | CurveGeom::Nurbs(_) => {
-            Ok((curve.clone(), 0.0, 1.0))
-        }
+        CurveGeom::Nurbs(n) => Ok(match straight_segment(n) {
+            Some(line) => line,
+            None => (curve.clone(), 0.0, 1.0),
+        }),
+        CurveGeom::Line(_) | CurveGeom::Ellipse(_) => Ok((curve.clone(), 0.0, 1.0)),
         CurveGeom::OnSurface(c) => c
             .pcurve
             .as_line()
@@ -269,6 +271,28 @@ pub(super) fn closed_form(curve: &CurveGeom) -> Result<(CurveGeom, f64, f64)> {
                 why: "a curve on a surface off its iso-lines has no closed form",
             }),
     }
+}
+
+/// A straight segment as a NURBS (degree 1, two control points, equal weights: the
+/// form STEP files and extruded profiles give lines) as the line it runs along, with
+/// the affine change of parameter to it.
+fn straight_segment(n: &crate::nurbs::NurbsCurve3) -> Option<(CurveGeom, f64, f64)> {
+    let pts = n.control_points();
+    if n.degree() != 1 || pts.len() != 2 {
+        return None;
+    }
+    if n.is_rational() {
+        let w = n.weights();
+        if w[0] != w[1] {
+            return None;
+        }
+    }
+    let (t0, t1) = n.domain();
+    let length = (pts[1] - pts[0]).length();
+    let line = crate::geometry::Line::new(pts[0], pts[1] - pts[0]).ok()?;
+    // s = |P1 - P0| (t - t0) / (t1 - t0)
+    let scale = length / (t1 - t0);
+    (scale.is_finite() && scale > 0.0).then_some((CurveGeom::Line(line), -t0 * scale, scale))
 }
 
 /// Where the boundary edges of `face` cross `surface`, within their ranges.

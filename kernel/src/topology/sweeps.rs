@@ -16,6 +16,17 @@ use crate::{Error, Result};
 /// Samples per curve for the profile's plane and orientation.
 const PROFILE_SAMPLES: usize = 32;
 
+/// The unit direction of the line a profile curve runs along, if all its control points
+/// lie on it within `tol` (so the curve does, in their hull): its side is a plane.
+fn straight(c: &NurbsCurve3, tol: f64) -> Option<DVec3> {
+    let pts = c.control_points();
+    let (a, b) = (pts[0], pts[pts.len() - 1]);
+    let along = (b - a).try_normalize()?;
+    pts.iter()
+        .all(|&p| ((p - a) - along * (p - a).dot(along)).length() <= tol)
+        .then_some(along)
+}
+
 /// A profile curve in the plane's coordinates (exact: NURBS are affine invariant).
 fn in_plane(c: &NurbsCurve3, frame: &Frame) -> Result<NurbsCurve2> {
     let pts: Vec<DVec2> = c
@@ -34,8 +45,9 @@ fn in_plane(c: &NurbsCurve3, frame: &Frame) -> Result<NurbsCurve2> {
 /// The solid swept by the planar profile `loops` (outer loop first, then holes; each
 /// a closed chain of curves, the outer counter-clockwise about the profile's normal
 /// and the holes clockwise) moved along `d`: one side face per profile curve on the
-/// extrusion surface, a bottom cap on the profile's plane and a top cap at `+d`,
-/// both trimmed by the loops; outward normals.
+/// extrusion surface (a plane where the curve is straight, so the side keeps its
+/// analytic type and meets other planes in closed form), a bottom cap on the profile's
+/// plane and a top cap at `+d`, both trimmed by the loops; outward normals.
 ///
 /// ```
 /// use knotwork::topology::{check, mass, sweeps};
@@ -130,32 +142,80 @@ pub fn add_extruded_solid(
             let shifted = c.map_points(|p| p + d)?;
             let ct = model.add_curve(CurveGeom::Nurbs(shifted));
             let et = model.add_edge(ct, range, top_v[k], top_v[next])?;
-            // the side: u the curve's parameter, v from the bottom (0) to the top (1)
-            let surface = extrude(c, d)?;
             let (a, b) = range;
-            let side_loop = vec![
-                Coedge {
-                    edge: eb,
-                    reversed: false,
-                    pcurve: Pcurve::segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?,
-                },
-                Coedge {
-                    edge: verticals[next],
-                    reversed: false,
-                    pcurve: Pcurve::segment(DVec2::new(b, 0.0), DVec2::new(b, 1.0), (0.0, height))?,
-                },
-                Coedge {
-                    edge: et,
-                    reversed: true,
-                    pcurve: Pcurve::segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?,
-                },
-                Coedge {
-                    edge: verticals[k],
-                    reversed: true,
-                    pcurve: Pcurve::segment(DVec2::new(a, 0.0), DVec2::new(a, 1.0), (0.0, height))?,
-                },
-            ];
-            let sid = model.add_surface(SurfaceGeom::Nurbs(surface));
+            let (p0, p1) = (
+                model.vertex(bottom_v[k])?.point,
+                model.vertex(bottom_v[next])?.point,
+            );
+            let (sid, side_loop) = match straight(c, tol) {
+                // a straight piece of the profile sweeps a plane: x along it, y toward d
+                Some(along) => {
+                    let frame = Frame::new(p0, along.cross(d), along)?;
+                    let local = |p: DVec3| frame.local(p).truncate();
+                    let lifted = |q: DVec2| q + local(origin + d) - local(origin);
+                    let bottom = in_plane(c, &frame)?;
+                    let top = bottom.map_points(lifted)?;
+                    let (q0, q1) = (local(p0), local(p1));
+                    let side = vec![
+                        Coedge {
+                            edge: eb,
+                            reversed: false,
+                            pcurve: bottom.into(),
+                        },
+                        Coedge {
+                            edge: verticals[next],
+                            reversed: false,
+                            pcurve: Pcurve::segment(q1, lifted(q1), (0.0, height))?,
+                        },
+                        Coedge {
+                            edge: et,
+                            reversed: true,
+                            pcurve: top.into(),
+                        },
+                        Coedge {
+                            edge: verticals[k],
+                            reversed: true,
+                            pcurve: Pcurve::segment(q0, lifted(q0), (0.0, height))?,
+                        },
+                    ];
+                    (model.add_surface(SurfaceGeom::Plane(Plane { frame })), side)
+                }
+                // the side: u the curve's parameter, v from the bottom (0) to the top (1)
+                None => {
+                    let surface = extrude(c, d)?;
+                    let side = vec![
+                        Coedge {
+                            edge: eb,
+                            reversed: false,
+                            pcurve: Pcurve::segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?,
+                        },
+                        Coedge {
+                            edge: verticals[next],
+                            reversed: false,
+                            pcurve: Pcurve::segment(
+                                DVec2::new(b, 0.0),
+                                DVec2::new(b, 1.0),
+                                (0.0, height),
+                            )?,
+                        },
+                        Coedge {
+                            edge: et,
+                            reversed: true,
+                            pcurve: Pcurve::segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?,
+                        },
+                        Coedge {
+                            edge: verticals[k],
+                            reversed: true,
+                            pcurve: Pcurve::segment(
+                                DVec2::new(a, 0.0),
+                                DVec2::new(a, 1.0),
+                                (0.0, height),
+                            )?,
+                        },
+                    ];
+                    (model.add_surface(SurfaceGeom::Nurbs(surface)), side)
+                }
+            };
             let lid = model.add_loop(side_loop)?;
             // S_u x S_v = C' x d points out of the material when d is along the normal
             sides.push(model.add_face(sid, lid, vec![], !upward)?);
@@ -630,4 +690,57 @@ pub fn add_lofted_solid(
     let t = primitives::add_cap(model, top, e[2], false)?;
     let shell = model.add_shell(vec![side, b, t])?;
     model.add_solid(vec![shell])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{circular_arc, line_segment};
+    use crate::math::Tolerance;
+    use crate::topology::{check, mass};
+
+    /// A quarter disc of radius 2 (two lines and an arc) extruded straight up and
+    /// obliquely: the lines' sides are planes, the arc's a B-spline, and the volume is
+    /// the area times the height across the profile.
+    #[test]
+    fn straight_profile_curves_sweep_planes() {
+        let o = DVec3::new(1.0, -1.0, 0.5);
+        let (a, b) = (o + DVec3::new(2.0, 0.0, 0.0), o + DVec3::new(0.0, 2.0, 0.0));
+        let quarter = std::f64::consts::FRAC_PI_2;
+        let arc = circular_arc(
+            &Frame::new(o, DVec3::Z, DVec3::X).unwrap(),
+            2.0,
+            0.0,
+            quarter,
+        )
+        .unwrap();
+        let profile = vec![
+            line_segment(o, a).unwrap(),
+            arc,
+            line_segment(b, o).unwrap(),
+        ];
+        for d in [DVec3::new(0.0, 0.0, 3.0), DVec3::new(0.7, -0.4, 3.0)] {
+            let mut m = Model::new(Tolerance::new(1e-9).unwrap());
+            let s = add_extruded_solid(&mut m, std::slice::from_ref(&profile), d).unwrap();
+            let shell = m.solid(s).unwrap().shells[0];
+            assert!(check::check_closed_shell(&m, shell).unwrap().is_empty());
+            let kinds: Vec<bool> = m
+                .shell(shell)
+                .unwrap()
+                .faces
+                .iter()
+                .map(|&f| {
+                    matches!(
+                        m.surface(m.face(f).unwrap().surface).unwrap(),
+                        SurfaceGeom::Plane(_)
+                    )
+                })
+                .collect();
+            // the caps, the two lines' sides; the arc's is not a plane
+            assert_eq!(kinds, vec![true, true, true, false, true], "{d}");
+            let want = std::f64::consts::PI * 3.0;
+            let v = mass::shell_volume(&m, shell).unwrap();
+            assert!((v - want).abs() <= 1e-12 * want, "{d}: {v}");
+        }
+    }
 }

@@ -1563,6 +1563,35 @@ mod coincident {
         check_all(&a, &b, (ring, ring, ring), 1, "tori");
     }
 
+    /// An extruded rectangle (four lines) beside a box, sharing a wall: the lines'
+    /// sides are planes, so the union is one box of 6 faces and the common part of the
+    /// rectangle moved half into the box is a box too.
+    #[test]
+    fn an_extruded_polygon_shares_its_walls_with_a_box() {
+        use knotwork::geometry::line_segment;
+        let extruded = |x0: f64| {
+            solid(|m| {
+                let c = [
+                    DVec3::new(x0, 0.0, 0.0),
+                    DVec3::new(x0 + 2.0, 0.0, 0.0),
+                    DVec3::new(x0 + 2.0, 1.0, 0.0),
+                    DVec3::new(x0, 1.0, 0.0),
+                ];
+                let outer: Vec<_> = (0..4)
+                    .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
+                    .collect();
+                knotwork::topology::sweeps::add_extruded_solid(m, &[outer], DVec3::Z).unwrap()
+            })
+        };
+        let block = solid(|m| {
+            primitives::add_box(m, DVec3::new(2.0, 0.0, 0.0), DVec3::new(4.0, 1.0, 1.0)).unwrap()
+        });
+        let (v, faces, _) = measure(Operation::Union, &extruded(0.0), &block);
+        assert!((v - 4.0).abs() <= 1e-12 && faces == 6, "{v} {faces}");
+        let (v, faces, _) = measure(Operation::Intersection, &extruded(1.0), &block);
+        assert!((v - 1.0).abs() <= 1e-12 && faces == 6, "{v} {faces}");
+    }
+
     /// A sphere of radius 1.5 cut by the box z >= 0 through its centre, its poles and
     /// seam placed every way: along the plane, across it, and the seam in it (the plane
     /// holds the seam's meridian: the section runs along the seam from pole to pole).
