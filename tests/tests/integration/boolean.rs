@@ -1592,6 +1592,40 @@ mod coincident {
         assert!((v - 1.0).abs() <= 1e-12 && faces == 6, "{v} {faces}");
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(16)))]
+
+        /// Coaxial cylinders of one radius at random heights, seams and axis senses,
+        /// both moved by a random turn: every volume is the closed form of the overlap
+        /// along the axis, and the union and intersection have one side face.
+        #[test]
+        fn coaxial_cylinders_anywhere_give_the_closed_forms(
+            start in 0.2f64..1.8,
+            length in 0.3f64..2.5,
+            seam in 0.0f64..std::f64::consts::TAU,
+            down in proptest::bool::ANY,
+            turn in proptest::array::uniform3(-1.0f64..1.0),
+        ) {
+            let q = glam::DQuat::from_euler(glam::EulerRot::XYZ, turn[0], turn[1], turn[2]);
+            let (r, z) = (0.8, q * DVec3::Z);
+            let a = solid(|m| {
+                primitives::add_cylinder(m, Frame::new(DVec3::ZERO, z, q * DVec3::X).unwrap(), r, 2.0).unwrap()
+            });
+            let x = q * DVec3::new(seam.cos(), seam.sin(), 0.0);
+            let (origin, axis) = if down {
+                (z * (start + length), -z)
+            } else {
+                (z * start, z)
+            };
+            let b = solid(|m| {
+                primitives::add_cylinder(m, Frame::new(origin, axis, x).unwrap(), r, length).unwrap()
+            });
+            let overlap = (2.0f64.min(start + length) - start).max(0.0);
+            let area = PI * r * r;
+            check_all(&a, &b, (2.0 * area, length * area, overlap * area), 3, "coaxial");
+        }
+    }
+
     /// A sphere of radius 1.5 cut by the box z >= 0 through its centre, its poles and
     /// seam placed every way: along the plane, across it, and the seam in it (the plane
     /// holds the seam's meridian: the section runs along the seam from pole to pole).
