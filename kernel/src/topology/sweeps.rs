@@ -147,7 +147,9 @@ pub fn add_extruded_solid(
                 model.vertex(bottom_v[k])?.point,
                 model.vertex(bottom_v[next])?.point,
             );
-            let (sid, side_loop) = match straight(c, tol) {
+            // the side's pcurves: along the bottom and top edges, then up the next
+            // vertical and the curve's own
+            let (surface, [bottom, top, up_next, up_here]) = match straight(c, tol) {
                 // a straight piece of the profile sweeps a plane: x along it, y toward d
                 Some(along) => {
                     let frame = Frame::new(p0, along.cross(d), along)?;
@@ -156,66 +158,39 @@ pub fn add_extruded_solid(
                     let bottom = in_plane(c, &frame)?;
                     let top = bottom.map_points(lifted)?;
                     let (q0, q1) = (local(p0), local(p1));
-                    let side = vec![
-                        Coedge {
-                            edge: eb,
-                            reversed: false,
-                            pcurve: bottom.into(),
-                        },
-                        Coedge {
-                            edge: verticals[next],
-                            reversed: false,
-                            pcurve: Pcurve::segment(q1, lifted(q1), (0.0, height))?,
-                        },
-                        Coedge {
-                            edge: et,
-                            reversed: true,
-                            pcurve: top.into(),
-                        },
-                        Coedge {
-                            edge: verticals[k],
-                            reversed: true,
-                            pcurve: Pcurve::segment(q0, lifted(q0), (0.0, height))?,
-                        },
+                    let pcurves = [
+                        bottom.into(),
+                        top.into(),
+                        Pcurve::segment(q1, lifted(q1), (0.0, height))?,
+                        Pcurve::segment(q0, lifted(q0), (0.0, height))?,
                     ];
-                    (model.add_surface(SurfaceGeom::Plane(Plane { frame })), side)
+                    (SurfaceGeom::Plane(Plane { frame }), pcurves)
                 }
                 // the side: u the curve's parameter, v from the bottom (0) to the top (1)
                 None => {
-                    let surface = extrude(c, d)?;
-                    let side = vec![
-                        Coedge {
-                            edge: eb,
-                            reversed: false,
-                            pcurve: Pcurve::segment(DVec2::new(a, 0.0), DVec2::new(b, 0.0), range)?,
-                        },
-                        Coedge {
-                            edge: verticals[next],
-                            reversed: false,
-                            pcurve: Pcurve::segment(
-                                DVec2::new(b, 0.0),
-                                DVec2::new(b, 1.0),
-                                (0.0, height),
-                            )?,
-                        },
-                        Coedge {
-                            edge: et,
-                            reversed: true,
-                            pcurve: Pcurve::segment(DVec2::new(a, 1.0), DVec2::new(b, 1.0), range)?,
-                        },
-                        Coedge {
-                            edge: verticals[k],
-                            reversed: true,
-                            pcurve: Pcurve::segment(
-                                DVec2::new(a, 0.0),
-                                DVec2::new(a, 1.0),
-                                (0.0, height),
-                            )?,
-                        },
+                    let uv = DVec2::new;
+                    let pcurves = [
+                        Pcurve::segment(uv(a, 0.0), uv(b, 0.0), range)?,
+                        Pcurve::segment(uv(a, 1.0), uv(b, 1.0), range)?,
+                        Pcurve::segment(uv(b, 0.0), uv(b, 1.0), (0.0, height))?,
+                        Pcurve::segment(uv(a, 0.0), uv(a, 1.0), (0.0, height))?,
                     ];
-                    (model.add_surface(SurfaceGeom::Nurbs(surface)), side)
+                    (SurfaceGeom::Nurbs(extrude(c, d)?), pcurves)
                 }
             };
+            let side_loop = [
+                (eb, false, bottom),
+                (verticals[next], false, up_next),
+                (et, true, top),
+                (verticals[k], true, up_here),
+            ]
+            .map(|(edge, reversed, pcurve)| Coedge {
+                edge,
+                reversed,
+                pcurve,
+            })
+            .to_vec();
+            let sid = model.add_surface(surface);
             let lid = model.add_loop(side_loop)?;
             // S_u x S_v = C' x d points out of the material when d is along the normal
             sides.push(model.add_face(sid, lid, vec![], !upward)?);
