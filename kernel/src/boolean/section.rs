@@ -82,6 +82,17 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
             let Some(region) = march_region(model, a, b)? else {
                 return Ok(FaceSection::Edges(Vec::new()));
             };
+            let spline = |s: &SurfaceGeom| matches!(s, SurfaceGeom::Nurbs(_));
+            if (spline(sa) || spline(sb)) && share_a_region(sa, sb, &region, tol.get())? {
+                return Err(named(
+                    Error::Unsupported {
+                        what: "faces on one B-spline surface",
+                        why: "coincident faces are merged on planes and analytic surfaces only",
+                    },
+                    a,
+                    b,
+                ));
+            }
             let seeds: Vec<DVec3> = crossings.iter().map(|h| h.point).collect();
             march_surfaces(sa, sb, &region, &seeds, tol).map_err(|e| named(e, a, b))?
         }
@@ -237,6 +248,36 @@ fn march_region(model: &Model, a: FaceId, b: FaceId) -> Result<Option<MarchRegio
         space: (lo - DVec3::splat(margin), hi + DVec3::splat(margin)),
         windows: [uv_box(a)?, uv_box(b)?],
     }))
+}
+
+/// Samples per direction over the first face's uv box in the test for surfaces that
+/// share a region, and how many of them on the second surface make it shared: surfaces
+/// that cross meet a grid's points only by chance.
+const SHARED_SAMPLES: usize = 5;
+const SHARED_HITS: usize = 3;
+
+/// Whether the two surfaces (one at least a B-spline) coincide over part of the first
+/// face's uv box: enough of its grid's points lie on the second surface, within
+/// `tol`. Traced, such a pair would wander along the region, never crossing.
+fn share_a_region(
+    sa: &SurfaceGeom,
+    sb: &SurfaceGeom,
+    region: &MarchRegion,
+    tol: f64,
+) -> Result<bool> {
+    let (lo, hi) = region.windows[0];
+    let mut hits = 0;
+    for i in 0..SHARED_SAMPLES {
+        for j in 0..SHARED_SAMPLES {
+            let f = |k: usize| (k as f64 + 0.5) / SHARED_SAMPLES as f64;
+            let uv = lo + (hi - lo) * DVec2::new(f(i), f(j));
+            let p = sa.derivatives1_clamped(uv.x, uv.y)[0][0];
+            if crate::geometry::surface_distance(sb, p)?.1 <= tol {
+                hits += 1;
+            }
+        }
+    }
+    Ok(hits >= SHARED_HITS)
 }
 
 /// An unsupported case named by the two faces it arose on.

@@ -26,6 +26,7 @@ pub use continuity::{classify_joint, Continuity};
 pub use curve::{CurveGeom, CurveOnSurface};
 pub use differential::{CurveFrame, SurfaceCurvature};
 pub use frame::Frame;
+pub(crate) use intersect::surface_distance;
 pub use intersect::{
     intersect_coplanar_curves, intersect_curve_piece, intersect_curve_surface, intersect_surfaces,
     march_surfaces, signed_distance, CurveCurve, CurveHit, CurveIntersection, MarchRegion,

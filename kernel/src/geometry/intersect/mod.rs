@@ -21,6 +21,7 @@ pub use coplanar::{intersect_coplanar_curves, CurveCurve};
 pub use curve_surface::{
     intersect_curve_piece, intersect_curve_surface, CurveHit, CurveIntersection,
 };
+pub(crate) use implicit::distance as surface_distance;
 pub use implicit::signed_distance;
 pub use march::{march_surfaces, MarchRegion};
 
