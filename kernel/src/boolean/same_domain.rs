@@ -5,7 +5,7 @@
 //! Boolean keeps is settled by their normals.
 
 use super::paves::Paves;
-use super::section::{closed_form, face_edges, named, on_edge, FaceEdges};
+use super::section::{closed_form, face_edges, named, on_edge, on_one_bspline_surface, FaceEdges};
 use crate::geometry::{
     intersect_coplanar_curves, intersect_curve_piece, CurveCurve, CurveGeom, CurveIntersection,
     Frame, Plane, SurfaceGeom,
@@ -28,10 +28,7 @@ pub(super) fn cross_edges(model: &Model, paves: &mut Paves) -> Result<Vec<(EdgeI
                 model.surface(model.face(f)?.surface)?,
                 SurfaceGeom::Nurbs(_)
             ) {
-                return Err(named(Error::Unsupported {
-                    what: "faces on one B-spline surface",
-                    why: "coincident faces are merged on planes and analytic surfaces only",
-                }));
+                return Err(named(on_one_bspline_surface()));
             }
         }
         let surface = model.surface(model.face(a)?.surface)?;
@@ -116,11 +113,11 @@ fn across(
     let Some(uv) = surface.analytic_parameters(mid) else {
         return Ok(None);
     };
-    let d = surface.derivatives1_clamped(uv.x, uv.y);
-    Ok(d[1][0]
-        .cross(d[0][1])
-        .try_normalize()
-        .and_then(|n| plane_of(curve, n)))
+    // at a pole the normal is not defined: no plane across there
+    Ok(match surface.parametric().normal(uv.x, uv.y) {
+        Ok(n) => plane_of(curve, n),
+        Err(_) => None,
+    })
 }
 
 /// Whether `curve` (a line or conic) lies in `plane`, within `tol`.

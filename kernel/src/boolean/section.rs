@@ -84,14 +84,7 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
             };
             let spline = |s: &SurfaceGeom| matches!(s, SurfaceGeom::Nurbs(_));
             if (spline(sa) || spline(sb)) && share_a_region(sa, sb, &region, tol.get())? {
-                return Err(named(
-                    Error::Unsupported {
-                        what: "faces on one B-spline surface",
-                        why: "coincident faces are merged on planes and analytic surfaces only",
-                    },
-                    a,
-                    b,
-                ));
+                return Err(named(on_one_bspline_surface(), a, b));
             }
             let seeds: Vec<DVec3> = crossings.iter().map(|h| h.point).collect();
             march_surfaces(sa, sb, &region, &seeds, tol).map_err(|e| named(e, a, b))?
@@ -248,6 +241,14 @@ fn march_region(model: &Model, a: FaceId, b: FaceId) -> Result<Option<MarchRegio
         space: (lo - DVec3::splat(margin), hi + DVec3::splat(margin)),
         windows: [uv_box(a)?, uv_box(b)?],
     }))
+}
+
+/// The refusal of two faces on one B-spline surface.
+pub(super) fn on_one_bspline_surface() -> Error {
+    Error::Unsupported {
+        what: "faces on one B-spline surface",
+        why: "coincident faces are merged on planes and analytic surfaces only",
+    }
 }
 
 /// Samples per direction over the first face's uv box in the test for surfaces that

@@ -102,38 +102,31 @@ fn wedge_pairs(
             return Ok(None);
         }
     }
-    // per face: whether its material lies toward the next face round the edge
+    // per face: whether its material lies toward the next face round the edge. A face
+    // leaves the edge to the left of its coedge about the surface's own normal n
+    // (`direction_into`), so the edge's direction crossed with that way out is n, or
+    // -n where the coedge runs against the edge; the outward normal is -n on a
+    // reversed face: the material lies ahead where exactly one of the two is reversed
     let mut ahead = [false; 4];
     for (w, &i) in order.iter().enumerate() {
-        let face = out.face(us[i].face)?;
         let (l, k) = us[i].at;
-        let c = &out.loop_(l)?.coedges[k];
-        let uv = c.pcurve.point(t)?;
-        let mut n = out.surface(face.surface)?.parametric().normal(uv.x, uv.y)?;
-        if face.reversed {
-            n = -n;
-        }
-        // the direction of increasing angle at this face
-        ahead[w] = n.dot(along.cross(away[i])) < 0.0;
+        ahead[w] = out.face(us[i].face)?.reversed != out.loop_(l)?.coedges[k].reversed;
     }
     // faces 0 and 1 of the order bound one wedge, 2 and 3 the other, or 1 and 2 and
     // 3 and 0: the material side of each must agree
-    let first = if ahead[0] && !ahead[1] && ahead[2] && !ahead[3] {
+    let wedge = if ahead[0] && !ahead[1] && ahead[2] && !ahead[3] {
         [order[0], order[1]]
     } else if !ahead[0] && ahead[1] && !ahead[2] && ahead[3] {
         [order[1], order[2]]
     } else {
         return Ok(None);
     };
-    let pair_of_first = if first.contains(&0) {
-        first
+    // the two uses outside the first use's wedge
+    Ok(Some(if wedge.contains(&0) {
+        (0..4).filter(|j| !wedge.contains(j)).collect()
     } else {
-        // the first use is in the other wedge: the first wedge's faces are the rest
-        return Ok(Some(first.to_vec()));
-    };
-    Ok(Some(
-        (0..4).filter(|j| !pair_of_first.contains(j)).collect(),
-    ))
+        wedge.to_vec()
+    }))
 }
 
 /// The unit direction, at the middle of the edge, in which the face leaves it: across

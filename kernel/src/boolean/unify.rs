@@ -241,13 +241,12 @@ fn merge(
     for (i, a) in arcs.iter().enumerate() {
         uses.entry(a.of).or_default().push(i);
     }
-    let reach = MERGE_PLACE * (1.0 + work.tolerance().get());
     let mut inner = vec![false; arcs.len()];
     for u in uses.values() {
         if let &[i, j] = u.as_slice() {
             let (a, b) = (&arcs[i], &arcs[j]);
-            let meets = (a.at(0.0)? - b.at(1.0)?).length() <= reach
-                && (a.at(1.0)? - b.at(0.0)?).length() <= reach;
+            let meets = (a.at(0.0)? - b.at(1.0)?).length() <= MERGE_PLACE
+                && (a.at(1.0)? - b.at(0.0)?).length() <= MERGE_PLACE;
             inner[i] = meets;
             inner[j] = meets;
         }
