@@ -766,6 +766,26 @@ def booleans():
             for hole in d["loops"][1:]:
                 face.Add(wire(hole))
             return BRepPrimAPI.BRepPrimAPI_MakePrism(face.Face(), gp.gp_Vec(*d["vector"])).Shape()
+        if t == "revolved":
+            from OCP import BRepBuilderAPI
+            # lines and circular arcs as OCCT's lines and circles, so its sweep makes the
+            # same analytic sides as knotwork's (planes, cylinders, cones, spheres, tori)
+            w = BRepBuilderAPI.BRepBuilderAPI_MakeWire()
+            for c in d["profile"]:
+                pts = c["control_points"]
+                if c["degree"] == 1 and len(pts) == 2:
+                    e = BRepBuilderAPI.BRepBuilderAPI_MakeEdge(gp.gp_Pnt(*pts[0]), gp.gp_Pnt(*pts[1]))
+                else:
+                    from OCP.GC import GC_MakeArcOfCircle
+                    b = bspline(c)
+                    mid = b.Value(0.5 * (b.FirstParameter() + b.LastParameter()))
+                    arc = GC_MakeArcOfCircle(gp.gp_Pnt(*pts[0]), mid, gp.gp_Pnt(*pts[-1])).Value()
+                    e = BRepBuilderAPI.BRepBuilderAPI_MakeEdge(arc)
+                w.Add(e.Edge())
+            face = BRepBuilderAPI.BRepBuilderAPI_MakeFace(w.Wire(), True).Face()
+            a = d["axis"]
+            ax = gp.gp_Ax1(gp.gp_Pnt(*a["origin"]), gp.gp_Dir(*a["direction"]))
+            return BRepPrimAPI.BRepPrimAPI_MakeRevol(face, ax, d["angle"]).Shape()
         if t == "lofted":
             from OCP import BRepOffsetAPI
             # ruled between the sections (degree 1 across them): one exact surface, the
@@ -845,9 +865,9 @@ def booleans():
         # the same solid
         if spline:
             rec["operand_volumes"] = [spline_props(s)["volume"] for s in shapes]
-        elif any(d["type"] in ("union", "difference", "intersection") for d in operands):
-            # an operand that is an earlier result: its volume by OCCT, to check knotwork
-            # builds the same operand
+        elif any(d["type"] in ("union", "difference", "intersection", "revolved") for d in operands):
+            # an operand that is an earlier result or a revolved profile: its volume by
+            # OCCT, to check knotwork builds the same operand
             rec["operand_volumes"] = [props_record(s)["volume"] for s in shapes]
         return rec
 
@@ -891,6 +911,44 @@ def booleans():
     tube = {"type": "lofted", "sections": [
         curve(2, loft["sections"][0]["knots"], moved(ring, 30, 41, -2), [1, w, 1, w, 1, w, 1, w, 1]),
         curve(3, loft["sections"][1]["knots"], moved(square, 30, 41, 12))]}
+    def revolved(profile, angle, origin=(0.0, 0.0, 0.0), direction=(0.0, 0.0, 1.0)):
+        # a closed profile of (r, h) points joined by lines, or by an arc where a point
+        # is ("arc", centre, end): turned about the axis from the xz half-plane x > 0
+        curves, at = [], profile[0]
+        for p in profile[1:] + [profile[0]]:
+            if p[0] == "arc":
+                (cr, ch), (er, eh) = p[1], p[2]
+                a0 = math.atan2(at[1] - ch, at[0] - cr)
+                a1 = math.atan2(eh - ch, er - cr)
+                sweep = a1 - a0
+                while sweep <= -math.pi:
+                    sweep += 2 * math.pi
+                while sweep > math.pi:
+                    sweep -= 2 * math.pi
+                rad = math.hypot(at[0] - cr, at[1] - ch)
+                # one rational quadratic span: the corner where the end tangents meet
+                half = 0.5 * sweep
+                mid = a0 + half
+                k = rad / math.cos(half)
+                corner = [cr + k * math.cos(mid), 0.0, ch + k * math.sin(mid)]
+                curves.append(curve(2, [0, 0, 0, 1, 1, 1], [[at[0], 0.0, at[1]], corner, [er, 0.0, eh]],
+                                    [1, math.cos(half), 1]))
+                at = (er, eh)
+            elif tuple(p) != tuple(at):
+                curves.append(line([at[0], 0.0, at[1]], [p[0], 0.0, p[1]]))
+                at = p
+        return {"type": "revolved", "axis": {"origin": list(origin), "direction": list(direction)},
+                "angle": angle, "profile": curves}
+
+    washer = revolved([(2.0, 0.0), (4.0, 0.0), (4.0, 3.0), (2.0, 3.0)], 2 * math.pi)
+    # a cylinder with a hemispherical dome, against the axis
+    knob = revolved([(0.0, 0.0), (3.0, 0.0), (3.0, 2.0), ("arc", (0.0, 2.0), (0.0, 5.0))], 2 * math.pi)
+    # half a ring torus: a circle of radius 1 about (4, 0), as two half circles
+    half_ring = revolved([(3.0, 0.0), ("arc", (4.0, 0.0), (4.0, -1.0)), ("arc", (4.0, 0.0), (5.0, 0.0)),
+                          ("arc", (4.0, 0.0), (4.0, 1.0)), ("arc", (4.0, 0.0), (3.0, 0.0))], math.pi)
+    # a countersunk drill: a shank of radius 1, a 45-degree cone to radius 2 at h = 0
+    drill = revolved([(0.0, -5.0), (1.0, -5.0), (1.0, -1.0), (2.0, 0.0), (2.0, 1.0), (0.0, 1.0)], 2 * math.pi)
+    quarter_washer = revolved([(2.0, 0.0), (4.0, 0.0), (4.0, 1.0), (2.0, 1.0)], 0.5 * math.pi)
     specs = [
         ("fuse_boxes_sharing_a_face", "union", [box([0, 0, 0], [1, 1, 1]), box([1, 0, 0], [2, 1, 1])]),
         ("fuse_boxes_overlapping", "union", [box([0, 0, 0], [2, 2, 2]), box([1, 0.5, -1], [3, 1.5, 1])]),
@@ -945,6 +1003,12 @@ def booleans():
         # faces), with a ball
         ("common_step_loft_ball", "intersection",
          [{"type": "step", "file": "loft.step"}, sph([0, 0, 4], 4.5)]),
+        # revolved profiles: their sides on planes, cylinders, cones, spheres and tori
+        ("cut_revolved_washer_box", "difference", [washer, box([0, 0, 1], [5, 5, 5])]),
+        ("fuse_revolved_knob_pin", "union", [knob, cyl([-5, 0, 1], x, 0.5, 10.0)]),
+        ("common_revolved_half_ring_box", "intersection", [half_ring, box([-6, -6, -2], [6, 2, 0.5])]),
+        ("cut_box_revolved_countersunk_drill", "difference", [box([-3, -3, -3], [3, 3, 0]), drill]),
+        ("fuse_revolved_quarter_washer_box", "union", [quarter_washer, box([2, -2, 0], [4, 0, 1])]),
         ("drill_plate_100", "difference", [plate] + grid),
     ]
     cases = []

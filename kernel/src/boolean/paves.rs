@@ -92,17 +92,20 @@ pub fn fill(model: &Model, first: &[FaceId], second: &[FaceId]) -> Result<Paves>
             }
             ends
         };
-        match e.seam {
-            // the seam is the section: cut at its ends, it cuts the other face
-            Some(seam) => {
-                for (v, t) in [(ends[0], e.range.0), (ends[1], e.range.1)] {
-                    if let Some(s) = on_edge(model, seam, e.curve.point(t)?)? {
-                        out.split_at(model, seam, s, v)?;
+        match e.along {
+            // the edge is the section: cut at its ends, it cuts the other face
+            Some(edge) => {
+                if !e.closed {
+                    for (v, t) in [(ends[0], e.range.0), (ends[1], e.range.1)] {
+                        if let Some(s) = on_edge(model, edge, e.curve.point(t)?)? {
+                            out.split_at(model, edge, s, v)?;
+                        }
                     }
                 }
-                let on_first = face_edges(model, e.faces.0)?.seams.contains(&seam);
+                let of_first = face_edges(model, e.faces.0)?;
+                let on_first = of_first.seams.contains(&edge) || of_first.boundary.contains(&edge);
                 let other = if on_first { e.faces.1 } else { e.faces.0 };
-                out.foreign.entry(other).or_default().push(seam);
+                out.foreign.entry(other).or_default().push(edge);
             }
             None => out.sections.push((e, ends)),
         }

@@ -24,9 +24,10 @@ pub struct SectionEdge {
     pub range: (f64, f64),
     /// Whether the faces touch along it without crossing.
     pub tangent: bool,
-    /// The seam of one of the faces it runs along, if it does: then the seam's piece
-    /// is the section, and the other face is cut by it.
-    pub seam: Option<EdgeId>,
+    /// The edge of one of the faces it runs along, if it does (a seam, or a boundary
+    /// edge lying inside the other face): then the edge's piece is the section, and the
+    /// other face is cut by it.
+    pub along: Option<EdgeId>,
     /// Whether it is a whole closed curve no boundary or other section crosses.
     pub closed: bool,
     /// A traced section's pcurves on the two faces (in their order), on the curve's
@@ -165,22 +166,33 @@ pub fn section_edges(model: &Model, a: FaceId, b: FaceId) -> Result<FaceSection>
                 continue;
             }
             let mid = c.curve.point(0.5 * (t0 + t1))?;
-            if inside_face(model, a, mid)? && inside_face(model, b, mid)? {
-                let seam = match seam_under(model, a, mid)? {
+            let (in_a, in_b) = (inside_face(model, a, mid)?, inside_face(model, b, mid)?);
+            let along = match (in_a, in_b) {
+                (true, true) => match seam_under(model, a, mid)? {
                     Some(e) => Some(e),
                     None => seam_under(model, b, mid)?,
-                };
-                out.push(SectionEdge {
-                    faces: (a, b),
-                    curve: c.curve.clone(),
-                    range: (t0, t1),
-                    tangent: c.tangent,
-                    seam,
-                    closed,
-                    pcurves: c.pcurves.clone(),
-                    ends,
-                });
-            }
+                },
+                // on a boundary edge of one face, inside the other: that edge cuts it
+                (true, false) => match boundary_along(model, b, &c.curve, (t0, t1))? {
+                    Some(e) => Some(e),
+                    None => continue,
+                },
+                (false, true) => match boundary_along(model, a, &c.curve, (t0, t1))? {
+                    Some(e) => Some(e),
+                    None => continue,
+                },
+                (false, false) => continue,
+            };
+            out.push(SectionEdge {
+                faces: (a, b),
+                curve: c.curve.clone(),
+                range: (t0, t1),
+                tangent: c.tangent,
+                along,
+                closed,
+                pcurves: c.pcurves.clone(),
+                ends,
+            });
         }
     }
     Ok(FaceSection::Edges(out))
@@ -475,6 +487,27 @@ fn is_seam(model: &Model, face: FaceId, edge: EdgeId) -> Result<bool> {
 pub(super) fn seam_under(model: &Model, face: FaceId, p: DVec3) -> Result<Option<EdgeId>> {
     for e in face_edges(model, face)?.seams {
         if on_edge(model, e, p)?.is_some() {
+            return Ok(Some(e));
+        }
+    }
+    Ok(None)
+}
+
+/// The boundary edge of the face (not a seam or a pole) that the piece `range` of
+/// `curve` runs along, if one does: its middle and its quarter points lie on it.
+fn boundary_along(
+    model: &Model,
+    face: FaceId,
+    curve: &CurveGeom,
+    (t0, t1): (f64, f64),
+) -> Result<Option<EdgeId>> {
+    let samples = [0.25, 0.5, 0.75].map(|s| t0 + (t1 - t0) * s);
+    for e in face_edges(model, face)?.boundary {
+        let mut on = true;
+        for &t in &samples {
+            on = on && on_edge(model, e, curve.point(t)?)?.is_some();
+        }
+        if on {
             return Ok(Some(e));
         }
     }

@@ -10,6 +10,7 @@ pub mod bbox;
 pub mod check;
 pub mod components;
 pub mod faces;
+mod generatrix;
 mod ids;
 pub mod mass;
 mod model;

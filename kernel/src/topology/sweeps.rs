@@ -2,6 +2,7 @@
 //! in one plane) extruded along a vector or revolved about an axis, and closed sections
 //! lofted; side faces on the swept surfaces, planar caps trimmed by the loops.
 
+use super::generatrix::{straight, Generatrix, Meridian, Side, SideMap};
 use super::ids::{EdgeId, FaceId, SolidId, VertexId};
 use super::model::{Coedge, Model};
 use crate::construct::extrude;
@@ -15,17 +16,6 @@ use crate::{Error, Result};
 
 /// Samples per curve for the profile's plane and orientation.
 const PROFILE_SAMPLES: usize = 32;
-
-/// The unit direction of the line a profile curve runs along, if all its control points
-/// lie on it within `tol` (so the curve does, in their hull): its side is a plane.
-fn straight(c: &NurbsCurve3, tol: f64) -> Option<DVec3> {
-    let pts = c.control_points();
-    let (a, b) = (pts[0], pts[pts.len() - 1]);
-    let along = (b - a).try_normalize()?;
-    pts.iter()
-        .all(|&p| ((p - a) - along * (p - a).dot(along)).length() <= tol)
-        .then_some(along)
-}
 
 /// A profile curve in the plane's coordinates (exact: NURBS are affine invariant).
 fn in_plane(c: &NurbsCurve3, frame: &Frame) -> Result<NurbsCurve2> {
@@ -276,17 +266,28 @@ pub fn add_revolved_solid(
 /// A profile turning about an axis, built up vertex, edge, loop, face: the profile
 /// checked and made counter-clockwise in its half-plane's (r, h) coordinates, then the
 /// entities each stage adds.
+///
+/// When every profile curve is straight or a circular arc that sweeps a sphere or ring
+/// torus, the sides are analytic and the arcs the vertices sweep are circles, all
+/// parametrized by the angle of the turn. Otherwise every side is a NURBS surface of
+/// revolution and the arcs its iso-curves on `[0, 1]`: an arc is shared by two sides,
+/// so both must run along it with one parameter.
 struct Revolution<'a> {
     axis: &'a crate::construct::Axis,
     angle: f64,
     full: bool,
     tol: f64,
-    /// The direction from the axis to the profile's half-plane.
-    ref_dir: DVec3,
+    meridian: Meridian,
     /// The profile, counter-clockwise in (r, h).
     curves: Vec<NurbsCurve3>,
-    /// Per curve, its surface of revolution (`None`: the curve lies along the axis).
-    surfaces: Vec<Option<crate::nurbs::NurbsSurface3>>,
+    /// Per curve, what it is (all [`Generatrix::Free`] or on the axis when not analytic).
+    generatrices: Vec<Generatrix>,
+    /// Per curve, the side it sweeps (`None`: the curve lies along the axis).
+    sides: Vec<Option<Side>>,
+    /// Whether every side is analytic.
+    analytic: bool,
+    /// The parameter range of the turn along an arc: the angle, or 1 on NURBS sides.
+    turn: f64,
     /// Per curve, the vertex at its start at angle 0 and at the end angle.
     v0: Vec<VertexId>,
     v1: Vec<VertexId>,
@@ -296,7 +297,8 @@ struct Revolution<'a> {
 
 impl<'a> Revolution<'a> {
     /// Checks the profile (closed chain in one plane through the axis, off it) and
-    /// orients it; computes the surfaces. Adds nothing to a model.
+    /// orients it; recognises the curves and computes the sides. Adds nothing to a
+    /// model.
     fn new(
         tol: f64,
         profile: &[NurbsCurve3],
@@ -335,17 +337,10 @@ impl<'a> Revolution<'a> {
                 }
             }
         }
-        let mut r = Revolution {
-            axis,
-            angle,
-            full: angle >= TAU,
-            tol,
-            ref_dir,
-            curves: Vec::new(),
-            surfaces: Vec::new(),
-            v0: Vec::new(),
-            v1: Vec::new(),
-            arcs: Vec::new(),
+        let meridian = Meridian {
+            origin: o,
+            z,
+            x: ref_dir,
         };
         // make the profile counter-clockwise in (r, h)
         let mut area = 0.0;
@@ -353,30 +348,57 @@ impl<'a> Revolution<'a> {
             let (a, b) = c.domain();
             let n = PROFILE_SAMPLES;
             for k in 0..n {
-                let p = r.to_rh(c.point(crate::math::sample_param(a, b, k, n))?);
-                let q = r.to_rh(c.point(crate::math::sample_param(a, b, k + 1, n))?);
+                let p = meridian.rh(c.point(crate::math::sample_param(a, b, k, n))?);
+                let q = meridian.rh(c.point(crate::math::sample_param(a, b, k + 1, n))?);
                 area += p.x * q.y - q.x * p.y;
             }
         }
-        r.curves = if area > 0.0 {
+        let curves: Vec<NurbsCurve3> = if area > 0.0 {
             profile.to_vec()
         } else {
             profile.iter().rev().map(|c| c.reversed()).collect()
         };
-        for c in &r.curves {
-            let along_axis = c.control_points().iter().all(|p| r.on_axis(*p));
-            r.surfaces.push(if along_axis {
-                None
-            } else {
-                Some(crate::construct::revolve(c, axis, angle)?)
-            });
+        let on_axis = |p: DVec3| radial(p).length() <= tol;
+        let mut generatrices = Vec::with_capacity(curves.len());
+        for c in &curves {
+            let along_axis = c.control_points().iter().all(|p| on_axis(*p));
+            generatrices.push(Generatrix::recognise(c, &meridian, tol, along_axis)?);
         }
-        Ok(r)
-    }
-
-    fn to_rh(&self, p: DVec3) -> DVec2 {
-        let (o, z) = (self.axis.origin(), self.axis.direction());
-        DVec2::new((p - o).dot(self.ref_dir), (p - o).dot(z))
+        let mut sides = Vec::with_capacity(curves.len());
+        for g in &generatrices {
+            sides.push(g.side(&meridian, tol)?);
+        }
+        let analytic = generatrices
+            .iter()
+            .zip(&sides)
+            .all(|(g, s)| s.is_some() || matches!(g, Generatrix::Axis { .. }));
+        if !analytic {
+            for (k, c) in curves.iter().enumerate() {
+                if !matches!(generatrices[k], Generatrix::Axis { .. }) {
+                    generatrices[k] = Generatrix::Free;
+                    sides[k] = Some(Side {
+                        surface: SurfaceGeom::Nurbs(crate::construct::revolve(c, axis, angle)?),
+                        range: c.domain(),
+                        map: SideMap::Box { v0: 0.0, rate: 1.0 },
+                    });
+                }
+            }
+        }
+        Ok(Revolution {
+            axis,
+            angle,
+            full: angle >= TAU,
+            tol,
+            meridian,
+            curves,
+            generatrices,
+            sides,
+            analytic,
+            turn: if analytic { angle } else { 1.0 },
+            v0: Vec::new(),
+            v1: Vec::new(),
+            arcs: Vec::new(),
+        })
     }
 
     fn on_axis(&self, p: DVec3) -> bool {
@@ -406,7 +428,8 @@ impl<'a> Revolution<'a> {
         Ok(())
     }
 
-    /// The arcs the off-axis vertices sweep, each from a surface starting or ending there.
+    /// The arcs the off-axis vertices sweep: circles through the turn's angle on
+    /// analytic sides, else iso-curves of a NURBS side starting or ending there.
     fn add_arcs(&mut self, model: &mut Model) -> Result<()> {
         use crate::Direction::V;
         let n = self.curves.len();
@@ -416,15 +439,75 @@ impl<'a> Revolution<'a> {
             if self.on_axis(p) {
                 continue;
             }
-            let arc = match (&self.surfaces[k], &self.surfaces[(k + n - 1) % n]) {
-                (Some(s), _) => s.iso_curve(V, s.domain().1 .0)?,
-                (None, Some(s)) => s.iso_curve(V, s.domain().1 .1)?,
-                (None, None) => continue,
+            let arc = if self.analytic {
+                let rh = self.meridian.rh(p);
+                let frame = Frame::new(
+                    self.meridian.origin + self.meridian.z * rh.y,
+                    self.meridian.z,
+                    self.meridian.x,
+                )?;
+                CurveGeom::Ellipse(crate::geometry::Ellipse::circle(frame, rh.x)?)
+            } else {
+                let at = |s: &Option<Side>, end: bool| match s {
+                    Some(Side {
+                        surface: SurfaceGeom::Nurbs(s),
+                        ..
+                    }) => {
+                        let (a, b) = s.domain().1;
+                        Some(s.iso_curve(V, if end { b } else { a }))
+                    }
+                    _ => None,
+                };
+                match at(&self.sides[k], false).or_else(|| at(&self.sides[(k + n - 1) % n], true)) {
+                    Some(arc) => CurveGeom::Nurbs(arc?),
+                    None => continue,
+                }
             };
-            let cid = model.add_curve(CurveGeom::Nurbs(arc));
-            self.arcs[k] = Some(model.add_edge(cid, (0.0, 1.0), self.v0[k], self.v1[k])?);
+            let cid = model.add_curve(arc);
+            self.arcs[k] = Some(model.add_edge(cid, (0.0, self.turn), self.v0[k], self.v1[k])?);
         }
         Ok(())
+    }
+
+    /// Curve `k`'s edge at the start of the turn (`end` false) or at its end, and the
+    /// edge's parameter range.
+    fn profile_edge(&self, k: usize, end: bool) -> Result<(CurveGeom, (f64, f64))> {
+        use crate::Direction::U;
+        let c = &self.curves[k];
+        let angle = if end { self.angle } else { 0.0 };
+        if let Some(e) = self.generatrices[k].edge(&self.meridian, angle)? {
+            return Ok(e);
+        }
+        Ok(match (&self.sides[k], end) {
+            (
+                Some(Side {
+                    surface: SurfaceGeom::Nurbs(s),
+                    ..
+                }),
+                true,
+            ) => (CurveGeom::Nurbs(s.iso_curve(U, 1.0)?), c.domain()),
+            _ => (CurveGeom::Nurbs(c.clone()), c.domain()),
+        })
+    }
+
+    /// Curve `k`'s pcurve on a cap, in the half-plane's (r, h) coordinates.
+    fn cap_pcurve(&self, k: usize) -> Result<Pcurve> {
+        if let Some(p) = self.generatrices[k].cap_pcurve()? {
+            return Ok(p);
+        }
+        let c = &self.curves[k];
+        let pts: Vec<DVec2> = c
+            .control_points()
+            .iter()
+            .map(|p| self.meridian.rh(*p))
+            .collect();
+        Ok(NurbsCurve2::new(
+            c.degree(),
+            c.knots().as_slice().to_vec(),
+            pts,
+            c.is_rational().then(|| c.weights()),
+        )?
+        .into())
     }
 
     /// Curve `k`'s side face on its surface (its profile edges at both ends, the arcs or
@@ -437,100 +520,134 @@ impl<'a> Revolution<'a> {
         start_cap: &mut Vec<Coedge>,
         end_cap: &mut Vec<Coedge>,
     ) -> Result<Option<FaceId>> {
-        use crate::Direction::{U, V};
         let next = (k + 1) % self.curves.len();
-        let c = &self.curves[k];
-        let range = c.domain();
-        let uv_cap = {
-            let pts: Vec<DVec2> = c.control_points().iter().map(|p| self.to_rh(*p)).collect();
-            NurbsCurve2::new(
-                c.degree(),
-                c.knots().as_slice().to_vec(),
-                pts,
-                c.is_rational().then(|| c.weights()),
-            )?
-        };
         let (v0, v1) = (&self.v0, &self.v1);
-        let Some(s) = &self.surfaces[k] else {
+        let cap_pcurve = |e: EdgeId, cap: &mut Vec<Coedge>| -> Result<()> {
+            cap.push(Coedge {
+                edge: e,
+                reversed: false,
+                pcurve: self.cap_pcurve(k)?,
+            });
+            Ok(())
+        };
+        let Some(side) = &self.sides[k] else {
             // along the axis: an edge of the caps only
             if !self.full {
-                let cid = model.add_curve(CurveGeom::Nurbs(c.clone()));
+                let (curve, range) = self.profile_edge(k, false)?;
+                let cid = model.add_curve(curve);
                 let e = model.add_edge(cid, range, v0[k], v0[next])?;
-                start_cap.push(Coedge {
-                    edge: e,
-                    reversed: false,
-                    pcurve: uv_cap.clone().into(),
-                });
-                end_cap.push(Coedge {
-                    edge: e,
-                    reversed: false,
-                    pcurve: uv_cap.into(),
-                });
+                cap_pcurve(e, start_cap)?;
+                cap_pcurve(e, end_cap)?;
             }
             return Ok(None);
         };
-        let (a, b) = range;
-        let first = {
-            let cid = model.add_curve(CurveGeom::Nurbs(c.clone()));
-            model.add_edge(cid, range, v0[k], v0[next])?
+        let polar = matches!(side.map, SideMap::Polar { .. });
+        let sid = model.add_surface(side.surface.clone());
+        let reversed = !side.counter_clockwise();
+        if polar && self.full {
+            return self.add_full_disc(model, k, sid, reversed).map(Some);
+        }
+        let (a, b) = side.range;
+        let edge = |me: &mut Model, end: bool, from: VertexId, to: VertexId| -> Result<EdgeId> {
+            let (curve, range) = self.profile_edge(k, end)?;
+            let cid = me.add_curve(curve);
+            me.add_edge(cid, range, from, to)
         };
+        let first = edge(model, false, v0[k], v0[next])?;
         let last = if self.full {
             first
         } else {
-            let cid = model.add_curve(CurveGeom::Nurbs(s.iso_curve(U, 1.0)?));
-            model.add_edge(cid, range, v1[k], v1[next])?
+            edge(model, true, v1[k], v1[next])?
         };
-        // bottom (v = a) and top (v = b): the arcs, or a pole
-        let side = |me: &mut Model, at: usize, v: f64| -> Result<EdgeId> {
-            match self.arcs[at] {
-                Some(e) => Ok(e),
+        // bottom (t = a) and top (t = b): the arcs, or a pole (none on a plane)
+        let across = |me: &mut Model, at: usize, t: f64| -> Result<Option<(EdgeId, Pcurve)>> {
+            let Some(pcurve) = side.across(t, self.turn)? else {
+                return Ok(None);
+            };
+            let e = match self.arcs[at] {
+                Some(e) => e,
+                None if polar => return Ok(None),
                 None => {
-                    let cid = me.add_curve(CurveGeom::Nurbs(s.iso_curve(V, v)?));
-                    me.add_edge(cid, (0.0, 1.0), v0[at], v0[at])
+                    let pole = pole_curve(side, &pcurve)?;
+                    let cid = me.add_curve(pole);
+                    me.add_edge(cid, (0.0, self.turn), v0[at], v0[at])?
                 }
-            }
+            };
+            Ok(Some((e, pcurve)))
         };
-        let bottom = side(model, k, a)?;
-        let top = side(model, next, b)?;
-        let coedges = vec![
-            Coedge {
-                edge: bottom,
+        let bottom = across(model, k, a)?;
+        let top = across(model, next, b)?;
+        let mut coedges = Vec::with_capacity(4);
+        if let Some((e, pcurve)) = bottom {
+            coedges.push(Coedge {
+                edge: e,
                 reversed: false,
-                pcurve: Pcurve::segment(DVec2::new(0.0, a), DVec2::new(1.0, a), (0.0, 1.0))?,
-            },
-            Coedge {
-                edge: last,
-                reversed: false,
-                pcurve: Pcurve::segment(DVec2::new(1.0, a), DVec2::new(1.0, b), range)?,
-            },
-            Coedge {
-                edge: top,
-                reversed: true,
-                pcurve: Pcurve::segment(DVec2::new(0.0, b), DVec2::new(1.0, b), (0.0, 1.0))?,
-            },
-            Coedge {
-                edge: first,
-                reversed: true,
-                pcurve: Pcurve::segment(DVec2::new(0.0, a), DVec2::new(0.0, b), range)?,
-            },
-        ];
-        let sid = model.add_surface(SurfaceGeom::Nurbs(s.clone()));
-        let l = model.add_loop(coedges)?;
-        // counter-clockwise in (r, h): S_u x S_v points out of the material
-        let face = model.add_face(sid, l, vec![], false)?;
-        if !self.full {
-            start_cap.push(Coedge {
-                edge: first,
-                reversed: false,
-                pcurve: uv_cap.clone().into(),
-            });
-            end_cap.push(Coedge {
-                edge: last,
-                reversed: false,
-                pcurve: uv_cap.into(),
+                pcurve,
             });
         }
+        coedges.push(Coedge {
+            edge: last,
+            reversed: false,
+            pcurve: side.along_profile(self.turn)?,
+        });
+        if let Some((e, pcurve)) = top {
+            coedges.push(Coedge {
+                edge: e,
+                reversed: true,
+                pcurve,
+            });
+        }
+        coedges.push(Coedge {
+            edge: first,
+            reversed: true,
+            pcurve: side.along_profile(0.0)?,
+        });
+        if reversed {
+            // the loop runs clockwise in uv: the outer loop must not
+            coedges.reverse();
+            for c in &mut coedges {
+                c.reversed = !c.reversed;
+            }
+        }
+        let l = model.add_loop(coedges)?;
+        let face = model.add_face(sid, l, vec![], reversed)?;
+        if !self.full {
+            cap_pcurve(first, start_cap)?;
+            cap_pcurve(last, end_cap)?;
+        }
         Ok(Some(face))
+    }
+
+    /// The full turn of a straight curve across the axis: a disc or an annulus on its
+    /// plane, bounded by the circles its ends sweep.
+    fn add_full_disc(
+        &self,
+        model: &mut Model,
+        k: usize,
+        surface: super::ids::SurfaceId,
+        reversed: bool,
+    ) -> Result<FaceId> {
+        let next = (k + 1) % self.curves.len();
+        let mut circles = Vec::with_capacity(2);
+        for at in [k, next] {
+            if let Some(e) = self.arcs[at] {
+                let r = self.meridian.rh(model.vertex(self.v0[at])?.point).x;
+                circles.push((r, e));
+            }
+        }
+        circles.sort_by(|p, q| q.0.total_cmp(&p.0));
+        let mut loops = Vec::with_capacity(2);
+        for (i, &(r, e)) in circles.iter().enumerate() {
+            let pcurve = Pcurve::circle(DVec2::ZERO, r, 0.0, 1.0, (0.0, self.turn))?;
+            loops.push(model.add_loop(vec![Coedge {
+                edge: e,
+                // the outer circle runs with the turn (counter-clockwise), a hole against it
+                reversed: i > 0,
+                pcurve,
+            }])?);
+        }
+        let outer = loops.remove(0);
+        model.add_face(surface, outer, loops, reversed)
     }
 
     /// The planar caps of a partial turn: the start cap faces against the turn, the end
@@ -543,8 +660,9 @@ impl<'a> Revolution<'a> {
     ) -> Result<[FaceId; 2]> {
         let (o, z) = (self.axis.origin(), self.axis.direction());
         let rotation = self.rotation();
-        let start_frame = Frame::new(o, self.ref_dir.cross(z), self.ref_dir)?;
-        let end_frame = Frame::new(o, rotation * start_frame.z(), rotation * self.ref_dir)?;
+        let x = self.meridian.x;
+        let start_frame = Frame::new(o, x.cross(z), x)?;
+        let end_frame = Frame::new(o, rotation * start_frame.z(), rotation * x)?;
         let ss = model.add_surface(SurfaceGeom::Plane(Plane { frame: start_frame }));
         let es = model.add_surface(SurfaceGeom::Plane(Plane { frame: end_frame }));
         let sl = model.add_loop(start_cap)?;
@@ -554,6 +672,22 @@ impl<'a> Revolution<'a> {
             model.add_face(es, el, vec![], true)?,
         ])
     }
+}
+
+/// The curve of a pole: an iso-curve of a NURBS side, else the side along the pole's
+/// pcurve (a point).
+fn pole_curve(side: &Side, pcurve: &Pcurve) -> Result<CurveGeom> {
+    use crate::Direction::V;
+    Ok(match &side.surface {
+        SurfaceGeom::Nurbs(s) => {
+            let v = pcurve.point(0.0)?.y;
+            CurveGeom::Nurbs(s.iso_curve(V, v)?)
+        }
+        other => CurveGeom::OnSurface(Box::new(crate::geometry::CurveOnSurface {
+            surface: other.clone(),
+            pcurve: pcurve.clone(),
+        })),
+    })
 }
 
 /// Newell's normal of a closed curve's samples (its area vector; zero when it encloses

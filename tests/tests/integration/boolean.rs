@@ -527,6 +527,14 @@ fn closed_form_volumes() -> Vec<(&'static str, f64)> {
         ("common_spheres_equal", ball(1.5)),
         ("cut_sphere_hemisphere", ball(1.5) / 2.0),
         ("drill_plate_100", 50_000.0 - 100.0 * PI * 4.0 * 5.0),
+        // a washer of radii 2 and 4, 3 high, less a quarter of its top two thirds
+        ("cut_revolved_washer_box", 36.0 * PI - 6.0 * PI),
+        // a shank of radius 1 two deep below a frustum of radii 1 and 2, one deep
+        (
+            "cut_box_revolved_countersunk_drill",
+            108.0 - 2.0 * PI - 7.0 * PI / 3.0,
+        ),
+        ("fuse_revolved_quarter_washer_box", 3.0 * PI + 4.0),
         // a 6 x 6 x 2 box less the slab 0 <= z <= 2 of the loft from z = -1 to z = 3
         ("cut_box_loft", {
             let c = fixture_cases()
@@ -690,6 +698,28 @@ fn built_operand(
             let s = knotwork::topology::sweeps::add_lofted_solid(m, &sections, 1).unwrap();
             (s, None)
         }
+        "revolved" => {
+            let profile: Vec<_> = d["profile"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(crate::occt_reference::curve)
+                .collect();
+            let a = &d["axis"];
+            let p = |k: &str| {
+                let v: Vec<f64> = a[k]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect();
+                DVec3::new(v[0], v[1], v[2])
+            };
+            let axis = knotwork::construct::Axis::new(p("origin"), p("direction")).unwrap();
+            let s = knotwork::topology::sweeps::add_revolved_solid(m, &profile, &axis, x("angle"))
+                .unwrap();
+            (s, None)
+        }
         other => panic!("unknown operand {other}"),
     }
 }
@@ -794,6 +824,11 @@ pub(crate) const COMPUTED: &[&str] = &[
     "fuse_wavy_prism_tube",
     "cut_step_filleted_box_drill",
     "common_step_loft_ball",
+    "cut_revolved_washer_box",
+    "fuse_revolved_knob_pin",
+    "common_revolved_half_ring_box",
+    "cut_box_revolved_countersunk_drill",
+    "fuse_revolved_quarter_washer_box",
 ];
 
 /// Each computed fixture case gives OCCT's number of solids and faces (its pieces of one
@@ -844,6 +879,10 @@ fn boolean_results_match_the_closed_forms_and_occt() {
         // one per sphere, where OCCT's seam cuts one of them in two)
         let occt_faces = match name {
             "common_spheres_lens" => 2,
+            // UnifySameDomain leaves each piece's torus cut in two where the tube's
+            // pieces meet across its seam (v = 0); knotwork merges all four arcs' sides,
+            // on one torus, into one face per piece
+            "common_revolved_half_ring_box" => 8,
             _ => c["faces_unified"].as_u64().or(c["faces"].as_u64()).unwrap(),
         };
         assert_eq!(faces as u64, occt_faces, "{name}");

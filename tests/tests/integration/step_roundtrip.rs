@@ -53,7 +53,7 @@ fn cases() -> Vec<(&'static str, Model)> {
     let mut m = new_model();
     primitives::add_torus(&mut m, tilted(), 10.0, 3.0).unwrap();
     out.push(("torus", m));
-    // a triangle turned half a turn: rational B-spline faces and planar caps
+    // a triangle turned half a turn: a plane, a cylinder and a cone, and planar caps
     let mut m = new_model();
     let profile = vec![
         segment([62.0, 0.0, 0.0], [64.0, 0.0, 0.0]),
@@ -63,7 +63,7 @@ fn cases() -> Vec<(&'static str, Model)> {
     let axis = Axis::new(DVec3::new(60.0, 0.0, 0.0), DVec3::Z).unwrap();
     sweeps::add_revolved_solid(&mut m, &profile, &axis, std::f64::consts::PI).unwrap();
     out.push(("revolved", m));
-    // a full turn touching the axis: a sphere-like solid with poles on B-splines
+    // a full turn touching the axis: discs across it and a cylinder
     let mut m = new_model();
     let profile = vec![
         segment([0.0, 0.0, -1.0], [2.0, 0.0, -1.0]),
@@ -74,6 +74,27 @@ fn cases() -> Vec<(&'static str, Model)> {
     let axis = Axis::new(DVec3::ZERO, DVec3::Z).unwrap();
     sweeps::add_revolved_solid(&mut m, &profile, &axis, std::f64::consts::TAU).unwrap();
     out.push(("revolved_full_turn", m));
+    // the same with a bulging quadratic side: rational B-spline sides with poles
+    let mut m = new_model();
+    let bulge = NurbsCurve3::new(
+        2,
+        vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        vec![
+            DVec3::new(2.0, 0.0, -1.0),
+            DVec3::new(3.0, 0.0, 0.0),
+            DVec3::new(2.0, 0.0, 1.0),
+        ],
+        None,
+    )
+    .unwrap();
+    let profile = vec![
+        segment([0.0, 0.0, -1.0], [2.0, 0.0, -1.0]),
+        bulge,
+        segment([2.0, 0.0, 1.0], [0.0, 0.0, 1.0]),
+        segment([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]),
+    ];
+    sweeps::add_revolved_solid(&mut m, &profile, &axis, std::f64::consts::TAU).unwrap();
+    out.push(("revolved_bulge", m));
     // a lofted frustum of squares
     let mut m = new_model();
     let square = |h: f64, s: f64| {

@@ -522,20 +522,37 @@ fn revolved_profiles_make_closed_solids_with_exact_mass() {
         line_segment(o + DVec3::X * 2.0, o + DVec3::Z * 5.0).unwrap(),
         line_segment(o + DVec3::Z * 5.0, o).unwrap(),
     ];
+    // a circle of radius 1 about a point 4 from the axis: a ring torus
+    let (big, small) = (4.0, 1.0);
+    let ring = vec![circle(
+        &Frame::new(o + DVec3::X * big, -DVec3::Y, DVec3::X).unwrap(),
+        small,
+    )
+    .unwrap()];
+    // a rectangle from r = 2 to 3, h = 0 to 1: a washer (planes and cylinders)
+    let c =
+        [(2.0, 0.0), (3.0, 0.0), (3.0, 1.0), (2.0, 1.0)].map(|(r, h)| o + DVec3::new(r, 0.0, h));
+    let washer: Vec<_> = (0..4)
+        .map(|k| line_segment(c[k], c[(k + 1) % 4]).unwrap())
+        .collect();
     let sphere_v = 4.0 / 3.0 * PI * r * r * r;
     let sphere_a = 4.0 * PI * r * r;
     let cone_v = PI * 4.0 * 5.0 / 3.0;
     let cone_a = PI * 2.0 * 29f64.sqrt() + PI * 4.0;
-    for (name, profile, angle, volume, area) in [
-        ("sphere", &half_disc, 2.0 * PI, sphere_v, sphere_a),
+    let torus_v = 2.0 * PI * PI * big * small * small;
+    let torus_a = 4.0 * PI * PI * big * small;
+    // the analytic surfaces each sweeps, sorted, before the caps of a partial turn
+    for (name, profile, angle, volume, area, kinds) in [
+        ("sphere", &half_disc, 2.0 * PI, sphere_v, sphere_a, "sphere"),
         (
             "half sphere",
             &half_disc,
             PI,
             sphere_v / 2.0,
             sphere_a / 2.0 + PI * r * r,
+            "plane plane sphere",
         ),
-        ("cone", &tri, 2.0 * PI, cone_v, cone_a),
+        ("cone", &tri, 2.0 * PI, cone_v, cone_a, "cone plane"),
         // a quarter of the cone: a quarter of the curved and base areas plus two triangles
         (
             "quarter cone",
@@ -543,6 +560,32 @@ fn revolved_profiles_make_closed_solids_with_exact_mass() {
             PI / 2.0,
             cone_v / 4.0,
             cone_a / 4.0 + 2.0 * 5.0,
+            "cone plane plane plane",
+        ),
+        ("torus", &ring, 2.0 * PI, torus_v, torus_a, "torus"),
+        (
+            "half torus",
+            &ring,
+            PI,
+            torus_v / 2.0,
+            torus_a / 2.0 + 2.0 * PI * small * small,
+            "plane plane torus",
+        ),
+        (
+            "washer",
+            &washer,
+            2.0 * PI,
+            5.0 * PI,
+            20.0 * PI,
+            "cylinder cylinder plane plane",
+        ),
+        (
+            "quarter washer",
+            &washer,
+            PI / 2.0,
+            5.0 * PI / 4.0,
+            5.0 * PI + 2.0,
+            "cylinder cylinder plane plane plane plane",
         ),
     ] {
         for reversed in [false, true] {
@@ -559,6 +602,15 @@ fn revolved_profiles_make_closed_solids_with_exact_mass() {
                 vec![],
                 "{name}"
             );
+            let mut found: Vec<&str> = m
+                .shell(shell)
+                .unwrap()
+                .faces
+                .iter()
+                .map(|f| surface_kind(m.surface(m.face(*f).unwrap().surface).unwrap()))
+                .collect();
+            found.sort();
+            assert_eq!(found.join(" "), kinds, "{name}");
             let v = mass::shell_volume(&m, shell).unwrap();
             let a = mass::shell_area(&m, shell).unwrap();
             assert!(
@@ -583,6 +635,62 @@ fn revolved_profiles_make_closed_solids_with_exact_mass() {
             );
             assert!(rep.max_deviation <= 0.01, "{name}: {rep:?}");
         }
+    }
+}
+
+fn surface_kind(s: &SurfaceGeom) -> &'static str {
+    match s {
+        SurfaceGeom::Nurbs(_) => "nurbs",
+        SurfaceGeom::Plane(_) => "plane",
+        SurfaceGeom::Cylinder(_) => "cylinder",
+        SurfaceGeom::Cone(_) => "cone",
+        SurfaceGeom::Sphere(_) => "sphere",
+        SurfaceGeom::Torus(_) => "torus",
+    }
+}
+
+/// A profile with a curve that is neither straight nor circular turns into NURBS
+/// surfaces of revolution throughout (its arcs are shared with the analytic
+/// neighbours, so they must share its parametrization), exact all the same.
+#[test]
+fn a_free_profile_curve_revolves_into_nurbs_sides() {
+    use knotwork::construct::Axis;
+    use knotwork::geometry::line_segment;
+    let axis = Axis::new(DVec3::ZERO, DVec3::Z).unwrap();
+    // r = 2 + 2h(1 - h) for h in [0, 1]: a quadratic Bezier bulging out to r = 2.5
+    let bulge = NurbsCurve3::new(
+        2,
+        vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+        vec![
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(3.0, 0.0, 0.5),
+            DVec3::new(2.0, 0.0, 1.0),
+        ],
+        None,
+    )
+    .unwrap();
+    let p = |r: f64, h: f64| DVec3::new(r, 0.0, h);
+    let profile = vec![
+        line_segment(p(0.0, 0.0), p(2.0, 0.0)).unwrap(),
+        bulge,
+        line_segment(p(2.0, 1.0), p(0.0, 1.0)).unwrap(),
+        line_segment(p(0.0, 1.0), p(0.0, 0.0)).unwrap(),
+    ];
+    for angle in [2.0 * PI, PI] {
+        let mut m = model();
+        let s = sweeps::add_revolved_solid(&mut m, &profile, &axis, angle).unwrap();
+        let shell = m.solid(s).unwrap().shells[0];
+        assert_eq!(check::check_closed_shell(&m, shell).unwrap(), vec![]);
+        let faces = &m.shell(shell).unwrap().faces;
+        let nurbs = faces
+            .iter()
+            .filter(|f| surface_kind(m.surface(m.face(**f).unwrap().surface).unwrap()) == "nurbs")
+            .count();
+        assert_eq!(nurbs, 3, "every side of the turn");
+        // pi times the integral of (2 + 2h - 2h^2)^2 over [0, 1], times the turn's share
+        let exact = 82.0 * PI / 15.0 * angle / (2.0 * PI);
+        let v = mass::shell_volume(&m, shell).unwrap();
+        assert!((v - exact).abs() <= 1e-9 * exact, "{v} vs {exact}");
     }
 }
 
