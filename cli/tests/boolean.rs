@@ -152,13 +152,13 @@ fn refusals_exit_with_their_code_and_write_nothing() {
     let block = write(&d, "block.json", BLOCK);
     let out = d.join("out.json");
     let o = out.to_str().unwrap();
-    // two extrusions of one profile with an arc, overlapping: their side faces lie on
-    // the same B-spline surfaces, not handled yet: exit 1, the faces named
+    // two extrusions of one profile with a cubic bulge, overlapping: their side faces
+    // lie on the same B-spline surfaces, not handled yet: exit 1, the faces named
     let extruded = |z: f64| {
         format!(
             r#"{{"type": "extruded_solid", "vector": [0, 0, 10], "loops": [[
   {{"type": "nurbs_curve", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 0, {z}], [10, 0, {z}]]}},
-  {{"type": "nurbs_curve", "degree": 2, "knots": [0, 0, 0, 1, 1, 1], "control_points": [[10, 0, {z}], [10, 10, {z}], [0, 10, {z}]], "weights": [1, 0.7071067811865476, 1]}},
+  {{"type": "nurbs_curve", "degree": 3, "knots": [0, 0, 0, 0, 1, 1, 1, 1], "control_points": [[10, 0, {z}], [10, 6, {z}], [6, 10, {z}], [0, 10, {z}]]}},
   {{"type": "nurbs_curve", "degree": 1, "knots": [0, 0, 1, 1], "control_points": [[0, 10, {z}], [0, 0, {z}]]}}]]}}"#
         )
     };

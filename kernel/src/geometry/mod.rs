@@ -16,6 +16,7 @@ mod iso_curve;
 mod pcurve;
 pub mod pcurve_fit;
 mod placement;
+mod recognise;
 mod surface;
 mod uv_map;
 
@@ -35,5 +36,6 @@ pub use intersect::{
 pub use iso_curve::IsoCurve;
 pub use pcurve::{Pcurve, UvCircle, UvLine};
 pub use placement::Placement;
+pub use recognise::{circular_arc_of, straight_direction};
 pub use surface::{ParametricSurface, SurfaceGeom};
 pub use uv_map::{uv_map, UvMap};

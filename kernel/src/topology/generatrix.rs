@@ -5,16 +5,12 @@
 //! revolution. Each case gives the curve's edge, its pcurve in the profile's half-plane
 //! and its pcurve on the swept side.
 
+use crate::geometry::{circular_arc_of, straight_direction, Sphere, SurfaceGeom, Torus};
 use crate::geometry::{Cone, CurveGeom, Cylinder, Ellipse, Frame, Line, Pcurve, Plane};
-use crate::geometry::{Sphere, SurfaceGeom, Torus};
 use crate::math::{DVec2, DVec3};
 use crate::nurbs::NurbsCurve3;
 use crate::Result;
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
-
-/// Samples per span when a rational quadratic is tested for lying on a circle: more
-/// than the five points that fix a conic, so a passing span is that circle.
-const ARC_SAMPLES_PER_SPAN: usize = 8;
+use std::f64::consts::FRAC_PI_2;
 
 /// The half-plane a profile lies in: `(r, h)` coordinates, `r` from the axis along
 /// `x`, `h` along the axis `z` from `origin`.
@@ -68,7 +64,7 @@ impl Generatrix {
         if on_axis {
             return Ok(Generatrix::Axis { a, b });
         }
-        if straight(c, tol).is_some() && (b - a).length() > tol {
+        if straight_direction(c, tol).is_some() && (b - a).length() > tol {
             return Ok(Generatrix::Line { a, b });
         }
         Ok(circular(c, m, tol)?.unwrap_or(Generatrix::Free))
@@ -178,62 +174,19 @@ impl Generatrix {
     }
 }
 
-/// The unit direction of the chord of `c`, if all its control points lie on that line
-/// within `tol` (so the curve does, in their hull).
-pub(super) fn straight(c: &NurbsCurve3, tol: f64) -> Option<DVec3> {
-    let pts = c.control_points();
-    let (a, b) = (pts[0], pts[pts.len() - 1]);
-    let along = (b - a).try_normalize()?;
-    pts.iter()
-        .all(|&p| ((p - a) - along * (p - a).dot(along)).length() <= tol)
-        .then_some(along)
-}
-
 /// `c` as a circular arc in the half-plane, if it is a rational quadratic whose samples
 /// lie on one circle within `tol` and that circle sweeps a sphere (centre on the axis,
 /// the arc off its far side) or a ring torus (the circle clear of the axis).
 fn circular(c: &NurbsCurve3, m: &Meridian, tol: f64) -> Result<Option<Generatrix>> {
-    if c.degree() != 2 || !c.is_rational() {
-        return Ok(None);
-    }
-    let (t0, t1) = c.domain();
-    let n = ARC_SAMPLES_PER_SPAN * (c.control_points().len() - 1);
-    let pts: Vec<DVec2> = (0..=n)
-        .map(|k| Ok(m.rh(c.point(crate::math::sample_param(t0, t1, k, n))?)))
-        .collect::<Result<_>>()?;
-    let Some(centre) = circumcentre(pts[0], pts[n / 3], pts[2 * n / 3]) else {
+    let Some((arc, sweep)) = circular_arc_of(c, tol)? else {
         return Ok(None);
     };
-    let radius = (pts[0] - centre).length();
-    if pts
-        .iter()
-        .any(|p| ((*p - centre).length() - radius).abs() > tol)
-    {
-        return Ok(None);
-    }
-    // the signed sweep, unwrapped sample to sample; it must turn one way
-    let angle = |p: DVec2| (p.y - centre.y).atan2(p.x - centre.x);
-    let mut sweep = 0.0;
-    let mut sign = 0.0;
-    for w in pts.windows(2) {
-        let mut d = angle(w[1]) - angle(w[0]);
-        if d > PI {
-            d -= TAU;
-        } else if d < -PI {
-            d += TAU;
-        }
-        if d == 0.0 || (sign != 0.0 && d.signum() != sign) {
-            return Ok(None);
-        }
-        sign = d.signum();
-        sweep += d;
-    }
-    if sweep.abs() > TAU + 1e-9 {
-        return Ok(None);
-    }
-    let sweep = sweep.abs().min(TAU);
-    let sense = sign;
-    let start = angle(pts[0]) * sense;
+    let f = arc.frame();
+    let centre = m.rh(f.origin());
+    let radius = arc.radii().0;
+    // counter-clockwise in (r, h) turns about x cross z
+    let sense = f.z().dot(m.x.cross(m.z)).signum();
+    let start = sense * f.x().dot(m.z).atan2(f.x().dot(m.x));
     let sphere = centre.x.abs() <= tol;
     if sphere {
         // on the near side of the axis: the latitude v = sense t stays in [-pi/2, pi/2]
@@ -278,17 +231,6 @@ fn snap_poles(start: f64, sweep: f64, sense: f64) -> (f64, f64) {
         }
     };
     (snap(start), snap(start + sweep))
-}
-
-/// The centre of the circle through three points (`None` when they are collinear).
-fn circumcentre(a: DVec2, b: DVec2, c: DVec2) -> Option<DVec2> {
-    let (ab, ac) = (b - a, c - a);
-    let d = 2.0 * ab.perp_dot(ac);
-    if d.abs() <= f64::EPSILON * ab.length_squared().max(ac.length_squared()) {
-        return None;
-    }
-    let (p, q) = (ab.length_squared(), ac.length_squared());
-    Some(a + DVec2::new(ac.y * p - ab.y * q, ab.x * q - ac.x * p) / d)
 }
 
 /// A side swept by one profile curve: its surface and how the surface's uv follows the

@@ -2,7 +2,7 @@
 //! in one plane) extruded along a vector or revolved about an axis, and closed sections
 //! lofted; side faces on the swept surfaces, planar caps trimmed by the loops.
 
-use super::generatrix::{straight, Generatrix, Meridian, Side, SideMap};
+use super::generatrix::{Generatrix, Meridian, Side, SideMap};
 use super::ids::{EdgeId, FaceId, SolidId, VertexId};
 use super::model::{Coedge, Model};
 use crate::construct::extrude;
@@ -35,8 +35,9 @@ fn in_plane(c: &NurbsCurve3, frame: &Frame) -> Result<NurbsCurve2> {
 /// The solid swept by the planar profile `loops` (outer loop first, then holes; each
 /// a closed chain of curves, the outer counter-clockwise about the profile's normal
 /// and the holes clockwise) moved along `d`: one side face per profile curve on the
-/// extrusion surface (a plane where the curve is straight, so the side keeps its
-/// analytic type and meets other planes in closed form), a bottom cap on the profile's
+/// extrusion surface (a plane where the curve is straight, a cylinder where it is a
+/// circular arc and `d` is square to the profile, so the side keeps its analytic type
+/// and meets other analytic surfaces in closed form), a bottom cap on the profile's
 /// plane and a top cap at `+d`, both trimmed by the loops; outward normals.
 ///
 /// ```
@@ -104,6 +105,8 @@ pub fn add_extruded_solid(
     let top_frame = Frame::new(origin + d, normal, bottom_frame.x())?;
     let upward = d.dot(normal) > 0.0;
     let height = d.length();
+    // whether d is square to the profile's plane (within the tolerance over its length)
+    let across = (d - normal * d.dot(normal)).length() <= tol;
 
     let mut bottom_loops = Vec::with_capacity(loops.len());
     let mut top_loops = Vec::with_capacity(loops.len());
@@ -126,22 +129,71 @@ pub fn add_extruded_solid(
         let (mut bottom_coedges, mut top_coedges) = (Vec::new(), Vec::new());
         for (k, c) in l.iter().enumerate() {
             let next = (k + 1) % n;
-            let range = c.domain();
-            let cb = model.add_curve(CurveGeom::Nurbs(c.clone()));
-            let eb = model.add_edge(cb, range, bottom_v[k], bottom_v[next])?;
-            let shifted = c.map_points(|p| p + d)?;
-            let ct = model.add_curve(CurveGeom::Nurbs(shifted));
-            let et = model.add_edge(ct, range, top_v[k], top_v[next])?;
-            let (a, b) = range;
             let (p0, p1) = (
                 model.vertex(bottom_v[k])?.point,
                 model.vertex(bottom_v[next])?.point,
             );
+            // a circular arc across the extrusion sweeps a cylinder, so its edges are
+            // circles, parametrized by angle
+            let arc = if across {
+                crate::geometry::circular_arc_of(c, tol)?
+            } else {
+                None
+            };
+            let (bottom_curve, top_curve, range, cap_pcurve) = match &arc {
+                Some((e, sweep)) => {
+                    let f = e.frame();
+                    let r = e.radii().0;
+                    let top = Frame::new(f.origin() + d, f.z(), f.x())?;
+                    let local = bottom_frame.local(f.origin()).truncate();
+                    let phase = f
+                        .x()
+                        .dot(bottom_frame.y())
+                        .atan2(f.x().dot(bottom_frame.x()));
+                    let rate = f.z().dot(normal).signum();
+                    (
+                        CurveGeom::Ellipse(*e),
+                        CurveGeom::Ellipse(crate::geometry::Ellipse::circle(top, r)?),
+                        (0.0, *sweep),
+                        Pcurve::circle(local, r, phase, rate, (0.0, *sweep))?,
+                    )
+                }
+                None => (
+                    CurveGeom::Nurbs(c.clone()),
+                    CurveGeom::Nurbs(c.map_points(|p| p + d)?),
+                    c.domain(),
+                    in_plane(c, &bottom_frame)?.into(),
+                ),
+            };
+            let cb = model.add_curve(bottom_curve);
+            let eb = model.add_edge(cb, range, bottom_v[k], bottom_v[next])?;
+            let ct = model.add_curve(top_curve);
+            let et = model.add_edge(ct, range, top_v[k], top_v[next])?;
+            let (a, b) = range;
             // the side's pcurves: along the bottom and top edges, then up the next
-            // vertical and the curve's own
-            let (surface, [bottom, top, up_next, up_here]) = match straight(c, tol) {
+            // vertical and the curve's own; `flip` where they run clockwise in uv
+            let line = |p: (f64, f64), q: (f64, f64), r: (f64, f64)| {
+                Pcurve::segment(DVec2::new(p.0, p.1), DVec2::new(q.0, q.1), r)
+            };
+            let straight = crate::geometry::straight_direction(c, tol);
+            let (surface, [bottom, top, up_next, up_here], flip) = match (&arc, straight) {
+                // the cylinder about the arc's axis, u from its start about d, v up
+                (Some((e, sweep)), _) => {
+                    let f = e.frame();
+                    let up = d / height;
+                    let frame = Frame::new(f.origin(), up, f.x())?;
+                    let cylinder = crate::geometry::Cylinder::new(frame, e.radii().0)?;
+                    let u1 = f.z().dot(up).signum() * sweep;
+                    let pcurves = [
+                        line((0.0, 0.0), (u1, 0.0), range)?,
+                        line((0.0, height), (u1, height), range)?,
+                        line((u1, 0.0), (u1, height), (0.0, height))?,
+                        line((0.0, 0.0), (0.0, height), (0.0, height))?,
+                    ];
+                    (SurfaceGeom::Cylinder(cylinder), pcurves, u1 < 0.0)
+                }
                 // a straight piece of the profile sweeps a plane: x along it, y toward d
-                Some(along) => {
+                (None, Some(along)) => {
                     let frame = Frame::new(p0, along.cross(d), along)?;
                     let local = |p: DVec3| frame.local(p).truncate();
                     let lifted = |q: DVec2| q + local(origin + d) - local(origin);
@@ -154,21 +206,20 @@ pub fn add_extruded_solid(
                         Pcurve::segment(q1, lifted(q1), (0.0, height))?,
                         Pcurve::segment(q0, lifted(q0), (0.0, height))?,
                     ];
-                    (SurfaceGeom::Plane(Plane { frame }), pcurves)
+                    (SurfaceGeom::Plane(Plane { frame }), pcurves, false)
                 }
                 // the side: u the curve's parameter, v from the bottom (0) to the top (1)
-                None => {
-                    let uv = DVec2::new;
+                (None, None) => {
                     let pcurves = [
-                        Pcurve::segment(uv(a, 0.0), uv(b, 0.0), range)?,
-                        Pcurve::segment(uv(a, 1.0), uv(b, 1.0), range)?,
-                        Pcurve::segment(uv(b, 0.0), uv(b, 1.0), (0.0, height))?,
-                        Pcurve::segment(uv(a, 0.0), uv(a, 1.0), (0.0, height))?,
+                        line((a, 0.0), (b, 0.0), range)?,
+                        line((a, 1.0), (b, 1.0), range)?,
+                        line((b, 0.0), (b, 1.0), (0.0, height))?,
+                        line((a, 0.0), (a, 1.0), (0.0, height))?,
                     ];
-                    (SurfaceGeom::Nurbs(extrude(c, d)?), pcurves)
+                    (SurfaceGeom::Nurbs(extrude(c, d)?), pcurves, false)
                 }
             };
-            let side_loop = [
+            let mut side_loop = [
                 (eb, false, bottom),
                 (verticals[next], false, up_next),
                 (et, true, top),
@@ -180,20 +231,27 @@ pub fn add_extruded_solid(
                 pcurve,
             })
             .to_vec();
+            if flip {
+                // the outer loop must run counter-clockwise in uv
+                side_loop.reverse();
+                for c in &mut side_loop {
+                    c.reversed = !c.reversed;
+                }
+            }
             let sid = model.add_surface(surface);
             let lid = model.add_loop(side_loop)?;
             // S_u x S_v = C' x d points out of the material when d is along the normal
-            sides.push(model.add_face(sid, lid, vec![], !upward)?);
-            let uv = in_plane(c, &bottom_frame)?;
+            // (against it where the loop was turned)
+            sides.push(model.add_face(sid, lid, vec![], !upward ^ flip)?);
             bottom_coedges.push(Coedge {
                 edge: eb,
                 reversed: false,
-                pcurve: uv.clone().into(),
+                pcurve: cap_pcurve.clone(),
             });
             top_coedges.push(Coedge {
                 edge: et,
                 reversed: false,
-                pcurve: uv.into(),
+                pcurve: cap_pcurve,
             });
         }
         bottom_loops.push(model.add_loop(bottom_coedges)?);
@@ -812,7 +870,7 @@ mod tests {
     /// obliquely: the lines' sides are planes, the arc's a B-spline, and the volume is
     /// the area times the height across the profile.
     #[test]
-    fn straight_profile_curves_sweep_planes() {
+    fn straight_profile_curves_sweep_planes_and_arcs_cylinders() {
         let o = DVec3::new(1.0, -1.0, 0.5);
         let (a, b) = (o + DVec3::new(2.0, 0.0, 0.0), o + DVec3::new(0.0, 2.0, 0.0));
         let quarter = std::f64::consts::FRAC_PI_2;
@@ -828,28 +886,47 @@ mod tests {
             arc,
             line_segment(b, o).unwrap(),
         ];
-        for d in [DVec3::new(0.0, 0.0, 3.0), DVec3::new(0.7, -0.4, 3.0)] {
-            let mut m = Model::new(Tolerance::new(1e-9).unwrap());
-            let s = add_extruded_solid(&mut m, std::slice::from_ref(&profile), d).unwrap();
-            let shell = m.solid(s).unwrap().shells[0];
-            assert!(check::check_closed_shell(&m, shell).unwrap().is_empty());
-            let kinds: Vec<bool> = m
-                .shell(shell)
-                .unwrap()
-                .faces
-                .iter()
-                .map(|&f| {
-                    matches!(
-                        m.surface(m.face(f).unwrap().surface).unwrap(),
-                        SurfaceGeom::Plane(_)
-                    )
-                })
-                .collect();
-            // the caps, the two lines' sides; the arc's is not a plane
-            assert_eq!(kinds, vec![true, true, true, false, true], "{d}");
-            let want = std::f64::consts::PI * 3.0;
-            let v = mass::shell_volume(&m, shell).unwrap();
-            assert!((v - want).abs() <= 1e-12 * want, "{d}: {v}");
+        let reversed: Vec<_> = profile.iter().rev().map(|c| c.reversed()).collect();
+        // square to the profile the arc sweeps a cylinder; slanted, an elliptic one (a
+        // B-spline); either way round the profile, up or down
+        // square to the profile: two quarter discs, two 2 x 3 walls, a quarter round
+        let square_area = Some(5.0 * std::f64::consts::PI + 12.0);
+        for (d, arc_side, area) in [
+            (DVec3::new(0.0, 0.0, 3.0), "cylinder", square_area),
+            (DVec3::new(0.0, 0.0, -3.0), "cylinder", square_area),
+            (DVec3::new(0.7, -0.4, 3.0), "nurbs", None),
+        ] {
+            for p in [&profile, &reversed] {
+                let mut m = Model::new(Tolerance::new(1e-9).unwrap());
+                let s = add_extruded_solid(&mut m, std::slice::from_ref(p), d).unwrap();
+                let shell = m.solid(s).unwrap().shells[0];
+                assert!(check::check_closed_shell(&m, shell).unwrap().is_empty());
+                let mut kinds: Vec<&str> = m
+                    .shell(shell)
+                    .unwrap()
+                    .faces
+                    .iter()
+                    .map(|&f| match m.surface(m.face(f).unwrap().surface).unwrap() {
+                        SurfaceGeom::Plane(_) => "plane",
+                        SurfaceGeom::Cylinder(_) => "cylinder",
+                        SurfaceGeom::Nurbs(_) => "nurbs",
+                        _ => "other",
+                    })
+                    .collect();
+                kinds.sort();
+                // the caps and the two lines' sides are planes
+                let mut want_kinds = vec!["plane"; 4];
+                want_kinds.push(arc_side);
+                want_kinds.sort();
+                assert_eq!(kinds, want_kinds, "{d}");
+                let want = std::f64::consts::PI * 3.0;
+                let v = mass::shell_volume(&m, shell).unwrap();
+                assert!((v - want).abs() <= 1e-12 * want, "{d}: {v}");
+                if let Some(want) = area {
+                    let a = mass::shell_area(&m, shell).unwrap();
+                    assert!((a - want).abs() <= 1e-12 * want, "{d}: {a}");
+                }
+            }
         }
     }
 }

@@ -90,31 +90,32 @@ mod sections {
     use knotwork::boolean::section::{section_edges, FaceSection, SectionEdge};
     use knotwork::geometry::CurveGeom;
 
-    /// The arc sides of two extrusions of one profile, the second half a height up, lie
-    /// on one B-spline surface over half their height: a typed refusal naming both
+    /// The bulging sides of two extrusions of one profile, the second half a height up,
+    /// lie on one B-spline surface over half their height: a typed refusal naming both
     /// faces, not a trace along the region (the fixture's B-spline cases, whose
     /// surfaces cross, are traced as before).
     #[test]
     fn faces_on_one_bspline_surface_are_refused_by_name() {
-        use knotwork::geometry::{circular_arc, line_segment};
+        use knotwork::geometry::line_segment;
         let mut m = Model::new(Tolerance::new(1e-7).unwrap());
-        let mut arcs = Vec::new();
+        let mut sides = Vec::new();
         for z in [0.0, 5.0] {
             let o = DVec3::new(0.0, 0.0, z);
             let (a, b) = (
                 o + DVec3::new(10.0, 0.0, 0.0),
                 o + DVec3::new(0.0, 10.0, 0.0),
             );
-            let arc = circular_arc(
-                &Frame::new(o, DVec3::Z, DVec3::X).unwrap(),
-                10.0,
-                0.0,
-                std::f64::consts::FRAC_PI_2,
+            // a cubic bulging from a to b: no line or arc, so its side is a B-spline
+            let bulge = knotwork::nurbs::NurbsCurve3::new(
+                3,
+                vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+                vec![a, a + DVec3::new(0.0, 6.0, 0.0), b + DVec3::new(6.0, 0.0, 0.0), b],
+                None,
             )
             .unwrap();
             let profile = vec![
                 line_segment(o, a).unwrap(),
-                arc,
+                bulge,
                 line_segment(b, o).unwrap(),
             ];
             let s = knotwork::topology::sweeps::add_extruded_solid(
@@ -128,12 +129,12 @@ mod sections {
                 .unwrap()
                 .faces
                 .clone();
-            // caps, then the sides in profile order: the arc's is the fourth face
-            arcs.push(faces[3]);
+            // caps, then the sides in profile order: the bulge's is the fourth face
+            sides.push(faces[3]);
         }
-        match section_edges(&m, arcs[0], arcs[1]) {
+        match section_edges(&m, sides[0], sides[1]) {
             Err(knotwork::Error::UnsupportedFacePair { faces, what, .. }) => {
-                assert_eq!(faces, (arcs[0].index(), arcs[1].index()));
+                assert_eq!(faces, (sides[0].index(), sides[1].index()));
                 assert_eq!(what, "faces on one B-spline surface");
             }
             other => panic!("{other:?}"),
