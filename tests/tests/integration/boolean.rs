@@ -109,7 +109,12 @@ mod sections {
             let bulge = knotwork::nurbs::NurbsCurve3::new(
                 3,
                 vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
-                vec![a, a + DVec3::new(0.0, 6.0, 0.0), b + DVec3::new(6.0, 0.0, 0.0), b],
+                vec![
+                    a,
+                    a + DVec3::new(0.0, 6.0, 0.0),
+                    b + DVec3::new(6.0, 0.0, 0.0),
+                    b,
+                ],
                 None,
             )
             .unwrap();
