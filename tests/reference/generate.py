@@ -993,6 +993,9 @@ def booleans():
           {"type": "intersection", "operands": [sph([0, 0, 0], 1.5, [0, 1, 0], [1, 0, 0]), box([-2, -2, 0], [2, 2, 2])]}]),
         ("common_wavy_prism_box", "intersection", [wavy, box([-5, -5, 2], [65, 42, 8])]),
         ("cut_wavy_prism_cross_hole", "difference", [wavy, cyl([30, 30, 5], y, 2.0, 30.0)]),
+        # a slab on the prism's top: the B-spline side meets the slab's bottom along its
+        # top edge, the top cap lies on it
+        ("fuse_wavy_prism_slab_on_top", "union", [wavy, box([-5, -5, 10], [65, 50, 12])]),
         ("cut_box_loft", "difference", [box([-3, -3, 0], [3, 3, 2]), loft]),
         ("fuse_wavy_prism_tube", "union", [wavy, tube]),
         # OCCT's STEP of a 20 x 16 x 10 box with its edges filleted at radius 2 (cylinders,

@@ -11,7 +11,7 @@ use crate::geometry::{
     Frame, Plane, SurfaceGeom,
 };
 use crate::math::DVec3;
-use crate::topology::{EdgeId, Model};
+use crate::topology::{bbox, EdgeId, Model};
 use crate::{Error, Result};
 use std::collections::BTreeSet;
 
@@ -144,6 +144,13 @@ fn cross(
     y: EdgeId,
 ) -> Result<bool> {
     let (ex, ey) = (model.edge(x)?.clone(), model.edge(y)?.clone());
+    // edges whose boxes are apart cannot meet
+    let (bx, by) = (bbox::edge_box(model, x)?, bbox::edge_box(model, y)?);
+    let reach = model.tolerance().get().max(ex.tolerance).max(ey.tolerance);
+    let gap = (bx.min - by.max).max(by.min - bx.max);
+    if gap.max_element() > 2.0 * reach {
+        return Ok(false);
+    }
     let (cx, cy) = (
         closed_form(model.curve(ex.curve)?)?,
         closed_form(model.curve(ey.curve)?)?,

@@ -264,14 +264,14 @@ pub(super) fn on_one_bspline_surface() -> Error {
 }
 
 /// Samples per direction over the first face's uv box in the test for surfaces that
-/// share a region, and how many of them on the second surface make it shared: surfaces
-/// that cross meet a grid's points only by chance.
+/// share a region.
 const SHARED_SAMPLES: usize = 5;
-const SHARED_HITS: usize = 3;
 
 /// Whether the two surfaces (one at least a B-spline) coincide over part of the first
-/// face's uv box: enough of its grid's points lie on the second surface, within
-/// `tol`. Traced, such a pair would wander along the region, never crossing.
+/// face's uv box: the four corners of a cell of its grid lie on the second surface,
+/// within `tol` (a curve where the surfaces cross can run through a row of the grid's
+/// points, not round a cell). Traced, such a pair would wander along the region, never
+/// crossing.
 fn share_a_region(
     sa: &SurfaceGeom,
     sb: &SurfaceGeom,
@@ -279,18 +279,20 @@ fn share_a_region(
     tol: f64,
 ) -> Result<bool> {
     let (lo, hi) = region.windows[0];
-    let mut hits = 0;
-    for i in 0..SHARED_SAMPLES {
-        for j in 0..SHARED_SAMPLES {
-            let f = |k: usize| (k as f64 + 0.5) / SHARED_SAMPLES as f64;
+    let n = SHARED_SAMPLES;
+    let mut on = vec![false; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            let f = |k: usize| (k as f64 + 0.5) / n as f64;
             let uv = lo + (hi - lo) * DVec2::new(f(i), f(j));
             let p = sa.derivatives1_clamped(uv.x, uv.y)[0][0];
-            if crate::geometry::surface_distance(sb, p)?.1 <= tol {
-                hits += 1;
-            }
+            on[i * n + j] = crate::geometry::surface_distance(sb, p)?.1 <= tol;
         }
     }
-    Ok(hits >= SHARED_HITS)
+    let cell = |i: usize, j: usize| {
+        on[i * n + j] && on[(i + 1) * n + j] && on[i * n + j + 1] && on[(i + 1) * n + j + 1]
+    };
+    Ok((0..n - 1).any(|i| (0..n - 1).any(|j| cell(i, j))))
 }
 
 /// An unsupported case named by the two faces it arose on.

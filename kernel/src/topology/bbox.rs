@@ -69,6 +69,13 @@ pub fn bounding_box(model: &Model, faces: &[FaceId]) -> Result<BoundingBox> {
     Ok(b)
 }
 
+/// The bounding box of one edge (exact to Newton's convergence).
+pub fn edge_box(model: &Model, edge: EdgeId) -> Result<BoundingBox> {
+    let mut b = BoundingBox::empty();
+    edge_extremes(model, edge, &mut b)?;
+    Ok(b)
+}
+
 /// The points that span the box of a line's or conic's piece `t0..t1` (`t0 <= t1`): its
 /// ends and the angles in it where a coordinate is extreme. `None` for other curves.
 fn closed_form_extremes(c: &CurveGeom, t0: f64, t1: f64) -> Option<Vec<DVec3>> {

@@ -88,7 +88,102 @@ fn boxes_apart_have_no_candidates_and_touching_ones_do() {
 mod sections {
     use super::*;
     use knotwork::boolean::section::{section_edges, FaceSection, SectionEdge};
-    use knotwork::geometry::CurveGeom;
+    use knotwork::geometry::{CurveGeom, SurfaceGeom};
+
+    /// A prism whose side bulges on a cubic from (10, 0) to (10, 12), 5 high: its
+    /// profile's area is 120 (the bulge's lobes cancel), so its volume is 600.
+    fn bulging_prism(m: &mut Model) -> knotwork::topology::SolidId {
+        use knotwork::geometry::line_segment;
+        let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+        let bulge = knotwork::nurbs::NurbsCurve3::new(
+            3,
+            vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+            vec![p(10.0, 0.0), p(14.0, 4.0), p(6.0, 8.0), p(10.0, 12.0)],
+            None,
+        )
+        .unwrap();
+        let profile = vec![
+            line_segment(p(0.0, 0.0), p(10.0, 0.0)).unwrap(),
+            bulge,
+            line_segment(p(10.0, 12.0), p(0.0, 12.0)).unwrap(),
+            line_segment(p(0.0, 12.0), p(0.0, 0.0)).unwrap(),
+        ];
+        knotwork::topology::sweeps::add_extruded_solid(m, &[profile], DVec3::new(0.0, 0.0, 5.0))
+            .unwrap()
+    }
+
+    /// A plane along an extruded B-spline side's rulings meets it in a line (a trace that
+    /// runs straight is that line); a plane across them, in the profile slid onto the
+    /// plane (closed form, no trace): both on both surfaces.
+    #[test]
+    fn planes_meet_an_extruded_bspline_side_in_lines_and_slid_profiles() {
+        let mut m = Model::new(Tolerance::new(1e-7).unwrap());
+        let prism = bulging_prism(&mut m);
+        let side = m.shell(m.solid(prism).unwrap().shells[0]).unwrap().faces[3];
+        let slab =
+            primitives::add_box(&mut m, DVec3::new(-1.0, 6.0, 2.0), DVec3::splat(20.0)).unwrap();
+        let slab_faces = m
+            .shell(m.solid(slab).unwrap().shells[0])
+            .unwrap()
+            .faces
+            .clone();
+        let (mut lines, mut slid) = (0, 0);
+        for f in slab_faces {
+            let FaceSection::Edges(edges) = section_edges(&m, side, f).unwrap() else {
+                panic!("not on one surface");
+            };
+            for e in edges {
+                for g in [side, f] {
+                    let s = m.surface(m.face(g).unwrap().surface).unwrap();
+                    for k in 0..=4 {
+                        let t = e.range.0 + (e.range.1 - e.range.0) * k as f64 / 4.0;
+                        let p = e.curve.point(t).unwrap();
+                        let uv = match s {
+                            SurfaceGeom::Nurbs(n) => {
+                                let foot = n.closest_point(p).unwrap();
+                                knotwork::math::DVec2::new(foot.u, foot.v)
+                            }
+                            _ => s.analytic_parameters(p).unwrap(),
+                        };
+                        assert!((s.point(uv.x, uv.y).unwrap() - p).length() < 1e-9);
+                    }
+                }
+                assert!(e.pcurves.is_none(), "{:?}", e.curve);
+                match e.curve {
+                    CurveGeom::Line(_) => lines += 1,
+                    CurveGeom::Nurbs(_) => slid += 1,
+                    other => panic!("{other:?}"),
+                }
+            }
+        }
+        // the wall y = 6 along the rulings from z = 2 up; the slab's bottom z = 2 across
+        assert_eq!((lines, slid), (1, 1));
+    }
+
+    /// The prism and a block on its end wall y = 12: the B-spline side meets the block's
+    /// face along its own edge there, and the union is the two volumes.
+    #[test]
+    fn a_block_on_the_end_wall_of_an_extruded_bspline_prism_fuses() {
+        use knotwork::boolean::{boolean, Operation};
+        use knotwork::topology::{check, mass};
+        let mut a = Model::new(Tolerance::new(1e-7).unwrap());
+        let prism = bulging_prism(&mut a);
+        let mut b = Model::new(Tolerance::new(1e-7).unwrap());
+        let block = primitives::add_box(
+            &mut b,
+            DVec3::new(-1.0, 12.0, -1.0),
+            DVec3::new(20.0, 20.0, 10.0),
+        )
+        .unwrap();
+        let r = boolean(Operation::Union, &[(&a, &[prism]), (&b, &[block])]).unwrap();
+        let solids = r.solids();
+        assert_eq!(solids.len(), 1);
+        let shell = r.solid(solids[0]).unwrap().shells[0];
+        assert!(check::check_closed_shell(&r, shell).unwrap().is_empty());
+        let want = 600.0 + 21.0 * 8.0 * 11.0;
+        let v = mass::shell_volume(&r, shell).unwrap();
+        assert!((v - want).abs() <= 1e-9 * want, "{v} vs {want}");
+    }
 
     /// The bulging sides of two extrusions of one profile, the second half a height up,
     /// lie on one B-spline surface over half their height: a typed refusal naming both
@@ -835,6 +930,7 @@ pub(crate) const COMPUTED: &[&str] = &[
     "common_revolved_half_ring_box",
     "cut_box_revolved_countersunk_drill",
     "fuse_revolved_quarter_washer_box",
+    "fuse_wavy_prism_slab_on_top",
 ];
 
 /// Each computed fixture case gives OCCT's number of solids and faces (its pieces of one

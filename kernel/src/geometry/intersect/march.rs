@@ -544,6 +544,16 @@ pub fn march_surfaces(
     }
     let mut out = Vec::new();
     for stations in traces {
+        if let Some((line, error)) = straight_trace(&pair, &stations, tol) {
+            // exact as a line: its pcurves are fitted where it is used
+            out.push(SectionCurve {
+                curve: CurveGeom::Line(line),
+                tangent: false,
+                error,
+                pcurves: None,
+            });
+            continue;
+        }
         let f = fit(&pair, stations, tol)?;
         let [pa, pb] = f.pcurves;
         out.push(SectionCurve {
@@ -554,6 +564,35 @@ pub fn march_surfaces(
         });
     }
     Ok(out)
+}
+
+/// The line through an open trace's ends, if its stations and the true section halfway
+/// between each two lie on it within [`FIT_SHARE`] of the tolerance (an extruded or
+/// ruled surface meets a plane along its rulings): the line, from the first station,
+/// and the largest distance measured.
+fn straight_trace(
+    pair: &Pair,
+    stations: &[Station],
+    tol: f64,
+) -> Option<(crate::geometry::Line, f64)> {
+    let (first, last) = (stations.first()?, stations.last()?);
+    let line = crate::geometry::Line::new(first.p, last.p - first.p).ok()?;
+    let off = |p: DVec3| (line.point(line.parameter(p)) - p).length();
+    let target = FIT_SHARE * tol;
+    let mut worst: f64 = 0.0;
+    for (k, st) in stations.iter().enumerate() {
+        worst = worst.max(off(st.p));
+        if let Some(next) = stations.get(k + 1) {
+            let guess: [f64; 4] = std::array::from_fn(|i| 0.5 * (st.x[i] + next.x[i]));
+            let mid = 0.5 * (st.p + next.p);
+            let truth = pair.correct(guess, mid, line.direction())?;
+            worst = worst.max(off(truth.p));
+        }
+        if worst > target {
+            return None;
+        }
+    }
+    Some((line, worst))
 }
 
 /// A fitted section: the curve in space, its pcurves on the two surfaces, and the

@@ -12,6 +12,7 @@
 mod coaxial;
 mod coplanar;
 mod curve_surface;
+mod extrusion;
 mod implicit;
 mod march;
 mod plane;
@@ -73,6 +74,11 @@ pub fn intersect_surfaces(
     let tol = tolerance.get();
     if let Some(axis) = coaxial::Axis::of(a).or_else(|| coaxial::Axis::of(b)) {
         if let Some(r) = coaxial::coaxial(a, b, &axis, tol)? {
+            return Ok(r);
+        }
+    }
+    if let (S::Plane(p), S::Nurbs(n)) | (S::Nurbs(n), S::Plane(p)) = (a, b) {
+        if let Some(r) = extrusion::plane_across_extrusion(p, n)? {
             return Ok(r);
         }
     }
