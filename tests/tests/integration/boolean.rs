@@ -1847,3 +1847,46 @@ mod coincident {
         }
     }
 }
+
+/// A small sphere that pokes 0.003 into a cylinder's side: their section is a closed
+/// loop about 0.07 across, finer than the seed grid on the cylinder and found on the
+/// sphere's; the result is the same whichever operand comes first, and the volumes add
+/// up.
+#[test]
+fn a_sphere_just_reaching_into_a_cylinder_is_found_in_either_order() {
+    use knotwork::boolean::{boolean, Operation};
+    use knotwork::topology::mass;
+    use std::f64::consts::PI;
+    let mut a = Model::new(Tolerance::new(1e-7).unwrap());
+    let c = DVec3::new(0.0, -0.9028567611996415, 0.5537054379925153);
+    let (r, h) = (0.5 * 0.7683746196294364, 0.6);
+    let f = Frame::from_normal(c - DVec3::X * (0.5 * h), DVec3::X).unwrap();
+    primitives::add_cylinder(&mut a, f, r, h).unwrap();
+    let mut b = Model::new(Tolerance::new(1e-7).unwrap());
+    let c = DVec3::new(0.0, -0.3412565437277566, 0.3962943694190089);
+    let rs = 0.6 * 0.33719335275343015;
+    let f = Frame::from_normal(c, DVec3::new(-0.4, -0.4, 1.0)).unwrap();
+    primitives::add_sphere(&mut b, f, rs).unwrap();
+    let sum = PI * r * r * h + 4.0 / 3.0 * PI * rs * rs * rs;
+    let volume = |op: Operation, x: &Model, y: &Model| {
+        let (sx, sy) = (x.solids(), y.solids());
+        let m = boolean(op, &[(x, &sx[..]), (y, &sy[..])]).unwrap();
+        m.solids()
+            .iter()
+            .flat_map(|&s| m.solid(s).unwrap().shells.clone())
+            .map(|sh| mass::shell_volume(&m, sh).unwrap())
+            .sum::<f64>()
+    };
+    let (i1, i2) = (
+        volume(Operation::Intersection, &a, &b),
+        volume(Operation::Intersection, &b, &a),
+    );
+    let (u1, u2) = (
+        volume(Operation::Union, &a, &b),
+        volume(Operation::Union, &b, &a),
+    );
+    assert!(i1 > 1e-6, "the lens is found: {i1}");
+    assert!((i1 - i2).abs() <= 1e-9 * i1, "{i1} vs {i2}");
+    assert!((u1 - u2).abs() <= 1e-12 * sum, "{u1} vs {u2}");
+    assert!((u1 + i1 - sum).abs() <= 1e-12 * sum, "{u1} + {i1} vs {sum}");
+}

@@ -510,13 +510,19 @@ pub fn march_surfaces(
             starts.push(s);
         }
     }
-    // the grid on a surface whose partner has a closed-form distance (cheaper to
-    // evaluate than a B-spline surface's nearest point), else on the first
-    let k = usize::from(
-        super::signed_distance(pair.s[1], DVec3::ZERO).is_none()
-            && super::signed_distance(pair.s[0], DVec3::ZERO).is_some(),
-    );
-    starts.extend(grid_seeds(&pair, k, region.windows[k], tol)?);
+    // the grid on each surface whose partner has a closed-form distance (cheaper to
+    // evaluate than a B-spline surface's nearest point), else on the first: on both
+    // where both have one, so a small closed section the coarser grid steps over is
+    // found on the finer, whichever surface comes first
+    let closed = |k: usize| super::signed_distance(pair.s[1 - k], DVec3::ZERO).is_some();
+    let grids: &[usize] = match (closed(0), closed(1)) {
+        (true, true) => &[0, 1],
+        (false, true) => &[1],
+        _ => &[0],
+    };
+    for &k in grids {
+        starts.extend(grid_seeds(&pair, k, region.windows[k], tol)?);
+    }
     let mut traces: Vec<Vec<Station>> = Vec::new();
     for s in starts {
         if !inside(region.space, s.p) {
