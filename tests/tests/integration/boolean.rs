@@ -1890,3 +1890,48 @@ fn a_sphere_just_reaching_into_a_cylinder_is_found_in_either_order() {
     assert!((u1 - u2).abs() <= 1e-12 * sum, "{u1} vs {u2}");
     assert!((u1 + i1 - sum).abs() <= 1e-12 * sum, "{u1} + {i1} vs {sum}");
 }
+
+/// A sphere reaching `depth` into the side of a cylinder of radius 1 (the sphere's
+/// radius 0.3, its seam turned): the intersection is a lens the seed grids of both
+/// surfaces step over once the depth is small, found by the descent from the grid's
+/// nearest points; the same in either order, and the volumes add up.
+#[test]
+fn a_sphere_grazing_a_cylinder_is_found_however_shallow() {
+    use knotwork::boolean::{boolean, Operation};
+    use knotwork::topology::mass;
+    use std::f64::consts::PI;
+    for depth in [1e-3, 1e-4, 1e-5] {
+        let mut a = Model::new(Tolerance::new(1e-7).unwrap());
+        let f = Frame::from_normal(DVec3::new(-1.0, 0.0, 0.0), DVec3::X).unwrap();
+        primitives::add_cylinder(&mut a, f, 1.0, 2.0).unwrap();
+        let mut b = Model::new(Tolerance::new(1e-7).unwrap());
+        let rs = 0.3;
+        let c = DVec3::new(0.1, 0.6, 0.8) * ((1.0 + rs - depth) / 1.0);
+        let f = Frame::from_normal(c, DVec3::new(-0.4, 0.3, 1.0)).unwrap();
+        primitives::add_sphere(&mut b, f, rs).unwrap();
+        let sum = PI * 2.0 + 4.0 / 3.0 * PI * rs * rs * rs;
+        let volume = |op: Operation, x: &Model, y: &Model| {
+            let (sx, sy) = (x.solids(), y.solids());
+            let m = boolean(op, &[(x, &sx[..]), (y, &sy[..])]).unwrap();
+            m.solids()
+                .iter()
+                .flat_map(|&s| m.solid(s).unwrap().shells.clone())
+                .map(|sh| mass::shell_volume(&m, sh).unwrap())
+                .sum::<f64>()
+        };
+        let (i1, i2) = (
+            volume(Operation::Intersection, &a, &b),
+            volume(Operation::Intersection, &b, &a),
+        );
+        let u1 = volume(Operation::Union, &a, &b);
+        assert!(
+            i1 > 0.0 && i2 > 0.0,
+            "{depth}: the lens is found: {i1}, {i2}"
+        );
+        assert!((i1 - i2).abs() <= 1e-6 * i1, "{depth}: {i1} vs {i2}");
+        assert!(
+            (u1 + i1 - sum).abs() <= 1e-12 * sum,
+            "{depth}: {u1} + {i1} vs {sum}"
+        );
+    }
+}

@@ -472,9 +472,11 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2), tol: f64) -> Result
         Ok(())
     };
 
+    let mut hollows = Vec::new();
     for i in 0..=SEED_GRID {
         for j in 0..=SEED_GRID {
             let Some(f) = value(i, j) else { continue };
+            let mut crossed = false;
             for (di, dj) in [(1, 0), (0, 1)] {
                 let (ni, nj) = (i + di, j + dj);
                 if ni > SEED_GRID || nj > SEED_GRID {
@@ -482,12 +484,128 @@ fn grid_seeds(pair: &Pair, k: usize, window: (DVec2, DVec2), tol: f64) -> Result
                 }
                 let Some(g) = value(ni, nj) else { continue };
                 if (f < 0.0) != (g < 0.0) {
+                    crossed = true;
                     root(at(i, j), f, at(ni, nj), g)?;
                 }
             }
+            if !crossed && hollow(&value, i, j, f) {
+                hollows.push((i, j, f));
+            }
+        }
+    }
+    // a closed section inside one cell leaves no sign change on the grid, only a dip of
+    // the distance toward zero: descend from each such node until the sign flips
+    let step = (hi - lo) / SEED_GRID as f64;
+    for (i, j, f) in hollows {
+        let start = at(i, j);
+        if let Some((uv, g)) = descend(&dist, start, f, step)? {
+            root(start, f, uv, g)?;
         }
     }
     Ok(out)
+}
+
+/// Whether grid node `(i, j)` (distance `f`, no sign change beside it) is a strict
+/// local minimum of the distance's size among its neighbours on the grid.
+fn hollow(value: &impl Fn(usize, usize) -> Option<f64>, i: usize, j: usize, f: f64) -> bool {
+    let mut neighbours = 0;
+    for di in -1i64..=1 {
+        for dj in -1i64..=1 {
+            let (ni, nj) = (i as i64 + di, j as i64 + dj);
+            if (di, dj) == (0, 0) || ni < 0 || nj < 0 {
+                continue;
+            }
+            let (ni, nj) = (ni as usize, nj as usize);
+            if ni > SEED_GRID || nj > SEED_GRID {
+                continue;
+            }
+            match value(ni, nj) {
+                Some(g) if g.abs() > f.abs() && (g < 0.0) == (f < 0.0) => neighbours += 1,
+                _ => return false,
+            }
+        }
+    }
+    neighbours >= 3
+}
+
+/// Steps of the descent toward a hidden section from a grid node.
+const DESCENT_STEPS: usize = 24;
+
+/// Newton steps on the signed distance `dist` in the parameter plane from `start` (where
+/// it is `f`), toward its zero where the linear model reaches one before the quadratic
+/// model's minimum, else toward that minimum; each at most a grid cell `step`, halved
+/// until the distance's size falls: the first point where the distance has the other
+/// sign, and its distance, or `None` when it levels off first (the surfaces come near
+/// without crossing).
+fn descend(
+    dist: &impl Fn(DVec2) -> Result<Option<f64>>,
+    start: DVec2,
+    f: f64,
+    step: DVec2,
+) -> Result<Option<(DVec2, f64)>> {
+    // the size of the distance, on the side it starts
+    let sign = f.signum();
+    let g = |x: DVec2| -> Result<Option<f64>> { Ok(dist(x)?.map(|d| d * sign)) };
+    let (mut x, mut d) = (start, f * sign);
+    let h = step * 1e-3;
+    for _ in 0..DESCENT_STEPS {
+        let at = |du: f64, dv: f64| g(x + DVec2::new(du * h.x, dv * h.y));
+        let (Some(u0), Some(u1), Some(v0), Some(v1), Some(a), Some(b), Some(c), Some(e)) = (
+            at(-1.0, 0.0)?,
+            at(1.0, 0.0)?,
+            at(0.0, -1.0)?,
+            at(0.0, 1.0)?,
+            at(1.0, 1.0)?,
+            at(-1.0, -1.0)?,
+            at(1.0, -1.0)?,
+            at(-1.0, 1.0)?,
+        ) else {
+            return Ok(None);
+        };
+        let grad = DVec2::new((u1 - u0) / (2.0 * h.x), (v1 - v0) / (2.0 * h.y));
+        let (huu, hvv) = (
+            (u1 - 2.0 * d + u0) / (h.x * h.x),
+            (v1 - 2.0 * d + v0) / (h.y * h.y),
+        );
+        let huv = (a + b - c - e) / (4.0 * h.x * h.y);
+        if !grad.is_finite() || grad.length_squared() == 0.0 {
+            return Ok(None);
+        }
+        let to_zero = -grad * (d / grad.length_squared());
+        let det = huu * hvv - huv * huv;
+        let delta = if huu > 0.0 && det > 0.0 {
+            let to_min =
+                -DVec2::new(hvv * grad.x - huv * grad.y, huu * grad.y - huv * grad.x) / det;
+            if to_zero.length_squared() < to_min.length_squared() {
+                to_zero
+            } else {
+                to_min
+            }
+        } else {
+            -grad.normalize() * step.min_element()
+        };
+        let limit = (delta.x.abs() / step.x).max(delta.y.abs() / step.y);
+        let mut delta = if limit > 1.0 { delta / limit } else { delta };
+        let mut moved = false;
+        for _ in 0..4 {
+            let next = x + delta;
+            let Some(e) = g(next)? else {
+                return Ok(None);
+            };
+            if e < 0.0 {
+                return Ok(Some((next, e * sign)));
+            }
+            if e < d {
+                (x, d, moved) = (next, e, true);
+                break;
+            }
+            delta *= 0.5;
+        }
+        if !moved {
+            return Ok(None);
+        }
+    }
+    Ok(None)
 }
 
 /// Traces the sections of `a` and `b` in `region` to within `tolerance`: every branch
