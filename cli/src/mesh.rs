@@ -56,7 +56,7 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
         .report(&l.model)
         .map_err(|e| Failure::Input(format!("{}: {e}", l.name)))?;
     let faces_where = |pick: fn(&knotwork::tessellate::RefineWork) -> bool| -> Vec<usize> {
-        mesh.faces
+        mesh.groups
             .iter()
             .filter(|f| pick(&f.work))
             .map(|f| f.face.index())
@@ -66,7 +66,7 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
     let unmet = faces_where(|w| w.unmet > 0);
     // faces whose edges or vertices are looser than the tolerance asked for
     let widened: Vec<(usize, f64)> = mesh
-        .faces
+        .groups
         .iter()
         .filter(|f| f.tolerance > options.tolerance.get())
         .map(|f| (f.face.index(), f.tolerance))

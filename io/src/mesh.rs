@@ -6,13 +6,16 @@
 //!   normal per face corner (`vn`), faces `f v//vn`: watertight and exactly shaded.
 //! - PLY: the shared positions once each, per vertex the average of the normals of the
 //!   faces meeting there, triangles as index lists: watertight.
-//! - glb: one primitive whose vertices are per B-rep face (a vertex on an edge between two
-//!   faces appears once per face, with that face's normal), for rendering sharp edges.
+//! - glb: one primitive whose vertices are per group (per B-rep face: a vertex on an edge
+//!   between two faces appears once per face, with that face's normal), for rendering
+//!   sharp edges.
+//!
+//! Any mesh exports, a B-rep face mesh or an implicit surface's.
 
 use crate::atomic::write_atomic;
 use crate::IoError;
 use knotwork::math::DVec3;
-use knotwork::tessellate::Mesh;
+use knotwork::mesh::{Group, Mesh};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -44,7 +47,7 @@ impl MeshFormat {
 }
 
 /// Writes `mesh` to `path` in the format its extension names, atomically.
-pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), IoError> {
+pub fn write_mesh<G: Group>(path: &Path, mesh: &Mesh<G>) -> Result<(), IoError> {
     let format = MeshFormat::from_path(path).ok_or_else(|| IoError::Shape {
         path: path.display().to_string(),
         field: "extension".into(),
@@ -54,7 +57,7 @@ pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), IoError> {
 }
 
 /// The bytes of `mesh` in `format`.
-pub fn encode(mesh: &Mesh, format: MeshFormat) -> Vec<u8> {
+pub fn encode<G: Group>(mesh: &Mesh<G>, format: MeshFormat) -> Vec<u8> {
     match format {
         MeshFormat::Stl => stl(mesh),
         MeshFormat::Obj => obj(mesh).into_bytes(),
@@ -69,7 +72,7 @@ fn push_f32(out: &mut Vec<u8>, v: DVec3) {
     }
 }
 
-fn stl(mesh: &Mesh) -> Vec<u8> {
+fn stl<G: Group>(mesh: &Mesh<G>) -> Vec<u8> {
     let n = mesh.triangle_count();
     let mut out = Vec::with_capacity(84 + 50 * n);
     let mut header = [0u8; 80];
@@ -88,7 +91,7 @@ fn stl(mesh: &Mesh) -> Vec<u8> {
     out
 }
 
-fn obj(mesh: &Mesh) -> String {
+fn obj<G: Group>(mesh: &Mesh<G>) -> String {
     let mut s = String::new();
     s.push_str("# knotwork mesh\n");
     for p in &mesh.positions {
@@ -96,28 +99,33 @@ fn obj(mesh: &Mesh) -> String {
         let _ = writeln!(s, "v {:?} {:?} {:?}", p.x, p.y, p.z);
     }
     let mut base = 1usize;
-    for f in &mesh.faces {
-        for n in &f.normals {
+    for f in &mesh.groups {
+        for n in f.normals() {
             let _ = writeln!(s, "vn {:?} {:?} {:?}", n.x, n.y, n.z);
         }
-        let _ = writeln!(s, "g face{}", f.face.index());
-        for t in &f.triangles {
+        let _ = writeln!(s, "g {}", f.name());
+        for t in f.triangles() {
             s.push('f');
             for &i in t {
-                let _ = write!(s, " {}//{}", f.vertices[i as usize] + 1, base + i as usize);
+                let _ = write!(
+                    s,
+                    " {}//{}",
+                    f.vertices()[i as usize] + 1,
+                    base + i as usize
+                );
             }
             s.push('\n');
         }
-        base += f.normals.len();
+        base += f.normals().len();
     }
     s
 }
 
-fn ply(mesh: &Mesh) -> Vec<u8> {
+fn ply<G: Group>(mesh: &Mesh<G>) -> Vec<u8> {
     let mut normals = vec![DVec3::ZERO; mesh.positions.len()];
-    for f in &mesh.faces {
-        for (k, &g) in f.vertices.iter().enumerate() {
-            normals[g as usize] += f.normals[k];
+    for f in &mesh.groups {
+        for (k, &g) in f.vertices().iter().enumerate() {
+            normals[g as usize] += f.normals()[k];
         }
     }
     let n = mesh.triangle_count();
@@ -144,25 +152,25 @@ fn ply(mesh: &Mesh) -> Vec<u8> {
     out
 }
 
-fn glb(mesh: &Mesh) -> Vec<u8> {
+fn glb<G: Group>(mesh: &Mesh<G>) -> Vec<u8> {
     let mut positions: Vec<u8> = Vec::new();
     let mut normals: Vec<u8> = Vec::new();
     let mut indices: Vec<u8> = Vec::new();
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     let mut count = 0u32;
     let mut index_count = 0usize;
-    for f in &mesh.faces {
+    for f in &mesh.groups {
         let base = count;
-        for (k, &g) in f.vertices.iter().enumerate() {
+        for (k, &g) in f.vertices().iter().enumerate() {
             let p = mesh.positions[g as usize];
             let q = p.as_vec3().as_dvec3();
             lo = lo.min(q);
             hi = hi.max(q);
             push_f32(&mut positions, p);
-            push_f32(&mut normals, f.normals[k]);
+            push_f32(&mut normals, f.normals()[k]);
             count += 1;
         }
-        for t in &f.triangles {
+        for t in f.triangles() {
             for &i in t {
                 indices.extend_from_slice(&(base + i).to_le_bytes());
                 index_count += 1;

@@ -4,6 +4,8 @@
 //! it:
 //! - [`error`]: the typed errors every layer returns;
 //! - [`math`]: tolerances, control-point spaces, quadrature, small solves;
+//! - [`mesh`]: indexed triangle meshes (shared positions, groups of triangles with
+//!   their normals), their edge use, area and volume, whatever made them;
 //! - [`nurbs`]: knot vectors, basis functions, curves and surfaces over homogeneous
 //!   points, and the knot and degree algorithms;
 //! - [`geometry`]: analytic surfaces and curves, the surface a face lies on and the curve
@@ -25,6 +27,7 @@ pub mod construct;
 pub mod error;
 pub mod geometry;
 pub mod math;
+pub mod mesh;
 pub mod nurbs;
 pub mod tessellate;
 pub mod topology;

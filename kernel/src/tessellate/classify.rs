@@ -114,7 +114,7 @@ impl<'a> SolidClassifier<'a> {
         let mut winding = 0.0;
         // the nearest triangle: (distance, face index, triangle, barycentric)
         let mut nearest = (f64::INFINITY, 0usize, [0u32; 3], [0.0; 3]);
-        for (fi, f) in self.mesh.faces.iter().enumerate() {
+        for (fi, f) in self.mesh.groups.iter().enumerate() {
             for t in &f.triangles {
                 let [a, b, c] = t.map(|i| self.mesh.positions[f.vertices[i as usize] as usize]);
                 winding += solid_angle(a - p, b - p, c - p);
@@ -135,7 +135,7 @@ impl<'a> SolidClassifier<'a> {
         }
         // near the boundary: the exact surface decides
         let (_, fi, t, bary) = nearest;
-        let fm = &self.mesh.faces[fi];
+        let fm = &self.mesh.groups[fi];
         let face = self.model.face(fm.face)?;
         let surface = self.model.surface(face.surface)?;
         let sampler = Sampler::new(surface, face.reversed, DVec2::ZERO);

@@ -122,28 +122,21 @@ pub struct RefineWork {
 }
 
 /// An indexed triangle mesh of faces: positions shared between faces along their common
-/// edges, and per face its triangles and normals.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Mesh {
-    /// The shared mesh positions.
-    pub positions: Vec<DVec3>,
-    /// Per face, its part of the mesh.
-    pub faces: Vec<FaceMesh>,
-}
+/// edges, and one group per face with its triangles and normals.
+pub type Mesh = crate::mesh::Mesh<FaceMesh>;
 
-impl Mesh {
-    /// All triangles as indices into [`Mesh::positions`], face after face.
-    pub fn triangles(&self) -> impl Iterator<Item = [u32; 3]> + '_ {
-        self.faces.iter().flat_map(|f| {
-            f.triangles
-                .iter()
-                .map(move |t| t.map(|i| f.vertices[i as usize]))
-        })
+impl crate::mesh::Group for FaceMesh {
+    fn vertices(&self) -> &[u32] {
+        &self.vertices
     }
-
-    /// The number of triangles.
-    pub fn triangle_count(&self) -> usize {
-        self.faces.iter().map(|f| f.triangles.len()).sum()
+    fn normals(&self) -> &[DVec3] {
+        &self.normals
+    }
+    fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+    fn name(&self) -> String {
+        format!("face{}", self.face.index())
     }
 }
 
@@ -248,7 +241,7 @@ pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Res
     // must not move, and they cost nothing but space
     Ok(Mesh {
         positions,
-        faces: out,
+        groups: out,
     })
 }
 

@@ -3,7 +3,6 @@
 //! distance from the exact surfaces.
 
 use super::sampler::Sampler;
-use super::Mesh;
 use crate::math::DVec2;
 use crate::topology::Model;
 use crate::Result;
@@ -33,49 +32,11 @@ pub struct MeshReport {
     pub volume: f64,
 }
 
-impl Mesh {
-    /// Mesh edges used once and used more than twice, over all faces.
-    pub fn edge_use(&self) -> (usize, usize) {
-        let mut keys: Vec<(u32, u32)> = Vec::with_capacity(self.triangle_count() * 3);
-        for t in self.triangles() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                keys.push((a.min(b), a.max(b)));
-            }
-        }
-        keys.sort_unstable();
-        let (mut once, mut more) = (0, 0);
-        let mut i = 0;
-        while i < keys.len() {
-            let mut j = i + 1;
-            while j < keys.len() && keys[j] == keys[i] {
-                j += 1;
-            }
-            match j - i {
-                1 => once += 1,
-                2 => {}
-                _ => more += 1,
-            }
-            i = j;
-        }
-        (once, more)
-    }
-
-    /// Area and enclosed volume of the triangles.
-    pub fn area_volume(&self) -> (f64, f64) {
-        let (mut area, mut volume) = (0.0, 0.0);
-        for t in self.triangles() {
-            let [a, b, c] = t.map(|i| self.positions[i as usize]);
-            area += 0.5 * (b - a).cross(c - a).length();
-            volume += a.dot(b.cross(c)) / 6.0;
-        }
-        (area, volume)
-    }
-
+impl super::Mesh {
     /// The full report; the deviation is measured against `model`'s surfaces.
     pub fn report(&self, model: &Model) -> Result<MeshReport> {
         let deviations: Vec<Result<(f64, f64)>> = self
-            .faces
+            .groups
             .par_iter()
             .map(|f| {
                 let face = model.face(f.face)?;
@@ -111,23 +72,16 @@ impl Mesh {
             max_deviation = max_deviation.max(d);
             max_tolerance_ratio = max_tolerance_ratio.max(r);
         }
-        let (edges_used_once, edges_used_more) = self.edge_use();
-        let (area, volume) = self.area_volume();
-        let mut used = vec![false; self.positions.len()];
-        for t in self.triangles() {
-            for i in t {
-                used[i as usize] = true;
-            }
-        }
+        let m = self.measures();
         Ok(MeshReport {
-            triangles: self.triangle_count(),
-            vertices: used.iter().filter(|&&u| u).count(),
+            triangles: m.triangles,
+            vertices: m.vertices,
             max_deviation,
             max_tolerance_ratio,
-            edges_used_once,
-            edges_used_more,
-            area,
-            volume,
+            edges_used_once: m.edges_used_once,
+            edges_used_more: m.edges_used_more,
+            area: m.area,
+            volume: m.volume,
         })
     }
 }

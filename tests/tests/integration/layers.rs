@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[(&str, usize)] = &[
     ("error", 0),
     ("math", 1),
+    ("mesh", 2),
     ("nurbs", 2),
     ("geometry", 3),
     ("construct", 4),

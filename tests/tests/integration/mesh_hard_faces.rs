@@ -297,7 +297,7 @@ fn meshes_closed(
             "{name} at {tol}: mesh volume {} vs {volume}",
             rep.volume
         );
-        for f in &mesh.faces {
+        for f in &mesh.groups {
             assert!(f.work.passes <= 48 && f.work.inserted <= f.work.budget);
             assert_eq!(f.work.unmet, 0, "{name} at {tol}: {:?}", f.work);
         }
@@ -343,7 +343,7 @@ proptest::proptest! {
                     proptest::prop_assert_eq!(r.edges_used_more, 0);
                     let e = (3 * r.triangles + r.edges_used_once) / 2;
                     proptest::prop_assert_eq!(r.vertices as i64 - e as i64 + r.triangles as i64, 0);
-                    let w = mesh.faces[0].work;
+                    let w = mesh.groups[0].work;
                     proptest::prop_assert!(w.passes <= 48 && w.inserted <= w.budget, "{:?}", w);
                 }
                 Err(knotwork::Error::Tessellation { face, why }) => {

@@ -245,7 +245,7 @@ fn files_of_other_exporters_mesh_closed_within_the_tolerance() {
                 rep.volume,
                 f.volume
             );
-            for fm in &mesh.faces {
+            for fm in &mesh.groups {
                 assert!(fm.work.inserted <= fm.work.budget && fm.work.unmet == 0);
                 // wider only by the loosest edge or vertex tolerance
                 assert!(

@@ -807,7 +807,7 @@ fn an_edge_off_its_face_gets_a_tolerance_of_its_own_and_the_model_keeps_the_file
     let rep = mesh.report(m).unwrap();
     assert!(rep.max_tolerance_ratio <= 1.0, "{rep:?}");
     assert_eq!((rep.edges_used_once, rep.edges_used_more), (0, 0));
-    let mut meshed_to: Vec<f64> = mesh.faces.iter().map(|f| f.tolerance).collect();
+    let mut meshed_to: Vec<f64> = mesh.groups.iter().map(|f| f.tolerance).collect();
     meshed_to.sort_by(f64::total_cmp);
     assert_eq!(meshed_to, vec![tol, tol + wide[0], tol + wide[0]]);
 }

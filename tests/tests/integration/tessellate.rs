@@ -171,7 +171,7 @@ fn trimmed_face_keeps_its_holes_and_converges_to_its_area() {
         assert!(err <= 0.05 * tol * exact, "{tol}: area error {err}");
         last = err;
         // no triangle has its centroid in a hole
-        let fm = &mesh.faces[0];
+        let fm = &mesh.groups[0];
         for t in &fm.triangles {
             let g = (fm.uv[t[0] as usize] + fm.uv[t[1] as usize] + fm.uv[t[2] as usize]) / 3.0;
             for &(x, y, rad) in &holes {
