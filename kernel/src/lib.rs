@@ -15,6 +15,8 @@
 //! - [`topology`]: the B-rep arena (vertices, edges, loops, faces, shells, solids), trim
 //!   loops, checks, and the operations on it (primitives, sweeps, mass properties,
 //!   sewing);
+//! - [`implicit`]: implicit solids (fields of signed distances, blends and blobs, compiled
+//!   to tapes evaluated in batches and over intervals) and the meshers for them;
 //! - [`tessellate`]: watertight meshes of faces, shells and solids;
 //! - [`boolean`]: Boolean operations on solids (union, difference, intersection).
 //!
@@ -26,6 +28,7 @@ pub mod boolean;
 pub mod construct;
 pub mod error;
 pub mod geometry;
+pub mod implicit;
 pub mod math;
 pub mod mesh;
 pub mod nurbs;

@@ -18,4 +18,4 @@ pub use solve::{solve_banded, solve_dense};
 pub use sweep::{overlapping_boxes, BoxCorner};
 pub use tolerance::Tolerance;
 
-pub use glam::{DVec2, DVec3, DVec4};
+pub use glam::{DMat3, DVec2, DVec3, DVec4};
