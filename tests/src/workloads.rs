@@ -287,3 +287,20 @@ pub fn boolean_workloads() -> knotwork::Result<Vec<BooleanWorkload>> {
         },
     ])
 }
+
+/// `implicit_cut_box_cylinder`: the cut_box_cylinder part as the anchors' implicit field,
+/// max(box, −cylinder) with the box as the max of its six planes and the cylinder
+/// unbounded, with its exact volume 4000 − 90π and the cube it is meshed in (side 22
+/// centred at (10, 10, 5)).
+pub fn implicit_cut_box_cylinder() -> (knotwork::implicit::Field, f64, DVec3, f64) {
+    use knotwork::implicit::{Distance, Expr, Field};
+    let [x, y, z] = Expr::axes();
+    let planes = [x.neg(), &x - 20.0, y.neg(), &y - 20.0, z.neg(), &z - 10.0];
+    let bx = planes[1..]
+        .iter()
+        .fold(planes[0].clone(), |acc, p| acc.max(p));
+    let cylinder = ((&x - 10.0).square() + (&y - 10.0).square()).sqrt() - 3.0;
+    let part = Field::new(bx.max(&cylinder.neg()), Distance::Bound);
+    let exact = 4000.0 - 90.0 * std::f64::consts::PI;
+    (part, exact, DVec3::new(10.0, 10.0, 5.0), 22.0)
+}

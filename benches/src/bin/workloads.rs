@@ -223,7 +223,10 @@ fn main() {
     booleans(reps);
     // meshing runs on one thread, as the anchors do
     match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
-        Ok(pool) => pool.install(|| mesh_workloads(reps)),
+        Ok(pool) => pool.install(|| {
+            mesh_workloads(reps);
+            implicit_workloads(reps);
+        }),
         Err(e) => {
             eprintln!("mesh workloads: no thread pool: {e}");
             FAILED.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -283,6 +286,49 @@ fn booleans(reps: usize) {
             &format!(
                 ",\"op\":\"{}\",\"faces\":{faces},\"valid\":{valid},\"volume_rel_error\":{err:.3e}",
                 w.name
+            ),
+        );
+    }
+}
+
+/// `implicit_cut_box_cylinder`: the part's field meshed by dual contouring at depths 6,
+/// 7 and 8, on one thread (as fidget runs); checksum the mesh volume.
+fn implicit_workloads(reps: usize) {
+    use knotwork::implicit::{mesh, Grid, Method};
+    let (field, exact, centre, side) = knotwork_tests::workloads::implicit_cut_box_cylinder();
+    for depth in [6u32, 7, 8] {
+        let grid = match Grid::centred(centre, side, depth) {
+            Ok(g) => g,
+            Err(e) => return fail(&format!("implicit_cut_box_cylinder: {e}")),
+        };
+        let mut out = None;
+        let s = best_of(reps, || {
+            out = Some(mesh(&field, &grid, Method::DualContouring))
+        });
+        let m = match out {
+            Some(Ok(m)) => m,
+            Some(Err(e)) => return fail(&format!("implicit_cut_box_cylinder d{depth}: {e}")),
+            None => return,
+        };
+        let r = m.mesh.measures();
+        let err = (r.volume - exact).abs() / exact;
+        if r.edges_used_once + r.edges_used_more > 0 {
+            fail(&format!(
+                "implicit_cut_box_cylinder d{depth}: not watertight"
+            ));
+        }
+        emit(
+            "implicit_cut_box_cylinder",
+            s,
+            r.volume,
+            &format!(
+                ",\"depth\":{depth},\"cell\":{:.4},\"triangles\":{},\"edges_used_once\":{},\"edges_used_more\":{},\"volume_rel_error\":{err:.3e},\"sampling_seconds\":{:.4e},\"extraction_seconds\":{:.4e}",
+                grid.cell(),
+                r.triangles,
+                r.edges_used_once,
+                r.edges_used_more,
+                m.sampling_seconds,
+                m.extraction_seconds
             ),
         );
     }

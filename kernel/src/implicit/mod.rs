@@ -22,15 +22,23 @@
 //! # Ok::<(), knotwork::Error>(())
 //! ```
 
+mod cell_patches;
+mod dual_contouring;
 mod eval;
 mod expr;
 mod field;
+mod grid;
 mod interval;
+mod marching_cubes;
+mod meshing;
 pub mod primitives;
+mod qef;
 mod tape;
 
 pub use eval::{Dual, Evaluator, BATCH};
 pub use expr::{Expr, Falloff};
 pub use field::{Distance, Field};
+pub use grid::{Grid, MAX_DEPTH};
 pub use interval::Interval;
+pub use meshing::{mesh, ImplicitMesh, Method};
 pub use tape::Tape;
