@@ -5,6 +5,7 @@
 //! the cell patches, so the quads form a closed oriented surface, and the tangent
 //! planes put vertices on the solid's edges and corners: they stay sharp.
 
+use super::cell_patches::{edge_between, face_corners, NONE};
 use super::grid::{cell_edge, Block, Grid, Sampler};
 use super::meshing::{inconsistent, BlockIndex};
 use super::qef::Qef;
@@ -39,19 +40,61 @@ pub(crate) fn extract(grid: &Grid, blocks: &[Block], index: &BlockIndex) -> Resu
         .iter()
         .flat_map(|v| v.positions.iter().copied())
         .collect();
-    let quads: Vec<Vec<[u32; 3]>> = blocks
+    let quads: Vec<Quads> = blocks
         .par_iter()
         .map(|block| block_quads(grid, blocks, index, &vertices, &base, &positions, block))
         .collect::<Result<_>>()?;
-    let normals = vertices
+    let mut positions = positions;
+    let mut normals: Vec<DVec3> = vertices
         .iter()
         .flat_map(|v| v.normals.iter().copied())
         .collect();
+    // Segment vertices: one per key, numbered after the cell vertices in key order.
+    let mut segments: Vec<(u64, DVec3, DVec3)> = quads
+        .iter()
+        .flat_map(|q| q.polygons.iter().flatten())
+        .filter_map(|c| match *c {
+            Corner::Segment(k, p, n) => Some((k, p, n)),
+            Corner::Vertex(_) => None,
+        })
+        .collect();
+    segments.sort_by_key(|s| s.0);
+    segments.dedup_by_key(|s| s.0);
+    let first = positions.len() as u32;
+    for &(_, p, n) in &segments {
+        positions.push(p);
+        normals.push(n);
+    }
+    let mut triangles = Vec::new();
+    for q in quads {
+        triangles.extend_from_slice(&q.triangles);
+        for poly in &q.polygons {
+            let ids: Vec<u32> = poly
+                .iter()
+                .map(|c| match *c {
+                    Corner::Vertex(v) => v,
+                    Corner::Segment(k, _, _) => {
+                        first + segments.partition_point(|s| s.0 < k) as u32
+                    }
+                })
+                .collect();
+            // Fan from the first segment vertex: its two edges to the cells are this
+            // polygon's and its neighbour's only.
+            let at = poly
+                .iter()
+                .position(|c| matches!(c, Corner::Segment(..)))
+                .unwrap_or(0);
+            let n = ids.len();
+            for k in 1..n - 1 {
+                triangles.push([ids[at], ids[(at + k) % n], ids[(at + k + 1) % n]]);
+            }
+        }
+    }
     Ok(Mesh {
         groups: vec![TriangleGroup {
             vertices: (0..positions.len() as u32).collect(),
             normals,
-            triangles: quads.concat(),
+            triangles,
         }],
         positions,
     })
@@ -108,6 +151,34 @@ fn block_vertices(grid: &Grid, sampler: &mut Sampler, block: &Block) -> Vertices
     out
 }
 
+/// A corner of a quad: a cell vertex, or the vertex put on a segment both of whose
+/// cells' patches cross their shared face twice (keyed by the segment's lower edge).
+#[derive(Clone, Copy)]
+enum Corner {
+    Vertex(u32),
+    Segment(u64, DVec3, DVec3),
+}
+
+/// One block's quads: split into triangles, and those with segment vertices kept as
+/// polygons until those vertices are numbered.
+struct Quads {
+    triangles: Vec<[u32; 3]>,
+    polygons: Vec<Vec<Corner>>,
+}
+
+/// The global key of the lattice edge along `axis` from global corner `g`.
+fn edge_key(grid: &Grid, axis: u8, g: [i64; 3]) -> u64 {
+    let m = grid.cells() as u64 + 1;
+    ((g[0] as u64 * m + g[1] as u64) * m + g[2] as u64) * 3 + axis as u64
+}
+
+/// The four edges of cell face `f`.
+fn face_edges(f: u8) -> [u8; 4] {
+    let c = face_corners(f);
+    [0, 1, 2, 3].map(|k| edge_between(c[k], c[(k + 1) % 4]))
+}
+
+#[allow(clippy::too_many_arguments)]
 fn block_quads(
     grid: &Grid,
     blocks: &[Block],
@@ -116,15 +187,19 @@ fn block_quads(
     base: &[u32],
     positions: &[DVec3],
     block: &Block,
-) -> Result<Vec<[u32; 3]>> {
+) -> Result<Quads> {
     let b = grid.block();
     let origin = block.coord.map(|i| (i * b) as i64);
-    let mut out = Vec::with_capacity(2 * block.owned as usize);
+    let mut out = Quads {
+        triangles: Vec::with_capacity(2 * block.owned as usize),
+        polygons: Vec::new(),
+    };
     for x in 0..block.owned as usize {
         let (axis, c) = block.edges[x];
         let a = axis as usize;
         let (ab, ac) = ((a + 1) % 3, (a + 2) % 3);
         let mut quad = [0u32; 4];
+        let mut cells = [(0usize, [0u32; 3], [0i64; 3], 0u8, 0u8); 4];
         for (slot, &(db, dc)) in AROUND.iter().enumerate() {
             let mut g = [0, 1, 2].map(|q| origin[q] + c[q] as i64);
             g[ab] += db;
@@ -135,22 +210,99 @@ fn block_quads(
             // the edge lies on the cell's high side.
             let e = 4 * axis + (db == -1) as u8 + 2 * (dc == -1) as u8;
             let l = p.loop_of[e as usize];
-            if l == super::cell_patches::NONE {
+            if l == NONE {
                 return Err(inconsistent());
             }
             let cell = ((local[2] * b + local[1]) * b + local[0]) as usize;
             quad[slot] = base[owner] + vertices[owner].first[cell] + l as u32;
+            cells[slot] = (owner, local, g, e, l);
         }
-        // The quad turns about +a; the surface faces the outside end of the edge.
+        // Between cells s and s + 1 (they share a face through the edge), a segment
+        // vertex where both patches cross that face twice.
+        let mut corners: Vec<Corner> = Vec::new();
+        for s in 0..4 {
+            corners.push(Corner::Vertex(quad[s]));
+            let t = (s + 1) % 4;
+            // The shared face lies across axis b for slot pairs 0-1 and 2-3, across c
+            // otherwise; each cell sees it on its high side where its offset is -1.
+            let (across, off_s, off_t) = if s % 2 == 0 {
+                (ab, AROUND[s].0, AROUND[t].0)
+            } else {
+                (ac, AROUND[s].1, AROUND[t].1)
+            };
+            let face = |off: i64| 2 * across as u8 + (off == -1) as u8;
+            let doubly = |slot: usize, f: u8| {
+                let (owner, local, _, _, l) = cells[slot];
+                blocks[owner]
+                    .patches(b, local)
+                    .is_some_and(|p| face_edges(f).iter().all(|&fe| p.loop_of[fe as usize] == l))
+            };
+            if doubly(s, face(off_s)) && doubly(t, face(off_t)) {
+                corners.push(segment_corner(grid, blocks, &cells[s], face(off_s)));
+            }
+        }
         let low_inside = block.values[super::grid::corner_index(b, c)] < 0.0;
-        if !low_inside {
-            quad.reverse();
+        if corners.len() == 4 {
+            // The quad turns about +a; the surface faces the outside end of the edge.
+            if !low_inside {
+                quad.reverse();
+            }
+            let [t, u] = split(quad, positions);
+            out.triangles.push(t);
+            out.triangles.push(u);
+        } else {
+            if !low_inside {
+                corners.reverse();
+            }
+            out.polygons.push(corners);
         }
-        let [t, u] = split(quad, positions);
-        out.push(t);
-        out.push(u);
     }
     Ok(out)
+}
+
+/// The segment vertex for the segment through `cell`'s edge on face `f`: the middle of
+/// the segment's two crossings.
+fn segment_corner(
+    grid: &Grid,
+    blocks: &[Block],
+    cell: &(usize, [u32; 3], [i64; 3], u8, u8),
+    f: u8,
+) -> Corner {
+    let &(owner, local, g, e, _) = cell;
+    let block = &blocks[owner];
+    let b = grid.block();
+    let p = block.patches(b, local);
+    let on_face = face_edges(f);
+    // The loop neighbour of e that lies on the face is the segment's other end.
+    let partner = p
+        .and_then(|p| {
+            let l = p.loop_of[e as usize] as usize;
+            let lp = &p.edges[p.starts[l] as usize..p.starts[l + 1] as usize];
+            let i = lp.iter().position(|&x| x == e)?;
+            let (prev, next) = (lp[(i + lp.len() - 1) % lp.len()], lp[(i + 1) % lp.len()]);
+            [prev, next].into_iter().find(|x| on_face.contains(x))
+        })
+        .unwrap_or(e);
+    let crossing = |edge: u8| {
+        let (axis, corner) = cell_edge(local, edge);
+        let k = block.crossing_of[Block::edge_index(b, axis, corner)] as usize;
+        let low = super::cell_patches::edge_corners(edge).0;
+        let gc = [0, 1, 2].map(|q| g[q] + (low >> q & 1) as i64);
+        (
+            edge_key(grid, axis, gc),
+            block.points.get(k).copied(),
+            block.normals.get(k).copied(),
+        )
+    };
+    let (k0, p0, n0) = crossing(e);
+    let (k1, p1, n1) = crossing(partner);
+    let (p0, p1) = (p0.unwrap_or_default(), p1.unwrap_or_default());
+    let n = (n0.unwrap_or_default() + n1.unwrap_or_default()).normalize_or_zero();
+    Corner::Segment(
+        k0.min(k1),
+        0.5 * (p0 + p1),
+        if n == DVec3::ZERO { DVec3::Z } else { n },
+    )
 }
 
 /// The two triangles of a quad, split along the diagonal whose triangles fold least.

@@ -259,8 +259,8 @@ fn interval_binary(op: Op, a: Interval, b: Interval) -> Interval {
 
 #[cfg(test)]
 mod tests {
-    use super::super::expr::{Expr, Falloff};
     use super::*;
+    use crate::implicit::{Expr, Falloff};
 
     fn sample_points(n: usize) -> Vec<DVec3> {
         // a deterministic scatter over [-2, 2]^3

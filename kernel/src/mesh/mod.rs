@@ -8,6 +8,10 @@
 
 use crate::math::DVec3;
 
+mod distance;
+
+pub use distance::{closest_on_triangle, TriangleLocator};
+
 /// What a mesh group offers: its vertices (each an index into [`Mesh::positions`]),
 /// one unit normal per vertex, triangles over the vertices (counter-clockwise seen from
 /// the side the normals point to), and a name for formats that keep groups.

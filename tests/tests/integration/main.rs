@@ -6,6 +6,7 @@ mod constructors;
 mod fast_eval;
 mod format_doc;
 mod geometry;
+mod implicit;
 mod json_roundtrip;
 mod layers;
 mod mesh_hard_faces;
