@@ -2,6 +2,7 @@
 
 mod boolean;
 mod convert;
+mod csg;
 mod eval;
 mod info;
 mod mesh;
@@ -37,6 +38,9 @@ enum Command {
     /// Union, difference or intersection of the solids of several files, written
     /// atomically.
     Boolean(boolean::BooleanArgs),
+    /// Mesh an implicit scene (or a model's CSG features) by dual contouring or
+    /// marching cubes, written atomically.
+    Csg(csg::CsgArgs),
 }
 
 /// How a command failed: bad input (exit 2) or a failed check (exit 1).
@@ -66,6 +70,7 @@ fn main() -> ExitCode {
         Command::Mesh(a) => mesh::run(a),
         Command::Convert(a) => convert::run(a),
         Command::Boolean(a) => boolean::run(a),
+        Command::Csg(a) => csg::run(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

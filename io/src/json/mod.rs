@@ -5,10 +5,12 @@
 
 mod features;
 mod geometry;
+mod implicit;
 mod model;
 
 pub use features::FEATURE_TYPES;
 pub use geometry::{parse_geometry, read_geometry, to_json, Geometry};
+pub use implicit::{parse_implicit, parse_model_as_implicit, ImplicitScene, IMPLICIT_VERSION};
 pub use model::{model_to_json, parse_model, read_model, Units, MODEL_VERSION};
 
 use features::FeatureDoc;

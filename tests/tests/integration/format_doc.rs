@@ -17,6 +17,29 @@ fn format_md_examples_parse() {
         let ty = serde_json::from_str::<serde_json::Value>(json)
             .ok()
             .and_then(|v| v["type"].as_str().map(str::to_string));
+        if ty.as_deref() == Some("implicit") {
+            let scene = knotwork_io::json::parse_implicit(json, "docs/format.md")
+                .unwrap_or_else(|e| panic!("implicit example does not read: {e}\n{json}"));
+            let (lo, hi) = scene.bounds.expect("an implicit example has bounds");
+            let grid = knotwork::implicit::Grid::centred(
+                0.5 * (lo + hi),
+                1.1 * (hi - lo).max_element(),
+                5,
+            )
+            .unwrap();
+            let m = knotwork::implicit::mesh(
+                &scene.field,
+                &grid,
+                knotwork::implicit::Method::DualContouring,
+            )
+            .unwrap()
+            .mesh
+            .measures();
+            assert!(m.triangles > 0 && m.volume > 0.0, "implicit example: {m:?}");
+            assert_eq!((m.edges_used_once, m.edges_used_more), (0, 0));
+            models += 1;
+            continue;
+        }
         if ty.as_deref() == Some("model") {
             let (m, _) = knotwork_io::json::parse_model(json, "docs/format.md")
                 .unwrap_or_else(|e| panic!("model example does not read: {e}\n{json}"));

@@ -1,0 +1,173 @@
+//! `knotwork csg`: meshes an implicit scene (or a JSON model's CSG features read as
+//! one) by marching cubes or dual contouring, writes the mesh atomically, and prints its
+//! report; where the scene is also a B-rep, its volume and area against the exact ones.
+
+use crate::output::print;
+use crate::Failure;
+use knotwork::implicit::{mesh, Grid, Method, MAX_DEPTH};
+use knotwork::topology::mass;
+use knotwork_io::json::{parse_implicit, parse_model_as_implicit};
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// The mesher.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Marching cubes.
+    Mc,
+    /// Manifold dual contouring (keeps sharp edges).
+    Dc,
+}
+
+#[derive(clap::Args)]
+#[command(after_help = "Examples:
+  knotwork csg part.json -o part.stl
+  knotwork csg part.json -o part.obj --depth 8 --method mc --json
+  knotwork csg model.json -o model.ply --cell 0.05")]
+pub struct CsgArgs {
+    /// An implicit scene document, or a JSON model whose features are primitives and
+    /// Booleans.
+    file: PathBuf,
+    /// The mesh file to write: .stl, .obj, .ply or .glb.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Cells per side of the grid: 2^depth.
+    #[arg(long, conflicts_with = "cell")]
+    depth: Option<u32>,
+    /// The largest cell side wanted, in model units (the depth is chosen for it).
+    #[arg(long)]
+    cell: Option<f64>,
+    /// mc (marching cubes) or dc (dual contouring).
+    #[arg(long, value_enum, default_value = "dc")]
+    method: MethodArg,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The grid depth when neither `--depth` nor `--cell` is given.
+const DEFAULT_DEPTH: u32 = 7;
+
+pub fn run(a: CsgArgs) -> Result<(), Failure> {
+    if knotwork_io::mesh::MeshFormat::from_path(&a.output).is_none() {
+        return Err(Failure::Input(format!(
+            "{}: the output must end in .stl, .obj, .ply or .glb",
+            a.output.display()
+        )));
+    }
+    let name = a.file.display().to_string();
+    let text =
+        std::fs::read_to_string(&a.file).map_err(|e| Failure::Input(format!("{name}: {e}")))?;
+    let kind = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(String::from));
+    let scene = match kind.as_deref() {
+        Some("model") => parse_model_as_implicit(&text, &name),
+        _ => parse_implicit(&text, &name),
+    }
+    .map_err(|e| Failure::Input(e.to_string()))?;
+    let Some((lo, hi)) = scene.bounds else {
+        return Err(Failure::Input(format!(
+            "{name}: the scene's shape does not bound itself (blobs, algebraic fields, \
+             half-spaces); give \"bounds\": {{\"min\": [...], \"max\": [...]}}"
+        )));
+    };
+    // A cube about the bounds with a margin of 5% and a cell on each side.
+    let extent = (hi - lo).max_element();
+    let centre = 0.5 * (lo + hi);
+    let (depth, side) = match (a.depth, a.cell) {
+        (Some(d), _) => (d, extent * 1.1),
+        (None, Some(h)) => {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(Failure::Input("--cell: must be finite and positive".into()));
+            }
+            let d = ((extent * 1.1 / h).log2().ceil().max(1.0) as u32).min(MAX_DEPTH);
+            (d, h * f64::powi(2.0, d as i32))
+        }
+        (None, None) => (DEFAULT_DEPTH, extent * 1.1),
+    };
+    let side = side + 2.0 * side / f64::powi(2.0, depth as i32);
+    let grid =
+        Grid::centred(centre, side, depth).map_err(|e| Failure::Input(format!("--depth: {e}")))?;
+    let method = match a.method {
+        MethodArg::Mc => Method::MarchingCubes,
+        MethodArg::Dc => Method::DualContouring,
+    };
+    let start = Instant::now();
+    let m =
+        mesh(&scene.field, &grid, method).map_err(|e| Failure::Refused(format!("{name}: {e}")))?;
+    let seconds = start.elapsed().as_secs_f64();
+    if m.mesh.triangle_count() == 0 {
+        return Err(Failure::NoShape(format!(
+            "{name}: the field has no surface inside the grid (an empty solid)"
+        )));
+    }
+    knotwork_io::mesh::write_mesh(&a.output, &m.mesh).map_err(|e| Failure::Input(e.to_string()))?;
+    let r = m.mesh.measures();
+    // The exact figures where the scene is a B-rep too.
+    let exact = match scene.brep(&name) {
+        Some(Ok(model)) => {
+            let (mut v, mut s) = (0.0, 0.0);
+            for sid in model.solids() {
+                for &sh in &model
+                    .solid(sid)
+                    .map(|x| x.shells.clone())
+                    .unwrap_or_default()
+                {
+                    v += mass::shell_volume(&model, sh).unwrap_or(f64::NAN);
+                    s += mass::shell_area(&model, sh).unwrap_or(f64::NAN);
+                }
+            }
+            Some((v, s))
+        }
+        Some(Err(e)) => {
+            eprintln!("note: the B-rep of the scene could not be built: {e}");
+            None
+        }
+        None => None,
+    };
+    let rel = |x: f64, e: f64| (x - e) / e;
+    let out = a.output.display();
+    if a.json {
+        let mut doc = json!({
+            "output": out.to_string(),
+            "method": if method == Method::MarchingCubes { "mc" } else { "dc" },
+            "depth": depth, "cell": grid.cell(),
+            "triangles": r.triangles, "vertices": r.vertices,
+            "edges_used_once": r.edges_used_once, "edges_used_more": r.edges_used_more,
+            "volume": r.volume, "area": r.area, "seconds": seconds,
+            "sampling_seconds": m.sampling_seconds, "extraction_seconds": m.extraction_seconds,
+        });
+        if let Some((v, s)) = exact {
+            doc["brep_volume"] = json!(v);
+            doc["brep_area"] = json!(s);
+            doc["volume_rel_error"] = json!(rel(r.volume, v));
+            doc["area_rel_error"] = json!(rel(r.area, s));
+        }
+        print(&format!("{doc:#}\n"));
+    } else {
+        let u = scene.units.name();
+        let mut t = format!(
+            "-> {out}: {} triangles, {} vertices, depth {depth} (cell {:.4} {u})\n  edges used once {}, used more than twice {}\n  volume {:.6} {u}^3\n  area {:.6} {u}^2\n  {seconds:.3} s ({:.3} s sampling, {:.3} s extraction)\n",
+            r.triangles,
+            r.vertices,
+            grid.cell(),
+            r.edges_used_once,
+            r.edges_used_more,
+            r.volume,
+            r.area,
+            m.sampling_seconds,
+            m.extraction_seconds,
+        );
+        if let Some((v, s)) = exact {
+            t.push_str(&format!(
+                "  against the B-rep: volume {:+.3e}, area {:+.3e} (relative)\n",
+                rel(r.volume, v),
+                rel(r.area, s)
+            ));
+        }
+        print(&t);
+    }
+    Ok(())
+}
