@@ -10,13 +10,13 @@
 //!  "bounds": {"min": [-1, -1, -1], "max": [21, 21, 11]}}
 //! ```
 //!
-//! The solid primitives and Booleans are spelled as the model document's features
-//! (`box`, `cylinder_solid`, `cone_solid`, `sphere_solid`, `torus_solid`, `union`,
-//! `difference`, `intersection`), so one description is built both ways: a model's
-//! features read as a scene, and a scene of those alone builds the exact B-rep.
+//! The shape is a [`SolidFeatureDoc`], the tree a model's `features` are written in,
+//! so one description is built both ways: a model's features read as a scene, and a
+//! scene of primitives, sweeps and Booleans alone builds the exact B-rep.
 
 use super::features::FrameDoc;
-use super::model::{ModelDoc, SolidFeatureDoc, MODEL_VERSION};
+use super::model::{ModelDoc, MODEL_VERSION};
+use super::solid::{FalloffDoc, SolidFeatureDoc};
 use crate::units::Units;
 use crate::IoError;
 use knotwork::implicit::{primitives, Falloff, Field};
@@ -35,134 +35,6 @@ pub struct BoundsDoc {
     pub max: [f64; 3],
 }
 
-/// A field falloff in the squared distance from a blob's centre.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum FalloffDoc {
-    /// Blinn's blobby molecules: `b e^(-a r^2)`.
-    Blinn { a: f64, b: f64 },
-    /// Nishimura's metaballs: piecewise quadratic, zero beyond `b`.
-    Nishimura { a: f64, b: f64 },
-    /// Wyvill's soft objects: the degree-6 polynomial in `r / radius`.
-    Wyvill { radius: f64 },
-}
-
-/// One blob of a blobby field.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BlobDoc {
-    pub centre: [f64; 3],
-    pub falloff: FalloffDoc,
-}
-
-/// One term `coefficient x^i y^j z^k` of an algebraic field.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TermDoc {
-    pub coefficient: f64,
-    pub powers: [u32; 3],
-}
-
-/// A node of the scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ShapeDoc {
-    Box {
-        min: [f64; 3],
-        max: [f64; 3],
-    },
-    CylinderSolid {
-        frame: FrameDoc,
-        radius: f64,
-        height: f64,
-    },
-    ConeSolid {
-        frame: FrameDoc,
-        radius: f64,
-        height: f64,
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        top_radius: Option<f64>,
-    },
-    SphereSolid {
-        frame: FrameDoc,
-        radius: f64,
-    },
-    TorusSolid {
-        frame: FrameDoc,
-        major: f64,
-        minor: f64,
-    },
-    RoundedBox {
-        min: [f64; 3],
-        max: [f64; 3],
-        radius: f64,
-    },
-    Capsule {
-        a: [f64; 3],
-        b: [f64; 3],
-        radius: f64,
-    },
-    /// `normal . p <= offset`.
-    HalfSpace {
-        normal: [f64; 3],
-        offset: f64,
-    },
-    /// Inside where the blobs' summed field exceeds `iso`.
-    Blobby {
-        blobs: Vec<BlobDoc>,
-        iso: f64,
-    },
-    /// Inside where the polynomial is negative.
-    Algebraic {
-        terms: Vec<TermDoc>,
-    },
-    Union {
-        operands: Vec<ShapeDoc>,
-    },
-    Difference {
-        operands: Vec<ShapeDoc>,
-    },
-    Intersection {
-        operands: Vec<ShapeDoc>,
-    },
-    /// The polynomial smooth minimum, blending over `radius`.
-    SmoothUnion {
-        operands: [Box<ShapeDoc>; 2],
-        radius: f64,
-    },
-    SmoothDifference {
-        operands: [Box<ShapeDoc>; 2],
-        radius: f64,
-    },
-    /// The exponential blend `-ln(e^(-k a) + e^(-k b)) / k`.
-    ExponentialUnion {
-        operands: [Box<ShapeDoc>; 2],
-        sharpness: f64,
-    },
-    /// `(1 - t) a + t b`.
-    Morph {
-        operands: [Box<ShapeDoc>; 2],
-        t: f64,
-    },
-    /// The shape moved by `p -> matrix p + translation` (rows of the matrix).
-    Transform {
-        shape: Box<ShapeDoc>,
-        #[serde(default = "identity")]
-        matrix: [[f64; 3]; 3],
-        #[serde(default)]
-        translation: [f64; 3],
-    },
-    /// The exact-distance shape grown by `distance` (shrunk when negative).
-    Offset {
-        shape: Box<ShapeDoc>,
-        distance: f64,
-    },
-}
-
-fn identity() -> [[f64; 3]; 3] {
-    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-}
-
 /// The whole document.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -172,7 +44,7 @@ pub struct ImplicitDoc {
     pub version: u32,
     #[serde(default = "default_units")]
     pub units: Units,
-    pub shape: ShapeDoc,
+    pub shape: SolidFeatureDoc,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bounds: Option<BoundsDoc>,
 }
@@ -190,7 +62,7 @@ fn v3(a: [f64; 3]) -> DVec3 {
 #[derive(Debug, Clone)]
 pub struct ImplicitScene {
     /// The scene's tree as read.
-    pub shape: ShapeDoc,
+    pub shape: SolidFeatureDoc,
     /// Its field.
     pub field: Field,
     /// The document's length unit.
@@ -266,18 +138,24 @@ pub fn parse_model_as_implicit(text: &str, path: &str) -> Result<ImplicitScene, 
             "explicit B-rep solids have no implicit field; describe them as features",
         ));
     }
-    let mut shapes = doc
-        .features
-        .iter()
-        .enumerate()
-        .map(|(k, f)| ShapeDoc::from_feature(f, path, &format!("features[{k}]")))
-        .collect::<Result<Vec<_>, _>>()?;
+    let mut shapes = doc.features.clone();
     let shape = match shapes.len() {
         0 => return Err(shape_err("features", "the model has no features to mesh")),
         1 => shapes.remove(0),
-        _ => ShapeDoc::Union { operands: shapes },
+        _ => SolidFeatureDoc::Union { operands: shapes },
     };
-    let field = shape.field(path, "features")?;
+    // Each feature's field on its own, so errors name it as the document does.
+    let fields = doc
+        .features
+        .iter()
+        .enumerate()
+        .map(|(k, f)| f.field(path, &format!("features[{k}]")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let field = Field::union(&fields).map_err(|source| IoError::Field {
+        path: path.to_string(),
+        field: "features".into(),
+        source,
+    })?;
     Ok(ImplicitScene {
         bounds: shape.bounds(),
         shape,
@@ -290,7 +168,10 @@ impl ImplicitScene {
     /// The exact B-rep of the scene, where every node is a B-rep primitive or Boolean
     /// (`None` otherwise), built as the model document's features are.
     pub fn brep(&self, path: &str) -> Option<Result<Model, IoError>> {
-        let feature = self.shape.to_feature()?;
+        if !self.shape.has_brep() {
+            return None;
+        }
+        let feature = self.shape.clone();
         let doc = ModelDoc {
             kind: "model".into(),
             version: MODEL_VERSION,
@@ -310,7 +191,7 @@ impl ImplicitScene {
     }
 }
 
-impl ShapeDoc {
+impl SolidFeatureDoc {
     /// The node's field; errors name the node's place in the document.
     pub fn field(&self, path: &str, at: &str) -> Result<Field, IoError> {
         let err = |source| IoError::Field {
@@ -329,21 +210,35 @@ impl ShapeDoc {
             }
             Ok((v3(f.origin), z.normalize()))
         };
-        let two = |ops: &[Box<ShapeDoc>; 2]| -> Result<(Field, Field), IoError> {
+        let two = |ops: &[Box<SolidFeatureDoc>; 2]| -> Result<(Field, Field), IoError> {
             Ok((
                 ops[0].field(path, &format!("{at}.operands[0]"))?,
                 ops[1].field(path, &format!("{at}.operands[1]"))?,
             ))
         };
-        let many = |ops: &[ShapeDoc]| -> Result<Vec<Field>, IoError> {
+        let many = |ops: &[SolidFeatureDoc]| -> Result<Vec<Field>, IoError> {
             ops.iter()
                 .enumerate()
                 .map(|(k, o)| o.field(path, &format!("{at}.operands[{k}]")))
                 .collect()
         };
         Ok(match self {
-            ShapeDoc::Box { min, max } => primitives::cuboid(v3(*min), v3(*max)).map_err(err)?,
-            ShapeDoc::CylinderSolid {
+            SolidFeatureDoc::ExtrudedSolid { .. }
+            | SolidFeatureDoc::RevolvedSolid { .. }
+            | SolidFeatureDoc::LoftedSolid { .. } => {
+                return Err(IoError::Shape {
+                    path: path.to_string(),
+                    field: at.to_string(),
+                    message: "a swept or lofted solid has no implicit field yet; use the \
+                              primitives (box, cylinder_solid, cone_solid, sphere_solid, \
+                              torus_solid) and Booleans"
+                        .into(),
+                })
+            }
+            SolidFeatureDoc::Box { min, max } => {
+                primitives::cuboid(v3(*min), v3(*max)).map_err(err)?
+            }
+            SolidFeatureDoc::CylinderSolid {
                 frame: f,
                 radius,
                 height,
@@ -351,7 +246,7 @@ impl ShapeDoc {
                 let (o, z) = frame(f)?;
                 primitives::cylinder(o, o + z * *height, *radius).map_err(err)?
             }
-            ShapeDoc::ConeSolid {
+            SolidFeatureDoc::ConeSolid {
                 frame: f,
                 radius,
                 height,
@@ -361,10 +256,10 @@ impl ShapeDoc {
                 primitives::cone(o, o + z * *height, *radius, top_radius.unwrap_or(0.0))
                     .map_err(err)?
             }
-            ShapeDoc::SphereSolid { frame: f, radius } => {
+            SolidFeatureDoc::SphereSolid { frame: f, radius } => {
                 primitives::sphere(frame(f)?.0, *radius).map_err(err)?
             }
-            ShapeDoc::TorusSolid {
+            SolidFeatureDoc::TorusSolid {
                 frame: f,
                 major,
                 minor,
@@ -372,16 +267,16 @@ impl ShapeDoc {
                 let (o, z) = frame(f)?;
                 primitives::torus(o, z, *major, *minor).map_err(err)?
             }
-            ShapeDoc::RoundedBox { min, max, radius } => {
+            SolidFeatureDoc::RoundedBox { min, max, radius } => {
                 primitives::rounded_box(v3(*min), v3(*max), *radius).map_err(err)?
             }
-            ShapeDoc::Capsule { a, b, radius } => {
+            SolidFeatureDoc::Capsule { a, b, radius } => {
                 primitives::capsule(v3(*a), v3(*b), *radius).map_err(err)?
             }
-            ShapeDoc::HalfSpace { normal, offset } => {
+            SolidFeatureDoc::HalfSpace { normal, offset } => {
                 primitives::half_space(v3(*normal), *offset).map_err(err)?
             }
-            ShapeDoc::Blobby { blobs, iso } => {
+            SolidFeatureDoc::Blobby { blobs, iso } => {
                 let b: Vec<(DVec3, Falloff)> = blobs
                     .iter()
                     .map(|b| {
@@ -395,38 +290,38 @@ impl ShapeDoc {
                     .collect();
                 primitives::blobby(&b, *iso).map_err(err)?
             }
-            ShapeDoc::Algebraic { terms } => {
+            SolidFeatureDoc::Algebraic { terms } => {
                 let t: Vec<(f64, [u32; 3])> =
                     terms.iter().map(|t| (t.coefficient, t.powers)).collect();
                 primitives::algebraic(&t).map_err(err)?
             }
-            ShapeDoc::Union { operands } => Field::union(&many(operands)?).map_err(err)?,
-            ShapeDoc::Difference { operands } => {
+            SolidFeatureDoc::Union { operands } => Field::union(&many(operands)?).map_err(err)?,
+            SolidFeatureDoc::Difference { operands } => {
                 Field::difference(&many(operands)?).map_err(err)?
             }
-            ShapeDoc::Intersection { operands } => {
+            SolidFeatureDoc::Intersection { operands } => {
                 Field::intersection(&many(operands)?).map_err(err)?
             }
-            ShapeDoc::SmoothUnion { operands, radius } => {
+            SolidFeatureDoc::SmoothUnion { operands, radius } => {
                 let (a, b) = two(operands)?;
                 a.smooth_union(&b, *radius).map_err(err)?
             }
-            ShapeDoc::SmoothDifference { operands, radius } => {
+            SolidFeatureDoc::SmoothDifference { operands, radius } => {
                 let (a, b) = two(operands)?;
                 a.smooth_difference(&b, *radius).map_err(err)?
             }
-            ShapeDoc::ExponentialUnion {
+            SolidFeatureDoc::ExponentialUnion {
                 operands,
                 sharpness,
             } => {
                 let (a, b) = two(operands)?;
                 a.exponential_union(&b, *sharpness).map_err(err)?
             }
-            ShapeDoc::Morph { operands, t } => {
+            SolidFeatureDoc::Morph { operands, t } => {
                 let (a, b) = two(operands)?;
                 a.morph(&b, *t).map_err(err)?
             }
-            ShapeDoc::Transform {
+            SolidFeatureDoc::Transform {
                 shape,
                 matrix,
                 translation,
@@ -435,7 +330,7 @@ impl ShapeDoc {
                 let m = DMat3::from_cols_array_2d(matrix).transpose();
                 inner.transformed(m, v3(*translation)).map_err(err)?
             }
-            ShapeDoc::Offset { shape, distance } => shape
+            SolidFeatureDoc::Offset { shape, distance } => shape
                 .field(path, &format!("{at}.shape"))?
                 .offset(*distance)
                 .map_err(err)?,
@@ -458,10 +353,10 @@ impl ShapeDoc {
         };
         let join = |a: (DVec3, DVec3), b: (DVec3, DVec3)| (a.0.min(b.0), a.1.max(b.1));
         match self {
-            ShapeDoc::Box { min, max } | ShapeDoc::RoundedBox { min, max, .. } => {
+            SolidFeatureDoc::Box { min, max } | SolidFeatureDoc::RoundedBox { min, max, .. } => {
                 Some((v3(*min), v3(*max)))
             }
-            ShapeDoc::CylinderSolid {
+            SolidFeatureDoc::CylinderSolid {
                 frame,
                 radius,
                 height,
@@ -469,7 +364,7 @@ impl ShapeDoc {
                 let (o, z) = frame_axis(frame);
                 Some(join(disc(o, z, *radius), disc(o + z * *height, z, *radius)))
             }
-            ShapeDoc::ConeSolid {
+            SolidFeatureDoc::ConeSolid {
                 frame,
                 radius,
                 height,
@@ -479,10 +374,10 @@ impl ShapeDoc {
                 let top = top_radius.unwrap_or(0.0);
                 Some(join(disc(o, z, *radius), disc(o + z * *height, z, top)))
             }
-            ShapeDoc::SphereSolid { frame, radius } => {
+            SolidFeatureDoc::SphereSolid { frame, radius } => {
                 round(v3(frame.origin), DVec3::splat(*radius))
             }
-            ShapeDoc::TorusSolid {
+            SolidFeatureDoc::TorusSolid {
                 frame,
                 major,
                 minor,
@@ -491,34 +386,42 @@ impl ShapeDoc {
                 let (lo, hi) = disc(o, z, major + minor);
                 Some((lo - z.abs() * *minor, hi + z.abs() * *minor))
             }
-            ShapeDoc::Capsule { a, b, radius } => {
+            SolidFeatureDoc::Capsule { a, b, radius } => {
                 let r = DVec3::splat(*radius);
                 Some((v3(*a).min(v3(*b)) - r, v3(*a).max(v3(*b)) + r))
             }
-            ShapeDoc::HalfSpace { .. } | ShapeDoc::Blobby { .. } | ShapeDoc::Algebraic { .. } => {
-                None
-            }
-            ShapeDoc::Union { operands } => operands
+            SolidFeatureDoc::HalfSpace { .. }
+            | SolidFeatureDoc::Blobby { .. }
+            | SolidFeatureDoc::Algebraic { .. }
+            | SolidFeatureDoc::ExtrudedSolid { .. }
+            | SolidFeatureDoc::RevolvedSolid { .. }
+            | SolidFeatureDoc::LoftedSolid { .. } => None,
+            SolidFeatureDoc::Union { operands } => operands
                 .iter()
-                .map(ShapeDoc::bounds)
+                .map(SolidFeatureDoc::bounds)
                 .reduce(|a, b| Some(join(a?, b?)))
                 .flatten(),
-            ShapeDoc::Intersection { operands } => {
-                let known: Vec<_> = operands.iter().filter_map(ShapeDoc::bounds).collect();
+            SolidFeatureDoc::Intersection { operands } => {
+                let known: Vec<_> = operands
+                    .iter()
+                    .filter_map(SolidFeatureDoc::bounds)
+                    .collect();
                 known
                     .into_iter()
                     .reduce(|a, b| (a.0.max(b.0), a.1.min(b.1)))
                     .filter(|b| b.0.cmplt(b.1).all())
             }
-            ShapeDoc::Difference { operands } => operands.first().and_then(ShapeDoc::bounds),
-            ShapeDoc::SmoothUnion { operands, radius } => {
+            SolidFeatureDoc::Difference { operands } => {
+                operands.first().and_then(SolidFeatureDoc::bounds)
+            }
+            SolidFeatureDoc::SmoothUnion { operands, radius } => {
                 let (a, b) = (operands[0].bounds()?, operands[1].bounds()?);
                 let (lo, hi) = join(a, b);
                 Some((lo - DVec3::splat(*radius), hi + DVec3::splat(*radius)))
             }
-            ShapeDoc::SmoothDifference { operands, .. } => operands[0].bounds(),
-            ShapeDoc::ExponentialUnion { .. } | ShapeDoc::Morph { .. } => None,
-            ShapeDoc::Transform {
+            SolidFeatureDoc::SmoothDifference { operands, .. } => operands[0].bounds(),
+            SolidFeatureDoc::ExponentialUnion { .. } | SolidFeatureDoc::Morph { .. } => None,
+            SolidFeatureDoc::Transform {
                 shape,
                 matrix,
                 translation,
@@ -537,7 +440,7 @@ impl ShapeDoc {
                     Some(acc.map_or((p, p), |(a, b)| (a.min(p), b.max(p))))
                 })
             }
-            ShapeDoc::Offset { shape, distance } => {
+            SolidFeatureDoc::Offset { shape, distance } => {
                 let (lo, hi) = shape.bounds()?;
                 let d = DVec3::splat(distance.max(0.0));
                 Some((lo - d, hi + d))
@@ -546,133 +449,24 @@ impl ShapeDoc {
         .filter(|(lo, hi)| lo.is_finite() && hi.is_finite())
     }
 
-    /// The node read from a model document's solid feature: the primitives and Booleans
-    /// have fields; a swept or lofted solid has none, and is refused naming its place.
-    pub fn from_feature(f: &SolidFeatureDoc, path: &str, at: &str) -> Result<ShapeDoc, IoError> {
-        let many = |ops: &[SolidFeatureDoc]| -> Result<Vec<ShapeDoc>, IoError> {
-            ops.iter()
-                .enumerate()
-                .map(|(k, o)| ShapeDoc::from_feature(o, path, &format!("{at}.operands[{k}]")))
-                .collect()
-        };
-        Ok(match f {
-            SolidFeatureDoc::Box { min, max } => ShapeDoc::Box {
-                min: *min,
-                max: *max,
-            },
-            SolidFeatureDoc::CylinderSolid {
-                frame,
-                radius,
-                height,
-            } => ShapeDoc::CylinderSolid {
-                frame: frame.clone(),
-                radius: *radius,
-                height: *height,
-            },
-            SolidFeatureDoc::ConeSolid {
-                frame,
-                radius,
-                height,
-                top_radius,
-            } => ShapeDoc::ConeSolid {
-                frame: frame.clone(),
-                radius: *radius,
-                height: *height,
-                top_radius: *top_radius,
-            },
-            SolidFeatureDoc::SphereSolid { frame, radius } => ShapeDoc::SphereSolid {
-                frame: frame.clone(),
-                radius: *radius,
-            },
-            SolidFeatureDoc::TorusSolid {
-                frame,
-                major,
-                minor,
-            } => ShapeDoc::TorusSolid {
-                frame: frame.clone(),
-                major: *major,
-                minor: *minor,
-            },
-            SolidFeatureDoc::Union { operands } => ShapeDoc::Union {
-                operands: many(operands)?,
-            },
-            SolidFeatureDoc::Difference { operands } => ShapeDoc::Difference {
-                operands: many(operands)?,
-            },
-            SolidFeatureDoc::Intersection { operands } => ShapeDoc::Intersection {
-                operands: many(operands)?,
-            },
-            SolidFeatureDoc::ExtrudedSolid { .. }
+    /// Whether the node and all below it have an exact B-rep (primitives, sweeps,
+    /// lofts and Booleans).
+    pub fn has_brep(&self) -> bool {
+        match self {
+            SolidFeatureDoc::Box { .. }
+            | SolidFeatureDoc::CylinderSolid { .. }
+            | SolidFeatureDoc::ConeSolid { .. }
+            | SolidFeatureDoc::SphereSolid { .. }
+            | SolidFeatureDoc::TorusSolid { .. }
+            | SolidFeatureDoc::ExtrudedSolid { .. }
             | SolidFeatureDoc::RevolvedSolid { .. }
-            | SolidFeatureDoc::LoftedSolid { .. } => {
-                return Err(IoError::Shape {
-                    path: path.to_string(),
-                    field: at.to_string(),
-                    message: "a swept or lofted solid has no implicit field yet; use the \
-                              primitives (box, cylinder_solid, cone_solid, sphere_solid, \
-                              torus_solid) and Booleans"
-                        .into(),
-                })
+            | SolidFeatureDoc::LoftedSolid { .. } => true,
+            SolidFeatureDoc::Union { operands }
+            | SolidFeatureDoc::Difference { operands }
+            | SolidFeatureDoc::Intersection { operands } => {
+                operands.iter().all(SolidFeatureDoc::has_brep)
             }
-        })
-    }
-
-    /// The model feature with the same solid, where the node and all below it are
-    /// B-rep primitives and Booleans.
-    pub fn to_feature(&self) -> Option<SolidFeatureDoc> {
-        let many = |ops: &[ShapeDoc]| {
-            ops.iter()
-                .map(ShapeDoc::to_feature)
-                .collect::<Option<Vec<_>>>()
-        };
-        Some(match self {
-            ShapeDoc::Box { min, max } => SolidFeatureDoc::Box {
-                min: *min,
-                max: *max,
-            },
-            ShapeDoc::CylinderSolid {
-                frame,
-                radius,
-                height,
-            } => SolidFeatureDoc::CylinderSolid {
-                frame: frame.clone(),
-                radius: *radius,
-                height: *height,
-            },
-            ShapeDoc::ConeSolid {
-                frame,
-                radius,
-                height,
-                top_radius,
-            } => SolidFeatureDoc::ConeSolid {
-                frame: frame.clone(),
-                radius: *radius,
-                height: *height,
-                top_radius: *top_radius,
-            },
-            ShapeDoc::SphereSolid { frame, radius } => SolidFeatureDoc::SphereSolid {
-                frame: frame.clone(),
-                radius: *radius,
-            },
-            ShapeDoc::TorusSolid {
-                frame,
-                major,
-                minor,
-            } => SolidFeatureDoc::TorusSolid {
-                frame: frame.clone(),
-                major: *major,
-                minor: *minor,
-            },
-            ShapeDoc::Union { operands } => SolidFeatureDoc::Union {
-                operands: many(operands)?,
-            },
-            ShapeDoc::Difference { operands } => SolidFeatureDoc::Difference {
-                operands: many(operands)?,
-            },
-            ShapeDoc::Intersection { operands } => SolidFeatureDoc::Intersection {
-                operands: many(operands)?,
-            },
-            _ => return None,
-        })
+            _ => false,
+        }
     }
 }

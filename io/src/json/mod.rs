@@ -7,6 +7,7 @@ mod features;
 mod geometry;
 mod implicit;
 mod model;
+mod solid;
 
 pub use features::FEATURE_TYPES;
 pub use geometry::{parse_geometry, read_geometry, to_json, Geometry};

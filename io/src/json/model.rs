@@ -11,8 +11,9 @@
 //! written and read back is equal to the original. `features` are solids built from
 //! constructors when the document is read (they are written back as the B-rep they made).
 
-use super::features::{AxisDoc, FrameDoc};
+use super::features::FrameDoc;
 use super::geometry::{Geometry, NurbsCurveDoc, NurbsSurfaceDoc};
+use super::solid::SolidFeatureDoc;
 use crate::IoError;
 use knotwork::boolean::{boolean, Operation};
 use knotwork::geometry::{Cone, Cylinder, Ellipse, Frame, Line, Plane, Sphere, Torus};
@@ -157,69 +158,6 @@ pub struct ShellDoc {
 #[serde(deny_unknown_fields)]
 pub struct SolidDoc {
     pub shells: Vec<usize>,
-}
-
-/// A solid built from a constructor when the document is read.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum SolidFeatureDoc {
-    Box {
-        min: [f64; 3],
-        max: [f64; 3],
-    },
-    CylinderSolid {
-        frame: FrameDoc,
-        radius: f64,
-        height: f64,
-    },
-    ConeSolid {
-        frame: FrameDoc,
-        radius: f64,
-        height: f64,
-        /// The radius at the top: absent or 0 for a cone with its apex there.
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        top_radius: Option<f64>,
-    },
-    SphereSolid {
-        frame: FrameDoc,
-        radius: f64,
-    },
-    TorusSolid {
-        frame: FrameDoc,
-        major: f64,
-        minor: f64,
-    },
-    /// A planar profile (outer loop, then holes; each a list of 3D NURBS curve
-    /// documents) moved along `vector`.
-    ExtrudedSolid {
-        loops: Vec<Vec<CurveDoc>>,
-        vector: [f64; 3],
-    },
-    /// A closed planar profile (3D NURBS curves in a plane through the axis) turned
-    /// about the axis through `angle` radians (caps below a full turn).
-    RevolvedSolid {
-        profile: Vec<CurveDoc>,
-        axis: AxisDoc,
-        angle: f64,
-    },
-    /// Closed sections (3D NURBS curves; the first and last planar), lofted with
-    /// `degree` across them and capped.
-    LoftedSolid {
-        sections: Vec<CurveDoc>,
-        degree: usize,
-    },
-    /// Everything inside any operand.
-    Union {
-        operands: Vec<SolidFeatureDoc>,
-    },
-    /// The first operand minus all the others.
-    Difference {
-        operands: Vec<SolidFeatureDoc>,
-    },
-    /// What is inside every operand.
-    Intersection {
-        operands: Vec<SolidFeatureDoc>,
-    },
 }
 
 /// The whole document.
@@ -367,6 +305,13 @@ impl Cx<'_> {
             }
             SolidFeatureDoc::Intersection { operands } => {
                 return self.boolean_feature(m, Operation::Intersection, operands, field)
+            }
+            _ => {
+                return Err(self.shape(
+                    field,
+                    "an implicit shape (a blend, blob, algebraic field, transform or offset) \
+                     has no B-rep; `knotwork csg` meshes it",
+                ))
             }
         };
         Ok(vec![built.map_err(self.field(field))?])
