@@ -5,7 +5,8 @@
 use crate::output::print;
 use crate::Failure;
 use knotwork::implicit::{mesh, Grid, Method, MAX_DEPTH};
-use knotwork::topology::mass;
+use knotwork::tessellate::ExactBoundary;
+use knotwork::topology::{mass, FaceId};
 use knotwork_io::json::{parse_implicit, parse_model_as_implicit};
 use serde_json::json;
 use std::path::PathBuf;
@@ -46,6 +47,9 @@ pub struct CsgArgs {
     json: bool,
 }
 
+/// Points spread over the exact faces to measure the mesh from.
+const EXACT_SAMPLES: usize = 20_000;
+
 /// The grid depth when neither `--depth` nor `--cell` is given.
 const DEFAULT_DEPTH: u32 = 7;
 
@@ -73,23 +77,20 @@ pub fn run(a: CsgArgs) -> Result<(), Failure> {
              half-spaces); give \"bounds\": {{\"min\": [...], \"max\": [...]}}"
         )));
     };
-    // A cube about the bounds with a margin of 5% and a cell on each side.
-    let extent = (hi - lo).max_element();
-    let centre = 0.5 * (lo + hi);
-    let (depth, side) = match (a.depth, a.cell) {
-        (Some(d), _) => (d, extent * 1.1),
+    let depth = match (a.depth, a.cell) {
+        (Some(d), _) => d,
         (None, Some(h)) => {
             if !(h.is_finite() && h > 0.0) {
                 return Err(Failure::Input("--cell: must be finite and positive".into()));
             }
-            let d = ((extent * 1.1 / h).log2().ceil().max(1.0) as u32).min(MAX_DEPTH);
-            (d, h * f64::powi(2.0, d as i32))
+            // The shallowest grid whose cells are no larger than asked.
+            (1..=MAX_DEPTH)
+                .find(|&d| Grid::around(lo, hi, d).is_ok_and(|g| g.cell() <= h))
+                .unwrap_or(MAX_DEPTH)
         }
-        (None, None) => (DEFAULT_DEPTH, extent * 1.1),
+        (None, None) => DEFAULT_DEPTH,
     };
-    let side = side + 2.0 * side / f64::powi(2.0, depth as i32);
-    let grid =
-        Grid::centred(centre, side, depth).map_err(|e| Failure::Input(format!("--depth: {e}")))?;
+    let grid = Grid::around(lo, hi, depth).map_err(|e| Failure::Input(format!("--depth: {e}")))?;
     let method = match a.method {
         MethodArg::Mc => Method::MarchingCubes,
         MethodArg::Dc => Method::DualContouring,
@@ -119,7 +120,14 @@ pub fn run(a: CsgArgs) -> Result<(), Failure> {
                     s += mass::shell_area(&model, sh).unwrap_or(f64::NAN);
                 }
             }
-            Some((v, s))
+            let faces: Vec<FaceId> = (0..model.counts().faces).map(FaceId::from_index).collect();
+            let fidelity = ExactBoundary::new(&model, &faces, EXACT_SAMPLES)
+                .and_then(|b| b.measure(&m.mesh))
+                .map_err(|e| {
+                    eprintln!("note: the mesh could not be measured against the B-rep: {e}")
+                })
+                .ok();
+            Some((v, s, fidelity))
         }
         Some(Err(e)) => {
             eprintln!("note: the B-rep of the scene could not be built: {e}");
@@ -139,11 +147,18 @@ pub fn run(a: CsgArgs) -> Result<(), Failure> {
             "volume": r.volume, "area": r.area, "seconds": seconds,
             "sampling_seconds": m.sampling_seconds, "extraction_seconds": m.extraction_seconds,
         });
-        if let Some((v, s)) = exact {
+        if let Some((v, s, f)) = exact {
             doc["brep_volume"] = json!(v);
             doc["brep_area"] = json!(s);
             doc["volume_rel_error"] = json!(rel(r.volume, v));
             doc["area_rel_error"] = json!(rel(r.area, s));
+            if let Some(f) = f {
+                doc["distance_max"] = json!(f.mesh_to_exact.0.max(f.exact_to_mesh.0));
+                doc["mesh_to_exact"] = json!({"max": f.mesh_to_exact.0, "rms": f.mesh_to_exact.1});
+                doc["exact_to_mesh"] = json!({"max": f.exact_to_mesh.0, "rms": f.exact_to_mesh.1});
+                doc["edge_error"] = json!({"max": f.edge.0, "rms": f.edge.1});
+                doc["normal_deviation_degrees"] = json!({"max": f.normal.0, "rms": f.normal.1});
+            }
         }
         print(&format!("{doc:#}\n"));
     } else {
@@ -160,12 +175,20 @@ pub fn run(a: CsgArgs) -> Result<(), Failure> {
             m.sampling_seconds,
             m.extraction_seconds,
         );
-        if let Some((v, s)) = exact {
+        if let Some((v, s, f)) = exact {
             t.push_str(&format!(
                 "  against the B-rep: volume {:+.3e}, area {:+.3e} (relative)\n",
                 rel(r.volume, v),
                 rel(r.area, s)
             ));
+            if let Some(f) = f {
+                t.push_str(&format!(
+                    "  distance to the exact solid {:.3e} {u} (two-sided), edges {:.3e} {u}, normals within {:.1} degrees\n",
+                    f.mesh_to_exact.0.max(f.exact_to_mesh.0),
+                    f.edge.0,
+                    f.normal.0
+                ));
+            }
         }
         print(&t);
     }

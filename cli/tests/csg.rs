@@ -62,6 +62,9 @@ fn one_description_meshes_closed_both_ways_against_its_brep() {
         assert!((r["brep_volume"].as_f64().unwrap() - exact).abs() < 1e-9);
         let err = r["volume_rel_error"].as_f64().unwrap();
         assert!((r["volume"].as_f64().unwrap() - exact * (1.0 + err)).abs() < 1e-9);
+        // The mesh lies within a cell of the exact solid.
+        let d = r["distance_max"].as_f64().unwrap();
+        assert!(d > 0.0 && d < r["cell"].as_f64().unwrap(), "{d}");
         errors.push(err.abs());
     }
     // The model's features and the scene are one solid: the same mesh.

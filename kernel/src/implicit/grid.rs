@@ -68,6 +68,14 @@ impl Grid {
         })
     }
 
+    /// The cube about the box `[lo, hi]` with a margin of 5% and of one cell on each
+    /// side, so the solid's surface lies clear of the clip at the cube's faces.
+    pub fn around(lo: DVec3, hi: DVec3, depth: u32) -> Result<Grid> {
+        let side = 1.1 * (hi - lo).max_element();
+        let side = side + 2.0 * side / f64::powi(2.0, depth.min(MAX_DEPTH) as i32);
+        Grid::centred(0.5 * (lo + hi), side, depth)
+    }
+
     /// Cells per side.
     pub fn cells(&self) -> u32 {
         1 << self.depth

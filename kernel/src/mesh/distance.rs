@@ -94,6 +94,12 @@ impl TriangleLocator {
 
     /// The distance from `p` to the nearest triangle (infinite for an empty mesh).
     pub fn distance(&self, p: DVec3) -> f64 {
+        self.distance_within(p, f64::INFINITY)
+    }
+
+    /// The distance from `p` to the nearest triangle where it is below `limit`, and
+    /// `limit` or more otherwise (the search stops where nothing nearer can remain).
+    pub fn distance_within(&self, p: DVec3, limit: f64) -> f64 {
         if self.triangles.is_empty() {
             return f64::INFINITY;
         }
@@ -109,12 +115,12 @@ impl TriangleLocator {
                 self.dims[2] as f64,
             ) * self.cell;
         let outside = (self.min - p).max(p - hi).max(DVec3::ZERO).length();
-        let mut best = f64::INFINITY;
+        let mut best = limit;
         let reach = *self.dims.iter().max().unwrap_or(&1) as i64;
         for r in 0..=reach {
             // Every triangle not yet visited lies at least (r - 1) cells away, and no
             // nearer than the buckets' box.
-            if best < outside.max((r as f64 - 1.0) * self.cell) {
+            if best <= outside.max((r as f64 - 1.0) * self.cell) {
                 break;
             }
             for k in centre[2] - r..=centre[2] + r {

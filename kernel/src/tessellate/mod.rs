@@ -11,10 +11,12 @@ mod classify;
 mod crossings;
 mod edge;
 mod face;
+mod fidelity;
 mod report;
 mod sampler;
 
 pub use classify::{PointClass, SolidClassifier};
+pub use fidelity::{ExactBoundary, Fidelity};
 pub use report::MeshReport;
 
 use crate::math::{DVec2, DVec3, Tolerance};
