@@ -388,24 +388,23 @@ fn project(surface: &SurfaceGeom, p: DVec3) -> Result<DVec2> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::boolean::{boolean, Operation};
     use crate::geometry::Frame;
     use crate::math::Tolerance;
     use crate::topology::primitives;
 
-    fn box_and_sphere() -> Model {
-        let mut a = Model::new(Tolerance::CONFUSION);
-        primitives::add_box(&mut a, DVec3::splat(-10.0), DVec3::splat(10.0)).unwrap();
-        let mut b = Model::new(Tolerance::CONFUSION);
-        let frame = Frame::from_axes(DVec3::ZERO, DVec3::Z, DVec3::X).unwrap();
-        primitives::add_sphere(&mut b, frame, 13.0).unwrap();
-        let (sa, sb) = (a.solids(), b.solids());
-        boolean(Operation::Intersection, &[(&a, &sa[..]), (&b, &sb[..])]).unwrap()
+    /// A cylinder (discs bounded by circles, a side with a seam) and a sphere (poles, a
+    /// seam) in one model.
+    fn cylinder_and_sphere() -> Model {
+        let mut m = Model::new(Tolerance::CONFUSION);
+        let frame = |o: DVec3| Frame::from_axes(o, DVec3::Z, DVec3::X).unwrap();
+        primitives::add_cylinder(&mut m, frame(DVec3::ZERO), 8.3, 5.0).unwrap();
+        primitives::add_sphere(&mut m, frame(DVec3::new(30.0, 0.0, 0.0)), 13.0).unwrap();
+        m
     }
 
     #[test]
     fn a_brep_mesh_measures_within_its_tolerance() {
-        let m = box_and_sphere();
+        let m = cylinder_and_sphere();
         let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
         let exact = ExactBoundary::new(&m, &faces, 20_000).unwrap();
         let mesh = mesh_faces(&m, &faces, &MeshOptions::new(1e-3, 0.5).unwrap()).unwrap();
