@@ -12,12 +12,20 @@ use std::f64::consts::PI;
 
 fn measures(f: &Field, centre: DVec3, side: f64, depth: u32, method: Method) -> MeshMeasures {
     let grid = Grid::centred(centre, side, depth).unwrap();
-    let m = mesh(f, &grid, method).unwrap().mesh.measures();
+    let mesh = mesh(f, &grid, method).unwrap().mesh;
+    let m = mesh.measures();
     assert_eq!(
         (m.edges_used_once, m.edges_used_more),
         (0, 0),
         "{method:?} d{depth}"
     );
+    // Every vertex has a unit normal, never NaN.
+    for g in &mesh.groups {
+        assert!(
+            g.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-9),
+            "{method:?} d{depth}"
+        );
+    }
     m
 }
 
