@@ -268,17 +268,12 @@ fn surface_field(e: &knotwork::Error) -> String {
 
 /// Parses and validates a geometry or feature document. `path` names the source in errors.
 pub fn parse_geometry(text: &str, path: &str) -> Result<Geometry, IoError> {
-    let json = |e: serde_json::Error| IoError::Json {
-        path: path.to_string(),
-        line: e.line(),
-        column: e.column(),
-        message: e.to_string(),
-    };
-    let v: serde_json::Value = serde_json::from_str(text).map_err(json)?;
+    let json = super::json_error(path);
+    let v: serde_json::Value = serde_json::from_str(text).map_err(&json)?;
     let ty = v.get("type").and_then(|t| t.as_str()).unwrap_or("");
     if super::FEATURE_TYPES.contains(&ty) {
         // parse again from the text so that shape errors carry line and column
-        let doc: super::FeatureDoc = serde_json::from_str(text).map_err(json)?;
+        let doc: super::FeatureDoc = serde_json::from_str(text).map_err(&json)?;
         return doc.to_geometry(path);
     }
     if !super::GEOMETRY_TYPES.contains(&ty) {
@@ -288,7 +283,7 @@ pub fn parse_geometry(text: &str, path: &str) -> Result<Geometry, IoError> {
             expected: super::ALL_TYPES,
         });
     }
-    let doc: GeometryDoc = serde_json::from_str(text).map_err(json)?;
+    let doc: GeometryDoc = serde_json::from_str(text).map_err(&json)?;
     doc.to_geometry(path)
 }
 

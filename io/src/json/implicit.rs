@@ -73,12 +73,7 @@ pub struct ImplicitScene {
 
 /// Parses an implicit scene document.
 pub fn parse_implicit(text: &str, path: &str) -> Result<ImplicitScene, IoError> {
-    let doc: ImplicitDoc = serde_json::from_str(text).map_err(|e| IoError::Json {
-        path: path.to_string(),
-        line: e.line(),
-        column: e.column(),
-        message: e.to_string(),
-    })?;
+    let doc: ImplicitDoc = serde_json::from_str(text).map_err(super::json_error(path))?;
     let shape_err = |field: &str, message: String| IoError::Shape {
         path: path.to_string(),
         field: field.to_string(),
@@ -121,12 +116,7 @@ pub fn parse_implicit(text: &str, path: &str) -> Result<ImplicitScene, IoError> 
 /// Reads a model document's features as one scene (their union). Its explicit B-rep
 /// solids have no field and are refused.
 pub fn parse_model_as_implicit(text: &str, path: &str) -> Result<ImplicitScene, IoError> {
-    let doc: ModelDoc = serde_json::from_str(text).map_err(|e| IoError::Json {
-        path: path.to_string(),
-        line: e.line(),
-        column: e.column(),
-        message: e.to_string(),
-    })?;
+    let doc: ModelDoc = serde_json::from_str(text).map_err(super::json_error(path))?;
     let shape_err = |field: &str, message: &str| IoError::Shape {
         path: path.to_string(),
         field: field.to_string(),

@@ -20,6 +20,16 @@ use geometry::GeometryDoc;
 use crate::IoError;
 use serde_json::Value;
 
+/// The error for a document serde could not read, at its line and column.
+pub(crate) fn json_error(path: &str) -> impl Fn(serde_json::Error) -> IoError + '_ {
+    move |e| IoError::Json {
+        path: path.to_string(),
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string(),
+    }
+}
+
 /// The `type` names of primitive geometry documents.
 pub const GEOMETRY_TYPES: &[&str] = &["nurbs_curve", "nurbs_surface"];
 

@@ -784,12 +784,7 @@ impl ModelDoc {
 
 /// Parses a model document; errors name the line and column (JSON), or the field.
 pub fn parse_model(text: &str, path: &str) -> Result<(Model, Units), IoError> {
-    let doc: ModelDoc = serde_json::from_str(text).map_err(|e| IoError::Json {
-        path: path.to_string(),
-        line: e.line(),
-        column: e.column(),
-        message: e.to_string(),
-    })?;
+    let doc: ModelDoc = serde_json::from_str(text).map_err(super::json_error(path))?;
     Ok((doc.to_model(path)?, doc.units))
 }
 

@@ -110,28 +110,21 @@ fn block_vertices(grid: &Grid, sampler: &mut Sampler, block: &Block) -> Vertices
     };
     let origin = block.coord.map(|i| i * b);
     let mut cells = Vec::new();
-    for k in 0..b {
-        for j in 0..b {
-            for i in 0..b {
-                let Some(p) = block.patches(b, [i, j, k]) else {
-                    continue;
-                };
-                let lo = grid.point([origin[0] + i, origin[1] + j, origin[2] + k]);
-                let hi = lo + DVec3::splat(h);
-                out.first[((k * b + j) * b + i) as usize] = out.positions.len() as u32;
-                for l in 0..p.count as usize {
-                    let mut q = Qef::default();
-                    for &e in &p.edges[p.starts[l] as usize..p.starts[l + 1] as usize] {
-                        let (axis, c) = cell_edge([i, j, k], e);
-                        let x = block.crossing_of[Block::edge_index(b, axis, c)] as usize;
-                        q.add(block.points[x], block.normals[x]);
-                    }
-                    let (x, minimizer) = q.solve(lo, hi);
-                    out.positions.push(x);
-                    out.normals.push(q.normal(DVec3::Z));
-                    cells.push((lo, hi, if minimizer { 1.0 / 3.0 } else { 1.0 }));
-                }
+    for ([i, j, k], p) in block.surface_cells(b) {
+        let lo = grid.point([origin[0] + i, origin[1] + j, origin[2] + k]);
+        let hi = lo + DVec3::splat(h);
+        out.first[((k * b + j) * b + i) as usize] = out.positions.len() as u32;
+        for l in 0..p.count as usize {
+            let mut q = Qef::default();
+            for &e in &p.edges[p.starts[l] as usize..p.starts[l + 1] as usize] {
+                let (axis, c) = cell_edge([i, j, k], e);
+                let x = block.crossing_of[Block::edge_index(b, axis, c)] as usize;
+                q.add(block.points[x], block.normals[x]);
             }
+            let (x, minimizer) = q.solve(lo, hi);
+            out.positions.push(x);
+            out.normals.push(q.normal(DVec3::Z));
+            cells.push((lo, hi, if minimizer { 1.0 / 3.0 } else { 1.0 }));
         }
     }
     // The minimizer of the tangent planes lies outside a convex patch by about 3/2 of

@@ -222,6 +222,17 @@ impl Block {
         axis as usize * m * m * m + corner_index(b, i)
     }
 
+    /// The cells the surface crosses, with their patches, in cell order.
+    pub(crate) fn surface_cells(
+        &self,
+        b: u32,
+    ) -> impl Iterator<Item = ([u32; 3], &'static cell_patches::CellPatches)> + '_ {
+        (0..b * b * b).filter_map(move |n| {
+            let c = [n % b, n / b % b, n / (b * b)];
+            self.patches(b, c).map(|p| (c, p))
+        })
+    }
+
     /// The patches of local cell `c`, or `None` where the surface misses it.
     pub(crate) fn patches(
         &self,

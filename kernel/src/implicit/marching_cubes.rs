@@ -97,43 +97,36 @@ fn block_triangles(
     };
     let mut ring = Vec::with_capacity(12);
     let mut at = Vec::with_capacity(12);
-    for k in 0..b {
-        for j in 0..b {
-            for i in 0..b {
-                let Some(p) = block.patches(b, [i, j, k]) else {
-                    continue;
-                };
-                for l in 0..p.count as usize {
-                    ring.clear();
-                    at.clear();
-                    let edges = &p.edges[p.starts[l] as usize..p.starts[l + 1] as usize];
-                    for &e in edges {
-                        let (axis, c) = cell_edge([i, j, k], e);
-                        let g = [0, 1, 2].map(|q| origin[q] + c[q] as i64);
-                        let (owner, local) = index.locate(grid, g).ok_or_else(inconsistent)?;
-                        let ob = &blocks[owner];
-                        let x = ob.crossing_of[Block::edge_index(b, axis, local)];
-                        if x >= ob.owned {
-                            return Err(inconsistent());
-                        }
-                        ring.push(base[owner] + x);
-                        at.push((ob.points[x as usize], ob.normals[x as usize]));
-                    }
-                    if crosses_a_face_twice(edges) {
-                        let k = at.len() as f64;
-                        let c = CENTRE | out.centres.len() as u32;
-                        out.centres.push(at.iter().map(|a| a.0).sum::<DVec3>() / k);
-                        let n = at.iter().map(|a| a.1).sum::<DVec3>().normalize_or_zero();
-                        out.centre_normals
-                            .push(if n == DVec3::ZERO { at[0].1 } else { n });
-                        for t in 0..ring.len() {
-                            out.triangles.push([c, ring[t], ring[(t + 1) % ring.len()]]);
-                        }
-                    } else {
-                        for t in 1..ring.len() - 1 {
-                            out.triangles.push([ring[0], ring[t], ring[t + 1]]);
-                        }
-                    }
+    for ([i, j, k], p) in block.surface_cells(b) {
+        for l in 0..p.count as usize {
+            ring.clear();
+            at.clear();
+            let edges = &p.edges[p.starts[l] as usize..p.starts[l + 1] as usize];
+            for &e in edges {
+                let (axis, c) = cell_edge([i, j, k], e);
+                let g = [0, 1, 2].map(|q| origin[q] + c[q] as i64);
+                let (owner, local) = index.locate(grid, g).ok_or_else(inconsistent)?;
+                let ob = &blocks[owner];
+                let x = ob.crossing_of[Block::edge_index(b, axis, local)];
+                if x >= ob.owned {
+                    return Err(inconsistent());
+                }
+                ring.push(base[owner] + x);
+                at.push((ob.points[x as usize], ob.normals[x as usize]));
+            }
+            if crosses_a_face_twice(edges) {
+                let k = at.len() as f64;
+                let c = CENTRE | out.centres.len() as u32;
+                out.centres.push(at.iter().map(|a| a.0).sum::<DVec3>() / k);
+                let n = at.iter().map(|a| a.1).sum::<DVec3>().normalize_or_zero();
+                out.centre_normals
+                    .push(if n == DVec3::ZERO { at[0].1 } else { n });
+                for t in 0..ring.len() {
+                    out.triangles.push([c, ring[t], ring[(t + 1) % ring.len()]]);
+                }
+            } else {
+                for t in 1..ring.len() - 1 {
+                    out.triangles.push([ring[0], ring[t], ring[t + 1]]);
                 }
             }
         }

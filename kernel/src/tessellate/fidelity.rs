@@ -53,13 +53,14 @@ struct FaceData<'a> {
 impl FaceData<'_> {
     /// Whether `uv`, or its copy a period away, lies inside the trim.
     fn contains(&self, uv: DVec2) -> bool {
-        let shifts = |p: Option<f64>| match p {
-            Some(p) => vec![0.0, p, -p],
-            None => vec![0.0],
-        };
+        // A copy a period away, where the direction has one (NaN: none).
+        let shifts = |p: Option<f64>| [0.0, p.unwrap_or(f64::NAN), -p.unwrap_or(f64::NAN)];
         for du in shifts(self.periods.0) {
             for dv in shifts(self.periods.1) {
                 let q = uv + DVec2::new(du, dv);
+                if !q.is_finite() {
+                    continue;
+                }
                 if classify_in_polylines(&self.polylines, q) == Classification::Inside {
                     return true;
                 }
