@@ -1,5 +1,5 @@
 //! criterion benches of the implicit meshers: the implicit_cut_box_cylinder field meshed
-//! by dual contouring and marching cubes, throughput in grid cells per second.
+//! by dual contouring (adaptive and uniform leaves) and marching cubes, throughput in grid cells per second.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use knotwork::implicit::{mesh, Grid, Method, Tape};
@@ -15,7 +15,8 @@ fn meshing(c: &mut Criterion) {
         let grid = Grid::centred(centre, side, depth).expect("the workload's grid is valid");
         g.throughput(Throughput::Elements(u64::from(grid.cells()).pow(3)));
         for (name, method) in [
-            ("dc", Method::DualContouring),
+            ("dc", Method::DUAL_CONTOURING),
+            ("dc uniform", Method::DualContouring { collapse: None }),
             ("mc", Method::MarchingCubes),
         ] {
             g.bench_with_input(BenchmarkId::new(name, depth), &grid, |b, grid| {

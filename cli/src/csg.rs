@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// The mesher.
-#[derive(Clone, Copy, clap::ValueEnum)]
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
 pub enum MethodArg {
     /// Marching cubes.
     Mc,
@@ -25,7 +25,8 @@ pub enum MethodArg {
 #[command(after_help = "Examples:
   knotwork csg part.json -o part.stl
   knotwork csg part.json -o part.obj --depth 8 --method mc --json
-  knotwork csg model.json -o model.ply --cell 0.05")]
+  knotwork csg model.json -o model.ply --cell 0.05
+  knotwork csg part.json -o fine.stl --depth 8 --collapse 0")]
 pub struct CsgArgs {
     /// An implicit scene document, or a JSON model whose features are primitives and
     /// Booleans.
@@ -42,6 +43,10 @@ pub struct CsgArgs {
     /// mc (marching cubes) or dc (dual contouring).
     #[arg(long, value_enum, default_value = "dc")]
     method: MethodArg,
+    /// For dc: cells merge into larger leaves where one vertex lies within this many
+    /// cells (RMS) of their tangent planes; 0 keeps every cell a leaf [default: 0.001].
+    #[arg(long, allow_negative_numbers = true)]
+    collapse: Option<f64>,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -91,9 +96,23 @@ pub fn run(a: CsgArgs) -> Result<(), Failure> {
         (None, None) => DEFAULT_DEPTH,
     };
     let grid = Grid::around(lo, hi, depth).map_err(|e| Failure::Input(format!("--depth: {e}")))?;
-    let method = match a.method {
-        MethodArg::Mc => Method::MarchingCubes,
-        MethodArg::Dc => Method::DualContouring,
+    let method = match (a.method, a.collapse) {
+        (MethodArg::Mc, None) => Method::MarchingCubes,
+        (MethodArg::Mc, Some(_)) => {
+            return Err(Failure::Input(
+                "--collapse: only dual contouring (--method dc) merges cells".into(),
+            ))
+        }
+        (MethodArg::Dc, None) => Method::DUAL_CONTOURING,
+        (MethodArg::Dc, Some(0.0)) => Method::DualContouring { collapse: None },
+        (MethodArg::Dc, Some(c)) if c.is_finite() && c > 0.0 => {
+            Method::DualContouring { collapse: Some(c) }
+        }
+        (MethodArg::Dc, Some(_)) => {
+            return Err(Failure::Input(
+                "--collapse: must be 0 or a finite positive number of cells".into(),
+            ))
+        }
     };
     let start = Instant::now();
     let m =
@@ -141,6 +160,10 @@ pub fn run(a: CsgArgs) -> Result<(), Failure> {
         let mut doc = json!({
             "output": out.to_string(),
             "method": if method == Method::MarchingCubes { "mc" } else { "dc" },
+            "collapse": match method {
+                Method::DualContouring { collapse } => json!(collapse.unwrap_or(0.0)),
+                Method::MarchingCubes => serde_json::Value::Null,
+            },
             "depth": depth, "cell": grid.cell(),
             "triangles": r.triangles, "vertices": r.vertices,
             "edges_used_once": r.edges_used_once, "edges_used_more": r.edges_used_more,

@@ -18,6 +18,17 @@ const SHAPE: &str = r#"{"type": "difference", "operands": [
     {"type": "cylinder_solid", "frame": {"origin": [2, 2, -1], "z": [0, 0, 1], "x": [1, 0, 0]},
      "radius": 1, "height": 4}]}"#;
 
+/// The implicit scene of `SHAPE`, written into `d`.
+fn write_scene(d: &std::path::Path) -> PathBuf {
+    let scene = d.join("scene.json");
+    std::fs::write(
+        &scene,
+        format!(r#"{{"type": "implicit", "version": 1, "units": "mm", "shape": {SHAPE}}}"#),
+    )
+    .unwrap();
+    scene
+}
+
 fn report(args: &[&str]) -> serde_json::Value {
     let (code, text, err) = knotwork(args);
     assert_eq!(code, 0, "{args:?}: {err}");
@@ -27,12 +38,7 @@ fn report(args: &[&str]) -> serde_json::Value {
 #[test]
 fn one_description_meshes_closed_both_ways_against_its_brep() {
     let d = dir("both");
-    let scene = d.join("scene.json");
-    std::fs::write(
-        &scene,
-        format!(r#"{{"type": "implicit", "version": 1, "units": "mm", "shape": {SHAPE}}}"#),
-    )
-    .unwrap();
+    let scene = write_scene(&d);
     let model = d.join("model.json");
     std::fs::write(
         &model,
@@ -119,4 +125,43 @@ fn refusals_exit_with_their_code_and_write_nothing() {
         d.join("x.txt").to_str().unwrap(),
     ]);
     assert_eq!(c, 2, "{err}");
+}
+
+#[test]
+fn collapse_merges_the_flat_faces_and_is_refused_where_it_means_nothing() {
+    let d = dir("collapse");
+    let scene = write_scene(&d);
+    let (s, out) = (scene.to_str().unwrap(), d.join("out.stl"));
+    let o = out.to_str().unwrap();
+    let mut triangles = Vec::new();
+    for collapse in [None, Some("0")] {
+        let mut args = vec!["csg", s, "-o", o, "--depth", "6", "--json"];
+        if let Some(c) = collapse {
+            args.extend(["--collapse", c]);
+        }
+        let r = report(&args);
+        assert_eq!(r["edges_used_once"].as_u64(), Some(0));
+        assert_eq!(r["edges_used_more"].as_u64(), Some(0));
+        let expected = collapse.map_or(::knotwork::implicit::COLLAPSE, |_| 0.0);
+        assert_eq!(r["collapse"].as_f64(), Some(expected));
+        triangles.push(r["triangles"].as_u64().unwrap());
+    }
+    assert!(triangles[0] * 2 < triangles[1], "{triangles:?}");
+    std::fs::remove_file(&out).unwrap();
+    for args in [
+        vec!["--collapse", "-1"],
+        vec!["--collapse", "NaN"],
+        vec!["--method", "mc", "--collapse", "0.1"],
+    ] {
+        let mut all = vec!["csg", s, "-o", o];
+        all.extend(&args);
+        let (c, _, err) = knotwork(&all);
+        assert_eq!(c, 2, "{args:?}: {err}");
+        assert!(err.contains("--collapse"), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} left an output");
+    }
+    // The help states the library's default.
+    let (_, help, _) = knotwork(&["csg", "--help"]);
+    let default = format!("[default: {}]", ::knotwork::implicit::COLLAPSE);
+    assert!(help.contains(&default), "{help}");
 }

@@ -119,7 +119,11 @@ fn compare(path: &Path, shape: &'static str) -> Result<Vec<Row>, String> {
     for depth in DEPTHS {
         let grid = Grid::around(lo, hi, depth).map_err(|e| e.to_string())?;
         for (method, label) in [
-            (Method::DualContouring, "implicit DC"),
+            (Method::DUAL_CONTOURING, "implicit DC"),
+            (
+                Method::DualContouring { collapse: None },
+                "implicit DC uniform",
+            ),
             (Method::MarchingCubes, "implicit MC"),
         ] {
             let mut best: Option<implicit::ImplicitMesh> = None;
@@ -218,7 +222,9 @@ fn markdown(rows: &[Row]) -> String {
          Written by `cargo run --release -p knotwork-benches --bin implicit-vs-brep` (rerun it\n\
          to refresh this page and the plot). Each solid is one description,\n\
          `docs/examples/csg_*.json`, built both ways: as an implicit field meshed by dual\n\
-         contouring (DC) and marching cubes (MC) over grid depths {:?}, and as the exact B-rep\n\
+         contouring on adaptive leaves (DC: cells merge up to 8³ where one vertex stays within\n\
+         {} cells of their tangent planes), dual contouring on uniform leaves (DC uniform) and\n\
+         marching cubes (MC) over grid depths {:?}, and as the exact B-rep\n\
          meshed by the tessellator over tolerances {:?}. Every mesh is measured against the exact\n\
          B-rep: volume and area relative error; the distance from its vertices and triangle\n\
          centroids to the exact faces (mesh → exact) and from points spread over every exact\n\
@@ -227,7 +233,9 @@ fn markdown(rows: &[Row]) -> String {
          triangles; seconds (best of three, all cores: for the implicit meshes, field sampling +\n\
          extraction). Lengths in mm.\n\n\
          ![error against triangles and against time](images/implicit-vs-brep.svg)\n",
-        DEPTHS, TOLERANCES
+        implicit::COLLAPSE,
+        DEPTHS,
+        TOLERANCES
     );
     let mut shape = "";
     for r in rows {
@@ -298,6 +306,26 @@ fn summary(rows: &[Row]) -> String {
         "- Every implicit mesh is closed and manifold ({closed} of {implicit}). Dual contouring's edge error is below marching cubes' at every depth on {sharper} of {} solids: its vertices sit on the exact edges, while marching cubes cuts edges and rims off by a fraction of a cell (its normals there are off by up to the dihedral angle).",
         names.len()
     );
+    for s in &names {
+        let finest = |p: &str| rows.iter().rfind(|r| r.shape == *s && r.pipeline == p);
+        let (Some(a), Some(u)) = (finest("implicit DC"), finest("implicit DC uniform")) else {
+            continue;
+        };
+        let _ = writeln!(
+            t,
+            "- {s}, {}: adaptive leaves give {} triangles against {} on uniform ones ({:.1}x fewer), two-sided distance {:.2e} against {:.2e}, volume error {:+.2e} against {:+.2e}, {:.4} s against {:.4} s.",
+            a.setting,
+            a.triangles,
+            u.triangles,
+            u.triangles as f64 / a.triangles as f64,
+            a.hausdorff(),
+            u.hausdorff(),
+            a.volume_error,
+            u.volume_error,
+            a.seconds(),
+            u.seconds()
+        );
+    }
     t.push_str("- To match the finest B-rep mesh (tolerance 0.001), by two-sided distance:\n");
     let (mut fewer, mut faster, mut reached) = (0, Vec::new(), 0);
     for s in &names {
@@ -347,7 +375,7 @@ fn summary(rows: &[Row]) -> String {
     }
     let _ = writeln!(
         t,
-        "- So: at a given distance the B-rep mesh has fewer triangles on {fewer} of {} solids (its vertices lie on the exact faces and edges, its density follows the curvature). Dual contouring reached the B-rep's distance on {reached} of them, and in less time on {} ({}): a uniform grid is cheap where the surface curves everywhere and costly on large flat faces with small features, which a grid must resolve everywhere.",
+        "- So: at a given distance the B-rep mesh has fewer triangles on {fewer} of {} solids (its vertices lie on the exact faces and edges, its density follows the curvature). Dual contouring reached the B-rep's distance on {reached} of them, and in less time on {} ({}): the grid is cheap where the surface curves everywhere; on large flat faces with small features it must be fine everywhere to resolve the features, and adaptive leaves then take the flat faces back to few triangles, though the sampling cost stays that of the fine grid.",
         names.len(),
         faster.len(),
         if faster.is_empty() { "none".to_string() } else { faster.join(", ") }
@@ -367,8 +395,8 @@ fn plot(rows: &[Row]) -> String {
         2.0 * w,
         h + 90.0
     );
-    let colours = ["#1f77b4", "#d62728", "#2ca02c"];
-    let pipelines = ["implicit DC", "implicit MC", "B-rep"];
+    let colours = ["#1f77b4", "#9467bd", "#d62728", "#2ca02c"];
+    let pipelines = ["implicit DC", "implicit DC uniform", "implicit MC", "B-rep"];
     let marks = ["circle", "square", "triangle", "diamond", "cross"];
     let mut names: Vec<&str> = rows.iter().map(|r| r.shape).collect();
     names.dedup();
@@ -452,11 +480,12 @@ fn plot(rows: &[Row]) -> String {
     }
     // Legend: colours for pipelines, marks for shapes.
     let mut x = pad;
-    let y = h + 70.0;
+    let y = h + 58.0;
     for (pi, p) in pipelines.iter().enumerate() {
         let _ = writeln!(svg, "<line x1=\"{x}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"{}\" stroke-width=\"2\"/><text x=\"{}\" y=\"{}\">{p}</text>", x + 20.0, colours[pi], x + 24.0, y + 4.0);
-        x += 110.0;
+        x += 40.0 + 6.5 * p.len() as f64;
     }
+    let (mut x, y) = (pad, y + 20.0);
     for (si, s) in names.iter().enumerate() {
         let _ = writeln!(
             svg,

@@ -303,7 +303,7 @@ fn implicit_workloads(reps: usize) {
         };
         let mut out = None;
         let s = best_of(reps, || {
-            out = Some(mesh(&field, &grid, Method::DualContouring))
+            out = Some(mesh(&field, &grid, Method::DUAL_CONTOURING))
         });
         let m = match out {
             Some(Ok(m)) => m,

@@ -55,28 +55,64 @@ pub(crate) fn edge_corners(e: u8) -> (u8, u8) {
 /// The four corners of face `f` (axis `f / 2`, side `f % 2`) counter-clockwise seen
 /// from outside the cell.
 pub(crate) fn face_corners(f: u8) -> [u8; 4] {
-    let (a, side) = ((f / 2) as usize, f % 2);
-    let (b, c) = ((a + 1) % 3, (a + 2) % 3);
-    let walk: [(u8, u8); 4] = if side == 1 {
-        [(0, 0), (1, 0), (1, 1), (0, 1)]
-    } else {
-        [(0, 0), (0, 1), (1, 1), (1, 0)]
-    };
-    walk.map(|(u, v)| {
-        let mut bits = [0u8; 3];
-        bits[a] = side;
-        bits[b] = u;
-        bits[c] = v;
-        corner(bits)
-    })
+    FACE_CORNERS[f as usize]
 }
+
+const FACE_CORNERS: [[u8; 4]; 6] = {
+    let mut table = [[0u8; 4]; 6];
+    let mut f = 0;
+    while f < 6 {
+        let (a, side) = (f / 2, (f % 2) as u8);
+        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+        let walk: [(u8, u8); 4] = if side == 1 {
+            [(0, 0), (1, 0), (1, 1), (0, 1)]
+        } else {
+            [(0, 0), (0, 1), (1, 1), (1, 0)]
+        };
+        let mut k = 0;
+        while k < 4 {
+            let (u, v) = walk[k];
+            table[f][k] = side << a | u << b | v << c;
+            k += 1;
+        }
+        f += 1;
+    }
+    table
+};
 
 /// Whether face `f` is ambiguous under `config` (bit `k` set: corner `k` inside): its
 /// inside corners are the two ends of one diagonal.
 pub(crate) fn face_is_ambiguous(config: u8, f: u8) -> bool {
-    let c = face_corners(f).map(|k| config >> k & 1);
-    c[0] == c[2] && c[1] == c[3] && c[0] != c[1]
+    ambiguous_faces(config) >> f & 1 == 1
 }
+
+/// The faces ambiguous under `config`, bit `f` for face `f`.
+pub(crate) fn ambiguous_faces(config: u8) -> u8 {
+    AMBIGUOUS_FACES[config as usize]
+}
+
+const AMBIGUOUS_FACES: [u8; 256] = {
+    let mut table = [0u8; 256];
+    let mut config = 0;
+    while config < 256 {
+        let mut f = 0;
+        while f < 6 {
+            let k = FACE_CORNERS[f];
+            let (b0, b1, b2, b3) = (
+                config >> k[0] & 1,
+                config >> k[1] & 1,
+                config >> k[2] & 1,
+                config >> k[3] & 1,
+            );
+            if b0 == b2 && b1 == b3 && b0 != b1 {
+                table[config] |= 1 << f;
+            }
+            f += 1;
+        }
+        config += 1;
+    }
+    table
+};
 
 /// Whether the inside corners of an ambiguous face are joined across it, from its four
 /// values in walking order: the bilinear saddle lies inside exactly when the product of

@@ -23,6 +23,7 @@
 //! ```
 
 mod cell_patches;
+mod collapse;
 mod dual_contouring;
 mod eval;
 mod expr;
@@ -40,5 +41,5 @@ pub use expr::{Expr, Falloff};
 pub use field::{Distance, Field};
 pub use grid::{Grid, MAX_DEPTH};
 pub use interval::Interval;
-pub use meshing::{mesh, ImplicitMesh, Method};
+pub use meshing::{mesh, ImplicitMesh, Method, COLLAPSE};
 pub use tape::Tape;

@@ -14,34 +14,75 @@ const RELATIVE_EIGENVALUE: f64 = 1e-4;
 /// The fallback's cutoff: planes within about 18 degrees of each other count as one.
 const NEARLY_PARALLEL: f64 = 0.1;
 
-/// Tangent planes accumulated for one vertex.
+/// Tangent planes accumulated for one vertex, as the sums of the normal equations
+/// (so the planes of several cells merge by addition), taken about an origin near them
+/// so that the sums keep their precision.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Qef {
-    points: [DVec3; 12],
-    normals: [DVec3; 12],
-    count: usize,
+    origin: DVec3,
+    /// The upper triangle of `Σ n nᵀ`: xx, xy, xz, yy, yz, zz.
+    ata: [f64; 6],
+    /// `Σ n (n · p)`.
+    atb: DVec3,
+    /// `Σ (n · p)²`.
+    btb: f64,
+    mass: DVec3,
+    normals: DVec3,
+    count: u32,
 }
 
 impl Qef {
-    /// Adds the tangent plane through `p` with unit normal `n`.
-    pub(crate) fn add(&mut self, p: DVec3, n: DVec3) {
-        if self.count < 12 {
-            self.points[self.count] = p;
-            self.normals[self.count] = n;
-            self.count += 1;
+    /// No planes yet, their points to be taken about `origin`.
+    pub(crate) fn about(origin: DVec3) -> Qef {
+        Qef {
+            origin,
+            ..Qef::default()
         }
     }
 
-    /// The mass point of the crossings.
-    pub(crate) fn mass_point(&self) -> DVec3 {
-        let k = self.count.max(1) as f64;
-        self.points[..self.count].iter().copied().sum::<DVec3>() / k
+    /// Adds the tangent plane through `p` with unit normal `n`.
+    pub(crate) fn add(&mut self, p: DVec3, n: DVec3) {
+        let q = p - self.origin;
+        let d = n.dot(q);
+        let a = &mut self.ata;
+        a[0] += n.x * n.x;
+        a[1] += n.x * n.y;
+        a[2] += n.x * n.z;
+        a[3] += n.y * n.y;
+        a[4] += n.y * n.z;
+        a[5] += n.z * n.z;
+        self.atb += n * d;
+        self.btb += d * d;
+        self.mass += q;
+        self.normals += n;
+        self.count += 1;
+    }
+
+    /// Adds the planes of `other`, taken about the same origin.
+    pub(crate) fn merge(&mut self, other: &Qef) {
+        debug_assert!(self.origin == other.origin);
+        for (a, b) in self.ata.iter_mut().zip(other.ata) {
+            *a += b;
+        }
+        self.atb += other.atb;
+        self.btb += other.btb;
+        self.mass += other.mass;
+        self.normals += other.normals;
+        self.count += other.count;
+    }
+
+    /// How many planes there are.
+    pub(crate) fn count(&self) -> u32 {
+        self.count
+    }
+
+    fn mass_relative(&self) -> DVec3 {
+        self.mass / self.count.max(1) as f64
     }
 
     /// The mean of the normals, normalized (`fallback` where they cancel).
     pub(crate) fn normal(&self, fallback: DVec3) -> DVec3 {
-        let n: DVec3 = self.normals[..self.count].iter().copied().sum();
-        let n = n.normalize_or_zero();
+        let n = self.normals.normalize_or_zero();
         if n == DVec3::ZERO {
             fallback
         } else {
@@ -49,22 +90,29 @@ impl Qef {
         }
     }
 
+    fn matrix(&self) -> Matrix3<f64> {
+        let a = &self.ata;
+        Matrix3::new(a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5])
+    }
+
+    /// The sum of the squared distances from `x` to the planes.
+    pub(crate) fn error(&self, x: DVec3) -> f64 {
+        let q = x - self.origin;
+        let qv = Vector3::new(q.x, q.y, q.z);
+        let e = qv.dot(&(self.matrix() * qv)) - 2.0 * q.dot(self.atb) + self.btb;
+        e.max(0.0)
+    }
+
     /// The minimizer and whether it lies in the box `[lo, hi]` (the cell). Where it
     /// does not (nearly parallel planes near a corner of the cell), the planes whose
     /// normals barely differ are taken as one, which keeps the point near the crossings;
     /// either way the point returned is in the box.
     pub(crate) fn solve(&self, lo: DVec3, hi: DVec3) -> (DVec3, bool) {
-        let m = self.mass_point();
-        let mut a = Matrix3::zeros();
-        let mut rhs = Vector3::zeros();
-        for (p, n) in self.points[..self.count]
-            .iter()
-            .zip(&self.normals[..self.count])
-        {
-            let nv = Vector3::new(n.x, n.y, n.z);
-            a += nv * nv.transpose();
-            rhs += nv * n.dot(*p - m);
-        }
+        let m = self.mass_relative();
+        let a = self.matrix();
+        let rhs =
+            Vector3::new(self.atb.x, self.atb.y, self.atb.z) - a * Vector3::new(m.x, m.y, m.z);
+        let m = self.origin + m;
         let eig = a.symmetric_eigen();
         let top = eig.eigenvalues.iter().copied().fold(0.0, f64::max);
         if top.is_nan() || top <= 0.0 || !top.is_finite() {
@@ -143,5 +191,39 @@ mod tests {
             x.cmpge(DVec3::ZERO).all() && x.cmple(DVec3::ONE).all(),
             "{x}"
         );
+    }
+
+    #[test]
+    fn merged_planes_are_the_planes_added_together_and_the_error_is_their_squared_distance() {
+        let origin = DVec3::new(10.0, 20.0, 30.0);
+        let planes = [
+            (DVec3::new(10.3, 20.1, 30.2), DVec3::X),
+            (DVec3::new(10.9, 20.6, 30.7), DVec3::Y),
+            (DVec3::new(10.1, 20.2, 30.45), DVec3::Z),
+        ];
+        let (mut all, mut first, mut rest) =
+            (Qef::about(origin), Qef::about(origin), Qef::about(origin));
+        for (k, &(p, n)) in planes.iter().enumerate() {
+            all.add(p, n);
+            if k == 0 {
+                first.add(p, n)
+            } else {
+                rest.add(p, n)
+            }
+        }
+        first.merge(&rest);
+        let lo = origin;
+        let hi = origin + DVec3::ONE;
+        let (a, b) = (all.solve(lo, hi), first.solve(lo, hi));
+        assert!(a.1 && b.1 && (a.0 - b.0).length() < 1e-12, "{a:?} {b:?}");
+        assert!(all.error(a.0) < 1e-24, "{}", all.error(a.0));
+        // 0.1 off the x plane, 0.2 off the z plane.
+        let off = a.0 + DVec3::new(0.1, 0.0, -0.2);
+        assert!(
+            (first.error(off) - 0.05).abs() < 1e-12,
+            "{}",
+            first.error(off)
+        );
+        assert_eq!(first.count(), 3);
     }
 }

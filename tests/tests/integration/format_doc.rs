@@ -30,7 +30,7 @@ fn format_md_examples_parse() {
             let m = knotwork::implicit::mesh(
                 &scene.field,
                 &grid,
-                knotwork::implicit::Method::DualContouring,
+                knotwork::implicit::Method::DUAL_CONTOURING,
             )
             .unwrap()
             .mesh

@@ -5,7 +5,7 @@ use knotwork::boolean::{boolean, Operation};
 use knotwork::geometry::Frame;
 use knotwork::implicit::{mesh, primitives, Field, Grid, Method};
 use knotwork::math::DVec3;
-use knotwork::mesh::{MeshMeasures, TriangleLocator};
+use knotwork::mesh::{Mesh, MeshMeasures, TriangleLocator};
 use knotwork::topology::{mass, primitives as brep, Model};
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -76,7 +76,7 @@ fn sphere_and_torus_volume_and_area_converge_at_second_order() {
         ),
     ];
     for (name, f, side, radius, volume, area) in cases {
-        for method in [Method::MarchingCubes, Method::DualContouring] {
+        for method in [Method::MarchingCubes, Method::DUAL_CONTOURING] {
             let (v, a) = convergence(&f, centre, side, volume, area, method);
             let (ov, oa) = (order(&v), order(&a));
             // Second order expected; measured loosely (the errors are not yet
@@ -93,6 +93,160 @@ fn sphere_and_torus_volume_and_area_converge_at_second_order() {
                 "{name} {method:?}: {v:?} {a:?}"
             );
         }
+    }
+}
+
+/// Asserts that `mesh` is a closed oriented 2-manifold (each directed edge used once
+/// and reversed once, the triangles around every vertex one cycle) and returns its
+/// Euler characteristic.
+fn manifold_euler(mesh: &Mesh, what: &str) -> i64 {
+    use std::collections::HashMap;
+    let triangles: Vec<[u32; 3]> = mesh.triangles().collect();
+    let mut directed = HashMap::new();
+    let mut link: HashMap<u32, Vec<(u32, u32)>> = HashMap::new();
+    for t in &triangles {
+        for k in 0..3 {
+            let (a, b, c) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+            assert!(
+                directed.insert((a, b), ()).is_none(),
+                "{what}: edge {a}-{b} twice one way"
+            );
+            link.entry(a).or_default().push((b, c));
+        }
+    }
+    for &(a, b) in directed.keys() {
+        assert!(directed.contains_key(&(b, a)), "{what}: edge {a}-{b} open");
+    }
+    for (v, fan) in &link {
+        let next: HashMap<u32, u32> = fan.iter().copied().collect();
+        let (start, mut at, mut steps) = (fan[0].0, fan[0].1, 1);
+        while at != start {
+            at = next[&at];
+            steps += 1;
+            assert!(steps <= fan.len(), "{what}: vertex {v} pinched");
+        }
+        assert_eq!(steps, fan.len(), "{what}: vertex {v} pinched");
+    }
+    link.len() as i64 - directed.len() as i64 / 2 + triangles.len() as i64
+}
+
+#[test]
+fn adaptive_leaves_keep_the_topology_of_spheres_and_tori_however_freely_they_merge() {
+    let centre = DVec3::new(0.13, -0.21, 0.07);
+    let axis = DVec3::new(0.2, -0.3, 1.0).normalize();
+    let cases = [
+        ("sphere", primitives::sphere(centre, 1.0).unwrap(), 2),
+        (
+            "torus",
+            primitives::torus(centre, axis, 1.0, 0.4).unwrap(),
+            0,
+        ),
+        // Smaller than a block at depth 5: its cluster corners are all outside.
+        ("small sphere", primitives::sphere(centre, 0.1).unwrap(), 2),
+        // Side by side, their tubes crossing: a surface of genus two.
+        (
+            "two tori",
+            Field::union(&[
+                primitives::torus(centre - 0.8 * DVec3::X, DVec3::Z, 0.9, 0.25).unwrap(),
+                primitives::torus(centre + 0.8 * DVec3::X, DVec3::Z, 0.9, 0.25).unwrap(),
+            ])
+            .unwrap(),
+            -2,
+        ),
+    ];
+    for (name, f, euler) in cases {
+        for depth in 4..=7 {
+            let mut triangles = Vec::new();
+            for collapse in [None, Some(1e-3), Some(0.1), Some(10.0)] {
+                let grid = Grid::centred(centre, 4.4, depth).unwrap();
+                let m = mesh(&f, &grid, Method::DualContouring { collapse })
+                    .unwrap()
+                    .mesh;
+                let what = format!("{name} d{depth} {collapse:?}");
+                if name == "small sphere" && depth < 6 {
+                    continue;
+                }
+                assert_eq!(manifold_euler(&m, &what), euler, "{what}");
+                triangles.push(m.triangle_count());
+            }
+            // The free merges do merge (a sphere down to a closed mesh of 12 triangles).
+            if depth == 7 {
+                assert!(triangles[3] * 4 < triangles[0], "{name}: {triangles:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn adaptive_leaves_cut_the_triangles_of_flat_faces_and_keep_the_volume() {
+    let (part, edge_samples) = box_minus_cylinder();
+    let exact = 4000.0 - 90.0 * PI;
+    let grid = Grid::centred(DVec3::new(10.0, 10.0, 5.0), 22.0, 7).unwrap();
+    let mut figures = Vec::new();
+    for method in [
+        Method::DualContouring { collapse: None },
+        Method::DUAL_CONTOURING,
+    ] {
+        let m = mesh(&part, &grid, method).unwrap().mesh;
+        manifold_euler(&m, &format!("{method:?}"));
+        let r = m.measures();
+        let near = TriangleLocator::new(&m);
+        let edge = edge_samples
+            .iter()
+            .map(|p| near.distance(*p))
+            .fold(0.0, f64::max);
+        figures.push((r.triangles, ((r.volume - exact) / exact).abs(), edge));
+    }
+    let ((uniform, uniform_volume, uniform_edge), (adaptive, volume, edge)) =
+        (figures[0], figures[1]);
+    // The flat faces, nine tenths of the area, merge 8³ cells into a leaf; the hole's
+    // wall is not flat to a thousandth of a cell and keeps its cells.
+    assert!(adaptive * 5 < uniform, "{figures:?}");
+    assert!(volume < 1.1 * uniform_volume, "{figures:?}");
+    assert!(
+        edge < 2.0 * uniform_edge.max(1e-3 * grid.cell()),
+        "{figures:?}"
+    );
+}
+
+/// The triangles of `mesh` whose normal points against the field's gradient at their
+/// centroid.
+fn turned_against_the_field(mesh: &Mesh, f: &Field) -> usize {
+    let tape = knotwork::implicit::Tape::new(&f.expr);
+    let e = 1e-7;
+    let gradient = |c: DVec3| {
+        let d = |u: DVec3| tape.value(c + u * e) - tape.value(c - u * e);
+        DVec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z))
+    };
+    mesh.triangles()
+        .filter(|t| {
+            let p = t.map(|i| mesh.positions[i as usize]);
+            let n = (p[1] - p[0]).cross(p[2] - p[0]);
+            n.dot(gradient((p[0] + p[1] + p[2]) / 3.0)) < 0.0
+        })
+        .count()
+}
+
+#[test]
+fn merged_leaves_never_fold_a_triangle_over() {
+    // Without splitting the merged leaves whose vertex folds a sliver over, these had
+    // 16 triangles each facing into the solid.
+    let torus = primitives::torus(DVec3::ZERO, DVec3::Z, 10.0, 3.0).unwrap();
+    let torus_grid = Grid::around(
+        DVec3::new(-13.0, -13.0, -3.0),
+        DVec3::new(13.0, 13.0, 3.0),
+        8,
+    );
+    let (part, _) = box_minus_cylinder();
+    let part_grid = Grid::centred(DVec3::new(10.0, 10.0, 5.0), 22.0, 8);
+    for (name, f, grid) in [
+        ("torus", torus, torus_grid),
+        ("box minus cylinder", part, part_grid),
+    ] {
+        let m = mesh(&f, &grid.unwrap(), Method::DUAL_CONTOURING)
+            .unwrap()
+            .mesh;
+        assert_eq!(turned_against_the_field(&m, &f), 0, "{name}");
     }
 }
 
@@ -141,7 +295,7 @@ fn dual_contouring_keeps_the_edges_of_a_box_minus_a_cylinder() {
     let exact = 4000.0 - 90.0 * PI;
     let grid = Grid::centred(DVec3::new(10.0, 10.0, 5.0), 22.0, 6).unwrap();
     let mut figures = Vec::new();
-    for method in [Method::MarchingCubes, Method::DualContouring] {
+    for method in [Method::MarchingCubes, Method::DUAL_CONTOURING] {
         let m = mesh(&part, &grid, method).unwrap().mesh;
         let r = m.measures();
         assert_eq!((r.edges_used_once, r.edges_used_more), (0, 0), "{method:?}");
@@ -240,7 +394,15 @@ proptest! {
         let (centre, side, depth) = (DVec3::splat(0.4), 4.6, 5);
         let h = side / 32.0;
         let exact = brep_volume_and_area(op, &operands);
-        for method in [Method::MarchingCubes, Method::DualContouring] {
+        // Dual contouring on uniform leaves, on adaptive ones, and on leaves merged
+        // far more freely than the default (where the topology checks carry it).
+        let methods = [
+            Method::MarchingCubes,
+            Method::DualContouring { collapse: None },
+            Method::DUAL_CONTOURING,
+            Method::DualContouring { collapse: Some(0.1) },
+        ];
+        for method in methods {
             let m = measures(&f, centre, side, depth, method);
             prop_assert!(m.volume >= -1e-9, "{method:?}: volume {}", m.volume);
             if let Some((v, a)) = exact {
