@@ -27,8 +27,8 @@ pub enum Op {
 
 #[derive(clap::Args)]
 #[command(after_help = "Examples:
-  knotwork boolean difference plate.step drill.step -o drilled.step
-  knotwork boolean fuse a.json b.json c.json -o all.json --json")]
+  knotwork boolean difference docs/examples/block.json docs/examples/drill.json -o drilled.step
+  knotwork boolean fuse docs/examples/block.json docs/examples/drill.json -o both.json --json")]
 pub struct BooleanArgs {
     /// union (fuse), difference (cut) or intersection (common).
     op: Op,

@@ -10,6 +10,9 @@ use knotwork_io::step::{write_step_file, Bodies, WriteOptions};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
+#[command(after_help = "Examples:
+  knotwork convert docs/examples/drilled_block.json -o drilled.step
+  knotwork convert drilled.step -o drilled.json")]
 pub struct ConvertArgs {
     /// A STEP file or a JSON model document; the embedded default model without it.
     file: Option<PathBuf>,

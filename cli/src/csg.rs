@@ -23,10 +23,10 @@ pub enum MethodArg {
 
 #[derive(clap::Args)]
 #[command(after_help = "Examples:
-  knotwork csg part.json -o part.stl
-  knotwork csg part.json -o part.obj --depth 8 --method mc --json
-  knotwork csg model.json -o model.ply --cell 0.05
-  knotwork csg part.json -o fine.stl --depth 8 --collapse 0")]
+  knotwork csg docs/examples/csg_box_minus_cylinder.json -o part.stl
+  knotwork csg docs/examples/csg_torus.json -o torus.obj --depth 6 --method mc --json
+  knotwork csg docs/examples/csg_plate_with_holes.json -o plate.ply --cell 0.5
+  knotwork csg docs/examples/csg_box_minus_cylinder.json -o fine.stl --depth 7 --collapse 0")]
 pub struct CsgArgs {
     /// An implicit scene document, or a JSON model whose features are primitives and
     /// Booleans.

@@ -11,6 +11,10 @@ const DEFAULT_CURVE: &str = include_str!("defaults/curve.json");
 const DEFAULT_SURFACE: &str = include_str!("defaults/surface.json");
 
 #[derive(clap::Args)]
+#[command(after_help = "Examples:
+  knotwork eval
+  knotwork eval --samples 3 --derivatives 1
+  knotwork eval cli/src/defaults/curve.json --at 0,0.5,1 --json")]
 pub struct EvalArgs {
     /// A JSON curve or surface file; without it, the embedded example curve (a full
     /// circle) and surface (a rational bicubic-by-quadratic patch) are evaluated.

@@ -12,6 +12,9 @@ use serde_json::json;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
+#[command(after_help = "Examples:
+  knotwork info
+  knotwork info docs/examples/drilled_block.json --json")]
 pub struct InfoArgs {
     /// A STEP file or a JSON model (or surface) document; the embedded default model
     /// without it.
@@ -22,6 +25,9 @@ pub struct InfoArgs {
 }
 
 #[derive(clap::Args)]
+#[command(after_help = "Examples:
+  knotwork check
+  knotwork check docs/examples/drilled_block.json")]
 pub struct CheckArgs {
     /// A STEP file or a JSON model (or surface) document; the embedded default model
     /// without it.

@@ -16,7 +16,15 @@ use std::process::ExitCode;
 #[command(
     name = "knotwork",
     version,
-    about = "knotwork: a B-rep CAD kernel with trimmed NURBS"
+    about = "knotwork: a B-rep CAD kernel with trimmed NURBS",
+    after_help = "Examples:
+  knotwork mesh -o bracket.stl
+  knotwork info docs/examples/drilled_block.json
+  knotwork convert docs/examples/drilled_block.json -o drilled.step
+  knotwork boolean difference docs/examples/block.json docs/examples/drill.json -o drilled.json
+  knotwork csg docs/examples/csg_box_minus_cylinder.json -o part.stl
+
+Each command's --help lists its options and more examples."
 )]
 struct Cli {
     #[command(subcommand)]

@@ -11,6 +11,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(clap::Args)]
+#[command(after_help = "Examples:
+  knotwork mesh -o bracket.stl
+  knotwork mesh docs/examples/drilled_block.json -o drilled.obj --tolerance 0.001 --json")]
 pub struct MeshArgs {
     /// A STEP file or a JSON model (or surface) document; the embedded default model
     /// without it.
