@@ -1,7 +1,7 @@
 //! `knotwork convert`: a model from JSON or STEP to JSON or STEP, by the files'
 //! extensions (`.json`, `.step`/`.stp`); the output is written atomically.
 
-use crate::model_input::{is_step, load};
+use crate::model_input::{is_step, load_either};
 use crate::output::print;
 use crate::Failure;
 use knotwork::topology::Model;
@@ -16,6 +16,9 @@ use std::path::{Path, PathBuf};
 pub struct ConvertArgs {
     /// A STEP file or a JSON model document; the embedded default model without it.
     file: Option<PathBuf>,
+    /// An embedded example model in place of a file (`knotwork examples` lists them).
+    #[arg(long, conflicts_with = "file")]
+    example: Option<String>,
     /// The file to write: .json, .step or .stp.
     #[arg(short, long)]
     output: PathBuf,
@@ -86,7 +89,7 @@ pub fn write_model(path: &Path, model: &Model, units: Units) -> Result<(), Failu
 
 pub fn run(a: ConvertArgs) -> Result<(), Failure> {
     check_output_extension(&a.output)?;
-    let l = load(a.file.as_deref())?;
+    let l = load_either(a.file.as_deref(), a.example.as_deref())?;
     let out = a.output.display().to_string();
     write_model(&a.output, &l.model, l.units)?;
     let c = l.model.counts();

@@ -1,7 +1,7 @@
 //! `knotwork info` and `knotwork check`: counts, mass properties, bounding box and the
 //! validity of a model's solids.
 
-use crate::model_input::{load, Loaded};
+use crate::model_input::{load_either, Loaded};
 use crate::output::print;
 use crate::Failure;
 use knotwork::topology::bbox;
@@ -19,6 +19,9 @@ pub struct InfoArgs {
     /// A STEP file or a JSON model (or surface) document; the embedded default model
     /// without it.
     file: Option<PathBuf>,
+    /// An embedded example model in place of a file (`knotwork examples` lists them).
+    #[arg(long, conflicts_with = "file")]
+    example: Option<String>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -32,6 +35,9 @@ pub struct CheckArgs {
     /// A STEP file or a JSON model (or surface) document; the embedded default model
     /// without it.
     file: Option<PathBuf>,
+    /// An embedded example model in place of a file (`knotwork examples` lists them).
+    #[arg(long, conflicts_with = "file")]
+    example: Option<String>,
 }
 
 /// Problems of every solid's shells (they must be closed), one line each.
@@ -91,7 +97,7 @@ fn summarize(l: &Loaded) -> Result<Summary, Failure> {
 }
 
 pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
-    let l = load(a.file.as_deref())?;
+    let l = load_either(a.file.as_deref(), a.example.as_deref())?;
     let s = summarize(&l)?;
     let c = l.model.counts();
     let (v, e, f, sh, so) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
@@ -152,7 +158,7 @@ pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
 }
 
 pub fn run_check(a: CheckArgs) -> Result<(), Failure> {
-    let l = load(a.file.as_deref())?;
+    let l = load_either(a.file.as_deref(), a.example.as_deref())?;
     let problems = problems(&l)?;
     if problems.is_empty() {
         print(&format!("{}: valid\n", l.name));

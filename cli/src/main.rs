@@ -4,6 +4,7 @@ mod boolean;
 mod convert;
 mod csg;
 mod eval;
+mod examples;
 mod info;
 mod mesh;
 mod model_input;
@@ -23,6 +24,8 @@ use std::process::ExitCode;
   knotwork convert docs/examples/drilled_block.json -o drilled.step
   knotwork boolean difference docs/examples/block.json docs/examples/drill.json -o drilled.json
   knotwork csg docs/examples/csg_box_minus_cylinder.json -o part.stl
+  knotwork examples
+  knotwork mesh --example teapot -o teapot.stl
 
 Each command's --help lists its options and more examples."
 )]
@@ -49,6 +52,8 @@ enum Command {
     /// Mesh an implicit scene (or a model's CSG features) by dual contouring or
     /// marching cubes, written atomically.
     Csg(csg::CsgArgs),
+    /// List the embedded example models, print one, or write one out as JSON or STEP.
+    Examples(examples::ExamplesArgs),
 }
 
 /// How a command failed: bad input (exit 2) or a failed check (exit 1).
@@ -79,6 +84,7 @@ fn main() -> ExitCode {
         Command::Convert(a) => convert::run(a),
         Command::Boolean(a) => boolean::run(a),
         Command::Csg(a) => csg::run(a),
+        Command::Examples(a) => examples::run(a),
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,7 +1,7 @@
 //! `knotwork mesh`: tessellates a model to a chordal tolerance and writes STL, OBJ, PLY
 //! or glb (by the output's extension), atomically; prints the mesh report.
 
-use crate::model_input::load;
+use crate::model_input::load_either;
 use crate::output::print;
 use crate::Failure;
 use knotwork::tessellate;
@@ -18,6 +18,9 @@ pub struct MeshArgs {
     /// A STEP file or a JSON model (or surface) document; the embedded default model
     /// without it.
     file: Option<PathBuf>,
+    /// An embedded example model in place of a file (`knotwork examples` lists them).
+    #[arg(long, conflicts_with = "file")]
+    example: Option<String>,
     /// The mesh file to write: .stl, .obj, .ply or .glb.
     #[arg(short, long)]
     output: PathBuf,
@@ -48,7 +51,7 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
     if a.best_effort {
         options = options.with_best_effort();
     }
-    let l = load(a.file.as_deref())?;
+    let l = load_either(a.file.as_deref(), a.example.as_deref())?;
     let faces = l.faces();
     let start = Instant::now();
     let mesh = tessellate::mesh_faces(&l.model, &faces, &options)

@@ -1,6 +1,7 @@
 //! The model a command works on: a STEP file (`.step`/`.stp`), a JSON model document, a
-//! single surface document (one face on its natural boundary), or, without a file, the
-//! embedded default model.
+//! single surface document (one face on its natural boundary), a Bezier patch file
+//! (`.bpt`, its patches sewn), an embedded example, or, without a file, the embedded
+//! default model.
 
 use crate::Failure;
 use knotwork::geometry::SurfaceGeom;
@@ -37,6 +38,19 @@ pub fn is_step(p: &Path) -> bool {
 }
 
 impl Loaded {
+    /// A model built from a file that states no units (millimetres) and needed no
+    /// repair.
+    fn built(model: Model, name: String) -> Loaded {
+        Loaded {
+            model,
+            name,
+            units: Units::Mm,
+            unsupported: Vec::new(),
+            widened_from: None,
+            repairs: Vec::new(),
+        }
+    }
+
     /// A line saying the tolerance was widened past the file's, if it was.
     pub fn tolerance_note(&self) -> Option<String> {
         self.widened_from.map(|f| {
@@ -73,19 +87,57 @@ pub fn repair_line(r: &Repair) -> String {
     t
 }
 
+/// The model of `file`, of the embedded example `example`, or (neither given) the
+/// default model.
+pub fn load_either(file: Option<&Path>, example: Option<&str>) -> Result<Loaded, Failure> {
+    match example {
+        Some(name) => {
+            let e = crate::examples::find(name)?;
+            parse(e.text.as_bytes(), format!("example {name}"), e.file)
+        }
+        None => load(file),
+    }
+}
+
+/// The model of `file`, or (without one) the default model.
 pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
-    let (bytes, name) = match file {
-        Some(p) => (
-            std::fs::read(p).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))?,
+    match file {
+        Some(p) => parse(
+            &std::fs::read(p).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))?,
             p.display().to_string(),
+            &p.display().to_string(),
         ),
-        None => (
-            DEFAULT_MODEL.as_bytes().to_vec(),
+        None => parse(
+            DEFAULT_MODEL.as_bytes(),
             "default model (bracket)".to_string(),
+            "bracket.json",
         ),
-    };
-    if file.is_some_and(is_step) || bytes.trim_ascii_start().starts_with(b"ISO-10303-21") {
-        let r = knotwork_io::step::read_step(&name, &bytes)
+    }
+}
+
+/// True for a path ending in `.bpt` (any case): Bezier patches.
+pub fn is_bpt(p: &Path) -> bool {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("bpt"))
+}
+
+/// A model from a file's bytes; `file` (its name) tells STEP and Bezier patch files by
+/// extension.
+fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
+    let file = Path::new(file);
+    if is_bpt(file) {
+        let text = std::str::from_utf8(bytes)
+            .map_err(|_| Failure::Input(format!("{name}: a patch file must be text")))?;
+        let (model, _) = knotwork_io::bpt::read_bpt_model(&name, text)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        if model.counts().faces == 0 {
+            return Err(Failure::NoShape(format!("{name}: the file holds no patch")));
+        }
+        return Ok(Loaded::built(model, name));
+    }
+    if is_step(file) || bytes.trim_ascii_start().starts_with(b"ISO-10303-21") {
+        let r = knotwork_io::step::read_step(&name, bytes)
             .map_err(|e| Failure::Input(e.to_string()))?;
         if r.model.counts().faces == 0 {
             return Err(Failure::NoShape(format!(
@@ -103,7 +155,7 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
             repairs: r.repairs,
         });
     }
-    let text = String::from_utf8(bytes)
+    let text = String::from_utf8(bytes.to_vec())
         .map_err(|_| Failure::Input(format!("{name}: a JSON document must be UTF-8")))?;
     let ty = serde_json::from_str::<serde_json::Value>(&text)
         .ok()
@@ -127,14 +179,7 @@ pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
             let mut model = Model::new(tol);
             faces::add_face_on_natural_boundary(&mut model, SurfaceGeom::Nurbs(s))
                 .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
-            Ok(Loaded {
-                model,
-                name,
-                units: Units::Mm,
-                unsupported: Vec::new(),
-                widened_from: None,
-                repairs: Vec::new(),
-            })
+            Ok(Loaded::built(model, name))
         }
         _ => Err(Failure::Input(format!(
             "{name}: a curve has no faces; give a model or a surface document"

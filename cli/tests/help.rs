@@ -6,7 +6,9 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const COMMANDS: [&str; 7] = ["eval", "info", "check", "convert", "mesh", "boolean", "csg"];
+const COMMANDS: [&str; 8] = [
+    "eval", "info", "check", "convert", "mesh", "boolean", "csg", "examples",
+];
 
 /// The example command lines of a help text: the lines under `Examples:`.
 fn examples(help: &str) -> Vec<String> {

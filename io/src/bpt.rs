@@ -3,8 +3,12 @@
 //! by row (u major).
 
 use crate::IoError;
-use knotwork::math::DVec3;
+use knotwork::geometry::SurfaceGeom;
+use knotwork::math::{DVec3, Tolerance};
 use knotwork::nurbs::NurbsSurface3;
+use knotwork::topology::faces::add_face_on_natural_boundary;
+use knotwork::topology::sew::sew;
+use knotwork::topology::{Model, SewReport};
 
 /// Patches more than this are refused before anything is allocated for them.
 pub const MAX_PATCHES: usize = 1_000_000;
@@ -55,6 +59,33 @@ impl<'a> Tokens<'a> {
             .ok_or_else(|| self.error(line, format!("`{t}` is not a finite number")))?;
         Ok((line, x))
     }
+}
+
+/// The tolerance a patch file's model is sewn within: Bezier patch files give no
+/// tolerance, and the teapot's shared patch edges agree to its printed digits.
+pub const SEW_TOLERANCE: f64 = 1e-6;
+
+/// A patch file as a model: one face per patch on its natural boundary, sewn within
+/// [`SEW_TOLERANCE`] into shells where patch edges meet; also what the sewing did.
+pub fn read_bpt_model(path: &str, text: &str) -> Result<(Model, SewReport), IoError> {
+    let field = |n: usize| format!("patch {n}");
+    let kernel = |field: String, source: knotwork::Error| IoError::Field {
+        path: path.into(),
+        field,
+        source,
+    };
+    let patches = read_bpt(path, text)?;
+    let tolerance = Tolerance::new(SEW_TOLERANCE).map_err(|e| kernel("tolerance".into(), e))?;
+    let mut model = Model::new(tolerance);
+    let mut faces = Vec::with_capacity(patches.len());
+    for (n, p) in patches.into_iter().enumerate() {
+        faces.push(
+            add_face_on_natural_boundary(&mut model, SurfaceGeom::Nurbs(p))
+                .map_err(|e| kernel(field(n), e))?,
+        );
+    }
+    let report = sew(&mut model, &faces, SEW_TOLERANCE).map_err(|e| kernel("patches".into(), e))?;
+    Ok((model, report))
 }
 
 /// The patches of a `.bpt` text; errors name `path` and the line.

@@ -6,7 +6,6 @@ use knotwork::geometry::SurfaceGeom;
 use knotwork::math::{DVec2, DVec3, DVec4, Tolerance};
 use knotwork::nurbs::{KnotVector, NurbsCurve2, NurbsCurve3, NurbsSurface3};
 use knotwork::topology::faces;
-use knotwork::topology::sew;
 use knotwork::topology::{FaceId, Model};
 
 /// The rational cubic curve of `curve_eval`: 64 control points on a widening helix.
@@ -112,17 +111,7 @@ pub fn workload_trimmed_face() -> knotwork::Result<(Model, FaceId)> {
 
 /// The teapot of `mesh_teapot`: one face per patch, sewn into one shell.
 pub fn teapot_model(text: &str) -> Result<(Model, knotwork::topology::SewReport), String> {
-    let patches = knotwork_io::bpt::read_bpt("teapot.bpt", text).map_err(|e| e.to_string())?;
-    let mut m = Model::new(Tolerance::new(1e-6).map_err(|e| e.to_string())?);
-    let mut faces = Vec::with_capacity(patches.len());
-    for (n, p) in patches.into_iter().enumerate() {
-        faces.push(
-            faces::add_face_on_natural_boundary(&mut m, SurfaceGeom::Nurbs(p))
-                .map_err(|e| format!("patch {n}: {e}"))?,
-        );
-    }
-    let report = sew::sew(&mut m, &faces, 1e-6).map_err(|e| e.to_string())?;
-    Ok((m, report))
+    knotwork_io::bpt::read_bpt_model("teapot.bpt", text).map_err(|e| e.to_string())
 }
 
 /// The `step_read` workload's file built from one OCCT-written part: `single` is a

@@ -1,0 +1,117 @@
+//! `knotwork examples` and `--example NAME`: every embedded example is listed, reads,
+//! meshes without a non-manifold edge, and writes out as JSON and STEP that read back
+//! with the same faces.
+
+mod common;
+
+use common::knotwork;
+
+const NAMES: [&str; 8] = [
+    "bracket", "teapot", "revolved", "ruled", "loft", "pipe", "drilled", "csg",
+];
+
+/// The examples that are one surface, not a shell.
+const LONE_FACES: [&str; 2] = ["ruled", "pipe"];
+
+/// The mesh report of example `name`, its mesh written into `d`.
+fn mesh_report(name: &str, d: &std::path::Path) -> serde_json::Value {
+    let stl = d.join(format!("{name}.stl"));
+    let args = [
+        "mesh",
+        "--example",
+        name,
+        "-o",
+        stl.to_str().unwrap(),
+        "--json",
+    ];
+    let (code, out, err) = knotwork(&args);
+    assert_eq!(code, 0, "{name}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+fn faces(args: &[&str]) -> u64 {
+    let (code, out, err) = knotwork(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    v["faces"].as_u64().unwrap()
+}
+
+#[test]
+fn every_example_is_listed_reads_meshes_and_writes_out() {
+    let (code, list, err) = knotwork(&["examples"]);
+    assert_eq!(code, 0, "{err}");
+    let listed: Vec<&str> = list
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert_eq!(listed, NAMES, "{list}");
+    assert!(
+        list.lines().all(|l| l.split_whitespace().count() > 3),
+        "{list}"
+    );
+    let d = std::env::temp_dir().join(format!("kw-examples-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    for name in NAMES {
+        let n = faces(&["info", "--example", name, "--json"]);
+        assert!(n > 0, "{name}");
+        let r = mesh_report(name, &d);
+        assert_eq!(r["edges_used_more"].as_u64(), Some(0), "{name}");
+        assert!(r["triangles"].as_u64().unwrap() > 0, "{name}");
+        for ext in ["json", "step"] {
+            let f = d.join(format!("{name}.{ext}"));
+            let (code, _, err) = knotwork(&["examples", name, "-o", f.to_str().unwrap()]);
+            // The STEP writer writes solids and shells; a lone surface is refused.
+            if ext == "step" && LONE_FACES.contains(&name) {
+                assert_eq!(code, 2, "{name}.{ext}: {err}");
+                assert!(err.contains("no solids or shells") && !f.exists(), "{err}");
+                continue;
+            }
+            assert_eq!(code, 0, "{name}.{ext}: {err}");
+            assert_eq!(
+                faces(&["info", f.to_str().unwrap(), "--json"]),
+                n,
+                "{name}.{ext}"
+            );
+        }
+        // Printed, an example is its source.
+        let (code, text, _) = knotwork(&["examples", name]);
+        assert_eq!(code, 0);
+        assert!(!text.trim().is_empty(), "{name}");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn closed_examples_mesh_closed_and_the_teapot_keeps_its_open_rim() {
+    let d = std::env::temp_dir().join(format!("kw-examples-closed-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    for (name, closed) in [
+        ("bracket", true),
+        ("revolved", true),
+        ("loft", true),
+        ("drilled", true),
+        ("csg", true),
+        ("teapot", false),
+    ] {
+        let r = mesh_report(name, &d);
+        assert_eq!(
+            r["edges_used_once"].as_u64() == Some(0),
+            closed,
+            "{name}: {r}"
+        );
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn unknown_examples_and_an_example_beside_a_file_are_refused() {
+    let (code, _, err) = knotwork(&["examples", "nope"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nope") && err.contains("teapot"), "{err}");
+    let (code, _, err) = knotwork(&["info", "--example", "nope"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, _) = knotwork(&["info", "docs/examples/block.json", "--example", "teapot"]);
+    assert_eq!(code, 2);
+    let (code, _, _) = knotwork(&["examples", "-o", "x.json"]);
+    assert_eq!(code, 2);
+}
