@@ -26,11 +26,17 @@ pub enum MethodArg {
   knotwork csg docs/examples/csg_box_minus_cylinder.json -o part.stl
   knotwork csg docs/examples/csg_torus.json -o torus.obj --depth 6 --method mc --json
   knotwork csg docs/examples/csg_plate_with_holes.json -o plate.ply --cell 0.5
-  knotwork csg docs/examples/csg_box_minus_cylinder.json -o fine.stl --depth 7 --collapse 0")]
+  knotwork csg docs/examples/csg_box_minus_cylinder.json -o fine.stl --depth 7 --collapse 0
+  knotwork csg --example drilled -o drilled.stl --depth 6")]
 pub struct CsgArgs {
     /// An implicit scene document, or a JSON model whose features are primitives and
     /// Booleans.
-    file: PathBuf,
+    #[arg(required_unless_present = "example")]
+    file: Option<PathBuf>,
+    /// An embedded example in place of a file (`csg`, or any model of primitives and
+    /// Booleans: `drilled`).
+    #[arg(long, conflicts_with = "file")]
+    example: Option<String>,
     /// The mesh file to write: .stl, .obj, .ply or .glb.
     #[arg(short, long)]
     output: PathBuf,
@@ -65,9 +71,19 @@ pub fn run(a: CsgArgs) -> Result<(), Failure> {
             a.output.display()
         )));
     }
-    let name = a.file.display().to_string();
-    let text =
-        std::fs::read_to_string(&a.file).map_err(|e| Failure::Input(format!("{name}: {e}")))?;
+    let (name, text) = match (&a.file, &a.example) {
+        (_, Some(example)) => (
+            format!("example {example}"),
+            crate::examples::find(example)?.text.to_string(),
+        ),
+        (Some(file), None) => {
+            let name = file.display().to_string();
+            let text = std::fs::read_to_string(file)
+                .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
+            (name, text)
+        }
+        (None, None) => return Err(Failure::Input("give FILE or --example NAME".into())),
+    };
     let kind = serde_json::from_str::<serde_json::Value>(&text)
         .ok()
         .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(String::from));

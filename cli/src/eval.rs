@@ -14,11 +14,15 @@ const DEFAULT_SURFACE: &str = include_str!("defaults/surface.json");
 #[command(after_help = "Examples:
   knotwork eval
   knotwork eval --samples 3 --derivatives 1
-  knotwork eval cli/src/defaults/curve.json --at 0,0.5,1 --json")]
+  knotwork eval cli/src/defaults/curve.json --at 0,0.5,1 --json
+  knotwork eval --example pipe --at 0:0,0.5:0.5 --derivatives 1")]
 pub struct EvalArgs {
     /// A JSON curve or surface file; without it, the embedded example curve (a full
     /// circle) and surface (a rational bicubic-by-quadratic patch) are evaluated.
     file: Option<PathBuf>,
+    /// An embedded example surface in place of a file (`ruled` or `pipe`).
+    #[arg(long, conflicts_with = "file")]
+    example: Option<String>,
     /// Parameters: `u,u,...` for a curve, `u:v,u:v,...` for a surface.
     #[arg(long, allow_hyphen_values = true)]
     at: Option<String>,
@@ -205,12 +209,24 @@ fn print_text(out: &mut String, name: &str, v: &Value) {
 }
 
 pub fn run(args: EvalArgs) -> Result<(), Failure> {
-    let inputs: Vec<(String, Geometry)> = match &args.file {
-        Some(p) => vec![(
+    let inputs: Vec<(String, Geometry)> = match (&args.file, &args.example) {
+        (_, Some(name)) => {
+            let e = crate::examples::find(name)?;
+            let what = format!("example {name}");
+            vec![(
+                what.clone(),
+                parse_geometry(e.text, &what).map_err(|_| {
+                    Failure::Input(format!(
+                        "{what}: not a curve or surface document (eval takes `ruled` and `pipe`; the others are models)"
+                    ))
+                })?,
+            )]
+        }
+        (Some(p), None) => vec![(
             p.display().to_string(),
             read_geometry(p).map_err(|e| Failure::Input(e.to_string()))?,
         )],
-        None => {
+        (None, None) => {
             if args.at.is_some() {
                 return Err(Failure::Input(
                     "--at needs a FILE (the embedded examples mix a curve and a surface)".into(),

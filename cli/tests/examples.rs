@@ -115,3 +115,44 @@ fn unknown_examples_and_an_example_beside_a_file_are_refused() {
     let (code, _, _) = knotwork(&["examples", "-o", "x.json"]);
     assert_eq!(code, 2);
 }
+
+#[test]
+fn eval_and_csg_take_the_examples_they_can_read() {
+    for name in LONE_FACES {
+        let (code, out, err) = knotwork(&["eval", "--example", name, "--json"]);
+        assert_eq!(code, 0, "{name}: {err}");
+        assert!(out.contains("\"point\""), "{name}: {out}");
+    }
+    let (code, _, err) = knotwork(&["eval", "--example", "teapot"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("ruled") && err.contains("pipe"), "{err}");
+    let d = std::env::temp_dir().join(format!("kw-examples-csg-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let out = d.join("part.stl");
+    for name in ["csg", "drilled"] {
+        let args = [
+            "csg",
+            "--example",
+            name,
+            "-o",
+            out.to_str().unwrap(),
+            "--depth",
+            "5",
+            "--json",
+        ];
+        let (code, text, err) = knotwork(&args);
+        assert_eq!(code, 0, "{name}: {err}");
+        let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(r["edges_used_once"].as_u64(), Some(0), "{name}");
+        assert!(
+            r["volume_rel_error"].as_f64().unwrap().abs() < 1e-3,
+            "{name}: {text}"
+        );
+    }
+    // The bracket's extruded B-spline profile has no field.
+    std::fs::remove_file(&out).unwrap();
+    let (code, _, err) = knotwork(&["csg", "--example", "bracket", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
