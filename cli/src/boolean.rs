@@ -3,7 +3,7 @@
 //! a report of the result.
 
 use crate::convert::write_model;
-use crate::model_input::load;
+use crate::model_input::load_either;
 use crate::output::print;
 use crate::Failure;
 use knotwork::boolean::{boolean, Operation};
@@ -28,13 +28,18 @@ pub enum Op {
 #[derive(clap::Args)]
 #[command(after_help = "Examples:
   knotwork boolean difference docs/examples/block.json docs/examples/drill.json -o drilled.step
-  knotwork boolean fuse docs/examples/block.json docs/examples/drill.json -o both.json --json")]
+  knotwork boolean fuse docs/examples/block.json docs/examples/drill.json -o both.json --json
+  knotwork boolean common --example drilled --example csg -o common.step")]
 pub struct BooleanArgs {
     /// union (fuse), difference (cut) or intersection (common).
     op: Op,
-    /// Two or more STEP files or JSON models; each file's solids are one operand.
-    #[arg(required = true, num_args = 2..)]
+    /// STEP files or JSON models, two or more with the examples; each file's solids are
+    /// one operand.
     files: Vec<PathBuf>,
+    /// An embedded example as one more operand, after the files (repeatable;
+    /// `knotwork examples` lists them).
+    #[arg(long = "example")]
+    examples: Vec<String>,
     /// The file to write: .json, .step or .stp.
     #[arg(short, long)]
     output: PathBuf,
@@ -46,9 +51,19 @@ pub struct BooleanArgs {
 pub fn run(a: BooleanArgs) -> Result<(), Failure> {
     crate::convert::check_output_extension(&a.output)?;
     let clock = std::time::Instant::now();
-    let mut loaded = Vec::with_capacity(a.files.len());
-    for f in &a.files {
-        let l = load(Some(f))?;
+    if a.files.len() + a.examples.len() < 2 {
+        return Err(Failure::Input(
+            "give two or more operands (files, or --example NAME)".into(),
+        ));
+    }
+    let mut loaded = Vec::with_capacity(a.files.len() + a.examples.len());
+    let sources = a
+        .files
+        .iter()
+        .map(|f| (Some(f.as_path()), None))
+        .chain(a.examples.iter().map(|e| (None, Some(e.as_str()))));
+    for (file, example) in sources {
+        let l = load_either(file, example)?;
         if l.model.solids().is_empty() {
             return Err(Failure::Input(format!(
                 "{}: the file holds no solid to be an operand",
@@ -78,8 +93,8 @@ pub fn run(a: BooleanArgs) -> Result<(), Failure> {
         .map(|(l, s)| (&l.model, &s[..]))
         .collect();
     let m = boolean(op, &operands).map_err(|e| {
-        let files: Vec<String> = a.files.iter().map(|f| f.display().to_string()).collect();
-        Failure::Refused(format!("{}: {e}", files.join(", ")))
+        let names: Vec<&str> = loaded.iter().map(|l| l.name.as_str()).collect();
+        Failure::Refused(format!("{}: {e}", names.join(", ")))
     })?;
     let bad = |e: knotwork::Error| Failure::Refused(format!("the result: {e}"));
     let (mut volume, mut area, mut valid) = (0.0, 0.0, true);

@@ -156,3 +156,53 @@ fn eval_and_csg_take_the_examples_they_can_read() {
     assert!(!out.exists());
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn boolean_takes_examples_as_operands_after_its_files() {
+    let d = std::env::temp_dir().join(format!("kw-examples-bool-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let out = d.join("common.json");
+    let o = out.to_str().unwrap();
+    let args = [
+        "boolean",
+        "common",
+        "--example",
+        "drilled",
+        "--example",
+        "csg",
+        "-o",
+        o,
+        "--json",
+    ];
+    let (code, text, err) = knotwork(&args);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        (r["solids"].as_u64(), r["valid"].as_bool()),
+        (Some(1), Some(true)),
+        "{text}"
+    );
+    // A file first, then an example: the block minus the CSG part's box and hole.
+    let block = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/examples/block.json");
+    let (code, _, err) = knotwork(&["boolean", "cut", block, "--example", "csg", "-o", o]);
+    assert_eq!(code, 0, "{err}");
+    for args in [
+        vec!["boolean", "fuse", "--example", "drilled", "-o", o],
+        vec![
+            "boolean",
+            "fuse",
+            "--example",
+            "ruled",
+            "--example",
+            "drilled",
+            "-o",
+            o,
+        ],
+    ] {
+        std::fs::remove_file(&out).ok();
+        let (code, _, err) = knotwork(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(!out.exists());
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
