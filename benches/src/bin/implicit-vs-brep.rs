@@ -276,6 +276,13 @@ fn markdown(rows: &[Row]) -> String {
     t
 }
 
+/// The rows of one shape and pipeline, in the order measured (coarse to fine).
+fn pipeline_rows<'a>(rows: &'a [Row], shape: &str, pipeline: &str) -> Vec<&'a Row> {
+    rows.iter()
+        .filter(|r| r.shape == shape && r.pipeline == pipeline)
+        .collect()
+}
+
 /// What the numbers say, computed from them.
 fn summary(rows: &[Row]) -> String {
     let mut t = String::from("\n## What the numbers say\n\n");
@@ -287,11 +294,7 @@ fn summary(rows: &[Row]) -> String {
         closed += r.closed as usize;
     }
     for s in &names {
-        let of = |p: &str| {
-            rows.iter()
-                .filter(|r| r.shape == *s && r.pipeline == p)
-                .collect::<Vec<_>>()
-        };
+        let of = |p: &str| pipeline_rows(rows, s, p);
         let (dc, mc) = (of("implicit DC"), of("implicit MC"));
         if dc
             .iter()
@@ -307,7 +310,7 @@ fn summary(rows: &[Row]) -> String {
         names.len()
     );
     for s in &names {
-        let finest = |p: &str| rows.iter().rfind(|r| r.shape == *s && r.pipeline == p);
+        let finest = |p: &str| pipeline_rows(rows, s, p).last().copied();
         let (Some(a), Some(u)) = (finest("implicit DC"), finest("implicit DC uniform")) else {
             continue;
         };
@@ -329,11 +332,7 @@ fn summary(rows: &[Row]) -> String {
     t.push_str("- To match the finest B-rep mesh (tolerance 0.001), by two-sided distance:\n");
     let (mut fewer, mut faster, mut reached) = (0, Vec::new(), 0);
     for s in &names {
-        let of = |p: &str| {
-            rows.iter()
-                .filter(|r| r.shape == *s && r.pipeline == p)
-                .collect::<Vec<_>>()
-        };
+        let of = |p: &str| pipeline_rows(rows, s, p);
         let (dc, brep) = (of("implicit DC"), of("B-rep"));
         let (Some(b), Some(finest)) = (brep.last(), dc.last()) else {
             continue;

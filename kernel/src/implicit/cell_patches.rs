@@ -80,13 +80,8 @@ const FACE_CORNERS: [[u8; 4]; 6] = {
     table
 };
 
-/// Whether face `f` is ambiguous under `config` (bit `k` set: corner `k` inside): its
-/// inside corners are the two ends of one diagonal.
-pub(crate) fn face_is_ambiguous(config: u8, f: u8) -> bool {
-    ambiguous_faces(config) >> f & 1 == 1
-}
-
-/// The faces ambiguous under `config`, bit `f` for face `f`.
+/// The faces ambiguous under `config` (bit `k` set: corner `k` inside), bit `f` for
+/// face `f`: those whose inside corners are the two ends of one diagonal.
 pub(crate) fn ambiguous_faces(config: u8) -> u8 {
     AMBIGUOUS_FACES[config as usize]
 }

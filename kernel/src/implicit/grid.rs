@@ -11,7 +11,7 @@
 //! A block owns the lattice edges that start at one of its cells' low corners; those
 //! crossings come first in its list, and neighbouring blocks look the rest up there.
 
-use super::cell_patches::{self, edge_corners, face_corners, face_is_ambiguous};
+use super::cell_patches::{self, edge_corners, face_corners};
 use super::eval::{Dual, Evaluator};
 use super::interval::Interval;
 use super::tape::Tape;
@@ -466,13 +466,11 @@ impl Sampler {
                         continue;
                     }
                     let mut joined = 0u8;
-                    for f in 0..6u8 {
-                        if face_is_ambiguous(config, f) {
-                            let fc = face_corners(f);
-                            let fv = fc.map(|q| v[q as usize]);
-                            if cell_patches::inside_joined(fv, inside(fv[0])) {
-                                joined |= 1 << f;
-                            }
+                    let ambiguous = cell_patches::ambiguous_faces(config);
+                    for f in (0..6u8).filter(|f| ambiguous >> f & 1 == 1) {
+                        let fv = face_corners(f).map(|q| v[q as usize]);
+                        if cell_patches::inside_joined(fv, inside(fv[0])) {
+                            joined |= 1 << f;
                         }
                     }
                     cell_patch[((k * b + j) * b + i) as usize] =

@@ -213,16 +213,22 @@ fn adaptive_leaves_cut_the_triangles_of_flat_faces_and_keep_the_volume() {
 /// centroid.
 fn turned_against_the_field(mesh: &Mesh, f: &Field) -> usize {
     let tape = knotwork::implicit::Tape::new(&f.expr);
-    let e = 1e-7;
-    let gradient = |c: DVec3| {
-        let d = |u: DVec3| tape.value(c + u * e) - tape.value(c - u * e);
-        DVec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z))
-    };
-    mesh.triangles()
-        .filter(|t| {
-            let p = t.map(|i| mesh.positions[i as usize]);
+    let triangles: Vec<[DVec3; 3]> = mesh
+        .triangles()
+        .map(|t| t.map(|i| mesh.positions[i as usize]))
+        .collect();
+    let centroids: Vec<DVec3> = triangles
+        .iter()
+        .map(|p| (p[0] + p[1] + p[2]) / 3.0)
+        .collect();
+    let mut duals = vec![[0.0; 4]; centroids.len()];
+    knotwork::implicit::Evaluator::new().gradients(&tape, &centroids, &mut duals);
+    triangles
+        .iter()
+        .zip(&duals)
+        .filter(|(p, d)| {
             let n = (p[1] - p[0]).cross(p[2] - p[0]);
-            n.dot(gradient((p[0] + p[1] + p[2]) / 3.0)) < 0.0
+            n.dot(DVec3::new(d[1], d[2], d[3])) < 0.0
         })
         .count()
 }
