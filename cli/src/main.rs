@@ -9,6 +9,7 @@ mod info;
 mod mesh;
 mod model_input;
 mod output;
+mod render;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,6 +25,7 @@ use std::process::ExitCode;
   knotwork convert docs/examples/drilled_block.json -o drilled.step
   knotwork boolean difference docs/examples/block.json docs/examples/drill.json -o drilled.json
   knotwork csg docs/examples/csg_box_minus_cylinder.json -o part.stl
+  knotwork render --example teapot -o teapot.png --edges
   knotwork examples
   knotwork mesh --example teapot -o teapot.stl
 
@@ -52,6 +54,9 @@ enum Command {
     /// Mesh an implicit scene (or a model's CSG features) by dual contouring or
     /// marching cubes, written atomically.
     Csg(csg::CsgArgs),
+    /// A shaded picture of a model, surface, implicit scene or curve (PNG; SVG for
+    /// curves), written atomically.
+    Render(render::RenderArgs),
     /// List the embedded example models, print one, or write one out as JSON or STEP.
     Examples(examples::ExamplesArgs),
 }
@@ -84,6 +89,7 @@ fn main() -> ExitCode {
         Command::Convert(a) => convert::run(a),
         Command::Boolean(a) => boolean::run(a),
         Command::Csg(a) => csg::run(a),
+        Command::Render(a) => render::run(a),
         Command::Examples(a) => examples::run(a),
     };
     match r {

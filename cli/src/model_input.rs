@@ -5,10 +5,13 @@
 
 use crate::Failure;
 use knotwork::geometry::SurfaceGeom;
-use knotwork::math::Tolerance;
+use knotwork::math::{DVec4, Tolerance};
+use knotwork::nurbs::NurbsCurve3;
 use knotwork::topology::faces;
 use knotwork::topology::{FaceId, Model};
-use knotwork_io::json::{parse_geometry, parse_model, Geometry, Units};
+use knotwork_io::json::{
+    parse_geometry, parse_implicit, parse_model, Geometry, ImplicitScene, Units,
+};
 use knotwork_io::step::Repair;
 use std::path::Path;
 
@@ -120,6 +123,62 @@ pub fn is_bpt(p: &Path) -> bool {
     p.extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("bpt"))
+}
+
+/// What a file holds: a model, or a curve (which has no faces).
+pub enum Shape {
+    /// A model (or a surface, as one face).
+    Model(Loaded),
+    /// A curve, a plane curve lifted to z = 0, and the name to call it by.
+    Curve(NurbsCurve3, String),
+    /// An implicit scene, and the name to call it by.
+    Implicit(Box<ImplicitScene>, String),
+}
+
+/// The shape of `file`, of the embedded example `example`, or (neither given) the
+/// default model: curves as well as models.
+pub fn load_shape(file: Option<&Path>, example: Option<&str>) -> Result<Shape, Failure> {
+    if let Some(p) = file.filter(|p| !is_step(p) && !is_bpt(p)) {
+        let name = p.display().to_string();
+        let bytes = std::fs::read(p).map_err(|e| Failure::Input(format!("{name}: {e}")))?;
+        if let Some(shape) = faceless_document(&bytes, &name)? {
+            return Ok(shape);
+        }
+        return parse(&bytes, name, &p.display().to_string()).map(Shape::Model);
+    }
+    load_either(file, example).map(Shape::Model)
+}
+
+/// The curve or implicit scene a JSON document holds, if it is one of those.
+fn faceless_document(bytes: &[u8], name: &str) -> Result<Option<Shape>, Failure> {
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        return Ok(None);
+    };
+    let ty = serde_json::from_str::<serde_json::Value>(text)
+        .ok()
+        .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(str::to_string));
+    match ty.as_deref() {
+        Some("nurbs_curve") => {}
+        Some("implicit") => {
+            let scene = parse_implicit(text, name).map_err(|e| Failure::Input(e.to_string()))?;
+            return Ok(Some(Shape::Implicit(Box::new(scene), name.to_string())));
+        }
+        _ => return Ok(None),
+    }
+    let curve = match parse_geometry(text, name).map_err(|e| Failure::Input(e.to_string()))? {
+        Geometry::Curve3(c) => c,
+        Geometry::Curve2(c) => {
+            let points = c
+                .homogeneous_points()
+                .iter()
+                .map(|h| DVec4::new(h.x, h.y, 0.0, h.z))
+                .collect();
+            NurbsCurve3::from_homogeneous(c.degree(), c.knots().as_slice().to_vec(), points)
+                .map_err(|e| Failure::Input(format!("{name}: {e}")))?
+        }
+        Geometry::Surface(_) => return Ok(None),
+    };
+    Ok(Some(Shape::Curve(curve, name.to_string())))
 }
 
 /// A model from a file's bytes; `file` (its name) tells STEP and Bezier patch files by
