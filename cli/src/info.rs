@@ -130,9 +130,23 @@ pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
             None => t.push_str("  volume: none (no valid closed solid)\n"),
         }
         if let Some((lo, hi)) = s.bbox {
+            // at six decimals, a rounding error below zero prints as 0, not -0
+            let r = |x: f64| {
+                let y = (x * 1e6).round() / 1e6;
+                if y == 0.0 {
+                    0.0
+                } else {
+                    y
+                }
+            };
             t.push_str(&format!(
                 "  bbox [{:.6}, {:.6}, {:.6}] .. [{:.6}, {:.6}, {:.6}] {u}\n",
-                lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
+                r(lo[0]),
+                r(lo[1]),
+                r(lo[2]),
+                r(hi[0]),
+                r(hi[1]),
+                r(hi[2])
             ));
         }
         for (name, n) in &l.unsupported {

@@ -273,10 +273,7 @@ fn report(a: &RenderArgs, name: &str, size: (u32, u32), view: View, c: &Contents
         ));
     }
     if a.control && c.curve_points == 0 {
-        t.push_str(&format!(
-            "  control nets of {} NURBS faces\n",
-            c.control_nets
-        ));
+        t.push_str(&format!("  NURBS control nets: {}\n", c.control_nets));
     }
     if !c.unmet.is_empty() {
         let ids: Vec<String> = c.unmet.iter().map(|i| i.to_string()).collect();
