@@ -5,8 +5,9 @@
 use crate::convert::write_model;
 use crate::model_input::load_either;
 use crate::output::print;
+use crate::progress::Progress;
 use crate::Failure;
-use knotwork::boolean::{boolean, Operation};
+use knotwork::boolean::{boolean_with_progress, Operation};
 use knotwork::topology::{check, mass};
 use serde_json::json;
 use std::path::PathBuf;
@@ -92,10 +93,12 @@ pub fn run(a: BooleanArgs) -> Result<(), Failure> {
         .zip(&solids)
         .map(|(l, s)| (&l.model, &s[..]))
         .collect();
-    let m = boolean(op, &operands).map_err(|e| {
-        let names: Vec<&str> = loaded.iter().map(|l| l.name.as_str()).collect();
-        Failure::Refused(format!("{}: {e}", names.join(", ")))
-    })?;
+    let progress = Progress::new("Boolean passes", operands.len() - 1);
+    let m = boolean_with_progress(op, &operands, &|done, total| progress.set(done, total))
+        .map_err(|e| {
+            let names: Vec<&str> = loaded.iter().map(|l| l.name.as_str()).collect();
+            Failure::Refused(format!("{}: {e}", names.join(", ")))
+        })?;
     let bad = |e: knotwork::Error| Failure::Refused(format!("the result: {e}"));
     let (mut volume, mut area, mut valid) = (0.0, 0.0, true);
     for s in m.solids() {

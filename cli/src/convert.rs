@@ -1,7 +1,8 @@
 //! `knotwork convert`: a model from JSON or STEP to JSON or STEP, by the files'
 //! extensions (`.json`, `.step`/`.stp`); the output is written atomically.
 
-use crate::model_input::{is_step, load_either};
+use crate::batch::{self, inputs, is_batch, Input};
+use crate::model_input::{is_step, load, load_either, Loaded};
 use crate::output::print;
 use crate::Failure;
 use knotwork::topology::Model;
@@ -12,16 +13,25 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args)]
 #[command(after_help = "Examples:
   knotwork convert docs/examples/drilled_block.json -o drilled.step
-  knotwork convert drilled.step -o drilled.json")]
+  knotwork convert drilled.step -o drilled.json
+  knotwork convert tests/reference/fixtures/step -o models --to json")]
 pub struct ConvertArgs {
-    /// A STEP file or a JSON model document; the embedded default model without it.
-    file: Option<PathBuf>,
+    /// STEP files, JSON models, .bpt patch files, or directories of them (one line per
+    /// file); the embedded default model without any.
+    files: Vec<PathBuf>,
     /// An embedded example model in place of a file (`knotwork examples` lists them).
-    #[arg(long, conflicts_with = "file")]
+    #[arg(long, conflicts_with = "files")]
     example: Option<String>,
-    /// The file to write: .json, .step or .stp.
+    /// The file to write: .json, .step or .stp; with several inputs, the directory to
+    /// write them into (each named after its input).
     #[arg(short, long)]
     output: PathBuf,
+    /// With several inputs: the format to write, json or step.
+    #[arg(long)]
+    to: Option<String>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Now as an ISO 8601 UTC time stamp (`2026-12-12T10:00:00`), for the STEP header.
@@ -88,10 +98,54 @@ pub fn write_model(path: &Path, model: &Model, units: Units) -> Result<(), Failu
 }
 
 pub fn run(a: ConvertArgs) -> Result<(), Failure> {
+    if is_batch(&a.files) {
+        let ext = match a.to.as_deref().map(str::to_ascii_lowercase).as_deref() {
+            Some("json") => "json",
+            Some("step") | Some("stp") => "step",
+            _ => {
+                return Err(Failure::Input(
+                    "--to: with several inputs, give the format to write: json or step".into(),
+                ))
+            }
+        };
+        let inputs = inputs(&a.files)?;
+        batch::output_dir(&a.output)?;
+        let out = |i: &Input| batch::output_for(i, &a.output, ext);
+        return batch::run(
+            &inputs,
+            a.json,
+            "files",
+            |i| Some(out(i)),
+            |i| {
+                let l = load(Some(&i.path)).map_err(|f| f.message())?;
+                let output = out(i);
+                write_model(&output, &l.model, l.units).map_err(|f| f.message())?;
+                let c = l.model.counts();
+                let line = format!(
+                    "{} -> {}: {} solids, {} shells, {} faces",
+                    l.name,
+                    output.display(),
+                    c.solids,
+                    c.shells,
+                    c.faces
+                );
+                Ok((line, report_json(&l, &output)))
+            },
+        );
+    }
+    if a.to.is_some() {
+        return Err(Failure::Input(
+            "--to: with one input the output's extension names the format".into(),
+        ));
+    }
     check_output_extension(&a.output)?;
-    let l = load_either(a.file.as_deref(), a.example.as_deref())?;
+    let l = load_either(a.files.first().map(PathBuf::as_path), a.example.as_deref())?;
     let out = a.output.display().to_string();
     write_model(&a.output, &l.model, l.units)?;
+    if a.json {
+        print(&format!("{:#}\n", report_json(&l, &a.output)));
+        return Ok(());
+    }
     let c = l.model.counts();
     let (v, e, f, sh, so) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
     let mut msg = format!(
@@ -109,4 +163,19 @@ pub fn run(a: ConvertArgs) -> Result<(), Failure> {
     }
     print(&msg);
     Ok(())
+}
+
+/// What a conversion wrote, and what the reader skipped and repaired.
+fn report_json(l: &Loaded, output: &Path) -> serde_json::Value {
+    let c = l.model.counts();
+    serde_json::json!({
+        "input": l.name,
+        "output": output.display().to_string(),
+        "solids": c.solids, "shells": c.shells, "faces": c.faces,
+        "edges": c.edges, "vertices": c.vertices,
+        "skipped": l.unsupported.iter().map(|(n, c)| (n.clone(), serde_json::json!(c))).collect::<serde_json::Map<_, _>>(),
+        "repairs": l.repairs.iter().map(|r| serde_json::json!({
+            "what": r.what, "count": r.count, "entities": r.entities, "line": r.line,
+        })).collect::<Vec<_>>(),
+    })
 }

@@ -1,7 +1,8 @@
 //! `knotwork info` and `knotwork check`: counts, mass properties, bounding box and the
 //! validity of a model's solids.
 
-use crate::model_input::{load_either, Loaded};
+use crate::batch::{self, inputs, is_batch};
+use crate::model_input::{load, load_either, Loaded};
 use crate::output::print;
 use crate::Failure;
 use knotwork::topology::bbox;
@@ -14,13 +15,14 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 #[command(after_help = "Examples:
   knotwork info
-  knotwork info docs/examples/drilled_block.json --json")]
+  knotwork info docs/examples/drilled_block.json --json
+  knotwork info tests/reference/fixtures/step docs/examples/block.json")]
 pub struct InfoArgs {
-    /// A STEP file or a JSON model (or surface) document; the embedded default model
-    /// without it.
-    file: Option<PathBuf>,
+    /// STEP files, JSON models (or surfaces), .bpt patch files, or directories of them
+    /// (one line per file); the embedded default model without any.
+    files: Vec<PathBuf>,
     /// An embedded example model in place of a file (`knotwork examples` lists them).
-    #[arg(long, conflicts_with = "file")]
+    #[arg(long, conflicts_with = "files")]
     example: Option<String>,
     /// Print JSON.
     #[arg(long)]
@@ -97,78 +99,119 @@ fn summarize(l: &Loaded) -> Result<Summary, Failure> {
 }
 
 pub fn run_info(a: InfoArgs) -> Result<(), Failure> {
-    let l = load_either(a.file.as_deref(), a.example.as_deref())?;
-    let s = summarize(&l)?;
-    let c = l.model.counts();
-    let (v, e, f, sh, so) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
-    if a.json {
-        let doc = json!({
-            "name": l.name,
-            "units": l.units.name(),
-            "faces": f, "edges": e, "vertices": v, "shells": sh, "solids": so,
-            "area": s.area,
-            "volume": s.volume,
-            "bbox": s.bbox.map(|(lo, hi)| vec![lo, hi]),
-            "valid": s.problems.is_empty(),
-            "problems": s.problems,
-            "tolerance": l.model.tolerance().get(),
-            "file_uncertainty": l.widened_from,
-            "repairs": l.repairs.iter().map(|r| json!({
-                "what": r.what, "count": r.count, "entities": r.entities, "line": r.line,
-            })).collect::<Vec<_>>(),
-            "skipped": l.unsupported.iter().map(|(n, c)| (n.clone(), json!(c))).collect::<serde_json::Map<_, _>>(),
-        });
-        print(&format!("{doc:#}\n"));
-    } else {
-        let u = l.units.name();
-        let mut t = format!(
-            "{}\n  {f} faces, {e} edges, {v} vertices, {sh} shells, {so} solids\n  units {u}\n  area {:.6} {u}^2\n",
-            l.name, s.area
+    if is_batch(&a.files) {
+        let inputs = inputs(&a.files)?;
+        return batch::run(
+            &inputs,
+            a.json,
+            "files",
+            |_| None,
+            |i| {
+                let l = load(Some(&i.path)).map_err(|f| f.message())?;
+                let s = summarize(&l).map_err(|f| f.message())?;
+                Ok((info_line(&l, &s), info_json(&l, &s)))
+            },
         );
-        match s.volume {
-            Some(v) => t.push_str(&format!("  volume {v:.6} {u}^3\n")),
-            None => t.push_str("  volume: none (no valid closed solid)\n"),
-        }
-        if let Some((lo, hi)) = s.bbox {
-            // at six decimals, a rounding error below zero prints as 0, not -0
-            let r = |x: f64| {
-                let y = (x * 1e6).round() / 1e6;
-                if y == 0.0 {
-                    0.0
-                } else {
-                    y
-                }
-            };
-            t.push_str(&format!(
-                "  bbox [{:.6}, {:.6}, {:.6}] .. [{:.6}, {:.6}, {:.6}] {u}\n",
-                r(lo[0]),
-                r(lo[1]),
-                r(lo[2]),
-                r(hi[0]),
-                r(hi[1]),
-                r(hi[2])
-            ));
-        }
-        for (name, n) in &l.unsupported {
-            t.push_str(&format!("  skipped {n} x {name} (not supported)\n"));
-        }
-        for r in &l.repairs {
-            t.push_str(&format!("  {}\n", crate::model_input::repair_line(r)));
-        }
-        if let Some(note) = l.tolerance_note() {
-            t.push_str(&format!("  {note}\n"));
-        }
-        if s.problems.is_empty() {
-            t.push_str("  valid\n");
-        } else {
-            t.push_str(&format!("  invalid: {} problems\n", s.problems.len()));
-            for p in &s.problems {
-                t.push_str(&format!("    {p}\n"));
-            }
-        }
-        print(&t);
+    }
+    let l = load_either(a.files.first().map(PathBuf::as_path), a.example.as_deref())?;
+    let s = summarize(&l)?;
+    if a.json {
+        print(&format!("{:#}\n", info_json(&l, &s)));
+    } else {
+        print(&info_text(&l, &s));
     }
     Ok(())
+}
+
+/// A model's figures on one line, for a batch.
+fn info_line(l: &Loaded, s: &Summary) -> String {
+    let c = l.model.counts();
+    let u = l.units.name();
+    let volume = s.volume.map_or("volume none".to_string(), |v| {
+        format!("volume {v:.6} {u}^3")
+    });
+    let validity = if s.problems.is_empty() {
+        "valid".to_string()
+    } else {
+        format!("invalid ({} problems)", s.problems.len())
+    };
+    format!(
+        "{}: {} faces, {} solids, area {:.6} {u}^2, {volume}, {validity}",
+        l.name, c.faces, c.solids, s.area
+    )
+}
+
+fn info_json(l: &Loaded, s: &Summary) -> serde_json::Value {
+    let c = l.model.counts();
+    json!({
+        "name": l.name,
+        "units": l.units.name(),
+        "faces": c.faces, "edges": c.edges, "vertices": c.vertices,
+        "shells": c.shells, "solids": c.solids,
+        "area": s.area,
+        "volume": s.volume,
+        "bbox": s.bbox.map(|(lo, hi)| vec![lo, hi]),
+        "valid": s.problems.is_empty(),
+        "problems": s.problems,
+        "tolerance": l.model.tolerance().get(),
+        "file_uncertainty": l.widened_from,
+        "repairs": l.repairs.iter().map(|r| json!({
+            "what": r.what, "count": r.count, "entities": r.entities, "line": r.line,
+        })).collect::<Vec<_>>(),
+        "skipped": l.unsupported.iter().map(|(n, c)| (n.clone(), json!(c))).collect::<serde_json::Map<_, _>>(),
+    })
+}
+
+fn info_text(l: &Loaded, s: &Summary) -> String {
+    let c = l.model.counts();
+    let (v, e, f, sh, so) = (c.vertices, c.edges, c.faces, c.shells, c.solids);
+    let u = l.units.name();
+    let mut t = format!(
+        "{}\n  {f} faces, {e} edges, {v} vertices, {sh} shells, {so} solids\n  units {u}\n  area {:.6} {u}^2\n",
+        l.name, s.area
+    );
+    match s.volume {
+        Some(v) => t.push_str(&format!("  volume {v:.6} {u}^3\n")),
+        None => t.push_str("  volume: none (no valid closed solid)\n"),
+    }
+    if let Some((lo, hi)) = s.bbox {
+        // at six decimals, a rounding error below zero prints as 0, not -0
+        let r = |x: f64| {
+            let y = (x * 1e6).round() / 1e6;
+            if y == 0.0 {
+                0.0
+            } else {
+                y
+            }
+        };
+        t.push_str(&format!(
+            "  bbox [{:.6}, {:.6}, {:.6}] .. [{:.6}, {:.6}, {:.6}] {u}\n",
+            r(lo[0]),
+            r(lo[1]),
+            r(lo[2]),
+            r(hi[0]),
+            r(hi[1]),
+            r(hi[2])
+        ));
+    }
+    for (name, n) in &l.unsupported {
+        t.push_str(&format!("  skipped {n} x {name} (not supported)\n"));
+    }
+    for r in &l.repairs {
+        t.push_str(&format!("  {}\n", crate::model_input::repair_line(r)));
+    }
+    if let Some(note) = l.tolerance_note() {
+        t.push_str(&format!("  {note}\n"));
+    }
+    if s.problems.is_empty() {
+        t.push_str("  valid\n");
+    } else {
+        t.push_str(&format!("  invalid: {} problems\n", s.problems.len()));
+        for p in &s.problems {
+            t.push_str(&format!("    {p}\n"));
+        }
+    }
+    t
 }
 
 pub fn run_check(a: CheckArgs) -> Result<(), Failure> {

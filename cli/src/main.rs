@@ -1,5 +1,6 @@
 //! `knotwork`: the command-line tool of the knotwork kernel. One file per subcommand.
 
+mod batch;
 mod boolean;
 mod convert;
 mod csg;
@@ -9,6 +10,7 @@ mod info;
 mod mesh;
 mod model_input;
 mod output;
+mod progress;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -34,6 +36,9 @@ Each command's --help lists its options and more examples."
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bars (they show only on a terminal, for work of more than a second).
+    #[arg(long, short, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -70,6 +75,19 @@ pub enum Failure {
     NoShape(String),
     /// The operation refused its input or could not handle it (the message says which).
     Refused(String),
+    /// Some inputs of a batch failed (each said why on its line).
+    Batch,
+}
+
+impl Failure {
+    /// What went wrong, in one line.
+    pub fn message(&self) -> String {
+        match self {
+            Failure::Input(m) | Failure::NoShape(m) | Failure::Refused(m) => m.clone(),
+            Failure::Check => "the model is invalid".to_string(),
+            Failure::Batch => "some inputs failed".to_string(),
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -81,6 +99,7 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    progress::set_quiet(cli.quiet);
     let r = match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::Info(a) => info::run_info(a),
@@ -98,7 +117,7 @@ fn main() -> ExitCode {
             eprintln!("error: {msg}");
             ExitCode::from(2)
         }
-        Err(Failure::Check) => ExitCode::from(1),
+        Err(Failure::Check) | Err(Failure::Batch) => ExitCode::from(1),
         Err(Failure::NoShape(msg)) | Err(Failure::Refused(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(1)

@@ -3,6 +3,7 @@
 //! (`.bpt`, its patches sewn), an embedded example, or, without a file, the embedded
 //! default model.
 
+use crate::progress::Progress;
 use crate::Failure;
 use knotwork::geometry::SurfaceGeom;
 use knotwork::math::{DVec4, Tolerance};
@@ -196,8 +197,12 @@ fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
         return Ok(Loaded::built(model, name));
     }
     if is_step(file) || bytes.trim_ascii_start().starts_with(b"ISO-10303-21") {
-        let r = knotwork_io::step::read_step(&name, bytes)
-            .map_err(|e| Failure::Input(e.to_string()))?;
+        let progress = Progress::new("faces read", 0);
+        let r = knotwork_io::step::read_step_with_progress(&name, bytes, &|done, total| {
+            progress.set(done, total)
+        })
+        .map_err(|e| Failure::Input(e.to_string()))?;
+        progress.finish();
         if r.model.counts().faces == 0 {
             return Err(Failure::NoShape(format!(
                 "{name}: the file holds no shape (no solid, shell or face)"

@@ -6,8 +6,8 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const COMMANDS: [&str; 8] = [
-    "eval", "info", "check", "convert", "mesh", "boolean", "csg", "examples",
+const COMMANDS: [&str; 9] = [
+    "eval", "info", "check", "convert", "mesh", "boolean", "csg", "render", "examples",
 ];
 
 /// The example command lines of a help text: the lines under `Examples:`.
@@ -26,7 +26,7 @@ fn run(example: &str, root: &Path, scratch: &Path) -> (i32, String) {
         .split_whitespace()
         .skip(1)
         .map(|a| {
-            if a.starts_with("docs/") || a.starts_with("cli/") {
+            if ["docs/", "cli/", "tests/"].iter().any(|d| a.starts_with(d)) {
                 root.join(a).display().to_string()
             } else {
                 a.to_string()

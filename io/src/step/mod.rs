@@ -13,7 +13,9 @@ pub mod part21;
 mod read;
 mod write;
 
-pub use read::{read_step, Repair, StepModel, DEFAULT_UNCERTAINTY, MAX_REPAIR_IDS};
+pub use read::{
+    read_step, read_step_with_progress, Repair, StepModel, DEFAULT_UNCERTAINTY, MAX_REPAIR_IDS,
+};
 pub use write::{write_step, write_step_file, Bodies, WriteOptions};
 
 /// The kinds of repair the reader makes, as [`Repair::what`] names them.

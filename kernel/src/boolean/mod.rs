@@ -62,6 +62,16 @@ pub enum Operation {
 /// combined left to right: a new model holding the result's solids (none when the
 /// result is empty), valid and closed. Operands must be valid closed solids.
 pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model> {
+    boolean_with_progress(op, operands, &|_, _| {})
+}
+
+/// [`boolean`], calling `progress(done, total)` after each pass: a pass combines the
+/// result so far with one operand, or with several that lie apart (they go in one pass).
+pub fn boolean_with_progress(
+    op: Operation,
+    operands: &[(&Model, &[SolidId])],
+    progress: &dyn Fn(usize, usize),
+) -> Result<Model> {
     let Some(((first, solids), rest)) = operands.split_first() else {
         return Err(Error::InvalidOperand {
             operand: 0,
@@ -72,7 +82,9 @@ pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model
         check_operand(m, s, k)?;
     }
     let mut acc: Option<Model> = None;
-    for run in batches(op, rest)? {
+    let runs = batches(op, rest)?;
+    let passes = runs.len();
+    for (done, run) in runs.into_iter().enumerate() {
         let (m, tools): (&Model, Vec<SolidId>) = match &run {
             Run::One(m, s) => (m, s.to_vec()),
             Run::Merged(m) => (m, m.solids()),
@@ -83,6 +95,7 @@ pub fn boolean(op: Operation, operands: &[(&Model, &[SolidId])]) -> Result<Model
         };
         let empty = next.solids().is_empty();
         acc = Some(next);
+        progress(done + 1, passes);
         if empty && op != Operation::Union {
             // nothing is left to take from or to share
             break;

@@ -158,6 +158,35 @@ impl crate::mesh::Group for FaceMesh {
 /// # Ok::<(), knotwork::Error>(())
 /// ```
 pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Result<Mesh> {
+    mesh_faces_with_progress(model, faces, options, &|_, _| {})
+}
+
+/// [`mesh_faces`], calling `progress(done, total)` as each face's mesh is finished
+/// (from whichever thread meshed it), for a caller that shows progress on large models.
+///
+/// ```
+/// use knotwork::tessellate::{mesh_faces_with_progress, MeshOptions};
+/// use knotwork::topology::{primitives, FaceId, Model};
+/// use knotwork::math::{DVec3, Tolerance};
+/// use std::sync::atomic::{AtomicUsize, Ordering};
+/// let mut m = Model::new(Tolerance::new(1e-7)?);
+/// primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE)?;
+/// let faces: Vec<FaceId> = (0..m.counts().faces).map(FaceId::from_index).collect();
+/// let calls = AtomicUsize::new(0);
+/// let options = MeshOptions::new(0.01, 0.5)?;
+/// mesh_faces_with_progress(&m, &faces, &options, &|done, total| {
+///     assert!(done <= total && total == 6);
+///     calls.fetch_add(1, Ordering::Relaxed);
+/// })?;
+/// assert_eq!(calls.load(Ordering::Relaxed), 6);
+/// # Ok::<(), knotwork::Error>(())
+/// ```
+pub fn mesh_faces_with_progress(
+    model: &Model,
+    faces: &[FaceId],
+    options: &MeshOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Mesh> {
     // the edges the faces use, each discretized once
     let edge_count = model.counts().edges;
     let mut uses: Vec<Vec<edge::EdgeUse>> = vec![Vec::new(); edge_count];
@@ -213,7 +242,13 @@ pub fn mesh_faces(model: &Model, faces: &[FaceId], options: &MeshOptions) -> Res
         g.push(vertex_index[e.end.index()].unwrap_or(0));
         ids[i] = g;
     }
-    let mesh_face = |&f: &FaceId| face::mesh_face(model, f, &edges, &ids, options, &[]);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let mesh_face = |&f: &FaceId| {
+        let local = face::mesh_face(model, f, &edges, &ids, options, &[]);
+        let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        progress(n, faces.len());
+        local
+    };
     let locals: Vec<Result<face::LocalMesh>> = if serial {
         faces.iter().map(mesh_face).collect()
     } else {

@@ -80,10 +80,26 @@ fn format_md_examples_parse() {
 
 #[test]
 fn example_files_parse() {
+    // the examples of errors, and the field each names
+    let refused = [
+        ("bad_torus.json", "field `angle`"),
+        ("short_knots.json", "field `knots`"),
+    ];
     for entry in std::fs::read_dir(format!("{}/examples", docs())).unwrap() {
         let p = entry.unwrap().path();
+        if p.extension().is_none_or(|e| e != "json") {
+            continue;
+        }
         let text = std::fs::read_to_string(&p).unwrap();
-        if text.contains(r#""type": "model""#) {
+        if let Some((_, field)) = refused.iter().find(|(f, _)| p.ends_with(f)) {
+            let e = knotwork_io::json::read_geometry(&p)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(field), "{}: {e}", p.display());
+            continue;
+        }
+        let ty = serde_json::from_str::<serde_json::Value>(&text).unwrap()["type"].clone();
+        if ty == "model" {
             let (m, _) = knotwork_io::json::parse_model(&text, &p.display().to_string())
                 .unwrap_or_else(|e| panic!("{e}"));
             assert!(!m.solids().is_empty(), "{}", p.display());

@@ -22,7 +22,7 @@ use knotwork::topology::components;
 use knotwork::topology::faces;
 use knotwork::topology::placed;
 use knotwork::topology::{Coedge, EdgeId, FaceId, LoopId, Model, ShellId, SolidId, VertexId};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::collections::{BTreeMap, HashMap};
 use std::f64::consts::{FRAC_PI_2, TAU};
 
@@ -226,12 +226,32 @@ const KNOWN: &[&str] = &[
 /// three times; [`StepModel::file_uncertainty`] keeps what the file said. Past that the
 /// first error is returned, naming the gap.
 pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoError> {
+    read_step_with_progress(path, text, &|_, _| {})
+}
+
+/// [`read_step`], calling `progress(faces built, faces in the file)` as each face is
+/// built (a read that widens its tolerance starts over, and so does the count).
+pub fn read_step_with_progress(
+    path: &str,
+    text: impl AsRef<[u8]>,
+    progress: &dyn Fn(usize, usize),
+) -> Result<StepModel, IoError> {
     let x = parse(path, text)?;
+    let faces_total = x
+        .instances
+        .iter()
+        .filter(|i| matches!(i.records[0].0.as_str(), "ADVANCED_FACE" | "FACE_SURFACE"))
+        .count();
+    let observe = FaceProgress {
+        report: progress,
+        total: faces_total,
+        done: Cell::new(0),
+    };
     // an uncertainty finer than f64 coordinates of the model's size resolve (some
     // writers state 1e-17 m) starts at the finest tolerance they do
     let extent = points_extent(&x);
     let floor = FINEST_RELATIVE_TOLERANCE * extent;
-    let first = Reader::new(&x, path, None)?;
+    let first = Reader::new(&x, path, None, &observe)?;
     let stated = first.model.tolerance().get();
     if let Some(i) = first.uncertainty_entity {
         if stated > COARSEST_RELATIVE_TOLERANCE * extent {
@@ -244,7 +264,7 @@ pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoErro
         }
     }
     let first = if stated < floor {
-        Reader::new(&x, path, Some(floor))?
+        Reader::new(&x, path, Some(floor), &observe)?
     } else {
         first
     };
@@ -257,7 +277,7 @@ pub fn read_step(path: &str, text: impl AsRef<[u8]>) -> Result<StepModel, IoErro
     let mut tolerance = start;
     for _ in 0..WIDENINGS {
         tolerance *= WIDEN_BY;
-        let mut r = Reader::new(&x, path, Some(tolerance))?;
+        let mut r = Reader::new(&x, path, Some(tolerance), &observe)?;
         r.fit_tolerance = Some(start);
         match r.read() {
             Ok(m) => return Ok(m),
@@ -329,12 +349,35 @@ struct Reader<'a> {
     fit_tolerance: Option<f64>,
     /// Repairs made, by kind: count and the first entities.
     repairs: RefCell<BTreeMap<&'static str, (usize, Vec<u64>)>>,
+    /// Whom to tell as faces are built.
+    progress: &'a FaceProgress<'a>,
+}
+
+/// Faces built so far of the file's faces, and whom to tell.
+struct FaceProgress<'a> {
+    report: &'a dyn Fn(usize, usize),
+    total: usize,
+    done: Cell<usize>,
+}
+
+impl FaceProgress<'_> {
+    fn face_built(&self) {
+        let n = self.done.get() + 1;
+        self.done.set(n);
+        (self.report)(n, self.total.max(n));
+    }
 }
 
 impl<'a> Reader<'a> {
     /// A reader with the file's units and uncertainty; `widened` overrides the model's
     /// tolerance (a retry, see [`read_step`]).
-    fn new(x: &'a Exchange, path: &'a str, widened: Option<f64>) -> Result<Self, IoError> {
+    fn new(
+        x: &'a Exchange,
+        path: &'a str,
+        widened: Option<f64>,
+        progress: &'a FaceProgress<'a>,
+    ) -> Result<Self, IoError> {
+        progress.done.set(0);
         let g = StepGeometry::new(x, path);
         let contexts = units::contexts(&g, x)?;
         let reps = assembly::representations(x);
@@ -400,6 +443,7 @@ impl<'a> Reader<'a> {
             uncertainty_entity,
             fit_tolerance: None,
             repairs: Default::default(),
+            progress,
         })
     }
 
@@ -1070,6 +1114,12 @@ impl<'a> Reader<'a> {
     }
 
     fn face(&mut self, id: u64, from: &Instance) -> Result<FaceId, IoError> {
+        let f = self.read_face(id, from)?;
+        self.progress.face_built();
+        Ok(f)
+    }
+
+    fn read_face(&mut self, id: u64, from: &Instance) -> Result<FaceId, IoError> {
         let i = self.geometry.get(from, id)?;
         let kind = i.records[0].0.as_str();
         if kind != "ADVANCED_FACE" && kind != "FACE_SURFACE" {
