@@ -228,6 +228,11 @@ fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
     if ty == "model" || ty.is_empty() {
         let (model, units) =
             parse_model(&text, &name).map_err(|e| Failure::Input(e.to_string()))?;
+        if model.counts().faces == 0 {
+            return Err(Failure::NoShape(format!(
+                "{name}: the document holds no shape (no face, shell or solid)"
+            )));
+        }
         return Ok(Loaded {
             model,
             name,

@@ -175,8 +175,8 @@ fn refusals_exit_with_their_code_and_write_nothing() {
     // a file with no solid
     let empty = write(&d, "empty.json", "");
     let (code, _, err) = knotwork(&["boolean", "union", &block, &empty, "-o", o]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("no solid"), "{err}");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("holds no shape"), "{err}");
     // one operand; a missing file; a bad output extension
     let (code, _, _) = knotwork(&["boolean", "union", &block, "-o", o]);
     assert_eq!(code, 2);

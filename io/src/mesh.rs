@@ -57,6 +57,21 @@ pub fn write_mesh<G: Group>(path: &Path, mesh: &Mesh<G>) -> Result<(), IoError> 
 }
 
 /// The bytes of `mesh` in `format`.
+///
+/// ```
+/// use knotwork_io::mesh::{encode, MeshFormat};
+/// use knotwork::math::{DVec3, Tolerance};
+/// use knotwork::tessellate::{mesh_solid, MeshOptions};
+/// use knotwork::topology::{primitives, Model};
+/// let mut m = Model::new(Tolerance::new(1e-7)?);
+/// let cube = primitives::add_box(&mut m, DVec3::ZERO, DVec3::ONE)?;
+/// let mesh = mesh_solid(&m, cube, &MeshOptions::new(0.01, 0.5)?)?;
+/// let stl = encode(&mesh, MeshFormat::Stl);
+/// // binary STL: an 80-byte header, the triangle count, 50 bytes per triangle
+/// assert_eq!(u32::from_le_bytes(stl[80..84].try_into()?), 12);
+/// assert_eq!(stl.len(), 84 + 12 * 50);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn encode<G: Group>(mesh: &Mesh<G>, format: MeshFormat) -> Vec<u8> {
     match format {
         MeshFormat::Stl => stl(mesh),

@@ -267,6 +267,19 @@ fn surface_field(e: &knotwork::Error) -> String {
 }
 
 /// Parses and validates a geometry or feature document. `path` names the source in errors.
+///
+/// ```
+/// use knotwork_io::json::{parse_geometry, Geometry};
+/// let line = r#"{"type": "nurbs_curve", "degree": 1, "knots": [0, 0, 2, 2],
+///                "control_points": [[0, 0, 0], [4, 2, 0]]}"#;
+/// let Geometry::Curve3(c) = parse_geometry(line, "line.json")? else { panic!() };
+/// assert_eq!(c.point(0.5)?, knotwork::math::DVec3::new(1.0, 0.5, 0.0));
+/// // two knots short: the error names the field and says what is missing
+/// let short = line.replace("[0, 0, 2, 2]", "[0, 2]");
+/// let e = parse_geometry(&short, "line.json").unwrap_err().to_string();
+/// assert!(e.contains("field `knots`"), "{e}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn parse_geometry(text: &str, path: &str) -> Result<Geometry, IoError> {
     let json = super::json_error(path);
     let v: serde_json::Value = serde_json::from_str(text).map_err(&json)?;

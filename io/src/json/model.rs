@@ -783,6 +783,21 @@ impl ModelDoc {
 }
 
 /// Parses a model document; errors name the line and column (JSON), or the field.
+///
+/// ```
+/// use knotwork_io::json::{model_to_json, parse_model, Units};
+/// let text = r#"{"type": "model", "version": 1, "units": "mm", "tolerance": 1e-7,
+///   "features": [{"type": "box", "min": [0, 0, 0], "max": [10, 20, 30]}]}"#;
+/// let (model, units) = parse_model(text, "box.json")?;
+/// assert_eq!((model.counts().faces, units), (6, Units::Mm));
+/// // written back, the document holds the B-rep the feature built
+/// let (again, _) = parse_model(&model_to_json(&model, units)?, "again.json")?;
+/// assert_eq!(again.counts(), model.counts());
+/// // a bad field is named
+/// let bad = text.replace("[10, 20, 30]", "[10, 20]");
+/// assert!(parse_model(&bad, "bad.json").unwrap_err().to_string().starts_with("bad.json: "));
+/// # Ok::<(), knotwork_io::IoError>(())
+/// ```
 pub fn parse_model(text: &str, path: &str) -> Result<(Model, Units), IoError> {
     let doc: ModelDoc = serde_json::from_str(text).map_err(super::json_error(path))?;
     Ok((doc.to_model(path)?, doc.units))

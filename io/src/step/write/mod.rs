@@ -94,6 +94,25 @@ impl Bodies {
 }
 
 /// Writes `bodies` of `model` as a STEP file's text.
+///
+/// ```
+/// use knotwork_io::step::{read_step, write_step, Bodies, WriteOptions};
+/// use knotwork_io::json::Units;
+/// use knotwork::math::{DVec3, Tolerance};
+/// use knotwork::topology::{primitives, Model};
+/// let mut m = Model::new(Tolerance::new(1e-7)?);
+/// primitives::add_box(&mut m, DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0))?;
+/// let options = WriteOptions {
+///     units: Units::Mm,
+///     name: "box".into(),
+///     timestamp: "2026-12-24T00:00:00".into(),
+/// };
+/// let text = write_step(&m, &Bodies::all(&m), &options)?;
+/// assert!(text.starts_with("ISO-10303-21;"));
+/// let back = read_step("box.step", &text)?;
+/// assert_eq!((back.solids.len(), back.model.counts().faces), (1, 6));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn write_step(
     model: &Model,
     bodies: &Bodies,
