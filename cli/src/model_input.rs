@@ -1,7 +1,7 @@
 //! The model a command works on: a STEP file (`.step`/`.stp`), a JSON model document, a
-//! single surface document (one face on its natural boundary), a Bezier patch file
-//! (`.bpt`, its patches sewn), an embedded example, or, without a file, the embedded
-//! default model.
+//! single surface document (one face on its natural boundary, in an open shell), a
+//! Bezier patch file (`.bpt`, its patches sewn), an embedded example, or, without a
+//! file, the embedded default model.
 
 use crate::progress::Progress;
 use crate::Failure;
@@ -246,7 +246,11 @@ fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
         Geometry::Surface(s) => {
             let tol = Tolerance::new(1e-7).map_err(|e| Failure::Input(e.to_string()))?;
             let mut model = Model::new(tol);
-            faces::add_face_on_natural_boundary(&mut model, SurfaceGeom::Nurbs(s))
+            let face = faces::add_face_on_natural_boundary(&mut model, SurfaceGeom::Nurbs(s))
+                .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
+            // an open shell of the one face, so that it is a body STEP can hold
+            model
+                .add_shell(vec![face])
                 .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
             Ok(Loaded::built(model, name))
         }

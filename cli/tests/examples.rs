@@ -10,7 +10,7 @@ const NAMES: [&str; 8] = [
     "bracket", "teapot", "revolved", "ruled", "loft", "pipe", "drilled", "csg",
 ];
 
-/// The examples that are one surface, not a shell.
+/// The examples that are one surface (an open shell of one face), not a solid.
 const LONE_FACES: [&str; 2] = ["ruled", "pipe"];
 
 /// The mesh report of example `name`, its mesh written into `d`.
@@ -60,12 +60,7 @@ fn every_example_is_listed_reads_meshes_and_writes_out() {
         for ext in ["json", "step"] {
             let f = d.join(format!("{name}.{ext}"));
             let (code, _, err) = knotwork(&["examples", name, "-o", f.to_str().unwrap()]);
-            // The STEP writer writes solids and shells; a lone surface is refused.
-            if ext == "step" && LONE_FACES.contains(&name) {
-                assert_eq!(code, 2, "{name}.{ext}: {err}");
-                assert!(err.contains("no solids or shells") && !f.exists(), "{err}");
-                continue;
-            }
+            // a lone surface goes as an open shell of its one face
             assert_eq!(code, 0, "{name}.{ext}: {err}");
             assert_eq!(
                 faces(&["info", f.to_str().unwrap(), "--json"]),

@@ -145,6 +145,38 @@ fn a_sphere_from_above_is_a_disc_where_the_camera_puts_it() {
 }
 
 #[test]
+fn an_implicit_scene_renders_as_its_field_meshed() {
+    let d = scratch("implicit");
+    let scene = d.join("blobs.json");
+    // two blobs side by side along x: from the front, wider than tall
+    std::fs::write(
+        &scene,
+        r#"{"type": "implicit", "version": 1,
+ "bounds": {"min": [-2, -2, -2], "max": [3, 2, 2]},
+ "shape": {"type": "blobby", "iso": 0.5, "blobs": [
+   {"centre": [0, 0, 0], "falloff": {"type": "blinn", "a": 1, "b": 1}},
+   {"centre": [1.2, 0, 0], "falloff": {"type": "wyvill", "radius": 1.2}}]}}"#,
+    )
+    .unwrap();
+    let out = d.join("blobs.png");
+    let r = render(&[
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--view",
+        "front",
+        "--size",
+        "300x200",
+    ]);
+    assert!(r["triangles"].as_u64().unwrap() > 100);
+    let p = Picture::read(&out);
+    let (x0, y0, x1, y1) = p.extent();
+    assert!(x1 - x0 > y1 - y0, "{:?}", p.extent());
+    assert!(!p.is_background(150, 100));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn views_put_a_box_sides_where_they_belong() {
     let d = scratch("box");
     let model = d.join("box.json");
