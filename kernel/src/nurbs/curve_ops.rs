@@ -7,7 +7,7 @@ use super::curve::NurbsCurve;
 use super::elevate::elevate_degree;
 use super::insert::{insert_knot, span_and_multiplicity};
 use super::knots::KnotVector;
-use super::refine::refine_knots;
+use super::refine::refine_curve_knots;
 use super::remove::{homogeneous_tolerance, remove_knot};
 use super::split::split;
 use crate::math::{Homogeneous, Tolerance};
@@ -34,8 +34,8 @@ impl<H: Homogeneous> NurbsCurve<H> {
 
     /// Inserts all of the sorted knots `x` at once (A5.4). The geometry is unchanged.
     pub fn refine_knots(&self, x: &[f64]) -> Result<Self> {
-        let (k, q) = refine_knots(self.degree(), self.knots.as_slice(), &self.blocks(), x)?;
-        Ok(NurbsCurve::from_parts(k, q.data))
+        let (k, q) = refine_curve_knots(self.degree(), self.knots.as_slice(), &self.points, x)?;
+        Ok(NurbsCurve::from_parts(k, q))
     }
 
     /// Removes the interior knot `u` up to `times` times while the curve moves by no more
