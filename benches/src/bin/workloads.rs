@@ -547,6 +547,44 @@ fn step_write(reps: usize, r: &knotwork_io::step::StepModel) {
     );
 }
 
+/// `mesh_step`: the 400 parts as read by `step_read`, meshed whole at deflection 0.01
+/// (angle 0.5 rad), on a rayon pool of one thread and of two; checksum the triangles.
+fn mesh_step(reps: usize, r: &knotwork_io::step::StepModel) {
+    use knotwork::tessellate::{mesh_faces, MeshOptions};
+    use knotwork::topology::FaceId;
+    let deflection = 0.01;
+    let options = MeshOptions::new(deflection, 0.5).expect("the workload tolerances are valid");
+    let faces: Vec<FaceId> = (0..r.model.counts().faces)
+        .map(FaceId::from_index)
+        .collect();
+    for threads in [1, 2] {
+        let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            Ok(p) => p,
+            Err(e) => return fail(&format!("mesh_step: a pool of {threads}: {e}")),
+        };
+        let mut mesh = None;
+        let s = pool.install(|| {
+            best_of(reps, || match mesh_faces(&r.model, &faces, &options) {
+                Ok(m) => mesh = Some(m),
+                Err(e) => fail(&format!("mesh_step: {e}")),
+            })
+        });
+        let Some(mesh) = mesh else { return };
+        match mesh.report(&r.model) {
+            Ok(rep) => {
+                if rep.edges_used_once != 0 || rep.edges_used_more != 0 {
+                    fail(&format!(
+                        "mesh_step (threads {threads}): not watertight and manifold"
+                    ));
+                }
+                let extra = format!(",\"threads\":{threads},\"solids\":{}", r.solids.len());
+                mesh_line("mesh_step", s, deflection, &rep, &extra);
+            }
+            Err(e) => fail(&format!("mesh_step: {e}")),
+        }
+    }
+}
+
 /// `step_read`: the 400-part file (built from the OCCT-written part in `tests/data`) read
 /// into a B-rep; checksum the total volume; the heap's peak above what was live before
 /// reading, against the file's size.
@@ -569,6 +607,7 @@ fn step_read(reps: usize) {
     });
     let Some(r) = last else { return };
     step_write(reps, &r);
+    mesh_step(reps, &r);
     let solids = r.solids.len();
     let mut volume = 0.0;
     for &so in &r.solids {
