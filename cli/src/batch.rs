@@ -2,6 +2,7 @@
 //! files under the directories given, processed in parallel, one report line per file in
 //! the order given, every file tried whatever the others do; exit 1 if any failed.
 
+use crate::model_input::{load, Loaded};
 use crate::output::print;
 use crate::progress::Progress;
 use crate::Failure;
@@ -173,4 +174,28 @@ pub fn run(
     } else {
         Ok(())
     }
+}
+
+/// A batch that writes one file per input into `dir`, named after the input with the
+/// extension `ext`: each input is read, and `job` writes its output and reports it.
+pub fn run_writing(
+    files: &[PathBuf],
+    dir: &Path,
+    ext: &str,
+    json: bool,
+    job: impl Fn(&Loaded, &Path) -> Result<(String, serde_json::Value), Failure> + Sync,
+) -> Result<(), Failure> {
+    let inputs = inputs(files)?;
+    output_dir(dir)?;
+    let out = |i: &Input| output_for(i, dir, ext);
+    run(
+        &inputs,
+        json,
+        "files",
+        |i| Some(out(i)),
+        |i| {
+            let l = load(Some(&i.path)).map_err(|f| f.message())?;
+            job(&l, &out(i)).map_err(|f| f.message())
+        },
+    )
 }

@@ -1,8 +1,8 @@
 //! `knotwork convert`: a model from JSON or STEP to JSON or STEP, by the files'
 //! extensions (`.json`, `.step`/`.stp`); the output is written atomically.
 
-use crate::batch::{self, inputs, is_batch, Input};
-use crate::model_input::{is_step, load, load_either, Loaded};
+use crate::batch::{self, is_batch};
+use crate::model_input::{is_step, load_either, Loaded};
 use crate::output::print;
 use crate::Failure;
 use knotwork::topology::Model;
@@ -108,30 +108,19 @@ pub fn run(a: ConvertArgs) -> Result<(), Failure> {
                 ))
             }
         };
-        let inputs = inputs(&a.files)?;
-        batch::output_dir(&a.output)?;
-        let out = |i: &Input| batch::output_for(i, &a.output, ext);
-        return batch::run(
-            &inputs,
-            a.json,
-            "files",
-            |i| Some(out(i)),
-            |i| {
-                let l = load(Some(&i.path)).map_err(|f| f.message())?;
-                let output = out(i);
-                write_model(&output, &l.model, l.units).map_err(|f| f.message())?;
-                let c = l.model.counts();
-                let line = format!(
-                    "{} -> {}: {} solids, {} shells, {} faces",
-                    l.name,
-                    output.display(),
-                    c.solids,
-                    c.shells,
-                    c.faces
-                );
-                Ok((line, report_json(&l, &output)))
-            },
-        );
+        return batch::run_writing(&a.files, &a.output, ext, a.json, |l, output| {
+            write_model(output, &l.model, l.units)?;
+            let c = l.model.counts();
+            let line = format!(
+                "{} -> {}: {} solids, {} shells, {} faces",
+                l.name,
+                output.display(),
+                c.solids,
+                c.shells,
+                c.faces
+            );
+            Ok((line, report_json(l, output)))
+        });
     }
     if a.to.is_some() {
         return Err(Failure::Input(

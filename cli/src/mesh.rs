@@ -1,8 +1,8 @@
 //! `knotwork mesh`: tessellates a model to a chordal tolerance and writes STL, OBJ, PLY
 //! or glb (by the output's extension), atomically; prints the mesh report.
 
-use crate::batch::{self, inputs, is_batch, Input};
-use crate::model_input::{load, load_either, Loaded};
+use crate::batch::{self, is_batch};
+use crate::model_input::{load_either, Loaded};
 use crate::output::print;
 use crate::progress::Progress;
 use crate::Failure;
@@ -60,38 +60,26 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
                 MESH_FORMATS.join(", ")
             )));
         }
-        let inputs = inputs(&a.files)?;
-        batch::output_dir(&a.output)?;
-        let out = |i: &Input| batch::output_for(i, &a.output, &ext);
-        return batch::run(
-            &inputs,
-            a.json,
-            "files",
-            |i| Some(out(i)),
-            |i| {
-                let l = load(Some(&i.path)).map_err(|f| f.message())?;
-                let output = out(i);
-                let (mesh, r, seconds) =
-                    mesh_model(&l, &output, &options).map_err(|f| f.message())?;
-                let closed = if r.edges_used_once == 0 && r.edges_used_more == 0 {
-                    "closed and manifold".to_string()
-                } else {
-                    format!(
-                        "{} edges used once, {} more than twice",
-                        r.edges_used_once, r.edges_used_more
-                    )
-                };
-                let line = format!(
-                    "{} -> {}: {} triangles, max deviation {:.3e} (tolerance {}), {closed}",
-                    l.name,
-                    output.display(),
-                    r.triangles,
-                    r.max_deviation,
-                    a.tolerance
-                );
-                Ok((line, report_json(&l, &output, &mesh, &r, seconds, &options)))
-            },
-        );
+        return batch::run_writing(&a.files, &a.output, &ext, a.json, |l, output| {
+            let (mesh, r, seconds) = mesh_model(l, output, &options)?;
+            let closed = if r.edges_used_once == 0 && r.edges_used_more == 0 {
+                "closed and manifold".to_string()
+            } else {
+                format!(
+                    "{} edges used once, {} more than twice",
+                    r.edges_used_once, r.edges_used_more
+                )
+            };
+            let line = format!(
+                "{} -> {}: {} triangles, max deviation {:.3e} (tolerance {}), {closed}",
+                l.name,
+                output.display(),
+                r.triangles,
+                r.max_deviation,
+                a.tolerance
+            );
+            Ok((line, report_json(l, output, &mesh, &r, seconds, &options)))
+        });
     }
     if knotwork_io::mesh::MeshFormat::from_path(&a.output).is_none() {
         return Err(Failure::Input(format!(

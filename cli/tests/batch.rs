@@ -7,18 +7,15 @@ mod common;
 use common::knotwork;
 use std::path::{Path, PathBuf};
 
+fn scratch(name: &str) -> PathBuf {
+    common::scratch(&format!("batch-{name}"))
+}
+
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()
         .unwrap()
         .to_path_buf()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("kw-batch-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// A directory of three models, one of them broken, and a nested one.

@@ -10,10 +10,7 @@ use common::knotwork;
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("kw-errors-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch(&format!("errors-{name}"))
 }
 
 fn write(d: &Path, name: &str, text: &str) -> String {

@@ -7,16 +7,13 @@ mod common;
 use common::knotwork;
 use std::path::{Path, PathBuf};
 
+fn scratch(name: &str) -> PathBuf {
+    common::scratch(&format!("render-{name}"))
+}
+
 const NAMES: [&str; 8] = [
     "bracket", "teapot", "revolved", "ruled", "loft", "pipe", "drilled", "csg",
 ];
-
-/// A scratch directory of this test's own.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("kw-render-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// A decoded PNG: width, height and RGB rows.
 struct Picture {

@@ -14,3 +14,13 @@ pub fn knotwork(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// A fresh, empty scratch directory of this test process, `kw-NAME-PID` in the
+/// system's temporary directory.
+#[allow(dead_code)] // not every test binary makes one
+pub fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("kw-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
