@@ -80,12 +80,12 @@ fn walk(dir: &Path, found: &mut Vec<PathBuf>) -> Result<(), Failure> {
 
 /// Where a batch writes an input's output: its path under `dir` (a file given: its
 /// name; a file found in a directory: its path below it) with extension `ext`.
-pub fn output_for(input: &Input, dir: &Path, ext: &str) -> PathBuf {
+fn output_for(input: &Input, dir: &Path, ext: &str) -> PathBuf {
     dir.join(&input.relative).with_extension(ext)
 }
 
 /// Makes the output directory of a batch (a path that exists must be a directory).
-pub fn output_dir(dir: &Path) -> Result<(), Failure> {
+fn output_dir(dir: &Path) -> Result<(), Failure> {
     if dir.exists() && !dir.is_dir() {
         return Err(Failure::Input(format!(
             "{}: with several inputs, -o names a directory to write into",

@@ -61,8 +61,8 @@ pub struct CsgArgs {
 /// Points spread over the exact faces to measure the mesh from.
 const EXACT_SAMPLES: usize = 20_000;
 
-/// The grid depth when neither `--depth` nor `--cell` is given.
-const DEFAULT_DEPTH: u32 = 7;
+/// The grid depth when neither `--depth` nor `--cell` is given (and of pictures).
+pub const DEFAULT_DEPTH: u32 = 7;
 
 pub fn run(a: CsgArgs) -> Result<(), Failure> {
     if knotwork_io::mesh::MeshFormat::from_path(&a.output).is_none() {

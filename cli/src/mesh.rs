@@ -7,6 +7,7 @@ use crate::output::print;
 use crate::progress::Progress;
 use crate::Failure;
 use knotwork::tessellate::{self, Mesh, MeshOptions, MeshReport};
+use knotwork_io::mesh::MeshFormat;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -53,11 +54,11 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
     }
     if is_batch(&a.files) {
         let ext = a.format.to_ascii_lowercase();
-        if !MESH_FORMATS.contains(&ext.as_str()) {
+        if MeshFormat::from_extension(&ext).is_none() {
             return Err(Failure::Input(format!(
                 "--format {}: the formats are {}",
                 a.format,
-                MESH_FORMATS.join(", ")
+                MeshFormat::EXTENSIONS.join(", ")
             )));
         }
         return batch::run_writing(&a.files, &a.output, &ext, a.json, |l, output| {
@@ -81,7 +82,7 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
             Ok((line, report_json(l, output, &mesh, &r, seconds, &options)))
         });
     }
-    if knotwork_io::mesh::MeshFormat::from_path(&a.output).is_none() {
+    if MeshFormat::from_path(&a.output).is_none() {
         return Err(Failure::Input(format!(
             "{}: the output must end in .stl, .obj, .ply or .glb",
             a.output.display()
@@ -152,9 +153,6 @@ pub fn run(a: MeshArgs) -> Result<(), Failure> {
     ));
     Ok(())
 }
-
-/// The formats a batch writes.
-const MESH_FORMATS: [&str; 4] = ["stl", "obj", "ply", "glb"];
 
 /// Meshes a model's faces, writes the mesh to `output` and measures it: the mesh, its
 /// report and the seconds meshing took.

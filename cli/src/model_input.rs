@@ -94,29 +94,12 @@ pub fn repair_line(r: &Repair) -> String {
 /// The model of `file`, of the embedded example `example`, or (neither given) the
 /// default model.
 pub fn load_either(file: Option<&Path>, example: Option<&str>) -> Result<Loaded, Failure> {
-    match example {
-        Some(name) => {
-            let e = crate::examples::find(name)?;
-            parse(e.text.as_bytes(), format!("example {name}"), e.file)
-        }
-        None => load(file),
-    }
+    model_only(load_shape(file, example)?)
 }
 
 /// The model of `file`, or (without one) the default model.
 pub fn load(file: Option<&Path>) -> Result<Loaded, Failure> {
-    match file {
-        Some(p) => parse(
-            &std::fs::read(p).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))?,
-            p.display().to_string(),
-            &p.display().to_string(),
-        ),
-        None => parse(
-            DEFAULT_MODEL.as_bytes(),
-            "default model (bracket)".to_string(),
-            "bracket.json",
-        ),
-    }
+    load_either(file, None)
 }
 
 /// True for a path ending in `.bpt` (any case): Bezier patches.
@@ -126,7 +109,7 @@ pub fn is_bpt(p: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("bpt"))
 }
 
-/// What a file holds: a model, or a curve (which has no faces).
+/// What a file holds: a model, or what has no faces (a curve, an implicit scene).
 pub enum Shape {
     /// A model (or a surface, as one face).
     Model(Loaded),
@@ -137,54 +120,42 @@ pub enum Shape {
 }
 
 /// The shape of `file`, of the embedded example `example`, or (neither given) the
-/// default model: curves as well as models.
+/// default model: curves and implicit scenes as well as models.
 pub fn load_shape(file: Option<&Path>, example: Option<&str>) -> Result<Shape, Failure> {
-    if let Some(p) = file.filter(|p| !is_step(p) && !is_bpt(p)) {
-        let name = p.display().to_string();
-        let bytes = std::fs::read(p).map_err(|e| Failure::Input(format!("{name}: {e}")))?;
-        if let Some(shape) = faceless_document(&bytes, &name)? {
-            return Ok(shape);
+    match (file, example) {
+        (_, Some(name)) => {
+            let e = crate::examples::find(name)?;
+            parse(e.text.as_bytes(), format!("example {name}"), e.file)
         }
-        return parse(&bytes, name, &p.display().to_string()).map(Shape::Model);
+        (Some(p), None) => parse(
+            &std::fs::read(p).map_err(|e| Failure::Input(format!("{}: {e}", p.display())))?,
+            p.display().to_string(),
+            &p.display().to_string(),
+        ),
+        (None, None) => parse(
+            DEFAULT_MODEL.as_bytes(),
+            "default model (bracket)".to_string(),
+            "bracket.json",
+        ),
     }
-    load_either(file, example).map(Shape::Model)
 }
 
-/// The curve or implicit scene a JSON document holds, if it is one of those.
-fn faceless_document(bytes: &[u8], name: &str) -> Result<Option<Shape>, Failure> {
-    let Ok(text) = std::str::from_utf8(bytes) else {
-        return Ok(None);
-    };
-    let ty = serde_json::from_str::<serde_json::Value>(text)
-        .ok()
-        .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(str::to_string));
-    match ty.as_deref() {
-        Some("nurbs_curve") => {}
-        Some("implicit") => {
-            let scene = parse_implicit(text, name).map_err(|e| Failure::Input(e.to_string()))?;
-            return Ok(Some(Shape::Implicit(Box::new(scene), name.to_string())));
-        }
-        _ => return Ok(None),
+/// The model a shape is, or an error saying it has no faces.
+fn model_only(shape: Shape) -> Result<Loaded, Failure> {
+    match shape {
+        Shape::Model(l) => Ok(l),
+        Shape::Curve(_, name) => Err(Failure::Input(format!(
+            "{name}: a curve has no faces; give a model or a surface document"
+        ))),
+        Shape::Implicit(_, name) => Err(Failure::Input(format!(
+            "{name}: an implicit scene has no faces; mesh it with `knotwork csg`"
+        ))),
     }
-    let curve = match parse_geometry(text, name).map_err(|e| Failure::Input(e.to_string()))? {
-        Geometry::Curve3(c) => c,
-        Geometry::Curve2(c) => {
-            let points = c
-                .homogeneous_points()
-                .iter()
-                .map(|h| DVec4::new(h.x, h.y, 0.0, h.z))
-                .collect();
-            NurbsCurve3::from_homogeneous(c.degree(), c.knots().as_slice().to_vec(), points)
-                .map_err(|e| Failure::Input(format!("{name}: {e}")))?
-        }
-        Geometry::Surface(_) => return Ok(None),
-    };
-    Ok(Some(Shape::Curve(curve, name.to_string())))
 }
 
-/// A model from a file's bytes; `file` (its name) tells STEP and Bezier patch files by
-/// extension.
-fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
+/// The shape of a file's bytes; `file` (its name) tells STEP and Bezier patch files by
+/// extension, and a JSON document's `type` the rest.
+fn parse(bytes: &[u8], name: String, file: &str) -> Result<Shape, Failure> {
     let file = Path::new(file);
     if is_bpt(file) {
         let text = std::str::from_utf8(bytes)
@@ -194,7 +165,7 @@ fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
         if model.counts().faces == 0 {
             return Err(Failure::NoShape(format!("{name}: the file holds no patch")));
         }
-        return Ok(Loaded::built(model, name));
+        return Ok(Shape::Model(Loaded::built(model, name)));
     }
     if is_step(file) || bytes.trim_ascii_start().starts_with(b"ISO-10303-21") {
         let progress = Progress::new("faces read", 0);
@@ -210,14 +181,14 @@ fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
         }
         let widened_from =
             (r.model.tolerance().get() != r.file_uncertainty).then_some(r.file_uncertainty);
-        return Ok(Loaded {
+        return Ok(Shape::Model(Loaded {
             model: r.model,
             name,
             units: r.units,
             unsupported: r.unsupported.into_iter().collect(),
             widened_from,
             repairs: r.repairs,
-        });
+        }));
     }
     let text = String::from_utf8(bytes.to_vec())
         .map_err(|_| Failure::Input(format!("{name}: a JSON document must be UTF-8")))?;
@@ -225,37 +196,49 @@ fn parse(bytes: &[u8], name: String, file: &str) -> Result<Loaded, Failure> {
         .ok()
         .and_then(|v| v.get("type").and_then(|t| t.as_str()).map(str::to_string))
         .unwrap_or_default();
+    let input = |e: knotwork_io::IoError| Failure::Input(e.to_string());
     if ty == "model" || ty.is_empty() {
-        let (model, units) =
-            parse_model(&text, &name).map_err(|e| Failure::Input(e.to_string()))?;
+        let (model, units) = parse_model(&text, &name).map_err(input)?;
         if model.counts().faces == 0 {
             return Err(Failure::NoShape(format!(
                 "{name}: the document holds no shape (no face, shell or solid)"
             )));
         }
-        return Ok(Loaded {
+        return Ok(Shape::Model(Loaded {
             model,
             name,
             units,
             unsupported: Vec::new(),
             widened_from: None,
             repairs: Vec::new(),
-        });
+        }));
     }
-    match parse_geometry(&text, &name).map_err(|e| Failure::Input(e.to_string()))? {
+    if ty == "implicit" {
+        let scene = parse_implicit(&text, &name).map_err(input)?;
+        return Ok(Shape::Implicit(Box::new(scene), name));
+    }
+    let kernel = |e: knotwork::Error| Failure::Input(format!("{name}: {e}"));
+    match parse_geometry(&text, &name).map_err(input)? {
         Geometry::Surface(s) => {
-            let tol = Tolerance::new(1e-7).map_err(|e| Failure::Input(e.to_string()))?;
+            let tol = Tolerance::new(1e-7).map_err(kernel)?;
             let mut model = Model::new(tol);
             let face = faces::add_face_on_natural_boundary(&mut model, SurfaceGeom::Nurbs(s))
-                .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
+                .map_err(kernel)?;
             // an open shell of the one face, so that it is a body STEP can hold
-            model
-                .add_shell(vec![face])
-                .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
-            Ok(Loaded::built(model, name))
+            model.add_shell(vec![face]).map_err(kernel)?;
+            Ok(Shape::Model(Loaded::built(model, name)))
         }
-        _ => Err(Failure::Input(format!(
-            "{name}: a curve has no faces; give a model or a surface document"
-        ))),
+        Geometry::Curve3(c) => Ok(Shape::Curve(c, name)),
+        Geometry::Curve2(c) => {
+            let points = c
+                .homogeneous_points()
+                .iter()
+                .map(|h| DVec4::new(h.x, h.y, 0.0, h.z))
+                .collect();
+            let lifted =
+                NurbsCurve3::from_homogeneous(c.degree(), c.knots().as_slice().to_vec(), points)
+                    .map_err(kernel)?;
+            Ok(Shape::Curve(lifted, name))
+        }
     }
 }

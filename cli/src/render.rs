@@ -56,8 +56,6 @@ pub struct RenderArgs {
 const RENDER_ANGLE: f64 = 0.3;
 /// Smallest mesh tolerance a default picture uses, as a multiple of the model's own.
 const TOLERANCE_FLOOR: f64 = 10.0;
-/// Grid depth an implicit scene is meshed at for a picture.
-const IMPLICIT_DEPTH: u32 = 7;
 
 /// `WIDTHxHEIGHT` as two sides, each 1 to the largest side.
 fn parse_size(s: &str) -> Result<(u32, u32), Failure> {
@@ -146,7 +144,7 @@ pub fn run(a: RenderArgs) -> Result<(), Failure> {
                     "{name}: the scene's shape does not bound itself; give \"bounds\""
                 )));
             };
-            let grid = Grid::around(lo, hi, IMPLICIT_DEPTH)
+            let grid = Grid::around(lo, hi, crate::csg::DEFAULT_DEPTH)
                 .map_err(|e| Failure::Input(format!("{name}: {e}")))?;
             let m = knotwork::implicit::mesh(&implicit.field, &grid, Method::DUAL_CONTOURING)
                 .map_err(|e| Failure::Refused(format!("{name}: {e}")))?;

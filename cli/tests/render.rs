@@ -247,6 +247,18 @@ fn a_curve_draws_as_svg_and_png_seen_from_above() {
     // a circle's ring: its centre is empty, its top point inked
     assert!(p.is_background(100, 100));
     assert!(!p.is_background(100, 12) || !p.is_background(100, 11));
+    // a feature that builds a curve draws too, and a helix is not flat: seen from iso
+    let helix = d.join("helix.json");
+    std::fs::write(
+        &helix,
+        r#"{"type": "parametric_curve", "tolerance": 1e-6,
+ "curve": {"kind": "helix", "radius": 2, "pitch": 1, "turns": 3}}"#,
+    )
+    .unwrap();
+    let out = d.join("helix.png");
+    let r = render(&[helix.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(r["view"], "iso");
+    assert!(r["curve_points"].as_u64().unwrap() > 100);
     std::fs::remove_dir_all(&d).unwrap();
 }
 

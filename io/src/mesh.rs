@@ -33,10 +33,17 @@ pub enum MeshFormat {
 }
 
 impl MeshFormat {
-    /// The format a file extension names (`stl`, `obj`, `ply`, `glb`, any case).
+    /// The extensions that name a format.
+    pub const EXTENSIONS: [&'static str; 4] = ["stl", "obj", "ply", "glb"];
+
+    /// The format a file's extension names.
     pub fn from_path(path: &Path) -> Option<Self> {
-        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        match ext.as_str() {
+        Self::from_extension(path.extension()?.to_str()?)
+    }
+
+    /// The format an extension names (`stl`, `obj`, `ply`, `glb`, any case).
+    pub fn from_extension(ext: &str) -> Option<Self> {
+        match ext.to_ascii_lowercase().as_str() {
             "stl" => Some(MeshFormat::Stl),
             "obj" => Some(MeshFormat::Obj),
             "ply" => Some(MeshFormat::Ply),

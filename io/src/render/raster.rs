@@ -89,17 +89,20 @@ pub(crate) fn rasterize(scene: &Scene, camera: &Camera) -> Image {
     let sf = s as f64;
     let to_samples = |p: DVec3| camera.project(p) * sf;
     let lights = Lights::new();
+    // each vertex in sample coordinates and camera axes once: triangles share them
+    let corners: Vec<(DVec3, DVec3)> = scene
+        .vertices
+        .iter()
+        .map(|&(p, n)| (to_samples(p), camera.normal(n)))
+        .collect();
     let (mut z_lo, mut z_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(q, _) in &corners {
+        z_lo = z_lo.min(q.z);
+        z_hi = z_hi.max(q.z);
+    }
     for t in &scene.triangles {
-        let mut corners = [(DVec3::ZERO, DVec3::ZERO); 3];
-        for (k, &v) in t.iter().enumerate() {
-            let (p, nrm) = scene.vertices[v as usize];
-            let q = to_samples(p);
-            z_lo = z_lo.min(q.z);
-            z_hi = z_hi.max(q.z);
-            corners[k] = (q, camera.normal(nrm));
-        }
-        fill_triangle(&mut b, &lights, &corners);
+        let c = t.map(|v| corners[v as usize]);
+        fill_triangle(&mut b, &lights, &c);
     }
     let bias = LINE_DEPTH_SAMPLES + LINE_DEPTH_SHARE * (z_hi - z_lo).max(0.0);
     for (id, line) in scene.lines.iter().enumerate() {

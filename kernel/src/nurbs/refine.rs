@@ -14,26 +14,18 @@ pub(crate) fn refine_knots<P: ControlPoint, W: Width>(
     x: &[f64],
 ) -> Result<(KnotVector, Blocks<P, W>)> {
     let n = pts.count() - 1;
-    let m = n + p + 1;
     if x.is_empty() {
         return Ok((KnotVector::new(knots.to_vec(), p)?, pts.clone()));
     }
     check_new_knots(knots, p, n, x)?;
     let r = x.len() - 1;
-    let a = find_span(knots, p, x[0]);
-    let b = find_span(knots, p, x[r]) + 1;
-    let w = pts.width;
-    let mut q = Blocks::zeros(n + r + 2, w);
-    let mut ub = vec![0.0; m + r + 2];
+    let (a, b, mut ub) = unmoved_ends(p, knots, n, x);
+    let mut q = Blocks::zeros(n + r + 2, pts.width);
     for j in 0..=a - p {
         q.set(j, pts.block(j));
     }
     for j in b - 1..=n {
         q.set(j + r + 1, pts.block(j));
-    }
-    ub[..=a].copy_from_slice(&knots[..=a]);
-    for j in b + p..=m {
-        ub[j + r + 1] = knots[j];
     }
     let mut i = b + p - 1;
     let mut k = b + p + r;
@@ -59,6 +51,19 @@ pub(crate) fn refine_knots<P: ControlPoint, W: Width>(
         k = k.wrapping_sub(1);
     }
     Ok((checked_knots(ub, p)?, q))
+}
+
+/// A5.4's start: the spans `a` and `b - 1` of the first and last new knot, and the
+/// refined knot vector with the knots below and above them copied in (the rest is
+/// filled by the loop).
+fn unmoved_ends(p: usize, knots: &[f64], n: usize, x: &[f64]) -> (usize, usize, Vec<f64>) {
+    let (m, r) = (n + p + 1, x.len() - 1);
+    let a = find_span(knots, p, x[0]);
+    let b = find_span(knots, p, x[r]) + 1;
+    let mut ub = vec![0.0; m + r + 2];
+    ub[..=a].copy_from_slice(&knots[..=a]);
+    ub[b + p + r + 1..=m + r + 1].copy_from_slice(&knots[b + p..=m]);
+    (a, b, ub)
 }
 
 /// Refuses new knots that are not finite, leave the domain or are out of order. One
@@ -139,16 +144,11 @@ pub(crate) fn refine_curve_knots<H: ControlPoint>(
 fn refine_cubic<H: ControlPoint>(knots: &[f64], pts: &[H], x: &[f64]) -> (Vec<f64>, Vec<H>) {
     let p = 3;
     let n = pts.len() - 1;
-    let m = n + p + 1;
     let r = x.len() - 1;
-    let a = find_span(knots, p, x[0]);
-    let b = find_span(knots, p, x[r]) + 1;
+    let (a, b, mut ub) = unmoved_ends(p, knots, n, x);
     let mut q = vec![H::ZERO; n + r + 2];
-    let mut ub = vec![0.0; m + r + 2];
     q[..=a - p].copy_from_slice(&pts[..=a - p]);
     q[b + r..=n + r + 1].copy_from_slice(&pts[b - 1..=n]);
-    ub[..=a].copy_from_slice(&knots[..=a]);
-    ub[b + p + r + 1..=m + r + 1].copy_from_slice(&knots[b + p..=m]);
     let mut i = b + p - 1;
     let mut k = b + p + r;
     // the window's points above the new ones may lie past the end: never read there
