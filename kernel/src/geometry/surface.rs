@@ -129,6 +129,19 @@ impl SurfaceGeom {
         self.parametric().derivatives2(u, v)
     }
 
+    /// Whether the surface is one of revolution about its frame's axis with `u` the
+    /// angle round it (cylinder, cone, sphere, torus): its shape at `(u, v)` depends on
+    /// `v` alone.
+    pub fn is_revolved_in_u(&self) -> bool {
+        matches!(
+            self,
+            SurfaceGeom::Cylinder(_)
+                | SurfaceGeom::Cone(_)
+                | SurfaceGeom::Sphere(_)
+                | SurfaceGeom::Torus(_)
+        )
+    }
+
     /// [`SurfaceGeom::derivatives2_clamped`] without the second derivatives (zeros).
     pub fn derivatives1_clamped(&self, u: f64, v: f64) -> [[DVec3; 3]; 3] {
         match self {
@@ -141,6 +154,22 @@ impl SurfaceGeom {
     pub fn point(&self, u: f64, v: f64) -> Result<DVec3> {
         self.check_parameters(u, v)?;
         Ok(self.parametric().point(u, v))
+    }
+
+    /// The distance from `p` to an analytic surface and its unit normal (along
+    /// `S_u x S_v`) at the nearest point, in closed form
+    /// ([`AnalyticSurface::nearest_normal`]); `None` for NURBS surfaces and where the
+    /// analytic one has no closed form.
+    pub fn nearest_normal(&self, p: DVec3) -> Option<(f64, DVec3)> {
+        use crate::geometry::AnalyticSurface;
+        match self {
+            SurfaceGeom::Nurbs(_) => None,
+            SurfaceGeom::Plane(s) => s.nearest_normal(p),
+            SurfaceGeom::Cylinder(s) => s.nearest_normal(p),
+            SurfaceGeom::Cone(s) => s.nearest_normal(p),
+            SurfaceGeom::Sphere(s) => s.nearest_normal(p),
+            SurfaceGeom::Torus(s) => s.nearest_normal(p),
+        }
     }
 
     /// The parameters of a point on (or near) an analytic surface, in closed form;

@@ -29,7 +29,7 @@ pub fn basis_functions(knots: &[f64], span: usize, u: f64, p: usize, out: &mut [
 /// formula (The NURBS Book, eq. 2.9) on the lower-degree functions the A2.2 recurrence
 /// passes through: cheaper than A2.3 when only low orders are needed. `out[k][j]` is the
 /// k-th derivative of `N_{span-p+j, p}`; requires `p < M`.
-#[inline]
+#[inline(always)]
 pub fn basis_low_derivatives<const M: usize>(
     knots: &[f64],
     span: usize,
@@ -77,23 +77,21 @@ pub fn basis_low_derivatives<const M: usize>(
     }
     // d/du of degree-q functions N_{span-q+r, q} from the degree q-1 values `lower`
     // (indexed from N_{span-q+1, q-1})
+    // (eq. 2.9: N'_r = q (t_{r-1} - t_r), t_r = N_{r+1, q-1} / (u_{r+q+1} - u_{r+1}),
+    // each quotient shared by the two functions beside it)
     let derive = |q: usize, lower: &[f64; M], dst: &mut [f64; M]| {
         let qf = q as f64;
+        let mut before = 0.0;
         for r in 0..=q {
-            let mut d = 0.0;
-            if r >= 1 {
-                let den = knots[span + r] - knots[span + r - q];
-                if den != 0.0 {
-                    d += lower[r - 1] / den;
-                }
-            }
+            let mut t = 0.0;
             if r < q {
                 let den = knots[span + r + 1] - knots[span + r + 1 - q];
                 if den != 0.0 {
-                    d -= lower[r] / den;
+                    t = lower[r] / den;
                 }
             }
-            dst[r] = qf * d;
+            dst[r] = qf * (before - t);
+            before = t;
         }
     };
     let mut d1 = [0.0; M];

@@ -383,21 +383,28 @@ impl<H: Homogeneous> NurbsSurface<H> {
         let ((u0, u1), (v0, v1)) = self.domain();
         let (u, v) = (u.clamp(u0, u1), v.clamp(v0, v1));
         let spans = (self.knots_u.find_span(u), self.knots_v.find_span(v));
-        if self.degree_u() < 8 && self.degree_v() < 8 {
-            self.derivatives2_with::<8>(u, v, spans, order)
-        } else {
-            self.derivatives2_with::<{ MAX_DEGREE + 1 }>(u, v, spans, order)
+        let (p, q) = (self.degree_u(), self.degree_v());
+        // bicubic (the common case of meshing) with the degrees and order known to the
+        // compiler, so the loops unroll
+        match (p, q, order) {
+            (3, 3, 1) => self.derivatives2_with::<4>(u, v, spans, 3, 3, 1),
+            (3, 3, 2) => self.derivatives2_with::<4>(u, v, spans, 3, 3, 2),
+            _ if p < 8 && q < 8 => self.derivatives2_with::<8>(u, v, spans, p, q, order),
+            _ => self.derivatives2_with::<{ MAX_DEGREE + 1 }>(u, v, spans, p, q, order),
         }
     }
 
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn derivatives2_with<const M: usize>(
         &self,
         u: f64,
         v: f64,
         (su, sv): (usize, usize),
+        p: usize,
+        q: usize,
         order: usize,
     ) -> [[H::Point; 3]; 3] {
-        let (p, q) = (self.degree_u(), self.degree_v());
         let nv = self.count_v();
         let mut bu = [[0.0; M]; 3];
         let mut bv = [[0.0; M]; 3];

@@ -10,6 +10,7 @@ use super::MeshOptions;
 use crate::math::DVec2;
 use crate::topology::{FaceId, Model};
 use crate::{Error, Result};
+use rayon::prelude::*;
 
 /// Rounds of halving: each halves every chord still crossing another, so the chords
 /// shrink by 2^ROUNDS at most.
@@ -121,6 +122,9 @@ fn meeting(chords: &[Chord]) -> Vec<(usize, usize)> {
     out
 }
 
+/// A chord to halve: its edge and index there, and a face it crosses on.
+type Halving = (usize, usize, usize);
+
 /// Halves the edge chords that cross in the parameter plane of a face that uses them,
 /// until none do.
 pub(super) fn separate_crossing_chords(
@@ -132,20 +136,18 @@ pub(super) fn separate_crossing_chords(
     let tol = o.tolerance.get();
     let mut pending: Vec<FaceId> = faces.to_vec();
     for _ in 0..ROUNDS {
-        // (edge, chord, a face it crosses on)
-        let mut split: Vec<(usize, usize, usize)> = Vec::new();
-        let mut still = Vec::new();
-        for &f in &pending {
-            let chords = face_chords(model, f, edges)?;
+        let samples: &[Option<EdgeSamples>] = edges;
+        let check = |&f: &FaceId| -> Result<Option<Vec<Halving>>> {
+            let chords = face_chords(model, f, samples)?;
             let pairs = meeting(&chords);
             if pairs.is_empty() {
-                continue;
+                return Ok(None);
             }
-            still.push(f);
             // the longer of the two (in uv): halving both would keep the picture
             // the same at every scale near a zero-angle corner, where the curves
             // part like two parabolas; halving the longer grades the chords toward
             // the corner
+            let mut split = Vec::with_capacity(pairs.len());
             for (i, j) in pairs {
                 let (p, q) = (&chords[i], &chords[j]);
                 let longer = (p.b - p.a).length() >= (q.b - q.a).length();
@@ -162,6 +164,21 @@ pub(super) fn separate_crossing_chords(
                     });
                 };
                 split.push((e, k, f.index()));
+            }
+            Ok(Some(split))
+        };
+        // faces are checked independently; one thread skips the pool's hand-over
+        let checked: Vec<Result<Option<Vec<Halving>>>> = if rayon::current_num_threads() <= 1 {
+            pending.iter().map(check).collect()
+        } else {
+            pending.par_iter().map(check).collect()
+        };
+        let mut split: Vec<Halving> = Vec::new();
+        let mut still = Vec::new();
+        for (&f, c) in pending.iter().zip(checked) {
+            if let Some(s) = c? {
+                still.push(f);
+                split.extend(s);
             }
         }
         if split.is_empty() {

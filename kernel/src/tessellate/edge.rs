@@ -8,6 +8,10 @@ use crate::math::{DVec2, DVec3};
 use crate::topology::check;
 use crate::topology::{EdgeId, Model};
 use crate::Result;
+use smallvec::SmallVec;
+
+/// Per face using an edge: two on a manifold edge, kept inline.
+type PerUse<T> = SmallVec<[T; 2]>;
 
 /// A face's view of an edge: its surface and the edge's pcurve on it.
 pub(super) type EdgeUse<'a> = (&'a SurfaceGeom, &'a crate::geometry::Pcurve);
@@ -32,8 +36,8 @@ struct End {
     t: f64,
     p: DVec3,
     tangent: DVec3,
-    normals: Vec<Option<DVec3>>,
-    uvs: Vec<Option<DVec2>>,
+    normals: PerUse<Option<DVec3>>,
+    uvs: PerUse<Option<DVec2>>,
 }
 
 /// Whether a face's straight chord in uv between the ends maps, at its middle, farther
@@ -54,18 +58,14 @@ fn uv_chord_bends(uses: &[EdgeUse], a: &End, b: &End, tol: f64) -> bool {
         })
 }
 
-/// The largest angle the surface normals of the edge's faces turn through between two
-/// chord ends: chords must keep it within the angular tolerance too, or the triangles on
-/// them could never meet it.
-fn normal_turn(a: &End, b: &End) -> f64 {
+/// Whether the surface normal of one of the edge's faces turns by more than the angle
+/// whose cosine is `cos_max` between two chord ends: chords must keep within the angular
+/// tolerance too, or the triangles on them could never meet it.
+fn normals_turn(a: &End, b: &End, cos_max: f64) -> bool {
     a.normals
         .iter()
         .zip(&b.normals)
-        .map(|(x, y)| match (x, y) {
-            (Some(x), Some(y)) => x.dot(*y).clamp(-1.0, 1.0).acos(),
-            _ => 0.0,
-        })
-        .fold(0.0, f64::max)
+        .any(|(x, y)| matches!((x, y), (Some(x), Some(y)) if x.dot(*y) < cos_max))
 }
 
 fn end_at(curve: &CurveGeom, uses: &[EdgeUse], t: f64, p: Option<DVec3>) -> Result<End> {
@@ -153,12 +153,14 @@ fn chord_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     (p - (a + ab * s)).length()
 }
 
-fn angle_between(a: DVec3, b: DVec3) -> f64 {
+/// Whether directions `a` and `b` are further apart than the angle whose cosine is
+/// `cos_max` (a zero vector has no direction, and turns by nothing).
+fn turns_beyond(a: DVec3, b: DVec3, cos_max: f64) -> bool {
     let (la, lb) = (a.length(), b.length());
     if la <= f64::MIN_POSITIVE || lb <= f64::MIN_POSITIVE {
-        return 0.0;
+        return false;
     }
-    (a.dot(b) / (la * lb)).clamp(-1.0, 1.0).acos()
+    a.dot(b) / (la * lb) < cos_max
 }
 
 pub(super) fn discretize_edge(
@@ -170,7 +172,7 @@ pub(super) fn discretize_edge(
     let e = model.edge(id)?;
     let curve = model.curve(e.curve)?;
     // a plane's normal does not turn
-    let curved: Vec<EdgeUse> = uses
+    let curved: PerUse<EdgeUse> = uses
         .iter()
         .copied()
         .filter(|(s, _)| !matches!(s, SurfaceGeom::Plane(_)))
@@ -187,10 +189,13 @@ pub(super) fn discretize_edge(
     }
     // cumulative sample count along the edge, then equal shares of it
     let cuts = breakpoints(curve, (a, b));
-    let mut ts = vec![a];
-    let mut cum = vec![0.0];
+    let samples = (cuts.len() - 1) * DENSITY_SAMPLES + 1;
+    let mut ts = Vec::with_capacity(samples);
+    ts.push(a);
+    let mut cum = Vec::with_capacity(samples);
+    cum.push(0.0);
     let mut prev = density(curve, a, o)?;
-    let mut prev_normals: Vec<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, a)).collect();
+    let mut prev_normals: PerUse<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, a)).collect();
     for w in cuts.windows(2) {
         for k in 1..=DENSITY_SAMPLES {
             let t = w[0] + (w[1] - w[0]) * k as f64 / DENSITY_SAMPLES as f64;
@@ -198,7 +203,7 @@ pub(super) fn discretize_edge(
             let last = *cum.last().unwrap_or(&0.0);
             let t_prev = ts[ts.len() - 1];
             let along = 0.5 * (prev + d) * (t - t_prev);
-            let normals: Vec<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, t)).collect();
+            let normals: PerUse<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, t)).collect();
             let turn = prev_normals
                 .iter()
                 .zip(&normals)
@@ -252,8 +257,10 @@ pub(super) fn discretize_edge(
     // measure every chord; halve the ones that are still too far from the curve,
     // within a budget of points from the chords' count and their length in
     // tolerances
-    let mut out_t = vec![params[0]];
-    let mut out_p = vec![pa];
+    let mut out_t = Vec::with_capacity(2 * params.len());
+    out_t.push(params[0]);
+    let mut out_p = Vec::with_capacity(2 * params.len());
+    out_p.push(pa);
     let last = params.len() - 1;
     let mut ends = Vec::with_capacity(last + 1);
     ends.push(end_at(curve, uses, params[0], Some(pa))?);
@@ -302,8 +309,9 @@ fn refine_chord(
             break;
         }
     }
-    let turns = angle_between(a.tangent, b.tangent) > o.angle
-        || normal_turn(a, b) > o.angle
+    let cos_max = o.angle.cos();
+    let turns = turns_beyond(a.tangent, b.tangent, cos_max)
+        || normals_turn(a, b, cos_max)
         || uv_chord_bends(uses, a, b, tol);
     if (far || turns) && depth < MAX_SPLIT_DEPTH && out.budget > 0 {
         out.budget -= 1;

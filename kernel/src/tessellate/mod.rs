@@ -9,9 +9,11 @@
 
 mod classify;
 mod crossings;
+mod crowded;
 mod edge;
 mod face;
 mod fidelity;
+mod id_hash;
 mod report;
 mod sampler;
 
@@ -219,12 +221,15 @@ pub fn mesh_faces_with_progress(
     let mut positions: Vec<DVec3> = Vec::new();
     let mut vertex_index: Vec<Option<u32>> = vec![None; model.counts().vertices];
     let mut ids: Vec<Vec<u32>> = vec![Vec::new(); edge_count];
+    // per shared position, the model vertex or edge it is a point of
+    let mut owners: Vec<crowded::Owner> = Vec::new();
     for &i in &used_ids {
         let e = model.edge(crate::topology::EdgeId(i as u32))?;
         for v in [e.start, e.end] {
             if vertex_index[v.index()].is_none() {
                 vertex_index[v.index()] = Some(positions.len() as u32);
                 positions.push(model.vertex(v)?.point);
+                owners.push(crowded::Owner::Vertex(v.index() as u32));
             }
         }
     }
@@ -238,6 +243,7 @@ pub fn mesh_faces_with_progress(
         for p in &s.points[1..n - 1] {
             g.push(positions.len() as u32);
             positions.push(*p);
+            owners.push(crowded::Owner::Edge(i as u32));
         }
         g.push(vertex_index[e.end.index()].unwrap_or(0));
         ids[i] = g;
@@ -254,8 +260,8 @@ pub fn mesh_faces_with_progress(
     } else {
         faces.par_iter().map(mesh_face).collect()
     };
-    // positions below this are boundary points, which faces share
-    let shared = positions.len() as u32;
+    // the positions so far are boundary points, which faces share
+    debug_assert_eq!(owners.len(), positions.len());
     let mut out = Vec::with_capacity(faces.len());
     for (&f, local) in faces.iter().zip(locals) {
         out.push(face_mesh(f, local?, &mut positions)?);
@@ -265,7 +271,7 @@ pub fn mesh_faces_with_progress(
     // diagonal: a mesh edge of four triangles; a point in the middle of that diagonal
     // parts them
     for _ in 0..CROWDED_PASSES {
-        let crowded = crowded_diagonals(&out, shared);
+        let crowded = crowded::crowded_diagonals(model, faces, &out, &owners)?;
         if crowded.is_empty() {
             break;
         }
@@ -322,58 +328,6 @@ fn face_mesh(f: FaceId, local: face::LocalMesh, positions: &mut Vec<DVec3>) -> R
         work: local.work,
         tolerance: local.tolerance,
     })
-}
-
-/// The mesh edges more than two triangles share where one face uses one twice (its
-/// diagonal, between two of its boundary points): per such face (its index), the
-/// middles in uv of those diagonals, each parted in one face only. Only edges between
-/// two shared positions (below `shared`) can be used by several faces.
-fn crowded_diagonals(out: &[FaceMesh], shared: u32) -> Vec<(usize, Vec<DVec2>)> {
-    use std::collections::{BTreeMap, HashMap};
-    let between_shared = |fm: &FaceMesh, t: &[u32; 3], i: usize| {
-        let (a, b) = (t[i], t[(i + 1) % 3]);
-        let (ga, gb) = (fm.vertices[a as usize], fm.vertices[b as usize]);
-        (ga < shared && gb < shared).then_some(((ga.min(gb), ga.max(gb)), [a, b]))
-    };
-    let mut total: HashMap<(u32, u32), usize> = HashMap::new();
-    for fm in out {
-        for t in &fm.triangles {
-            for i in 0..3 {
-                if let Some((key, _)) = between_shared(fm, t, i) {
-                    *total.entry(key).or_default() += 1;
-                }
-            }
-        }
-    }
-    if total.values().all(|&n| n <= 2) {
-        return Vec::new();
-    }
-    let mut crowded: BTreeMap<usize, Vec<DVec2>> = BTreeMap::new();
-    let mut parted: std::collections::HashSet<(u32, u32)> = Default::default();
-    let mut own: HashMap<(u32, u32), (usize, [u32; 2])> = HashMap::new();
-    for (k, fm) in out.iter().enumerate() {
-        own.clear();
-        for t in &fm.triangles {
-            for i in 0..3 {
-                if let Some((key, ends)) = between_shared(fm, t, i) {
-                    own.entry(key).or_insert((0, ends)).0 += 1;
-                }
-            }
-        }
-        for (key, &(n, [a, b])) in &own {
-            if n == 2 && total[key] > 2 && parted.insert(*key) {
-                crowded
-                    .entry(k)
-                    .or_default()
-                    .push(0.5 * (fm.uv[a as usize] + fm.uv[b as usize]));
-            }
-        }
-    }
-    // in a fixed order, whatever the hashes' (the mesh does not depend on them)
-    for pts in crowded.values_mut() {
-        pts.sort_by(|p, q| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
-    }
-    crowded.into_iter().collect()
 }
 
 /// Meshes every face of a shell.

@@ -8,11 +8,23 @@ use crate::math::{DVec2, DVec3};
 /// are parallel (a pole), relative to the face's parameter extent.
 const POLE_NUDGE: f64 = 1e-7;
 
+/// Newton's iterations in [`Sampler::closest`] stop once a step moves the parameters
+/// by less than this, relative to their size.
+const NEWTON_STEP: f64 = 1e-13;
+
+/// Within this cosine of a sphere's axis, [`Sampler::nearest`] leaves the sphere to
+/// its parameters (about 8 degrees from a pole, a hundredth of its area).
+const POLE_CAP: f64 = 0.99;
+
 /// A surface seen through one face: its orientation and the middle of its trimmed domain.
 pub(super) struct Sampler<'a> {
     surface: &'a SurfaceGeom,
     flip: bool,
     center: DVec2,
+    /// The sign relating the closed-form normal ([`Sampler::nearest`]) to the
+    /// parametric one over the face's parameter box, or zero where that box has both
+    /// (a sphere's parameters past a pole turn its `S_u x S_v` inward) or no closed form.
+    closed_form: f64,
 }
 
 /// The surface's shape at a point: the second fundamental form `l, m, n` (second
@@ -43,7 +55,42 @@ impl<'a> Sampler<'a> {
             surface,
             flip,
             center,
+            closed_form: 0.0,
         }
+    }
+
+    /// The sampler with [`Sampler::nearest`] on, for points near the part of the
+    /// surface over the parameter box `lo..hi`, if the closed-form normal agrees with
+    /// the parametric one (up to one sign) at its corners and middle.
+    pub fn with_closed_form(mut self, lo: DVec2, hi: DVec2) -> Self {
+        let probes = [
+            lo,
+            hi,
+            DVec2::new(lo.x, hi.y),
+            DVec2::new(hi.x, lo.y),
+            0.5 * (lo + hi),
+        ];
+        let mut sign = 0.0;
+        for uv in probes {
+            let s = self.sample(uv);
+            let Some((_, n)) = self.surface.nearest_normal(s.point) else {
+                return self;
+            };
+            let dot = self.oriented(n).dot(s.normal);
+            let here = if dot > 0.5 {
+                1.0
+            } else if dot < -0.5 {
+                -1.0
+            } else {
+                return self;
+            };
+            if sign != 0.0 && here != sign {
+                return self;
+            }
+            sign = here;
+        }
+        self.closed_form = sign;
+        self
     }
 
     pub fn d2(&self, uv: DVec2) -> [[DVec3; 3]; 3] {
@@ -82,6 +129,25 @@ impl<'a> Sampler<'a> {
             point: d[0][0],
             normal: self.oriented(n),
         }
+    }
+
+    /// The distance from `p` to the surface and the face-oriented unit normal at the
+    /// nearest surface point, where the surface gives them in closed form (analytic
+    /// surfaces, away from their axes and centres) and [`Sampler::with_closed_form`]
+    /// turned them on.
+    pub fn nearest(&self, p: DVec3) -> Option<(f64, DVec3)> {
+        if self.closed_form == 0.0 {
+            return None;
+        }
+        let (d, n) = self.surface.nearest_normal(p)?;
+        // near a sphere's poles its parameters crowd: chords there are measured, and
+        // their points placed, through the parameters, like a NURBS surface's
+        if let SurfaceGeom::Sphere(s) = self.surface {
+            if n.dot(s.frame().z()).abs() > POLE_CAP {
+                return None;
+            }
+        }
+        Some((d, self.oriented(n) * self.closed_form))
     }
 
     /// The local shape at `uv` ([`Local`]); at a pole, the limit taken a little towards
@@ -149,6 +215,10 @@ impl<'a> Sampler<'a> {
                 break;
             }
             let step = DVec2::new(c * g.x - b * g.y, a * g.y - b * g.x) / det;
+            // converged: the step is rounding (the point at `x` is the best there is)
+            if step.abs().max_element() <= NEWTON_STEP * (1.0 + x.abs().max_element()) {
+                break;
+            }
             let next = x - step;
             x = DVec2::new(
                 if u0 < u1 {

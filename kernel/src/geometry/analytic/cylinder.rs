@@ -56,6 +56,14 @@ impl ParametricSurface for Cylinder {
 }
 
 impl AnalyticSurface for Cylinder {
+    fn nearest_normal(&self, p: DVec3) -> Option<(f64, DVec3)> {
+        // straight out from the axis
+        let l = p - self.frame.origin();
+        let z = self.frame.z();
+        let (n, rho) = super::direction(l - z * l.dot(z), super::CENTRE_SLACK * self.radius)?;
+        Some(((rho - self.radius).abs(), n))
+    }
+
     fn parameters(&self, p: DVec3) -> DVec2 {
         let l = self.frame.local(p);
         DVec2::new(l.y.atan2(l.x), l.z)

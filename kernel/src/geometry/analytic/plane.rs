@@ -30,6 +30,11 @@ impl ParametricSurface for Plane {
 }
 
 impl AnalyticSurface for Plane {
+    fn nearest_normal(&self, p: DVec3) -> Option<(f64, DVec3)> {
+        let z = self.frame.z();
+        Some(((p - self.frame.origin()).dot(z).abs(), z))
+    }
+
     fn parameters(&self, p: DVec3) -> DVec2 {
         let l = self.frame.local(p);
         DVec2::new(l.x, l.y)

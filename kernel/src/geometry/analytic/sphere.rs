@@ -62,6 +62,11 @@ impl ParametricSurface for Sphere {
 }
 
 impl AnalyticSurface for Sphere {
+    fn nearest_normal(&self, p: DVec3) -> Option<(f64, DVec3)> {
+        let (n, d) = super::direction(p - self.frame.origin(), super::CENTRE_SLACK * self.radius)?;
+        Some(((d - self.radius).abs(), n))
+    }
+
     fn parameters(&self, p: DVec3) -> DVec2 {
         let l = self.frame.local(p);
         DVec2::new(l.y.atan2(l.x), l.z.atan2(l.x.hypot(l.y)))

@@ -76,6 +76,24 @@ impl ParametricSurface for Torus {
 }
 
 impl AnalyticSurface for Torus {
+    fn nearest_normal(&self, p: DVec3) -> Option<(f64, DVec3)> {
+        // out from the nearest point of the tube's centre circle, in the meridian plane
+        // through p; a spindle torus's tubes overlap, and the nearest point may be on
+        // the other one
+        if self.minor >= self.major {
+            return None;
+        }
+        let o = self.frame.origin();
+        let z = self.frame.z();
+        let l = p - o;
+        let (radial, _) = super::direction(l - z * l.dot(z), super::CENTRE_SLACK * self.major)?;
+        let (n, d) = super::direction(
+            p - (o + radial * self.major),
+            super::CENTRE_SLACK * self.minor,
+        )?;
+        Some(((d - self.minor).abs(), n))
+    }
+
     fn parameters(&self, p: DVec3) -> DVec2 {
         let l = self.frame.local(p);
         let (big, small) = (self.major, self.minor);

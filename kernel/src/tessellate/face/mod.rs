@@ -11,6 +11,7 @@ mod refine;
 mod rows;
 
 use super::edge::EdgeSamples;
+use super::id_hash::IdMap;
 use super::sampler::{Sample, Sampler};
 use super::{MeshOptions, RefineWork, MAX_FACE_POINTS, REFINE_SHARE};
 use crate::geometry::SurfaceGeom;
@@ -19,7 +20,7 @@ use crate::topology::{FaceId, Model};
 use crate::{Error, Result};
 use spade::handles::FixedFaceHandle;
 use spade::{ConstrainedDelaunayTriangulation, HasPosition, Point2, Triangulation};
-use std::collections::{HashSet, VecDeque};
+use std::collections::VecDeque;
 
 use boundary::*;
 use density::*;
@@ -48,33 +49,6 @@ impl HasPosition for Node {
 struct Outside(bool);
 
 type Cdt = ConstrainedDelaunayTriangulation<Node, (), (), Outside>;
-
-/// A multiplicative hasher for the small integer keys of refinement (the default
-/// SipHash costs more than the geometry it guards).
-#[derive(Default, Clone, Copy)]
-struct IdHasher(u64);
-
-impl std::hash::Hasher for IdHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
-        }
-    }
-    fn write_u32(&mut self, i: u32) {
-        self.write_u64(i as u64);
-    }
-    fn write_usize(&mut self, i: usize) {
-        self.write_u64(i as u64);
-    }
-    fn write_u64(&mut self, i: u64) {
-        self.0 = (self.0.rotate_left(26) ^ i).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    }
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-type IdSet<T> = HashSet<T, std::hash::BuildHasherDefault<IdHasher>>;
 
 /// A face's mesh before global numbering: per local vertex its shared id (boundary) or
 /// none (interior), uv, position and normal; triangles counter-clockwise seen from the
@@ -107,6 +81,18 @@ struct Vertices {
 }
 
 impl Vertices {
+    /// Room for `n` vertices, and as many again for refinement's.
+    fn with_capacity(n: usize) -> Self {
+        let n = 2 * n;
+        Vertices {
+            global: Vec::with_capacity(n),
+            uv: Vec::with_capacity(n),
+            points: Vec::with_capacity(n),
+            normals: Vec::with_capacity(n),
+            offset: Vec::with_capacity(n),
+        }
+    }
+
     fn push(&mut self, global: Option<u32>, uv: DVec2, point: DVec3, normal: DVec3) -> u32 {
         self.push_off(global, uv, point, normal, 0.0)
     }
@@ -149,7 +135,7 @@ pub(super) fn mesh_face(
     if !(lo.is_finite() && hi.is_finite()) || loops.iter().any(|l| l.len() < 2) {
         return Err(err(face, "a trim loop has fewer than two points"));
     }
-    let sampler = Sampler::new(surface, f.reversed, 0.5 * (lo + hi));
+    let sampler = Sampler::new(surface, f.reversed, 0.5 * (lo + hi)).with_closed_form(lo, hi);
     merge_vertex_stutter(&mut loops, &sampler, o.tolerance.get());
 
     let segments = |loops: &[Vec<BoundaryPoint>]| -> Vec<(DVec2, DVec2)> {
@@ -190,20 +176,17 @@ pub(super) fn mesh_face(
         return Err(err(face, "a trim loop has fewer than three points"));
     }
 
-    let mut vx = Vertices {
-        global: Vec::new(),
-        uv: Vec::new(),
-        points: Vec::new(),
-        normals: Vec::new(),
-        offset: Vec::new(),
-    };
+    let boundary_points: usize = loops.iter().map(Vec::len).sum();
+    let points =
+        boundary_points + row_points.iter().map(|(_, p)| p.len()).sum::<usize>() + extra.len();
+    let mut vx = Vertices::with_capacity(points);
     let model_tolerance = model.tolerance().get();
-    let mut nodes = Vec::new();
-    let mut constraints = Vec::new();
+    let mut nodes = Vec::with_capacity(points);
+    let mut constraints = Vec::with_capacity(boundary_points);
     // a loop through one vertex twice (two boundary curves tangent there) has the same
     // boundary point twice, to rounding of its pcurves' ends: one node
-    let mut placed: std::collections::HashMap<u32, Vec<(BoundaryPoint, usize)>> =
-        Default::default();
+    let mut placed: IdMap<u32, smallvec::SmallVec<[(BoundaryPoint, usize); 1]>> =
+        IdMap::with_capacity_and_hasher(boundary_points, Default::default());
     let tolerance = o.tolerance.get();
     for l in &loops {
         let mut ring = Vec::with_capacity(l.len());
@@ -246,26 +229,27 @@ pub(super) fn mesh_face(
         });
     }
     let count = nodes.len();
-    let triangulate = |plane: &PlaneMap| -> Result<(Cdt, usize)> {
-        let placed: Vec<Node> = nodes
-            .iter()
-            .map(|n| Node {
-                uv: plane.map(vx.uv[n.id as usize]),
-                id: n.id,
-            })
-            .collect();
+    let triangulate = |placed: Vec<Node>| -> Result<(Cdt, usize)> {
         let mut conflicts = 0usize;
         let cdt = Cdt::try_bulk_load_cdt(placed, constraints.clone(), |_| conflicts += 1)
             .map_err(|e| err(face, format!("triangulation failed: {e:?}")))?;
         Ok((cdt, conflicts))
     };
-    let (mut cdt, mut conflicts) = triangulate(&plane)?;
+    // the nodes are placed in `plane` already
+    let (mut cdt, mut conflicts) = triangulate(nodes.clone())?;
     // the stretched plane bends chords that cross an axis map's breakpoints, so boundary
     // curves a hair apart (tangent at a vertex) can cross in it though their chords do
     // not in uv: then the plane of the map's overall stretch, where chords stay straight
     let plane = if conflicts > 0 && !plane.is_linear() {
         let linear = plane.linear();
-        (cdt, conflicts) = triangulate(&linear)?;
+        let placed = nodes
+            .iter()
+            .map(|n| Node {
+                uv: linear.map(vx.uv[n.id as usize]),
+                id: n.id,
+            })
+            .collect();
+        (cdt, conflicts) = triangulate(placed)?;
         linear
     } else {
         plane

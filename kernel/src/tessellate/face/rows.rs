@@ -38,10 +38,18 @@ pub(super) fn rows(
     let mut speeds = vec![vec![(0.0, 0.0); us.len()]; vs.len()];
     let mut kappa: f64 = 0.0;
     let floor = DVec2::new(1.0 / (hi.x - lo.x), 1.0 / (hi.y - lo.y));
+    // on a surface of revolution (u the angle) the densities are the same along u
+    let revolved = surface.is_revolved_in_u();
     let across: Vec<f64> = vs
         .iter()
         .enumerate()
         .map(|(j, &v)| {
+            if revolved {
+                let (along, across, k) = densities(sampler, DVec2::new(us[0], v), o);
+                speeds[j].fill((along + floor.x, across + floor.y));
+                kappa = kappa.max(k);
+                return across;
+            }
             us.iter()
                 .enumerate()
                 .map(|(i, &u)| {
@@ -87,10 +95,13 @@ pub(super) fn rows(
     let mut out = Vec::with_capacity(n.saturating_sub(1));
     for k in 1..n {
         let v = levels[k];
-        let along: Vec<f64> = us
-            .iter()
-            .map(|&u| densities(sampler, DVec2::new(u, v), o).0)
-            .collect();
+        let along: Vec<f64> = if revolved {
+            vec![densities(sampler, DVec2::new(us[0], v), o).0; us.len()]
+        } else {
+            us.iter()
+                .map(|&u| densities(sampler, DVec2::new(u, v), o).0)
+                .collect()
+        };
         let cu = cumulative(&us, &along);
         let tu = cu[cu.len() - 1];
         points += tu.ceil();
