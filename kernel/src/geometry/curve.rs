@@ -1,7 +1,7 @@
 //! The curve an edge lies on: a NURBS, a line, an ellipse, or a uv curve carried by a
 //! surface.
 
-use crate::geometry::{Ellipse, Line, Pcurve, Placement, SurfaceGeom};
+use crate::geometry::{Ellipse, IsoRadius, Line, Pcurve, Placement, SurfaceGeom};
 use crate::math::DVec3;
 use crate::nurbs::NurbsCurve3;
 use crate::Result;
@@ -68,6 +68,37 @@ impl CurveGeom {
         }
     }
 
+    /// The greatest distance between the curve over `[t0, t1]` and the chord between its
+    /// ends, where a closed form gives it: zero on a line, the sagitta `r (1 - cos(Δ/2))`
+    /// on a circular arc of at most half a turn (a circle, or an isoparametric line of
+    /// an analytic surface that is one). `None` for every other curve.
+    pub fn chord_sagitta(&self, t0: f64, t1: f64) -> Option<f64> {
+        match self {
+            CurveGeom::Line(_) => Some(0.0),
+            CurveGeom::Ellipse(e) => {
+                let (a, b) = e.radii();
+                (a == b).then_some(())?;
+                arc_sagitta(a, (t1 - t0).abs())
+            }
+            CurveGeom::OnSurface(c) => {
+                let (o, d) = c.pcurve.as_line()?;
+                let at = o + d * t0;
+                let (along_u, at, sweep) = if d.y == 0.0 {
+                    (true, at.y, (d.x * (t1 - t0)).abs())
+                } else if d.x == 0.0 {
+                    (false, at.x, (d.y * (t1 - t0)).abs())
+                } else {
+                    return matches!(c.surface, SurfaceGeom::Plane(_)).then_some(0.0);
+                };
+                match c.surface.iso_radius(along_u, at)? {
+                    IsoRadius::Straight => Some(0.0),
+                    IsoRadius::Circle(r) => arc_sagitta(r, sweep),
+                }
+            }
+            CurveGeom::Nurbs(_) => None,
+        }
+    }
+
     /// The point at `t`.
     pub fn point(&self, t: f64) -> Result<DVec3> {
         match self {
@@ -108,5 +139,105 @@ impl CurveGeom {
                 pcurve: c.pcurve.clone(),
             })),
         })
+    }
+}
+
+/// The sagitta of an arc of radius `r` turning by `sweep` radians, up to half a turn.
+fn arc_sagitta(r: f64, sweep: f64) -> Option<f64> {
+    (sweep <= std::f64::consts::PI).then(|| r * (1.0 - (0.5 * sweep).cos()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Cone, Cylinder, Frame, Sphere, Torus};
+    use crate::math::{DVec2, DVec3};
+
+    /// The farthest of many samples of the curve over `[t0, t1]` from its chord.
+    fn sampled_sagitta(c: &CurveGeom, t0: f64, t1: f64) -> f64 {
+        let (a, b) = (c.point(t0).unwrap(), c.point(t1).unwrap());
+        let ab = b - a;
+        (0..=2000)
+            .map(|k| {
+                let p = c.point(t0 + (t1 - t0) * k as f64 / 2000.0).unwrap();
+                let s = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+                (p - (a + ab * s)).length()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    fn on(surface: SurfaceGeom, a: DVec2, b: DVec2) -> CurveGeom {
+        CurveGeom::OnSurface(Box::new(CurveOnSurface {
+            surface,
+            pcurve: Pcurve::segment(a, b, (0.0, 1.0)).unwrap(),
+        }))
+    }
+
+    #[test]
+    fn the_closed_form_sagitta_is_the_farthest_point_from_the_chord() {
+        let frame = Frame::new(DVec3::new(1.0, -2.0, 0.5), DVec3::Y, DVec3::Z).unwrap();
+        let curves = [
+            CurveGeom::Ellipse(Ellipse::circle(frame, 2.5).unwrap()),
+            CurveGeom::Line(Line::new(DVec3::ONE, DVec3::X).unwrap()),
+            // a cylinder's circle and ruling
+            on(
+                SurfaceGeom::Cylinder(Cylinder::new(frame, 3.0).unwrap()),
+                DVec2::new(0.2, 1.0),
+                DVec2::new(1.4, 1.0),
+            ),
+            on(
+                SurfaceGeom::Cylinder(Cylinder::new(frame, 3.0).unwrap()),
+                DVec2::new(0.2, 1.0),
+                DVec2::new(0.2, 4.0),
+            ),
+            // a cone's circle away from the apex, a sphere's parallel and meridian
+            on(
+                SurfaceGeom::Cone(Cone::new(frame, 2.0, 0.3).unwrap()),
+                DVec2::new(-1.0, 1.5),
+                DVec2::new(0.5, 1.5),
+            ),
+            on(
+                SurfaceGeom::Sphere(Sphere::new(frame, 4.0).unwrap()),
+                DVec2::new(0.3, 0.9),
+                DVec2::new(2.0, 0.9),
+            ),
+            on(
+                SurfaceGeom::Sphere(Sphere::new(frame, 4.0).unwrap()),
+                DVec2::new(0.3, -0.9),
+                DVec2::new(0.3, 1.2),
+            ),
+            // a torus's outer parallel and meridian
+            on(
+                SurfaceGeom::Torus(Torus::new(frame, 10.0, 3.0).unwrap()),
+                DVec2::new(0.0, 2.5),
+                DVec2::new(0.7, 2.5),
+            ),
+            on(
+                SurfaceGeom::Torus(Torus::new(frame, 10.0, 3.0).unwrap()),
+                DVec2::new(0.7, 0.5),
+                DVec2::new(0.7, 2.5),
+            ),
+        ];
+        for c in &curves {
+            let (t0, t1) = match c {
+                CurveGeom::OnSurface(_) => (0.0, 1.0),
+                _ => (0.4, 1.9),
+            };
+            let s = c.chord_sagitta(t0, t1).expect("a closed form");
+            let measured = sampled_sagitta(c, t0, t1);
+            assert!(
+                (s - measured).abs() <= 1e-6 * (1.0 + s),
+                "{c:?}: {s} vs {measured}"
+            );
+        }
+        // past half a turn, and on a general line in uv, no closed form is claimed
+        let circle = CurveGeom::Ellipse(Ellipse::circle(frame, 2.5).unwrap());
+        assert_eq!(circle.chord_sagitta(0.0, 4.0), None);
+        let slanted = on(
+            SurfaceGeom::Cylinder(Cylinder::new(frame, 3.0).unwrap()),
+            DVec2::new(0.2, 1.0),
+            DVec2::new(1.4, 2.0),
+        );
+        assert_eq!(slanted.chord_sagitta(0.0, 1.0), None);
     }
 }

@@ -22,11 +22,15 @@ fn use_uv((_, c): EdgeUse, t: f64) -> Option<DVec2> {
     c.point(t.clamp(a, b)).ok()
 }
 
+/// The unit surface normal at `uv` (unoriented; `None` at a pole).
+fn surface_normal(s: &SurfaceGeom, uv: DVec2) -> Option<DVec3> {
+    let d = s.derivatives1_clamped(uv.x, uv.y);
+    d[1][0].cross(d[0][1]).try_normalize()
+}
+
 /// The unit surface normal along the pcurve at `t` (unoriented; `None` at a pole).
 fn use_normal(u: EdgeUse, t: f64) -> Option<DVec3> {
-    let uv = use_uv(u, t)?;
-    let d = u.0.derivatives1_clamped(uv.x, uv.y);
-    d[1][0].cross(d[0][1]).try_normalize()
+    surface_normal(u.0, use_uv(u, t)?)
 }
 
 /// What a chord end knows: parameter, point, tangent, and per face the normal and the
@@ -70,12 +74,17 @@ fn normals_turn(a: &End, b: &End, cos_max: f64) -> bool {
 
 fn end_at(curve: &CurveGeom, uses: &[EdgeUse], t: f64, p: Option<DVec3>) -> Result<End> {
     let d = curve.derivatives2(t)?;
+    let uvs: PerUse<Option<DVec2>> = uses.iter().map(|&u| use_uv(u, t)).collect();
     Ok(End {
         t,
         p: p.unwrap_or(d[0]),
         tangent: d[1],
-        normals: uses.iter().map(|&u| use_normal(u, t)).collect(),
-        uvs: uses.iter().map(|&u| use_uv(u, t)).collect(),
+        normals: uses
+            .iter()
+            .zip(&uvs)
+            .map(|(&(s, _), uv)| surface_normal(s, (*uv)?))
+            .collect(),
+        uvs,
     })
 }
 
@@ -185,6 +194,14 @@ pub(super) fn discretize_edge(
             params: vec![a, b],
             points: vec![pa, pb],
             degenerate: true,
+        });
+    }
+    // a straight edge between planes is its one chord
+    if matches!(curve, CurveGeom::Line(_)) && uses.is_empty() && e.start != e.end {
+        return Ok(EdgeSamples {
+            params: vec![a, b],
+            points: vec![pa, pb],
+            degenerate: false,
         });
     }
     // cumulative sample count along the edge, then equal shares of it
@@ -302,13 +319,19 @@ fn refine_chord(
     out: &mut Refine,
 ) -> Result<()> {
     let tol = o.tolerance.get() * REFINE_SHARE;
-    let mut far = false;
-    for f in [0.25, 0.5, 0.75] {
-        if chord_distance(curve.point(a.t + (b.t - a.t) * f)?, a.p, b.p) > tol {
-            far = true;
-            break;
+    let far = match curve.chord_sagitta(a.t, b.t) {
+        Some(s) => s > tol,
+        None => {
+            let mut far = false;
+            for f in [0.25, 0.5, 0.75] {
+                if chord_distance(curve.point(a.t + (b.t - a.t) * f)?, a.p, b.p) > tol {
+                    far = true;
+                    break;
+                }
+            }
+            far
         }
-    }
+    };
     let cos_max = o.angle.cos();
     let turns = turns_beyond(a.tangent, b.tangent, cos_max)
         || normals_turn(a, b, cos_max)

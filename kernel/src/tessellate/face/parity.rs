@@ -5,17 +5,19 @@ use super::*;
 /// Marks the triangles outside the loops: odd parity of the constraint edges crossed
 /// from the outside is inside.
 pub(super) fn mark_outside(cdt: &mut Cdt) {
-    let inside = inside_faces(cdt);
-    let handles: Vec<_> = cdt.fixed_inner_faces().collect();
-    for h in handles {
-        cdt.face_data_mut(h).0 = !inside[h.index()];
+    let depth = crossings_from_outside(cdt);
+    for h in cdt.fixed_inner_faces() {
+        let d = depth[h.index()];
+        cdt.face_data_mut(h).0 = d == u32::MAX || d.is_multiple_of(2);
     }
 }
 
-pub(super) fn inside_faces(cdt: &Cdt) -> Vec<bool> {
+/// Per face, the fewest constraint edges a path from the outside crosses to reach it
+/// (`u32::MAX` where none reaches it).
+fn crossings_from_outside(cdt: &Cdt) -> Vec<u32> {
     let n = cdt.num_all_faces();
     let mut depth = vec![u32::MAX; n];
-    let mut queue: VecDeque<FixedFaceHandle<spade::handles::InnerTag>> = VecDeque::new();
+    let mut queue: VecDeque<FixedFaceHandle<spade::handles::InnerTag>> = VecDeque::with_capacity(n);
     for f in cdt.inner_faces() {
         for e in f.adjacent_edges() {
             if e.rev().face().is_outer() {
@@ -52,5 +54,5 @@ pub(super) fn inside_faces(cdt: &Cdt) -> Vec<bool> {
             }
         }
     }
-    depth.iter().map(|&d| d != u32::MAX && d % 2 == 1).collect()
+    depth
 }
