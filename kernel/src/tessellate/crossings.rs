@@ -37,8 +37,8 @@ type PolygonPoint = (DVec2, Option<(usize, usize)>, Option<usize>);
 /// Whether the chords cross or touch (an end of one on the other), apart from chords
 /// that share an end: neighbours in a polygon, and chords ending at one vertex.
 fn chords_meet(p: &Chord, q: &Chord) -> bool {
-    let neighbours =
-        p.loop_ == q.loop_ && ((p.pos + 1) % p.count == q.pos || (q.pos + 1) % q.count == p.pos);
+    let next = |a: &Chord, b: &Chord| b.pos == if a.pos + 1 == a.count { 0 } else { a.pos + 1 };
+    let neighbours = p.loop_ == q.loop_ && (next(p, q) || next(q, p));
     let at_vertex = p
         .ends
         .iter()

@@ -52,6 +52,9 @@ struct End {
 fn uv_chord_bends(uses: &[EdgeUse], a: &End, b: &End, tol: f64) -> bool {
     uses.iter()
         .zip(a.uvs.iter().zip(&b.uvs))
+        // a straight pcurve's uv chord lies on it: its image is the edge, which the
+        // chord's distance bounds already
+        .filter(|((_, c), _)| c.as_line().is_none())
         .any(|(&(s, _), (x, y))| match (x, y) {
             (Some(x), Some(y)) => {
                 let mid = 0.5 * (*x + *y);
@@ -90,6 +93,36 @@ fn end_at(curve: &CurveGeom, uses: &[EdgeUse], t: f64, p: Option<DVec3>) -> Resu
 
 /// Density samples per piece of the curve (between knots, or the whole range).
 const DENSITY_SAMPLES: usize = 16;
+/// Density samples on an edge of uniform density: a quarter turn at most per sample, so
+/// the angle between sampled normals is the angle turned.
+const UNIFORM_SAMPLES: usize = 4;
+
+/// Whether the sample density and the turning of the faces' normals are the same all
+/// along the edge: a line or a circle (or an isoparametric line of an analytic surface),
+/// every face that turns along it analytic with the edge's pcurve an isoparametric line
+/// on which the normal is defined throughout (a sphere's meridian reaches a pole, where
+/// it is not, and the samples there count no turn).
+fn uniform(curve: &CurveGeom, uses: &[EdgeUse]) -> bool {
+    let even_on = |s: &SurfaceGeom, c: &crate::geometry::Pcurve| {
+        let Some((_, d)) = c.as_line() else {
+            return false;
+        };
+        match s {
+            SurfaceGeom::Nurbs(_) => false,
+            // parallels only
+            SurfaceGeom::Sphere(_) => d.y == 0.0,
+            _ => d.x == 0.0 || d.y == 0.0,
+        }
+    };
+    let even = match curve {
+        CurveGeom::Line(_) => true,
+        CurveGeom::Ellipse(e) => e.radii().0 == e.radii().1,
+        CurveGeom::OnSurface(c) => even_on(&c.surface, &c.pcurve),
+        CurveGeom::Nurbs(_) => false,
+    };
+    even && uses.iter().all(|&(s, c)| even_on(s, c))
+}
+
 /// How often a chord may still be halved when its measured deviation is too large.
 const MAX_SPLIT_DEPTH: usize = 24;
 /// The points an edge's chord halving may add: this many per chord it starts from, and
@@ -206,7 +239,12 @@ pub(super) fn discretize_edge(
     }
     // cumulative sample count along the edge, then equal shares of it
     let cuts = breakpoints(curve, (a, b));
-    let samples = (cuts.len() - 1) * DENSITY_SAMPLES + 1;
+    let per_piece = if uniform(curve, uses) {
+        UNIFORM_SAMPLES
+    } else {
+        DENSITY_SAMPLES
+    };
+    let samples = (cuts.len() - 1) * per_piece + 1;
     let mut ts = Vec::with_capacity(samples);
     ts.push(a);
     let mut cum = Vec::with_capacity(samples);
@@ -214,8 +252,8 @@ pub(super) fn discretize_edge(
     let mut prev = density(curve, a, o)?;
     let mut prev_normals: PerUse<Option<DVec3>> = uses.iter().map(|&u| use_normal(u, a)).collect();
     for w in cuts.windows(2) {
-        for k in 1..=DENSITY_SAMPLES {
-            let t = w[0] + (w[1] - w[0]) * k as f64 / DENSITY_SAMPLES as f64;
+        for k in 1..=per_piece {
+            let t = w[0] + (w[1] - w[0]) * k as f64 / per_piece as f64;
             let d = density(curve, t, o)?;
             let last = *cum.last().unwrap_or(&0.0);
             let t_prev = ts[ts.len() - 1];

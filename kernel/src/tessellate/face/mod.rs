@@ -188,6 +188,8 @@ pub(super) fn mesh_face(
     let mut placed: IdMap<u32, smallvec::SmallVec<[(BoundaryPoint, usize); 1]>> =
         IdMap::with_capacity_and_hasher(boundary_points, Default::default());
     let tolerance = o.tolerance.get();
+    // a plane's one normal
+    let flat = matches!(surface, SurfaceGeom::Plane(_)).then(|| sampler.sample(lo).normal);
     for l in &loops {
         let mut ring = Vec::with_capacity(l.len());
         for p in l {
@@ -199,7 +201,7 @@ pub(super) fn mesh_face(
             let node = match found {
                 Some(node) => node,
                 None => {
-                    let n = sampler.sample(p.uv).normal;
+                    let n = flat.unwrap_or_else(|| sampler.sample(p.uv).normal);
                     let offset = if p.slack > model_tolerance {
                         p.slack
                     } else {
@@ -229,27 +231,29 @@ pub(super) fn mesh_face(
         });
     }
     let count = nodes.len();
-    let triangulate = |placed: Vec<Node>| -> Result<(Cdt, usize)> {
+    debug_assert!(nodes.iter().enumerate().all(|(k, n)| n.id as usize == k));
+    let triangulate = |placed: Vec<Node>, constraints: Vec<[usize; 2]>| -> Result<(Cdt, usize)> {
         let mut conflicts = 0usize;
-        let cdt = Cdt::try_bulk_load_cdt(placed, constraints.clone(), |_| conflicts += 1)
+        let cdt = Cdt::try_bulk_load_cdt(placed, constraints, |_| conflicts += 1)
             .map_err(|e| err(face, format!("triangulation failed: {e:?}")))?;
         Ok((cdt, conflicts))
     };
-    // the nodes are placed in `plane` already
-    let (mut cdt, mut conflicts) = triangulate(nodes.clone())?;
     // the stretched plane bends chords that cross an axis map's breakpoints, so boundary
     // curves a hair apart (tangent at a vertex) can cross in it though their chords do
     // not in uv: then the plane of the map's overall stretch, where chords stay straight
-    let plane = if conflicts > 0 && !plane.is_linear() {
+    let retry = (!plane.is_linear()).then(|| constraints.clone());
+    // the nodes are placed in `plane` already
+    let (mut cdt, mut conflicts) = triangulate(nodes, constraints)?;
+    let plane = if let (true, Some(constraints)) = (conflicts > 0, retry) {
         let linear = plane.linear();
-        let placed = nodes
-            .iter()
-            .map(|n| Node {
-                uv: linear.map(vx.uv[n.id as usize]),
-                id: n.id,
+        // node k is vertex k
+        let placed = (0..count)
+            .map(|k| Node {
+                uv: linear.map(vx.uv[k]),
+                id: k as u32,
             })
             .collect();
-        (cdt, conflicts) = triangulate(placed)?;
+        (cdt, conflicts) = triangulate(placed, constraints)?;
         linear
     } else {
         plane
