@@ -50,40 +50,53 @@ fn shared_edges(fm: &FaceMesh, shared: u32) -> Vec<SharedEdge> {
     edges
 }
 
-/// Per face (its index in `faces`), the middles in uv of its crowded diagonals, each
-/// parted in the first face only. A face uses a mesh edge at most twice, so a diagonal
-/// (an edge a face uses twice) is crowded when another face uses it too; only a face
-/// with a boundary point at the diagonal's end can, and those are the faces of that
-/// point's edge or vertex. `owners` says, per shared position, what it is a point of.
-pub(super) fn crowded_diagonals(
-    model: &Model,
-    faces: &[FaceId],
-    out: &[FaceMesh],
-    owners: &[Owner],
-) -> Result<Vec<(usize, Vec<DVec2>)>> {
-    let counts = model.counts();
-    // the faces (indices in `faces`) on each edge and round each vertex
-    let mut edge_faces: Vec<SmallVec<[u32; 2]>> = vec![SmallVec::new(); counts.edges];
-    let mut vertex_faces: Vec<SmallVec<[u32; 4]>> = vec![SmallVec::new(); counts.vertices];
-    for (k, &f) in faces.iter().enumerate() {
-        let face = model.face(f)?;
-        let k = k as u32;
-        for &l in std::iter::once(&face.outer).chain(&face.holes) {
-            for c in &model.loop_(l)?.coedges {
-                let e = model.edge(c.edge)?;
-                let on = &mut edge_faces[c.edge.index()];
-                if !on.contains(&k) {
-                    on.push(k);
-                }
-                for v in [e.start, e.end] {
-                    let round = &mut vertex_faces[v.index()];
-                    if !round.contains(&k) {
-                        round.push(k);
+/// The faces (indices in the meshed list) on each model edge and round each vertex.
+pub(super) struct Adjacency {
+    edge_faces: Vec<SmallVec<[u32; 2]>>,
+    vertex_faces: Vec<SmallVec<[u32; 4]>>,
+}
+
+impl Adjacency {
+    pub(super) fn new(model: &Model, faces: &[FaceId]) -> Result<Self> {
+        let counts = model.counts();
+        let mut edge_faces: Vec<SmallVec<[u32; 2]>> = vec![SmallVec::new(); counts.edges];
+        let mut vertex_faces: Vec<SmallVec<[u32; 4]>> = vec![SmallVec::new(); counts.vertices];
+        for (k, &f) in faces.iter().enumerate() {
+            let face = model.face(f)?;
+            let k = k as u32;
+            for &l in std::iter::once(&face.outer).chain(&face.holes) {
+                for c in &model.loop_(l)?.coedges {
+                    let e = model.edge(c.edge)?;
+                    let on = &mut edge_faces[c.edge.index()];
+                    if !on.contains(&k) {
+                        on.push(k);
+                    }
+                    for v in [e.start, e.end] {
+                        let round = &mut vertex_faces[v.index()];
+                        if !round.contains(&k) {
+                            round.push(k);
+                        }
                     }
                 }
             }
         }
+        Ok(Adjacency {
+            edge_faces,
+            vertex_faces,
+        })
     }
+}
+
+/// Per face (its index in the meshed list), the middles in uv of its crowded diagonals,
+/// each parted in the first face only. A face uses a mesh edge at most twice, so a
+/// diagonal (an edge a face uses twice) is crowded when another face uses it too; only a
+/// face with a boundary point at the diagonal's end can, and those are the faces of that
+/// point's edge or vertex. `owners` says, per shared position, what it is a point of.
+pub(super) fn crowded_diagonals(
+    out: &[FaceMesh],
+    owners: &[Owner],
+    around: &Adjacency,
+) -> Vec<(usize, Vec<DVec2>)> {
     let shared = owners.len() as u32;
     let serial = rayon::current_num_threads() <= 1;
     let per_face: Vec<Vec<SharedEdge>> = if serial {
@@ -93,8 +106,8 @@ pub(super) fn crowded_diagonals(
     };
     let faces_at = |g: u32| -> &[u32] {
         match owners[g as usize] {
-            Owner::Vertex(v) => &vertex_faces[v as usize],
-            Owner::Edge(e) => &edge_faces[e as usize],
+            Owner::Vertex(v) => &around.vertex_faces[v as usize],
+            Owner::Edge(e) => &around.edge_faces[e as usize],
         }
     };
     // per face, its diagonals another face uses: (key, middle in uv)
@@ -138,5 +151,5 @@ pub(super) fn crowded_diagonals(
             crowded.push((k, middles));
         }
     }
-    Ok(crowded)
+    crowded
 }

@@ -255,29 +255,38 @@ pub fn mesh_faces_with_progress(
         progress(n, faces.len());
         local
     };
-    let locals: Vec<Result<face::LocalMesh>> = if serial {
-        faces.iter().map(mesh_face).collect()
+    // which faces are round each edge and vertex (for crowded diagonals) is found
+    // beside the faces' meshing
+    let (locals, around): (Vec<Result<face::LocalMesh>>, _) = if serial {
+        (
+            faces.iter().map(mesh_face).collect(),
+            crowded::Adjacency::new(model, faces),
+        )
     } else {
-        faces.par_iter().map(mesh_face).collect()
+        rayon::join(
+            || faces.par_iter().map(mesh_face).collect(),
+            || crowded::Adjacency::new(model, faces),
+        )
     };
+    let around = around?;
     // the positions so far are boundary points, which faces share
     debug_assert_eq!(owners.len(), positions.len());
-    let mut out = Vec::with_capacity(faces.len());
-    for (&f, local) in faces.iter().zip(locals) {
-        out.push(face_mesh(f, local?, &mut positions)?);
-    }
+    let locals: Vec<face::LocalMesh> = locals.into_iter().collect::<Result<_>>()?;
+    let mut out = place_faces(faces, locals, &mut positions)?;
     // faces thinner than the tolerance (a sliver between near-tangent surfaces) mesh
     // as their boundaries alone, and two of them over one boundary can pick the same
     // diagonal: a mesh edge of four triangles; a point in the middle of that diagonal
     // parts them
     for _ in 0..CROWDED_PASSES {
-        let crowded = crowded::crowded_diagonals(model, faces, &out, &owners)?;
+        let crowded = crowded::crowded_diagonals(&out, &owners, &around);
         if crowded.is_empty() {
             break;
         }
         for (k, extra) in crowded {
             let local = face::mesh_face(model, faces[k], &edges, &ids, options, &extra)?;
-            out[k] = face_mesh(faces[k], local, &mut positions)?;
+            if let Some(fm) = place_faces(&faces[k..=k], vec![local], &mut positions)?.pop() {
+                out[k] = fm;
+            }
         }
     }
     // positions not used by any triangle (replaced refinement points) stay: indices
@@ -292,22 +301,17 @@ pub fn mesh_faces_with_progress(
 const CROWDED_PASSES: usize = 4;
 
 /// A face's local mesh placed among the shared positions.
-fn face_mesh(f: FaceId, local: face::LocalMesh, positions: &mut Vec<DVec3>) -> Result<FaceMesh> {
+fn face_mesh(f: FaceId, local: face::LocalMesh, first: usize, own: &mut [DVec3]) -> FaceMesh {
     let mut vertices = Vec::with_capacity(local.global.len());
+    let mut next = 0;
     for (k, g) in local.global.iter().enumerate() {
         vertices.push(match g {
             Some(g) => *g,
             None => {
-                positions.push(local.points[k]);
-                (positions.len() - 1) as u32
+                own[next] = local.points[k];
+                next += 1;
+                (first + next - 1) as u32
             }
-        });
-    }
-    if positions.len() > u32::MAX as usize {
-        return Err(Error::TooLarge {
-            what: "mesh vertices",
-            count: positions.len(),
-            max: u32::MAX as usize,
         });
     }
     // triangles with two corners on one position (at a pole) have no area
@@ -319,7 +323,7 @@ fn face_mesh(f: FaceId, local: face::LocalMesh, positions: &mut Vec<DVec3>) -> R
             g[0] != g[1] && g[1] != g[2] && g[0] != g[2]
         })
         .collect();
-    Ok(FaceMesh {
+    FaceMesh {
         face: f,
         vertices,
         uv: local.uv,
@@ -327,6 +331,52 @@ fn face_mesh(f: FaceId, local: face::LocalMesh, positions: &mut Vec<DVec3>) -> R
         triangles,
         work: local.work,
         tolerance: local.tolerance,
+    }
+}
+
+/// The faces' local meshes placed among the shared positions: each face's own points
+/// appended, in face order, then every face indexed into them (in parallel).
+fn place_faces(
+    faces: &[FaceId],
+    locals: Vec<face::LocalMesh>,
+    positions: &mut Vec<DVec3>,
+) -> Result<Vec<FaceMesh>> {
+    let own: Vec<usize> = locals
+        .iter()
+        .map(|l| l.global.iter().filter(|g| g.is_none()).count())
+        .collect();
+    let start = positions.len();
+    let total = start + own.iter().sum::<usize>();
+    if total > u32::MAX as usize {
+        return Err(Error::TooLarge {
+            what: "mesh vertices",
+            count: total,
+            max: u32::MAX as usize,
+        });
+    }
+    positions.resize(total, DVec3::ZERO);
+    let mut chunks = Vec::with_capacity(own.len());
+    let mut rest = &mut positions[start..];
+    let mut first = start;
+    for &n in &own {
+        let (chunk, tail) = std::mem::take(&mut rest).split_at_mut(n);
+        chunks.push((first, chunk));
+        rest = tail;
+        first += n;
+    }
+    let place =
+        |((&f, local), (first, chunk)): ((&FaceId, face::LocalMesh), (usize, &mut [DVec3]))| {
+            face_mesh(f, local, first, chunk)
+        };
+    Ok(if rayon::current_num_threads() <= 1 {
+        faces.iter().zip(locals).zip(chunks).map(place).collect()
+    } else {
+        faces
+            .par_iter()
+            .zip(locals.into_par_iter())
+            .zip(chunks.into_par_iter())
+            .map(place)
+            .collect()
     })
 }
 
