@@ -188,8 +188,8 @@ impl SurfaceGeom {
 
     /// The distance from `p` to an analytic surface and its unit normal (along
     /// `S_u x S_v`) at the nearest point, in closed form
-    /// ([`AnalyticSurface::nearest_normal`]); `None` for NURBS surfaces and where the
-    /// analytic one has no closed form.
+    /// ([`crate::geometry::AnalyticSurface::nearest_normal`]); `None` for NURBS surfaces
+    /// and where the analytic one has no closed form.
     pub fn nearest_normal(&self, p: DVec3) -> Option<(f64, DVec3)> {
         use crate::geometry::AnalyticSurface;
         match self {

@@ -300,7 +300,8 @@ pub fn mesh_faces_with_progress(
 /// Rounds of parting crowded diagonals: each parts every one it finds.
 const CROWDED_PASSES: usize = 4;
 
-/// A face's local mesh placed among the shared positions.
+/// A face's local mesh placed among the shared positions: its own points go to `own`,
+/// which the positions hold from index `first` on.
 fn face_mesh(f: FaceId, local: face::LocalMesh, first: usize, own: &mut [DVec3]) -> FaceMesh {
     let mut vertices = Vec::with_capacity(local.global.len());
     let mut next = 0;
