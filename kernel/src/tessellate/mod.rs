@@ -191,7 +191,8 @@ pub fn mesh_faces_with_progress(
 ) -> Result<Mesh> {
     // the edges the faces use, each discretized once
     let edge_count = model.counts().edges;
-    let mut uses: Vec<Vec<edge::EdgeUse>> = vec![Vec::new(); edge_count];
+    let mut uses: Vec<smallvec::SmallVec<[edge::EdgeUse; 2]>> =
+        vec![smallvec::SmallVec::new(); edge_count];
     for &f in faces {
         let face = model.face(f)?;
         let surface = model.surface(face.surface)?;
@@ -220,7 +221,7 @@ pub fn mesh_faces_with_progress(
     // shared positions: model vertices first, then edge interiors, in id order
     let mut positions: Vec<DVec3> = Vec::new();
     let mut vertex_index: Vec<Option<u32>> = vec![None; model.counts().vertices];
-    let mut ids: Vec<Vec<u32>> = vec![Vec::new(); edge_count];
+    let mut ids: Vec<EdgeIds> = vec![EdgeIds::default(); edge_count];
     // per shared position, the model vertex or edge it is a point of
     let mut owners: Vec<crowded::Owner> = Vec::new();
     for &i in &used_ids {
@@ -237,16 +238,16 @@ pub fn mesh_faces_with_progress(
         let e = model.edge(crate::topology::EdgeId(i as u32))?;
         let Some(s) = &edges[i] else { continue };
         let n = s.points.len();
-        let mut g = Vec::with_capacity(n);
         // the ends are the edge's vertices, indexed above
-        g.push(vertex_index[e.start.index()].unwrap_or(0));
+        ids[i] = EdgeIds {
+            start: vertex_index[e.start.index()].unwrap_or(0),
+            end: vertex_index[e.end.index()].unwrap_or(0),
+            first: positions.len() as u32,
+        };
         for p in &s.points[1..n - 1] {
-            g.push(positions.len() as u32);
             positions.push(*p);
             owners.push(crowded::Owner::Edge(i as u32));
         }
-        g.push(vertex_index[e.end.index()].unwrap_or(0));
-        ids[i] = g;
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
     let mesh_face = |&f: &FaceId| {
@@ -295,6 +296,28 @@ pub fn mesh_faces_with_progress(
         positions,
         groups: out,
     })
+}
+
+/// Where an edge's samples are among the shared positions: its ends are its vertices',
+/// its interior samples a run from `first` on.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct EdgeIds {
+    start: u32,
+    end: u32,
+    first: u32,
+}
+
+impl EdgeIds {
+    /// The shared position of sample `k` of the edge's `n`.
+    pub(super) fn at(&self, k: usize, n: usize) -> u32 {
+        if k == 0 {
+            self.start
+        } else if k + 1 == n {
+            self.end
+        } else {
+            self.first + k as u32 - 1
+        }
+    }
 }
 
 /// Rounds of parting crowded diagonals: each parts every one it finds.

@@ -20,7 +20,7 @@ pub(super) fn boundary(
     model: &Model,
     face: FaceId,
     edges: &[Option<EdgeSamples>],
-    ids: &[Vec<u32>],
+    ids: &[EdgeIds],
 ) -> Result<Vec<Vec<BoundaryPoint>>> {
     let f = model.face(face)?;
     let mut loops = Vec::with_capacity(1 + f.holes.len());
@@ -46,7 +46,7 @@ pub(super) fn boundary(
                 };
                 poly.push(BoundaryPoint {
                     uv: c.pcurve.point(s.params[k].clamp(d0, d1))?,
-                    global: g[k],
+                    global: g.at(k, n),
                     point: s.points[k],
                     pole: s.degenerate,
                     slack,

@@ -13,6 +13,7 @@ mod rows;
 use super::edge::EdgeSamples;
 use super::id_hash::IdMap;
 use super::sampler::{Sample, Sampler};
+use super::EdgeIds;
 use super::{MeshOptions, RefineWork, MAX_FACE_POINTS, REFINE_SHARE};
 use crate::geometry::SurfaceGeom;
 use crate::math::{DVec2, DVec3};
@@ -119,7 +120,7 @@ pub(super) fn mesh_face(
     model: &Model,
     face: FaceId,
     edges: &[Option<EdgeSamples>],
-    ids: &[Vec<u32>],
+    ids: &[EdgeIds],
     o: &MeshOptions,
     extra: &[DVec2],
 ) -> Result<LocalMesh> {
