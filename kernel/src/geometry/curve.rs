@@ -1,7 +1,7 @@
 //! The curve an edge lies on: a NURBS, a line, an ellipse, or a uv curve carried by a
 //! surface.
 
-use crate::geometry::{Ellipse, IsoRadius, Line, Pcurve, Placement, SurfaceGeom};
+use crate::geometry::{Ellipse, Line, Pcurve, Placement, SurfaceGeom};
 use crate::math::DVec3;
 use crate::nurbs::NurbsCurve3;
 use crate::Result;
@@ -71,7 +71,8 @@ impl CurveGeom {
     /// The greatest distance between the curve over `[t0, t1]` and the chord between its
     /// ends, where a closed form gives it: zero on a line, the sagitta `r (1 - cos(Δ/2))`
     /// on a circular arc of at most half a turn (a circle, or an isoparametric line of
-    /// an analytic surface that is one). `None` for every other curve.
+    /// an analytic surface that is one, [`SurfaceGeom::iso_curve`]). `None` for every
+    /// other curve.
     pub fn chord_sagitta(&self, t0: f64, t1: f64) -> Option<f64> {
         match self {
             CurveGeom::Line(_) => Some(0.0),
@@ -82,18 +83,9 @@ impl CurveGeom {
             }
             CurveGeom::OnSurface(c) => {
                 let (o, d) = c.pcurve.as_line()?;
-                let at = o + d * t0;
-                let (along_u, at, sweep) = if d.y == 0.0 {
-                    (true, at.y, (d.x * (t1 - t0)).abs())
-                } else if d.x == 0.0 {
-                    (false, at.x, (d.y * (t1 - t0)).abs())
-                } else {
-                    return matches!(c.surface, SurfaceGeom::Plane(_)).then_some(0.0);
-                };
-                match c.surface.iso_radius(along_u, at)? {
-                    IsoRadius::Straight => Some(0.0),
-                    IsoRadius::Circle(r) => arc_sagitta(r, sweep),
-                }
+                let iso = c.surface.iso_curve(o, d)?;
+                let at = |t: f64| iso.offset + iso.scale * t;
+                iso.curve.chord_sagitta(at(t0), at(t1))
             }
             CurveGeom::Nurbs(_) => None,
         }
@@ -176,48 +168,27 @@ mod tests {
     #[test]
     fn the_closed_form_sagitta_is_the_farthest_point_from_the_chord() {
         let frame = Frame::new(DVec3::new(1.0, -2.0, 0.5), DVec3::Y, DVec3::Z).unwrap();
-        let curves = [
+        let cylinder = SurfaceGeom::Cylinder(Cylinder::new(frame, 3.0).unwrap());
+        let cone = SurfaceGeom::Cone(Cone::new(frame, 2.0, 0.3).unwrap());
+        let sphere = SurfaceGeom::Sphere(Sphere::new(frame, 4.0).unwrap());
+        let torus = SurfaceGeom::Torus(Torus::new(frame, 10.0, 3.0).unwrap());
+        // a circle and ruling of each; the cone's circle away from its apex
+        let lines = [
+            (&cylinder, (0.2, 1.0), (1.4, 1.0)),
+            (&cylinder, (0.2, 1.0), (0.2, 4.0)),
+            (&cone, (-1.0, 1.5), (0.5, 1.5)),
+            (&sphere, (0.3, 0.9), (2.0, 0.9)),
+            (&sphere, (0.3, -0.9), (0.3, 1.2)),
+            (&torus, (0.0, 2.5), (0.7, 2.5)),
+            (&torus, (0.7, 0.5), (0.7, 2.5)),
+        ];
+        let mut curves = vec![
             CurveGeom::Ellipse(Ellipse::circle(frame, 2.5).unwrap()),
             CurveGeom::Line(Line::new(DVec3::ONE, DVec3::X).unwrap()),
-            // a cylinder's circle and ruling
-            on(
-                SurfaceGeom::Cylinder(Cylinder::new(frame, 3.0).unwrap()),
-                DVec2::new(0.2, 1.0),
-                DVec2::new(1.4, 1.0),
-            ),
-            on(
-                SurfaceGeom::Cylinder(Cylinder::new(frame, 3.0).unwrap()),
-                DVec2::new(0.2, 1.0),
-                DVec2::new(0.2, 4.0),
-            ),
-            // a cone's circle away from the apex, a sphere's parallel and meridian
-            on(
-                SurfaceGeom::Cone(Cone::new(frame, 2.0, 0.3).unwrap()),
-                DVec2::new(-1.0, 1.5),
-                DVec2::new(0.5, 1.5),
-            ),
-            on(
-                SurfaceGeom::Sphere(Sphere::new(frame, 4.0).unwrap()),
-                DVec2::new(0.3, 0.9),
-                DVec2::new(2.0, 0.9),
-            ),
-            on(
-                SurfaceGeom::Sphere(Sphere::new(frame, 4.0).unwrap()),
-                DVec2::new(0.3, -0.9),
-                DVec2::new(0.3, 1.2),
-            ),
-            // a torus's outer parallel and meridian
-            on(
-                SurfaceGeom::Torus(Torus::new(frame, 10.0, 3.0).unwrap()),
-                DVec2::new(0.0, 2.5),
-                DVec2::new(0.7, 2.5),
-            ),
-            on(
-                SurfaceGeom::Torus(Torus::new(frame, 10.0, 3.0).unwrap()),
-                DVec2::new(0.7, 0.5),
-                DVec2::new(0.7, 2.5),
-            ),
         ];
+        for (s, a, b) in lines {
+            curves.push(on(s.clone(), DVec2::from(a), DVec2::from(b)));
+        }
         for c in &curves {
             let (t0, t1) = match c {
                 CurveGeom::OnSurface(_) => (0.0, 1.0),
@@ -233,11 +204,7 @@ mod tests {
         // past half a turn, and on a general line in uv, no closed form is claimed
         let circle = CurveGeom::Ellipse(Ellipse::circle(frame, 2.5).unwrap());
         assert_eq!(circle.chord_sagitta(0.0, 4.0), None);
-        let slanted = on(
-            SurfaceGeom::Cylinder(Cylinder::new(frame, 3.0).unwrap()),
-            DVec2::new(0.2, 1.0),
-            DVec2::new(1.4, 2.0),
-        );
+        let slanted = on(cylinder, DVec2::new(0.2, 1.0), DVec2::new(1.4, 2.0));
         assert_eq!(slanted.chord_sagitta(0.0, 1.0), None);
     }
 }

@@ -37,5 +37,5 @@ pub use iso_curve::IsoCurve;
 pub use pcurve::{Pcurve, UvCircle, UvLine};
 pub use placement::Placement;
 pub use recognise::{circular_arc_of, straight_direction};
-pub use surface::{IsoRadius, ParametricSurface, SurfaceGeom};
+pub use surface::{ParametricSurface, SurfaceGeom};
 pub use uv_map::{uv_map, UvMap};

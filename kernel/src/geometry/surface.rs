@@ -61,37 +61,7 @@ pub enum SurfaceGeom {
     Torus(Torus),
 }
 
-/// What an isoparametric line of an analytic surface is in space.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum IsoRadius {
-    /// A straight line.
-    Straight,
-    /// A circle of this radius, its parameter the angle turned.
-    Circle(f64),
-}
-
 impl SurfaceGeom {
-    /// What the line of constant v (`along_u`, `at` the v) or of constant u (`at` the u)
-    /// is: on the analytic surfaces, a straight line or a circle parametrized by angle;
-    /// `None` on a NURBS surface.
-    pub fn iso_radius(&self, along_u: bool, at: f64) -> Option<IsoRadius> {
-        use IsoRadius::{Circle, Straight};
-        Some(match (self, along_u) {
-            (SurfaceGeom::Plane(_), _) => Straight,
-            (SurfaceGeom::Cylinder(c), true) => Circle(c.radius()),
-            (SurfaceGeom::Cylinder(_), false) => Straight,
-            (SurfaceGeom::Cone(c), true) => Circle((c.radius() + at * c.semi_angle().sin()).abs()),
-            (SurfaceGeom::Cone(_), false) => Straight,
-            (SurfaceGeom::Sphere(s), true) => Circle(s.radius() * at.cos().abs()),
-            (SurfaceGeom::Sphere(s), false) => Circle(s.radius()),
-            (SurfaceGeom::Torus(t), true) => {
-                Circle((t.major_radius() + t.minor_radius() * at.cos()).abs())
-            }
-            (SurfaceGeom::Torus(t), false) => Circle(t.minor_radius()),
-            (SurfaceGeom::Nurbs(_), _) => return None,
-        })
-    }
-
     /// The surface behind the parametric vocabulary.
     pub fn parametric(&self) -> &dyn ParametricSurface {
         match self {

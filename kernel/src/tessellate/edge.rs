@@ -104,15 +104,10 @@ const UNIFORM_SAMPLES: usize = 4;
 /// it is not, and the samples there count no turn).
 fn uniform(curve: &CurveGeom, uses: &[EdgeUse]) -> bool {
     let even_on = |s: &SurfaceGeom, c: &crate::geometry::Pcurve| {
-        let Some((_, d)) = c.as_line() else {
-            return false;
-        };
-        match s {
-            SurfaceGeom::Nurbs(_) => false,
-            // parallels only
-            SurfaceGeom::Sphere(_) => d.y == 0.0,
-            _ => d.x == 0.0 || d.y == 0.0,
-        }
+        c.as_line().is_some_and(|(o, d)| {
+            let meridian = matches!(s, SurfaceGeom::Sphere(_)) && d.y != 0.0;
+            !meridian && s.iso_curve(o, d).is_some()
+        })
     };
     let even = match curve {
         CurveGeom::Line(_) => true,
