@@ -17,6 +17,7 @@ mod refine;
 mod remove;
 mod split;
 mod surface;
+mod surface_evaluator;
 mod surface_ops;
 
 pub use basis::{basis_derivatives, basis_functions, derivative_table, MAX_DEGREE};
@@ -32,3 +33,4 @@ pub use fit::{
 };
 pub use knots::KnotVector;
 pub use surface::{NurbsSurface, NurbsSurface3};
+pub use surface_evaluator::SurfaceEvaluator;

@@ -428,27 +428,7 @@ impl<H: Homogeneous> NurbsSurface<H> {
                 }
             }
         }
-        let z = <H::Point as ControlPoint>::ZERO;
-        let w = a[0][0].weight();
-        let inv = 1.0 / w;
-        let s00 = a[0][0].weighted_part() * inv;
-        let s10 = (a[1][0].weighted_part() - s00 * a[1][0].weight()) * inv;
-        let s01 = (a[0][1].weighted_part() - s00 * a[0][1].weight()) * inv;
-        if order < 2 {
-            return [[s00, s01, z], [s10, z, z], [z, z, z]];
-        }
-        let s20 =
-            (a[2][0].weighted_part() - s10 * (2.0 * a[1][0].weight()) - s00 * a[2][0].weight())
-                * inv;
-        let s02 =
-            (a[0][2].weighted_part() - s01 * (2.0 * a[0][1].weight()) - s00 * a[0][2].weight())
-                * inv;
-        let s11 = (a[1][1].weighted_part()
-            - s10 * a[0][1].weight()
-            - s01 * a[1][0].weight()
-            - s00 * a[1][1].weight())
-            * inv;
-        [[s00, s01, s02], [s10, s11, z], [s20, z, z]]
+        rational_low_derivatives(&a, order)
     }
 
     /// Maps every Cartesian control point through `f`, keeping weights (exact for affine maps).
@@ -490,4 +470,33 @@ impl NurbsSurface3 {
         }
         Ok(n / len)
     }
+}
+
+/// Cartesian point and partial derivatives up to total order `order <= 2` from the
+/// homogeneous ones `a[k][l] = d^(k+l) A / du^k dv^l` (the quotient rule, A4.4); entries
+/// above the order are zero.
+#[inline(always)]
+pub(crate) fn rational_low_derivatives<H: Homogeneous>(
+    a: &[[H; 3]; 3],
+    order: usize,
+) -> [[H::Point; 3]; 3] {
+    let z = <H::Point as ControlPoint>::ZERO;
+    let w = a[0][0].weight();
+    let inv = 1.0 / w;
+    let s00 = a[0][0].weighted_part() * inv;
+    let s10 = (a[1][0].weighted_part() - s00 * a[1][0].weight()) * inv;
+    let s01 = (a[0][1].weighted_part() - s00 * a[0][1].weight()) * inv;
+    if order < 2 {
+        return [[s00, s01, z], [s10, z, z], [z, z, z]];
+    }
+    let s20 =
+        (a[2][0].weighted_part() - s10 * (2.0 * a[1][0].weight()) - s00 * a[2][0].weight()) * inv;
+    let s02 =
+        (a[0][2].weighted_part() - s01 * (2.0 * a[0][1].weight()) - s00 * a[0][2].weight()) * inv;
+    let s11 = (a[1][1].weighted_part()
+        - s10 * a[0][1].weight()
+        - s01 * a[1][0].weight()
+        - s00 * a[1][1].weight())
+        * inv;
+    [[s00, s01, s02], [s10, s11, z], [s20, z, z]]
 }

@@ -2,7 +2,8 @@
 //! the second fundamental form that sets how densely a region must be sampled.
 
 use crate::geometry::SurfaceGeom;
-use crate::math::{DVec2, DVec3};
+use crate::math::{DVec2, DVec3, DVec4};
+use crate::nurbs::SurfaceEvaluator;
 
 /// How far towards the face's middle a normal is taken where the partial derivatives
 /// are parallel (a pole), relative to the face's parameter extent.
@@ -25,6 +26,8 @@ pub(super) struct Sampler<'a> {
     /// parametric one over the face's parameter box, or zero where that box has both
     /// (a sphere's parameters past a pole turn its `S_u x S_v` inward) or no closed form.
     closed_form: f64,
+    /// A NURBS surface's span polynomials over the face's parameter box.
+    spans: Option<SurfaceEvaluator<'a, DVec4>>,
 }
 
 /// The surface's shape at a point: the second fundamental form `l, m, n` (second
@@ -56,7 +59,17 @@ impl<'a> Sampler<'a> {
             flip,
             center,
             closed_form: 0.0,
+            spans: None,
         }
+    }
+
+    /// The sampler evaluating a NURBS surface through its span polynomials over the
+    /// parameter box `lo..hi` (where a face's points are), converted once.
+    pub fn with_span_polynomials(mut self, lo: DVec2, hi: DVec2) -> Self {
+        if let SurfaceGeom::Nurbs(n) = self.surface {
+            self.spans = Some(n.evaluator_over((lo.x, hi.x), (lo.y, hi.y)));
+        }
+        self
     }
 
     /// The sampler with [`Sampler::nearest`] on, for points near the part of the
@@ -94,7 +107,17 @@ impl<'a> Sampler<'a> {
     }
 
     pub fn d2(&self, uv: DVec2) -> [[DVec3; 3]; 3] {
-        self.surface.derivatives2_clamped(uv.x, uv.y)
+        match &self.spans {
+            Some(e) => e.derivatives2_clamped(uv.x, uv.y),
+            None => self.surface.derivatives2_clamped(uv.x, uv.y),
+        }
+    }
+
+    fn d1(&self, uv: DVec2) -> [[DVec3; 3]; 3] {
+        match &self.spans {
+            Some(e) => e.derivatives1_clamped(uv.x, uv.y),
+            None => self.surface.derivatives1_clamped(uv.x, uv.y),
+        }
     }
 
     fn oriented(&self, n: DVec3) -> DVec3 {
@@ -119,10 +142,10 @@ impl<'a> Sampler<'a> {
     /// Position and face-oriented unit normal at `uv`; at a pole the normal is the limit
     /// taken a little towards the middle of the face.
     pub fn sample(&self, uv: DVec2) -> Sample {
-        let d = self.surface.derivatives1_clamped(uv.x, uv.y);
+        let d = self.d1(uv);
         let n = Self::unit_normal(d[1][0], d[0][1]).unwrap_or_else(|| {
             let toward = uv + (self.center - uv) * POLE_NUDGE;
-            let e = self.surface.derivatives1_clamped(toward.x, toward.y);
+            let e = self.d1(toward);
             Self::unit_normal(e[1][0], e[0][1]).unwrap_or(DVec3::Z)
         });
         Sample {
@@ -188,15 +211,39 @@ impl<'a> Sampler<'a> {
         (p - q).length()
     }
 
+    /// `uv` clamped into a NURBS surface's domain; an analytic surface goes on (a face
+    /// on a periodic surface may lie past its first period).
+    fn on_surface(&self, uv: DVec2) -> DVec2 {
+        match self.surface {
+            SurfaceGeom::Nurbs(n) => {
+                let ((u0, u1), (v0, v1)) = n.domain();
+                DVec2::new(uv.x.clamp(u0, u1), uv.y.clamp(v0, v1))
+            }
+            _ => uv,
+        }
+    }
+
+    /// One Gauss-Newton step from `uv` towards the parameters of the surface point
+    /// nearest `p` (first derivatives only), and the sample there. From a point near
+    /// the surface, the step leaves an offset along the surface of second order.
+    pub fn foot_step(&self, p: DVec3, uv: DVec2) -> (DVec2, Sample) {
+        let d = self.d1(uv);
+        let (su, sv) = (d[1][0], d[0][1]);
+        let r = p - d[0][0];
+        let (a, b, c) = (su.dot(su), su.dot(sv), sv.dot(sv));
+        let det = a * c - b * b;
+        let (gu, gv) = (r.dot(su), r.dot(sv));
+        let step = DVec2::new(c * gu - b * gv, a * gv - b * gu) / det;
+        let next = self.on_surface(uv + step);
+        if det.abs() <= 1e-300 || !next.is_finite() {
+            return (uv, self.sample(uv));
+        }
+        (next, self.sample(next))
+    }
+
     /// The surface point nearest `p` that Newton's method finds from `uv`, and its
     /// parameters (the best iterate).
     pub fn closest(&self, p: DVec3, uv: DVec2) -> (DVec3, DVec2) {
-        // a NURBS surface ends at its domain; an analytic one goes on (a face on a
-        // periodic surface may lie past its first period), every iterate on it
-        let ((u0, u1), (v0, v1)) = match self.surface {
-            SurfaceGeom::Nurbs(n) => n.domain(),
-            _ => ((0.0, 0.0), (0.0, 0.0)),
-        };
         let mut x = uv;
         let mut best = (f64::INFINITY, DVec3::splat(f64::NAN), uv);
         for _ in 0..8 {
@@ -219,19 +266,7 @@ impl<'a> Sampler<'a> {
             if step.abs().max_element() <= NEWTON_STEP * (1.0 + x.abs().max_element()) {
                 break;
             }
-            let next = x - step;
-            x = DVec2::new(
-                if u0 < u1 {
-                    next.x.clamp(u0, u1)
-                } else {
-                    next.x
-                },
-                if v0 < v1 {
-                    next.y.clamp(v0, v1)
-                } else {
-                    next.y
-                },
-            );
+            x = self.on_surface(x - step);
             if !x.is_finite() {
                 break;
             }

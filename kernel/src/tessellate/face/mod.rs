@@ -136,7 +136,9 @@ pub(super) fn mesh_face(
     if !(lo.is_finite() && hi.is_finite()) || loops.iter().any(|l| l.len() < 2) {
         return Err(err(face, "a trim loop has fewer than two points"));
     }
-    let sampler = Sampler::new(surface, f.reversed, 0.5 * (lo + hi)).with_closed_form(lo, hi);
+    let sampler = Sampler::new(surface, f.reversed, 0.5 * (lo + hi))
+        .with_closed_form(lo, hi)
+        .with_span_polynomials(lo, hi);
     merge_vertex_stutter(&mut loops, &sampler, o.tolerance.get());
 
     let segments = |loops: &[Vec<BoundaryPoint>]| -> Vec<(DVec2, DVec2)> {

@@ -3,32 +3,80 @@
 
 use super::*;
 
-/// A monotone piecewise-linear map of one parameter axis.
+/// A monotone piecewise-linear map of one parameter axis: breakpoints `t` to `c`.
 #[derive(Debug, Clone)]
 pub(super) struct AxisMap {
-    pub(super) t: Vec<f64>,
-    pub(super) c: Vec<f64>,
+    t: Vec<f64>,
+    c: Vec<f64>,
+    /// Where in `c` to start looking for a value, by equal steps of `c`: refinement
+    /// unmaps a point per measured edge and triangle, and a bisection costs its
+    /// mispredicted branches or its chain of loads.
+    near: Vec<u32>,
+    near_scale: f64,
+    /// Per segment `k - 1 .. k`, `dt / dc` (zero where `c` does not move).
+    slope: Vec<f64>,
 }
 
+/// Steps of [`AxisMap::near`] per breakpoint.
+const NEAR_PER_BREAKPOINT: usize = 2;
+
 impl AxisMap {
-    pub(super) fn identity() -> Self {
+    fn new(t: Vec<f64>, c: Vec<f64>) -> Self {
+        let n = c.len();
+        let (lo, hi) = (c[0], c[n - 1]);
+        let steps = NEAR_PER_BREAKPOINT * n;
+        let near_scale = if hi > lo {
+            steps as f64 / (hi - lo)
+        } else {
+            0.0
+        };
+        let near = (0..steps)
+            .map(|b| c.partition_point(|&x| x < lo + b as f64 / near_scale) as u32)
+            .collect();
+        let slope = (1..n)
+            .map(|k| {
+                let dc = c[k] - c[k - 1];
+                if dc > 0.0 {
+                    (t[k] - t[k - 1]) / dc
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         AxisMap {
-            t: vec![0.0, 1.0],
-            c: vec![0.0, 1.0],
+            t,
+            c,
+            near,
+            near_scale,
+            slope,
         }
+    }
+
+    pub(super) fn identity() -> Self {
+        AxisMap::new(vec![0.0, 1.0], vec![0.0, 1.0])
+    }
+
+    /// `c.partition_point(|&x| x < y)`, walked to from the nearest step (exact whatever
+    /// the step's rounding: the walk goes either way).
+    fn segment_of(&self, y: f64) -> usize {
+        let c = &self.c;
+        let step = ((y - c[0]) * self.near_scale).clamp(0.0, (self.near.len() - 1) as f64);
+        // NaN casts to step 0, and the walk leaves it where a bisection would
+        let mut k = self.near[step as usize] as usize;
+        while k > 0 && c[k - 1].partial_cmp(&y) != Some(std::cmp::Ordering::Less) {
+            k -= 1;
+        }
+        while k < c.len() && c[k] < y {
+            k += 1;
+        }
+        k
     }
 
     /// The inverse of [`AxisMap::map`] (the map is increasing).
     pub(super) fn unmap(&self, y: f64) -> f64 {
         let n = self.c.len();
-        let k = self.c.partition_point(|&c| c < y).clamp(1, n - 1);
-        let (t0, t1) = (self.t[k - 1], self.t[k]);
-        let (c0, c1) = (self.c[k - 1], self.c[k]);
-        if c1 > c0 {
-            t0 + (t1 - t0) * (y - c0) / (c1 - c0)
-        } else {
-            t0
-        }
+        let k = self.segment_of(y).clamp(1, n - 1);
+        self.t[k - 1] + self.slope[k - 1] * (y - self.c[k - 1])
     }
 
     pub(super) fn map(&self, x: f64) -> f64 {
@@ -84,10 +132,7 @@ impl PlaneMap {
     pub(super) fn linear(&self) -> Self {
         let ends = |a: &AxisMap| {
             let (n, m) = (a.t.len() - 1, a.c.len() - 1);
-            AxisMap {
-                t: vec![a.t[0], a.t[n]],
-                c: vec![a.c[0], a.c[m]],
-            }
+            AxisMap::new(vec![a.t[0], a.t[n]], vec![a.c[0], a.c[m]])
         };
         PlaneMap {
             u: ends(&self.u),
@@ -151,14 +196,8 @@ impl PlaneMap {
         let du: Vec<f64> = a.iter().map(|&x| (x + half).exp()).collect();
         let dv: Vec<f64> = b.iter().map(|&x| (x - half).exp()).collect();
         PlaneMap {
-            u: AxisMap {
-                t: us.to_vec(),
-                c: cumulative(us, &du),
-            },
-            v: AxisMap {
-                t: vs.to_vec(),
-                c: cumulative(vs, &dv),
-            },
+            u: AxisMap::new(us.to_vec(), cumulative(us, &du)),
+            v: AxisMap::new(vs.to_vec(), cumulative(vs, &dv)),
         }
     }
 }

@@ -23,17 +23,24 @@ pub(super) fn deviation(
     kappa: f64,
     tol: f64,
 ) -> f64 {
-    let d = p - s.point;
-    let dn = d.dot(s.normal);
-    let dt = d - s.normal * dn;
-    let second = 0.5 * kappa * dt.length_squared();
-    let estimate = dn.abs() + second;
-    if second <= 0.05 * tol {
-        return estimate;
+    let estimate = |s: &Sample| {
+        let d = p - s.point;
+        let dn = d.dot(s.normal);
+        let second = 0.5 * kappa * (d - s.normal * dn).length_squared();
+        (dn.abs() + second, second <= 0.05 * tol)
+    };
+    let (first, close) = estimate(s);
+    if close {
+        return first;
     }
     // a large offset along the surface (a thin triangle, or an uneven parametrization):
-    // project properly
-    sampler.distance_from(p, uv).min(estimate)
+    // a step towards the nearest point first, and only then a proper projection
+    let (near, s) = sampler.foot_step(p, uv);
+    let (second, close) = estimate(&s);
+    if close {
+        return first.min(second);
+    }
+    sampler.distance_from(p, near).min(first).min(second)
 }
 
 /// What a triangle or edge was found to be, stamped with the corners it had then:
