@@ -234,7 +234,8 @@ pub(super) fn discretize_edge(
     }
     // cumulative sample count along the edge, then equal shares of it
     let cuts = breakpoints(curve, (a, b));
-    let per_piece = if uniform(curve, uses) {
+    let even = uniform(curve, uses);
+    let per_piece = if even {
         UNIFORM_SAMPLES
     } else {
         DENSITY_SAMPLES
@@ -304,6 +305,15 @@ pub(super) fn discretize_edge(
         }
     }
     params.push(b);
+    if even {
+        if let Some(points) = even_chords(curve, uses, &params, (pa, pb), o)? {
+            return Ok(EdgeSamples {
+                params,
+                points,
+                degenerate: false,
+            });
+        }
+    }
     // measure every chord; halve the ones that are still too far from the curve,
     // within a budget of points from the chords' count and their length in
     // tolerances
@@ -338,6 +348,47 @@ pub(super) fn discretize_edge(
         points: out_p,
         degenerate: false,
     })
+}
+
+/// The points of a uniform edge's chords at `params` if they all meet the tolerances,
+/// measuring only the longest: on a uniform edge ([`uniform`]) the sagitta (a closed
+/// form), the tangent's turn and the faces' normals' turn are the same functions of a
+/// chord's parameter span, each growing with it, so no shorter chord can fail where the
+/// longest passes. `None` when it does not pass (the chords are then measured one by
+/// one, and halved).
+fn even_chords(
+    curve: &CurveGeom,
+    uses: &[EdgeUse],
+    params: &[f64],
+    (pa, pb): (DVec3, DVec3),
+    o: &MeshOptions,
+) -> Result<Option<Vec<DVec3>>> {
+    let last = params.len() - 1;
+    let Some(k) = (0..last)
+        .max_by(|&i, &j| (params[i + 1] - params[i]).total_cmp(&(params[j + 1] - params[j])))
+    else {
+        return Ok(None);
+    };
+    let Some(sagitta) = curve.chord_sagitta(params[k], params[k + 1]) else {
+        return Ok(None);
+    };
+    let tol = o.tolerance.get() * REFINE_SHARE;
+    let cos_max = o.angle.cos();
+    let (a, b) = (
+        end_at(curve, uses, params[k], None)?,
+        end_at(curve, uses, params[k + 1], None)?,
+    );
+    if sagitta > tol || turns_beyond(a.tangent, b.tangent, cos_max) || normals_turn(&a, &b, cos_max)
+    {
+        return Ok(None);
+    }
+    let mut points = Vec::with_capacity(params.len());
+    points.push(pa);
+    for &t in &params[1..last] {
+        points.push(curve.point(t)?);
+    }
+    points.push(pb);
+    Ok(Some(points))
 }
 
 #[allow(clippy::too_many_arguments)]
