@@ -100,12 +100,13 @@ const UNIFORM_SAMPLES: usize = 4;
 /// Whether the sample density and the turning of the faces' normals are the same all
 /// along the edge: a line or a circle (or an isoparametric line of an analytic surface),
 /// every face that turns along it analytic with the edge's pcurve an isoparametric line
-/// on which the normal is defined throughout (a sphere's meridian reaches a pole, where
-/// it is not, and the samples there count no turn).
+/// on which the normal is defined throughout (a sphere's meridian reaches a pole and a
+/// cone's ruling its apex, where it is not: the samples there count no turn, and the
+/// normal flips across it).
 fn uniform(curve: &CurveGeom, uses: &[EdgeUse]) -> bool {
     let even_on = |s: &SurfaceGeom, c: &crate::geometry::Pcurve| {
         c.as_line().is_some_and(|(o, d)| {
-            let meridian = matches!(s, SurfaceGeom::Sphere(_)) && d.y != 0.0;
+            let meridian = matches!(s, SurfaceGeom::Sphere(_) | SurfaceGeom::Cone(_)) && d.y != 0.0;
             !meridian && s.iso_curve(o, d).is_some()
         })
     };
