@@ -236,9 +236,27 @@ pub(super) fn mesh_face(
     let count = nodes.len();
     debug_assert!(nodes.iter().enumerate().all(|(k, n)| n.id as usize == k));
     let triangulate = |placed: Vec<Node>, constraints: Vec<[usize; 2]>| -> Result<(Cdt, usize)> {
-        let mut conflicts = 0usize;
-        let cdt = Cdt::try_bulk_load_cdt(placed, constraints, |_| conflicts += 1)
+        // the points first, then the boundary as constraints: with constraints given to
+        // the bulk load, spade keeps its hull convex until the last is in (the boundary
+        // is outermost, so nearly to the end), which costs more than adding them after
+        let n = placed.len();
+        let mut cdt = Cdt::try_bulk_load_cdt(placed, Vec::new(), |_| {})
             .map_err(|e| err(face, format!("triangulation failed: {e:?}")))?;
+        if cdt.num_vertices() != n {
+            // coincident points: the vertex handles are no longer the nodes' indices
+            return Ok((cdt, 0));
+        }
+        let mut conflicts = 0usize;
+        for [a, b] in constraints {
+            if a == b {
+                continue;
+            }
+            let [a, b] = [a, b].map(spade::handles::FixedVertexHandle::from_index);
+            // empty: the segment crosses a constraint already in
+            if cdt.try_add_constraint(a, b).is_empty() {
+                conflicts += 1;
+            }
+        }
         Ok((cdt, conflicts))
     };
     // the stretched plane bends chords that cross an axis map's breakpoints, so boundary
