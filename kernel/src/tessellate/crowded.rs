@@ -27,15 +27,27 @@ struct SharedEdge {
     uses: u32,
 }
 
-/// A face's mesh edges between two shared positions, each once, by key.
-fn shared_edges(fm: &FaceMesh, shared: u32) -> Vec<SharedEdge> {
+/// A face's mesh edges between two shared positions that another face can use too,
+/// each once, by key: the face is `k`, and `faces_at` lists the faces that have a shared
+/// position on their boundary. Only a face with both ends on its boundary can use an
+/// edge, so an edge whose ends have no other face in common is left out (most of a
+/// face's edges between boundary points join points of different model edges).
+fn shared_edges<'a>(
+    fm: &FaceMesh,
+    k: u32,
+    shared: u32,
+    faces_at: &impl Fn(u32) -> &'a [u32],
+) -> Vec<SharedEdge> {
     let mut all: Vec<(u64, [u32; 2])> = Vec::new();
     for t in &fm.triangles {
         for i in 0..3 {
             let (a, b) = (t[i], t[(i + 1) % 3]);
             let (ga, gb) = (fm.vertices[a as usize], fm.vertices[b as usize]);
             if ga < shared && gb < shared {
-                all.push((((ga.min(gb) as u64) << 32) | ga.max(gb) as u64, [a, b]));
+                let (fa, fb) = (faces_at(ga), faces_at(gb));
+                if fa.iter().any(|&g| g != k && fb.contains(&g)) {
+                    all.push((((ga.min(gb) as u64) << 32) | ga.max(gb) as u64, [a, b]));
+                }
             }
         }
     }
@@ -99,16 +111,17 @@ pub(super) fn crowded_diagonals(
 ) -> Vec<(usize, Vec<DVec2>)> {
     let shared = owners.len() as u32;
     let serial = rayon::current_num_threads() <= 1;
-    let per_face: Vec<Vec<SharedEdge>> = if serial {
-        out.iter().map(|fm| shared_edges(fm, shared)).collect()
-    } else {
-        out.par_iter().map(|fm| shared_edges(fm, shared)).collect()
-    };
     let faces_at = |g: u32| -> &[u32] {
         match owners[g as usize] {
             Owner::Vertex(v) => &around.vertex_faces[v as usize],
             Owner::Edge(e) => &around.edge_faces[e as usize],
         }
+    };
+    let edges_of = |(k, fm): (usize, &FaceMesh)| shared_edges(fm, k as u32, shared, &faces_at);
+    let per_face: Vec<Vec<SharedEdge>> = if serial {
+        out.iter().enumerate().map(edges_of).collect()
+    } else {
+        out.par_iter().enumerate().map(edges_of).collect()
     };
     // per face, its diagonals another face uses: (key, middle in uv)
     let find = |k: usize| -> Vec<(u64, DVec2)> {
