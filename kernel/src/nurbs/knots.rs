@@ -291,15 +291,15 @@ pub(crate) fn find_span(knots: &[f64], degree: usize, u: f64) -> usize {
         }
         return s;
     }
-    // knots[lo] <= u < knots[hi]
-    let (mut lo, mut hi) = (degree, n + 1);
-    while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        if u < knots[mid] {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
+    // the last of knots[degree ..= n] at or below u (knots[degree] < u < knots[n + 1]),
+    // halving without branches: evaluation at scattered parameters (projection,
+    // meshing) would mispredict about every other step of a branching bisection
+    let (mut lo, mut len) = (degree, n + 1 - degree);
+    while len > 1 {
+        let half = len / 2;
+        // arithmetic rather than a select, which the compiler makes a branch again
+        lo += half * usize::from(knots[lo + half] <= u);
+        len -= half;
     }
     lo
 }
@@ -307,6 +307,49 @@ pub(crate) fn find_span(knots: &[f64], degree: usize, u: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_span_is_the_last_knot_at_or_below_the_parameter() {
+        // clamped vectors with repeated interior knots; parameters on and between knots
+        let mut seed = 3u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..400 {
+            let p = 1 + case % 5;
+            let mut k = vec![0.0; p + 1];
+            let mut t = 0.0;
+            for _ in 0..case % 17 {
+                if t == 0.0 || next() > 0.3 {
+                    t += 0.1 + next();
+                }
+                if k.iter().rev().take_while(|&&x| x == t).count() < p {
+                    k.push(t);
+                }
+            }
+            let end = t + 0.1 + next();
+            k.extend(std::iter::repeat_n(end, p + 1));
+            let n = k.len() - p - 2;
+            for j in 0..60 {
+                let u = if j % 4 == 0 {
+                    k[(j / 4) % k.len()]
+                } else {
+                    end * next()
+                };
+                let s = find_span(&k, p, u);
+                let expected = if u >= k[n + 1] {
+                    (p..=n).rev().find(|&s| k[s] < k[s + 1]).unwrap_or(p)
+                } else {
+                    (p..=n).rev().find(|&s| k[s] <= u).unwrap_or(p)
+                };
+                assert_eq!(s, expected, "case {case}: {k:?} at {u}");
+                assert!(k[s] < k[s + 1], "case {case}: an empty span {s}");
+            }
+        }
+    }
 
     #[test]
     fn rejects_bad_vectors() {
