@@ -272,8 +272,15 @@ fn horner_len<const N: usize>(c: &[f64; N], len: usize, t: f64) -> f64 {
     r
 }
 
+/// Points per block of [`d2_kernel`].
+const D2_BLOCK: usize = 128;
+
 /// Point, first and second derivative of one span for degree `N - 1 >= 2`, straight-line
-/// per point so the loop vectorizes across points.
+/// per point so the loop vectorizes across points. A block of points is evaluated into
+/// one array per derivative order, then copied out point by point: stored in place,
+/// each of the nine coordinates of a point's three vectors is scattered (the vectorized
+/// loop's lanes are points 72 bytes apart), which costs more than the arithmetic; three
+/// arrays of points are stored without scatters.
 #[inline(always)]
 fn d2_kernel<H: Homogeneous, const N: usize>(
     c: [&[H]; 3],
@@ -286,29 +293,35 @@ fn d2_kernel<H: Homogeneous, const N: usize>(
     let s1 = by_coordinate::<H, N>(c[1]);
     let s2 = by_coordinate::<H, N>(c[2]);
     let wd = H::DIM - 1;
-    for (o, &u) in out.iter_mut().zip(us) {
-        let t = (u - mid) * ih;
-        let w0 = horner_len(&s0[wd], N, t);
-        let w1 = horner_len(&s1[wd], N - 1, t);
-        let w2 = horner_len(&s2[wd], N - 2, t);
-        let inv_w = 1.0 / w0;
-        let mut r = [[0.0; 4]; 3];
-        for d in 0..wd {
-            let a0 = horner_len(&s0[d], N, t);
-            let a1 = horner_len(&s1[d], N - 1, t);
-            let a2 = horner_len(&s2[d], N - 2, t);
-            let c0 = a0 * inv_w;
-            let c1 = (a1 - c0 * w1) * inv_w;
-            let c2 = (a2 - c1 * (2.0 * w1) - c0 * w2) * inv_w;
-            r[0][d] = c0;
-            r[1][d] = c1;
-            r[2][d] = c2;
+    let z = <H::Point as ControlPoint>::ZERO;
+    // per derivative order, the block's values
+    let mut buf = [[z; D2_BLOCK]; 3];
+    for (us, out) in us.chunks(D2_BLOCK).zip(out.chunks_mut(D2_BLOCK)) {
+        for (k, &u) in us.iter().enumerate() {
+            let t = (u - mid) * ih;
+            let w0 = horner_len(&s0[wd], N, t);
+            let w1 = horner_len(&s1[wd], N - 1, t);
+            let w2 = horner_len(&s2[wd], N - 2, t);
+            let inv_w = 1.0 / w0;
+            let mut r = [[0.0; 4]; 3];
+            for d in 0..wd {
+                let a0 = horner_len(&s0[d], N, t);
+                let a1 = horner_len(&s1[d], N - 1, t);
+                let a2 = horner_len(&s2[d], N - 2, t);
+                let c0 = a0 * inv_w;
+                let c1 = (a1 - c0 * w1) * inv_w;
+                let c2 = (a2 - c1 * (2.0 * w1) - c0 * w2) * inv_w;
+                r[0][d] = c0;
+                r[1][d] = c1;
+                r[2][d] = c2;
+            }
+            buf[0][k] = <H::Point as ControlPoint>::from_coords(&r[0][..wd]);
+            buf[1][k] = <H::Point as ControlPoint>::from_coords(&r[1][..wd]);
+            buf[2][k] = <H::Point as ControlPoint>::from_coords(&r[2][..wd]);
         }
-        *o = [
-            <H::Point as ControlPoint>::from_coords(&r[0][..wd]),
-            <H::Point as ControlPoint>::from_coords(&r[1][..wd]),
-            <H::Point as ControlPoint>::from_coords(&r[2][..wd]),
-        ];
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = [buf[0][k], buf[1][k], buf[2][k]];
+        }
     }
 }
 
