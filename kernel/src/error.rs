@@ -312,6 +312,14 @@ pub enum Error {
         /// The radius given.
         value: f64,
     },
+    /// A subdivision scheme's tension outside the range where its limit is smooth.
+    #[error(
+        "the four-point scheme's tension {value} is outside 0..1/8, where its limit is smooth"
+    )]
+    TensionOutOfRange {
+        /// The tension given.
+        value: f64,
+    },
     /// An input is NaN or infinite.
     #[error("{what} is not finite")]
     NotFinite {

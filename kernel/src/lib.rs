@@ -8,6 +8,8 @@
 //!   their normals), their edge use, area and volume, whatever made them;
 //! - [`nurbs`]: knot vectors, basis functions, curves and surfaces over homogeneous
 //!   points, and the knot and degree algorithms;
+//! - [`subdivision`]: subdivision curves (Chaikin, four-point), checked against the
+//!   NURBS core;
 //! - [`geometry`]: analytic surfaces and curves, the surface a face lies on and the curve
 //!   an edge lies on, pcurves, frames, exact conics, closest points, differential
 //!   geometry;
@@ -32,6 +34,7 @@ pub mod implicit;
 pub mod math;
 pub mod mesh;
 pub mod nurbs;
+pub mod subdivision;
 pub mod tessellate;
 pub mod topology;
 

@@ -12,6 +12,7 @@ const LAYERS: &[(&str, usize)] = &[
     ("math", 1),
     ("mesh", 2),
     ("nurbs", 2),
+    ("subdivision", 3),
     ("geometry", 3),
     ("construct", 4),
     ("topology", 5),
