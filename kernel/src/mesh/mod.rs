@@ -9,8 +9,10 @@
 use crate::math::DVec3;
 
 mod distance;
+mod topology;
 
 pub use distance::{closest_on_triangle, TriangleLocator};
+pub use topology::{weld, MeshTopology, Welded};
 
 /// What a mesh group offers: its vertices (each an index into [`Mesh::positions`]),
 /// one unit normal per vertex, triangles over the vertices (counter-clockwise seen from
@@ -95,27 +97,14 @@ impl<G: Group> Mesh<G> {
 
     /// Mesh edges used once and used more than twice, over all groups.
     pub fn edge_use(&self) -> (usize, usize) {
-        let mut keys: Vec<(u32, u32)> = Vec::with_capacity(self.triangle_count() * 3);
-        for t in self.triangles() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                keys.push((a.min(b), a.max(b)));
-            }
-        }
-        keys.sort_unstable();
+        let uses = topology::edge_uses(self.triangles());
         let (mut once, mut more) = (0, 0);
-        let mut i = 0;
-        while i < keys.len() {
-            let mut j = i + 1;
-            while j < keys.len() && keys[j] == keys[i] {
-                j += 1;
-            }
-            match j - i {
+        for run in uses.chunk_by(|x, y| x.key == y.key) {
+            match run.len() {
                 1 => once += 1,
                 2 => {}
                 _ => more += 1,
             }
-            i = j;
         }
         (once, more)
     }
