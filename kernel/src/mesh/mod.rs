@@ -9,9 +9,11 @@
 use crate::math::DVec3;
 
 mod distance;
+mod ray;
 mod topology;
 
 pub use distance::{closest_on_triangle, TriangleLocator};
+pub use ray::{face_normals, ray_triangle, vertex_normals, RayHit};
 pub use topology::{weld, MeshTopology, Welded};
 
 /// What a mesh group offers: its vertices (each an index into [`Mesh::positions`]),
