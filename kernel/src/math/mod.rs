@@ -6,6 +6,8 @@ mod periodic;
 mod quadrature;
 mod sample;
 mod solve;
+#[cfg(test)]
+pub(crate) mod stream;
 mod sweep;
 mod tolerance;
 

@@ -67,13 +67,8 @@ mod tests {
     #[test]
     fn the_sweep_finds_exactly_the_overlapping_pairs() {
         // a pseudo-random set of small boxes, the pairs against the all-pairs test
-        let mut seed = 7u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut stream = crate::math::stream::Stream(7);
+        let mut next = || stream.next();
         let boxes: Vec<(DVec2, DVec2)> = (0..300)
             .map(|_| {
                 let lo = DVec2::new(next(), next());

@@ -311,13 +311,8 @@ mod tests {
     #[test]
     fn the_span_is_the_last_knot_at_or_below_the_parameter() {
         // clamped vectors with repeated interior knots; parameters on and between knots
-        let mut seed = 3u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut stream = crate::math::stream::Stream(3);
+        let mut next = || stream.next();
         for case in 0..400 {
             let p = 1 + case % 5;
             let mut k = vec![0.0; p + 1];

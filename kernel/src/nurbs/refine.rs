@@ -281,17 +281,7 @@ mod tests {
     use super::*;
     use glam::DVec4;
 
-    /// A pseudo-random stream in [0, 1) (a fixed LCG: the cases are the same every run).
-    struct Stream(u64);
-    impl Stream {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::math::stream::Stream;
 
     #[test]
     fn the_cubic_schedule_gives_the_bits_of_a5_4() {

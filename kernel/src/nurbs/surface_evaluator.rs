@@ -217,17 +217,7 @@ mod tests {
     use crate::math::DVec3;
     use crate::nurbs::NurbsSurface3;
 
-    /// A pseudo-random stream in [0, 1) (a fixed LCG: the cases are the same every run).
-    struct Stream(u64);
-    impl Stream {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::math::stream::Stream;
 
     /// Clamped knots for `count` points of degree `p`, some interior knots repeated.
     fn knots(s: &mut Stream, p: usize, count: usize) -> Vec<f64> {
